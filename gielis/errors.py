@@ -1,0 +1,34 @@
+"""Errors a user can cause: each carries a message fit to print as one line."""
+
+from __future__ import annotations
+
+__all__ = ["GielisError", "InvalidShape", "MeshError", "ParameterError"]
+
+
+class GielisError(Exception):
+    """Base class: the CLI prints ``str(err)`` as one line and exits non-zero."""
+
+
+class InvalidShape(GielisError, ValueError):
+    """A genome whose surface cannot be meshed (non-finite or absurd radii).
+
+    Evolution treats it as an infeasible candidate; ``reason`` says why.
+    """
+
+    def __init__(self, reason: str, genome: dict | None = None):
+        super().__init__(reason)
+        self.reason = reason
+        self.genome = dict(genome) if genome else None
+
+
+class ParameterError(GielisError, ValueError):
+    """A parameter value or name a user gave that is not allowed."""
+
+
+class MeshError(GielisError, ValueError):
+    """A mesh file that cannot be used: names the file and the fault."""
+
+    def __init__(self, path, fault: str):
+        super().__init__(f"{path}: {fault}")
+        self.path = str(path)
+        self.fault = fault
