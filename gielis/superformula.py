@@ -43,8 +43,8 @@ def superformula(theta, m: float, n1: float, n2: float, n3: float, a: float = 1.
     theta : array_like
         Angles in radians.
     m : float
-        Symmetry number: r has period 8π/m, and for whole m the closed curve over
-        [-π, π] has m-fold rotational symmetry.
+        Symmetry number: r has period 4π/m, and 2π/m when n2 = n3, so for whole m and
+        n2 = n3 the closed curve over [-π, π] has m-fold rotational symmetry.
     n1, n2, n3 : float
         Shape exponents; n1 must be non-zero.
     a, b : float

@@ -160,11 +160,14 @@ class Supershape:
         """
         verts = self.vertices(resolution)
         r = int(resolution)
-        mesh = trimesh.Trimesh(verts, sphere_faces(r, r), process=False, validate=False)
-        vol = mesh.volume
+        faces = sphere_faces(r, r)
+        # Signed volume by the divergence theorem: cheaper than trimesh's full mass
+        # properties, and what guards against a surface folded by rounding.
+        a, b, c = verts[faces[:, 0]], verts[faces[:, 1]], verts[faces[:, 2]]
+        vol = float(np.einsum("ij,ij->", a, np.cross(b, c))) / 6.0
         if not np.isfinite(vol) or vol <= 0:
             raise InvalidShape(f"enclosed volume is {vol:.3g}, not positive", self.genome)
-        return mesh
+        return trimesh.Trimesh(verts, faces, process=False, validate=False)
 
     def describe(self) -> str:
         return ", ".join(f"{g}={getattr(self, g):g}" for g in GENES)

@@ -1,0 +1,47 @@
+# gielis: the two commands a newcomer runs are `make demo` and `make test`.
+# Both set everything up first (idempotent): Debian packages, .venv, the package itself.
+
+PYTHON ?= python3
+VENV   := .venv
+BIN    := $(VENV)/bin
+STAMP  := $(VENV)/.installed
+export PYOPENGL_PLATFORM ?= osmesa
+
+.PHONY: setup sysdeps sysdeps-test demo test test-fast lint format bench clean
+
+setup: sysdeps $(STAMP)
+
+# Debian packages: libosmesa6 for offscreen rendering (always), chromium for browser tests.
+sysdeps:
+	@scripts/ensure-debs.sh libosmesa6
+
+sysdeps-test:
+	@scripts/ensure-debs.sh libosmesa6 chromium
+
+$(STAMP): pyproject.toml
+	@test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
+	$(BIN)/python -m pip install --quiet --upgrade pip
+	$(BIN)/python -m pip install --quiet -e '.[dev]'
+	@touch $(STAMP)
+
+demo: setup
+	$(BIN)/python -m gielis.demo
+
+test: sysdeps-test $(STAMP)
+	$(BIN)/python -m pytest -q --timeout=900 tests $(PYTEST_ARGS)
+
+# The quick loop while developing: everything but the slow tests.
+test-fast: sysdeps-test $(STAMP)
+	$(BIN)/python -m pytest -q -m "not slow" tests $(PYTEST_ARGS)
+
+lint: $(STAMP)
+	$(BIN)/ruff check gielis render aesthetics evolve gallery benchmarks tests
+
+format: $(STAMP)
+	$(BIN)/ruff format gielis render aesthetics evolve gallery benchmarks tests
+
+bench: setup
+	@for b in benchmarks/bench_*.py; do echo "== $$b"; $(BIN)/python $$b || exit 1; done
+
+clean:
+	rm -rf $(VENV) out .pytest_cache .ruff_cache .hypothesis test-artifacts

@@ -1,0 +1,54 @@
+"""DXF as paper 000 used it (AutoCAD, later converted to STL), through ezdxf."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import trimesh
+
+__all__ = ["export_dxf", "load_dxf"]
+
+
+def export_dxf(mesh: trimesh.Trimesh, path: str | Path) -> None:
+    """Write ``mesh`` as one DXF polyface mesh (readable by AutoCAD and most CAD tools)."""
+    import ezdxf
+    from ezdxf.render import MeshVertexMerger
+
+    doc = ezdxf.new("R2000")
+    builder = MeshVertexMerger()
+    builder.vertices = [tuple(v) for v in np.asarray(mesh.vertices, dtype=np.float64)]
+    builder.faces = [tuple(int(i) for i in f) for f in mesh.faces]
+    builder.render_polyface(doc.modelspace())
+    doc.saveas(str(path))
+
+
+def load_dxf(path: str | Path) -> trimesh.Trimesh:
+    """Read the polyface meshes, MESH entities and 3DFACEs of a DXF file as one mesh."""
+    import ezdxf
+    from ezdxf.render import MeshBuilder
+
+    doc = ezdxf.readfile(str(path))
+    verts: list = []
+    faces: list = []
+    for e in doc.modelspace():
+        kind = e.dxftype()
+        if kind == "POLYLINE" and e.is_poly_face_mesh:
+            b = MeshBuilder.from_polyface(e)
+        elif kind == "MESH":
+            b = MeshBuilder.from_mesh(e)
+        elif kind == "3DFACE":
+            pts = [tuple(e.dxf.get(f"vtx{i}")) for i in range(4)]
+            if pts[3] == pts[2]:
+                pts = pts[:3]
+            b = MeshBuilder()
+            b.add_face(pts)
+        else:
+            continue
+        base = len(verts)
+        verts.extend(tuple(v) for v in b.vertices)
+        for f in b.faces:
+            f = [base + i for i in f]
+            faces.extend([f[0], f[k], f[k + 1]] for k in range(1, len(f) - 1))
+    return trimesh.Trimesh(np.array(verts, dtype=np.float64).reshape(-1, 3),
+                           np.array(faces, dtype=np.int64).reshape(-1, 3), process=True)
