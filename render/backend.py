@@ -1,0 +1,80 @@
+"""Choosing the OpenGL backend and making pyrender's shader cache work under OSMesa.
+
+Everything here must run before ``OpenGL`` is first imported, which is why
+``render/__init__.py`` imports this module first.
+"""
+
+from __future__ import annotations
+
+import ctypes
+import ctypes.util
+import os
+
+from .errors import RenderError
+
+__all__ = ["configure_environment", "fix_context_cache", "load_pyrender", "OSMESA_HINT"]
+
+OSMESA_HINT = (
+    "OSMesa (offscreen OpenGL) is not available: install it with "
+    "`sudo apt-get install libosmesa6` (or set PYOPENGL_PLATFORM=egl on a machine with a GPU)"
+)
+
+
+def configure_environment() -> None:
+    """Pick OSMesa unless the user chose a platform, and keep llvmpipe single-threaded.
+
+    ``LP_NUM_THREADS=0`` makes llvmpipe rasterise in the calling thread: one process per core
+    (the spawned workers) is faster than llvmpipe's own thread pool fighting them for the same
+    cores (DESIGN.md, "Rendering facts"). Both are defaults only; a value the user set wins.
+    """
+    os.environ.setdefault("PYOPENGL_PLATFORM", "osmesa")
+    if os.environ["PYOPENGL_PLATFORM"] == "osmesa":
+        os.environ.setdefault("LP_NUM_THREADS", "0")
+
+
+def _osmesa_library_present() -> bool:
+    """True when the dynamic loader can find libOSMesa."""
+    return ctypes.util.find_library("OSMesa") is not None
+
+
+def fix_context_cache() -> None:
+    """Make ``OpenGL.contextdata.getContext`` return a hashable integer address.
+
+    Under PyOpenGL >= 3.1.9 with OSMesa it returns a new ctypes pointer object on every call,
+    so pyrender's shader-program cache (keyed on it) never hits: every render compiles and keeps
+    a new program (DESIGN.md measured +0.5 MB and twice the time per view). Keying on the
+    integer address restores the cache. Patching is idempotent.
+    """
+    from OpenGL import contextdata
+
+    if getattr(contextdata.getContext, "_gielis_fixed", False):
+        return
+    original = contextdata.getContext
+
+    def get_context(context=None):
+        ctx = original(context)
+        if isinstance(ctx, int):
+            return ctx
+        return ctypes.cast(ctx, ctypes.c_void_p).value
+
+    get_context._gielis_fixed = True  # type: ignore[attr-defined]
+    get_context._gielis_original = original  # type: ignore[attr-defined]
+    contextdata.getContext = get_context
+
+
+def load_pyrender():
+    """Import pyrender on the configured platform, or raise one clear :class:`RenderError`."""
+    configure_environment()
+    if os.environ["PYOPENGL_PLATFORM"] == "osmesa" and not _osmesa_library_present():
+        raise RenderError(OSMESA_HINT)
+    try:
+        import pyrender
+        from OpenGL import GL  # noqa: F401  (fails here, not mid-render, if GL is unusable)
+    except Exception as err:  # PyOpenGL raises assorted types when the library is missing
+        if os.environ["PYOPENGL_PLATFORM"] == "osmesa":
+            raise RenderError(f"{OSMESA_HINT} ({type(err).__name__}: {err})") from err
+        raise RenderError(
+            f"OpenGL platform {os.environ['PYOPENGL_PLATFORM']!r} failed to load: {err}"
+        ) from err
+    fix_context_cache()
+    return pyrender

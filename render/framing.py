@@ -1,0 +1,66 @@
+"""Centring and scaling a mesh into the unit bounding sphere, the same for every view."""
+
+from __future__ import annotations
+
+import numpy as np
+
+__all__ = ["framing", "framed_vertices", "check_mesh"]
+
+
+def check_mesh(vertices: np.ndarray, faces: np.ndarray) -> None:
+    """Raise a clear error for a mesh that cannot be rendered (empty, non-finite, bad faces)."""
+    if vertices.ndim != 2 or vertices.shape[1] != 3 or len(vertices) == 0:
+        raise ValueError(f"cannot render an empty mesh (vertices of shape {vertices.shape})")
+    if faces.ndim != 2 or faces.shape[1] != 3 or len(faces) == 0:
+        raise ValueError(f"cannot render a mesh with no triangles (faces of shape {faces.shape})")
+    bad = ~np.isfinite(vertices).all(axis=1)
+    if bad.any():
+        raise ValueError(
+            f"cannot render a mesh with non-finite vertices: {int(bad.sum())} of "
+            f"{len(vertices)} contain NaN or inf"
+        )
+    if faces.min() < 0 or faces.max() >= len(vertices):
+        raise ValueError(f"mesh faces index vertices outside 0..{len(vertices) - 1}")
+
+
+def framing(vertices: np.ndarray, faces: np.ndarray) -> tuple[np.ndarray, float]:
+    """The centre and radius that frame a mesh.
+
+    The centre is the area-weighted centroid of the surface and the radius the largest vertex
+    distance from it. Both move with the mesh under translation, uniform scaling and rotation,
+    so the framed views of a moved mesh are those of the original (up to the camera's view of a
+    rotated shape). Computed in float64.
+
+    Returns
+    -------
+    centre : (3,) float64
+    radius : float
+        > 0.
+
+    Raises
+    ------
+    ValueError
+        For an empty or non-finite mesh, or one whose vertices all coincide.
+    """
+    v = np.asarray(vertices, dtype=np.float64)
+    f = np.asarray(faces, dtype=np.int64)
+    check_mesh(v, f)
+    tri = v[f]
+    area = 0.5 * np.linalg.norm(np.cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0]), axis=1)
+    total = area.sum()
+    if total > 0 and np.isfinite(total):
+        centre = (area[:, None] * tri.mean(axis=1)).sum(axis=0) / total
+    else:  # a surface of zero area still has points to look at
+        centre = v.mean(axis=0)
+    radius = float(np.sqrt(((v - centre) ** 2).sum(axis=1).max()))
+    if not (radius > 0 and np.isfinite(radius)):
+        raise ValueError(f"cannot frame a mesh whose vertices all coincide (radius {radius})")
+    return centre, radius
+
+
+def framed_vertices(vertices: np.ndarray, faces: np.ndarray) -> np.ndarray:
+    """Vertices moved and scaled into the unit bounding sphere, as float32 for OpenGL."""
+    centre, radius = framing(vertices, faces)
+    return ((np.asarray(vertices, dtype=np.float64) - centre) / radius).astype(np.float32)
+
+

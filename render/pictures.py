@@ -1,0 +1,148 @@
+"""Pictures for people: contact sheets of a ViewSet and turntable sprites."""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+
+from .viewset import ViewSet
+
+__all__ = ["contact_sheet", "turntable", "save_png", "depth_to_rgb", "silhouette_to_rgb"]
+
+#: The sheet's background matches the colour renders' background, so tiles do not show seams.
+BACKGROUND = np.array([240, 240, 242], dtype=np.uint8)
+_INK = np.array([52, 58, 72], dtype=np.float32)
+
+
+def depth_to_rgb(depth: np.ndarray) -> np.ndarray:
+    """Depth views as pictures: near surfaces light and warm, far ones dark, background plain.
+
+    The range is fixed by the framing (depths lie in [1, 3]), not stretched per view, so
+    brightness means the same distance in every tile.
+    """
+    import matplotlib
+
+    t = np.clip((3.0 - depth) / 2.0, 0.0, 1.0)  # 1 = nearest possible point
+    rgb = (matplotlib.colormaps["magma"](0.15 + 0.8 * t)[..., :3] * 255).astype(np.uint8)
+    rgb[depth <= 0] = BACKGROUND
+    return rgb
+
+
+def silhouette_to_rgb(silhouette: np.ndarray) -> np.ndarray:
+    """Silhouettes as dark ink on the sheet's background."""
+    rgb = np.empty((*silhouette.shape, 3), dtype=np.uint8)
+    rgb[...] = BACKGROUND
+    rgb[silhouette] = _INK.astype(np.uint8)
+    return rgb
+
+
+def _channel_images(viewset: ViewSet, channel: str) -> np.ndarray:
+    if channel == "color":
+        if viewset.color is None:
+            raise ValueError("this ViewSet has no colour: render it with channels=('color',)")
+        return viewset.color
+    if channel == "depth":
+        if viewset.depth is None:
+            raise ValueError("this ViewSet has no depth: render it with channels=('depth',)")
+        return depth_to_rgb(viewset.depth)
+    if channel == "silhouette":
+        return silhouette_to_rgb(viewset.silhouette)
+    if channel == "normals":
+        if viewset.normals is None:
+            raise ValueError("this ViewSet has no normals: render it with channels=('normals',)")
+        rgb = ((viewset.normals * 0.5 + 0.5) * 255).astype(np.uint8)
+        rgb[~viewset.silhouette] = BACKGROUND
+        return rgb
+    raise ValueError(f"unknown channel {channel!r}; choose color, depth, silhouette or normals")
+
+
+def contact_sheet(
+    viewset: ViewSet, channel: str = "color", *, columns: int | None = None, gap: int = 6
+) -> np.ndarray:
+    """All views of a ViewSet laid out in a grid, as one RGB image.
+
+    Parameters
+    ----------
+    viewset : ViewSet
+    channel : {"color", "depth", "silhouette", "normals"}
+    columns : int, optional
+        Tiles per row; about square when omitted.
+    gap : int
+        Pixels of background between and around tiles.
+
+    Returns
+    -------
+    (H, W, 3) uint8
+    """
+    images = _channel_images(viewset, channel)
+    n, h, w = images.shape[:3]
+    cols = columns or math.ceil(math.sqrt(n))
+    rows = math.ceil(n / cols)
+    sheet = np.empty((rows * (h + gap) + gap, cols * (w + gap) + gap, 3), dtype=np.uint8)
+    sheet[...] = BACKGROUND
+    for i in range(n):
+        r, c = divmod(i, cols)
+        y, x = gap + r * (h + gap), gap + c * (w + gap)
+        sheet[y : y + h, x : x + w] = images[i]
+    return sheet
+
+
+def turntable(
+    mesh,
+    frames: int = 24,
+    size: int = 256,
+    *,
+    elevation: float = 20.0,
+    renderer=None,
+) -> tuple[np.ndarray, int]:
+    """``frames`` colour views circling the vertical (+z) axis, side by side in one sprite.
+
+    Parameters
+    ----------
+    mesh : trimesh.Trimesh
+    frames : int
+        Number of frames; frame k looks from azimuth 360 * k / frames degrees.
+    size : int
+        Frame width and height in pixels.
+    elevation : float
+        Camera height above the equator, in degrees.
+    renderer : Renderer, optional
+        One to reuse (its size must equal ``size``); else the process's cached one.
+
+    Returns
+    -------
+    sprite : (size, frames * size, 3) uint8
+    frame_width : int
+        Equal to ``size``; a viewer steps through the sprite by this many pixels.
+    """
+    from .renderer import get_renderer
+
+    if frames < 1:
+        raise ValueError(f"frames must be >= 1, got {frames}")
+    r = renderer or get_renderer(size, "dodecahedron-20", margin=0.06)
+    if r.size != size:
+        raise ValueError(f"renderer size {r.size} does not match size {size}")
+    az = 2 * np.pi * np.arange(frames) / frames
+    el = np.radians(elevation)
+    dirs = np.column_stack([np.cos(el) * np.cos(az), np.cos(el) * np.sin(az),
+                            np.full(frames, np.sin(el))])
+    up = np.tile([0.0, 0.0, 1.0], (frames, 1))
+    vs = r.render(mesh, ("color",), directions=dirs, up=up)
+    sprite = np.concatenate(list(vs.color), axis=1)
+    return sprite, size
+
+
+def save_png(path, image: np.ndarray, text: dict[str, object] | None = None) -> Path:
+    """Write an RGB image as PNG, with optional text chunks (e.g. a sprite's frame width)."""
+    from PIL import Image
+    from PIL.PngImagePlugin import PngInfo
+
+    info = PngInfo()
+    for key, value in (text or {}).items():
+        info.add_text(str(key), str(value))
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    Image.fromarray(np.ascontiguousarray(image)).save(path, pnginfo=info)
+    return path

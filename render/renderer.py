@@ -1,0 +1,375 @@
+"""The per-process renderer: one OpenGL context, one scene, the mesh swapped per candidate."""
+
+from __future__ import annotations
+
+import atexit
+import math
+
+import numpy as np
+
+from .backend import load_pyrender
+from .camera import CAMERA_DISTANCE, default_up, look_at_poses
+from .framing import framing
+from .tiled import TileContext
+from .viewpoints import viewpoints
+from .viewset import ViewSet
+
+__all__ = ["Renderer", "get_renderer", "CHANNELS", "PROJECTIONS"]
+
+CHANNELS = ("silhouette", "depth", "color", "normals")
+PROJECTIONS = ("orthographic", "perspective")
+
+#: Near and far planes around the unit sphere seen from CAMERA_DISTANCE, with slack so the
+#: sphere's nearest and farthest points are never clipped.
+_ZNEAR, _ZFAR = 0.5, 3.5
+#: Larger framebuffers gain nothing and cost memory; more views are drawn in batches.
+_MAX_BUFFER = 4096
+#: Colour views are drawn at this multiple of the size and averaged down: OSMesa offers no
+#: multisampling, and people notice jagged edges.
+_COLOR_SUPERSAMPLE = 2
+
+_BACKGROUND = (0.94, 0.94, 0.95)
+_BASE_COLOR = (0.80, 0.52, 0.36, 1.0)
+
+
+class Renderer:
+    """Offscreen multi-view renderer; make one per process and reuse it.
+
+    Parameters
+    ----------
+    size : int
+        Width and height of each view in pixels.
+    views : str or (N, 3) array
+        A viewpoint-set name (see :func:`render.viewpoints`) or unit directions.
+    projection : {"orthographic", "perspective"}
+        Orthographic views show the unit bounding sphere edge to edge; perspective views see it
+        from the same distance (2) with a 60 degree field of view that just holds it.
+    cull : bool
+        Skip back faces in the depth pass (1.5x faster here). Exact for closed meshes of
+        consistent winding, like every supershape; an open or badly wound file can lose
+        faces, so callers scoring arbitrary files pass ``cull=False`` (to ``render`` too).
+    margin : float
+        Extra border around the unit sphere, as a fraction of its radius (0 for measures; the
+        pictures use a little so shapes do not touch the frame).
+
+    Examples
+    --------
+    >>> import trimesh
+    >>> with Renderer(size=32, views="dodecahedron-20") as r:
+    ...     vs = r.render(trimesh.creation.icosphere())
+    >>> vs.silhouette.shape
+    (20, 32, 32)
+    """
+
+    def __init__(
+        self,
+        size: int = 128,
+        views: str | np.ndarray = "icosphere-42",
+        projection: str = "orthographic",
+        *,
+        margin: float = 0.0,
+        cull: bool = True,
+    ):
+        if projection not in PROJECTIONS:
+            raise ValueError(f"unknown projection {projection!r}; choose one of {PROJECTIONS}")
+        size = int(size)
+        if not 1 <= size <= _MAX_BUFFER // _COLOR_SUPERSAMPLE:
+            raise ValueError(f"size must be in 1..{_MAX_BUFFER // _COLOR_SUPERSAMPLE}, got {size}")
+        self.size = size
+        self.projection = projection
+        self.margin = float(margin)
+        self.cull = bool(cull)
+        self.views_name = views if isinstance(views, str) else "custom"
+        self.directions = viewpoints(views) if isinstance(views, str) else _as_directions(views)
+        self.up = default_up(self.directions)
+        self._poses = look_at_poses(self.directions, self.up)
+
+        self._pr = load_pyrender()
+        n = len(self.directions)
+        cols = max(1, min(math.ceil(math.sqrt(n)), _MAX_BUFFER // size))
+        rows = max(1, min(math.ceil(n / cols), _MAX_BUFFER // size))
+        big = _COLOR_SUPERSAMPLE * size
+        self._ctx = TileContext(self._pr, max(cols * size, big), max(rows * size, big))
+        self._scene = self._build_scene()
+        self._mesh_node = None
+        self._material = self._pr.MetallicRoughnessMaterial(
+            baseColorFactor=_BASE_COLOR, metallicFactor=0.0, roughnessFactor=0.55
+        )
+        self.renders = 0
+
+    # -- scene --------------------------------------------------------------------------
+    def _build_scene(self):
+        pr = self._pr
+        scene = pr.Scene(bg_color=(*_BACKGROUND, 1.0), ambient_light=(0.22, 0.22, 0.24))
+        if self.projection == "orthographic":
+            mag = 1.0 + self.margin
+            cam = pr.OrthographicCamera(xmag=mag, ymag=mag, znear=_ZNEAR, zfar=_ZFAR)
+        else:
+            half = math.atan(math.tan(math.asin(1.0 / CAMERA_DISTANCE)) * (1.0 + self.margin))
+            cam = pr.PerspectiveCamera(yfov=2 * half, aspectRatio=1.0, znear=_ZNEAR, zfar=_ZFAR)
+        self._cam_node = scene.add(cam, pose=np.eye(4))
+        # Lights ride on the camera so every view is lit alike: a warm key from the upper
+        # left, a cool fill from the right and a rim from behind.
+        for color, intensity, pose in (
+            ((1.0, 0.97, 0.92), 3.2, _light_pose(-0.6, 0.8, 1.0)),
+            ((0.85, 0.9, 1.0), 1.3, _light_pose(1.0, -0.1, 0.6)),
+            ((1.0, 1.0, 1.0), 1.8, _light_pose(0.1, 0.9, -1.0)),
+        ):
+            scene.add(
+                pr.DirectionalLight(color=color, intensity=intensity),
+                pose=pose,
+                parent_node=self._cam_node,
+            )
+        return scene
+
+    def _set_mesh(self, mesh, with_normals: bool) -> tuple[np.ndarray, float]:
+        pr = self._pr
+        vertices = np.asarray(mesh.vertices, dtype=np.float64)
+        faces = np.asarray(mesh.faces, dtype=np.int64)
+        centre, radius = framing(vertices, faces)
+        v = ((vertices - centre) / radius).astype(np.float32)
+        normals = None
+        if with_normals:
+            normals = _vertex_normals(v, faces)
+        prim = pr.Primitive(
+            positions=v,
+            normals=normals,
+            indices=faces.astype(np.uint32),
+            material=self._material,
+            mode=pr.constants.GLTF.TRIANGLES,
+        )
+        if self._mesh_node is not None:
+            self._scene.remove_node(self._mesh_node)
+        self._mesh_node = self._scene.add(pr.Mesh(primitives=[prim]))
+        return centre, radius
+
+    # -- drawing ------------------------------------------------------------------------
+    def _layout(self, n: int, tile: int):
+        """Tile rectangles (x, y, w, h from the bottom-left) in batches that fit the buffer."""
+        cols, rows = self._ctx.width // tile, self._ctx.height // tile
+        per_batch = cols * rows
+        for start in range(0, n, per_batch):
+            count = min(per_batch, n - start)
+            rects = [((i % cols) * tile, (i // cols) * tile, tile, tile) for i in range(count)]
+            yield start, rects, cols, math.ceil(count / cols)
+
+    def _draw_depth(self, poses: np.ndarray, cull: bool) -> np.ndarray:
+        """Window depth of every view, (N, size, size), top row first."""
+        ctx, tile = self._ctx, self.size
+        views = np.linalg.inv(poses)
+        P = self._scene.main_camera_node.camera.get_projection_matrix(tile, tile)
+        ctx.make_current()
+        out = []
+        for start, rects, cols, rows in self._layout(len(poses), tile):
+            batch = list(zip(views[start : start + len(rects)], rects, strict=True))
+            ctx.draw_depth(self._scene, batch, P, cull)
+            d, _ = ctx.read(cols * tile, rows * tile, depth=True, color=False)
+            out.append(_untile(d, tile, cols, rows)[: len(rects)])
+        return np.concatenate(out)
+
+    def _draw_color(self, poses: np.ndarray, tile: int) -> np.ndarray:
+        """Lit colour of every view, (N, tile, tile, 3) uint8, through pyrender's own pass."""
+        ctx = self._ctx
+        flags = self._pr.RenderFlags.SKIP_CULL_FACES
+        ctx.make_current()
+        out = []
+        for start, rects, cols, rows in self._layout(len(poses), tile):
+            for pose, rect in zip(poses[start : start + len(rects)], rects, strict=True):
+                self._scene.set_pose(self._cam_node, pose)
+                ctx.draw(self._scene, flags, rect)
+            _, c = ctx.read(cols * tile, rows * tile, depth=False, color=True)
+            out.append(_untile(c, tile, cols, rows)[: len(rects)])
+        return np.concatenate(out)
+
+    def _window_to_distance(self, window: np.ndarray) -> np.ndarray:
+        """OpenGL window depth in [0, 1] -> distance from the camera plane; 0 for background."""
+        background = window >= 1.0
+        w = window.astype(np.float64)
+        if self.projection == "orthographic":
+            dist = _ZNEAR + w * (_ZFAR - _ZNEAR)  # orthographic depth is linear
+        else:
+            ndc = 2.0 * w - 1.0
+            dist = 2.0 * _ZNEAR * _ZFAR / (_ZFAR + _ZNEAR - ndc * (_ZFAR - _ZNEAR))
+        dist[background] = 0.0
+        return dist.astype(np.float32)
+
+    def render(
+        self,
+        mesh,
+        channels=("silhouette", "depth"),
+        *,
+        directions: np.ndarray | None = None,
+        up: np.ndarray | None = None,
+        cull: bool | None = None,
+    ) -> ViewSet:
+        """Render one mesh from every viewpoint.
+
+        Parameters
+        ----------
+        mesh : trimesh.Trimesh
+            Any triangle mesh (``.vertices``, ``.faces``); it is centred on its area-weighted
+            surface centroid and scaled so its farthest vertex lies on the unit sphere.
+        channels : sequence of str
+            Any of ``"silhouette"``, ``"depth"``, ``"color"``, ``"normals"``. The silhouette is
+            always returned. Colour (lit, for people) costs several times a depth view.
+        directions, up : (M, 3), optional
+            Views other than the renderer's own for this call (turntables, close-ups).
+        cull : bool, optional
+            Override the renderer's back-face culling for this call.
+
+        Returns
+        -------
+        ViewSet
+
+        Raises
+        ------
+        ValueError
+            For an empty mesh, non-finite vertices or an unknown channel.
+        """
+        channels = tuple(channels)
+        unknown = [c for c in channels if c not in CHANNELS]
+        if unknown:
+            raise ValueError(f"unknown channel(s) {unknown}; choose from {CHANNELS}")
+        if directions is None:
+            dirs, ups, poses = self.directions, self.up, self._poses
+        else:
+            dirs = _as_directions(directions)
+            ups = default_up(dirs) if up is None else np.asarray(up, dtype=np.float64)
+            poses = look_at_poses(dirs, ups)
+            ups = poses[:, :3, 1].copy()
+        want_color = "color" in channels
+        centre, radius = self._set_mesh(mesh, with_normals=want_color)
+
+        cull = self.cull if cull is None else bool(cull)
+        depth = self._window_to_distance(self._draw_depth(poses, cull))
+        self.renders += 1
+        color = normals = None
+        if want_color:
+            ss = _COLOR_SUPERSAMPLE
+            big = self._draw_color(poses, ss * self.size)
+            n, h = big.shape[0], self.size
+            color = (
+                big.reshape(n, h, ss, h, ss, 3).mean(axis=(2, 4), dtype=np.float32) + 0.5
+            ).astype(np.uint8)
+        if "normals" in channels:
+            normals = _normals_from_depth(depth, self._pixel_size())
+        return ViewSet(
+            directions=dirs.copy(),
+            silhouette=depth > 0,
+            depth=depth if "depth" in channels else None,
+            color=color,
+            normals=normals,
+            up=ups.copy(),
+            projection=self.projection,
+            meta={"centre": centre, "radius": radius, "views": self.views_name,
+                  "margin": self.margin},
+        )
+
+    def _pixel_size(self) -> float:
+        return 2.0 * (1.0 + self.margin) / self.size
+
+    # -- introspection and lifetime -----------------------------------------------------
+    @property
+    def program_cache_size(self) -> int:
+        """Number of compiled shader programs pyrender holds (flat when the cache fix works)."""
+        return len(self._ctx.renderer._program_cache._program_cache)
+
+    def close(self) -> None:
+        """Free the OpenGL context; the renderer cannot be used afterwards."""
+        if self._ctx is not None:
+            if self._mesh_node is not None:
+                self._scene.remove_node(self._mesh_node)
+                self._mesh_node = None
+            self._ctx.close()
+            self._ctx = None
+
+    def __enter__(self) -> Renderer:
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.close()
+
+
+_CACHE: dict[tuple, Renderer] = {}
+
+
+def get_renderer(
+    size: int = 128, views: str = "icosphere-42", projection: str = "orthographic",
+    *, margin: float = 0.0,
+) -> Renderer:
+    """The process's renderer for these settings, created on first use and kept.
+
+    Worker processes call this instead of building a renderer per task: creating one costs
+    45-85 ms and each context holds memory until closed (DESIGN.md).
+    """
+    key = (int(size), views, projection, float(margin))
+    if key not in _CACHE:
+        if not _CACHE:
+            atexit.register(_close_all)
+        _CACHE[key] = Renderer(size, views, projection, margin=margin)
+    return _CACHE[key]
+
+
+def _close_all() -> None:
+    for r in _CACHE.values():
+        try:
+            r.close()
+        except Exception:  # at exit the GL library may already be gone; nothing to save
+            pass
+    _CACHE.clear()
+
+
+def _as_directions(directions) -> np.ndarray:
+    d = np.asarray(directions, dtype=np.float64)
+    if d.ndim != 2 or d.shape[1] != 3 or len(d) == 0 or not np.isfinite(d).all():
+        raise ValueError(f"directions must be a finite (N, 3) array, got shape {d.shape}")
+    norm = np.linalg.norm(d, axis=1, keepdims=True)
+    if (norm == 0).any():
+        raise ValueError("directions must be non-zero vectors")
+    return d / norm
+
+
+def _light_pose(x: float, y: float, z: float) -> np.ndarray:
+    """Pose of a directional light shining from camera-space (x, y, z) towards the centre."""
+    from .camera import look_at_poses as _look
+
+    pose = _look(np.array([[x, y, z]]), np.array([[0.0, 1.0, 0.0]]))[0]
+    pose[:3, 3] = 0.0
+    return pose
+
+
+def _untile(buf: np.ndarray, tile: int, cols: int, rows: int) -> np.ndarray:
+    """Bottom-up buffer of rows x cols tiles -> (rows*cols, tile, tile, ...) top-down images."""
+    rest = buf.shape[2:]
+    t = buf.reshape(rows, tile, cols, tile, *rest).swapaxes(1, 2)
+    return t.reshape(rows * cols, tile, tile, *rest)[:, ::-1].copy()
+
+
+def _vertex_normals(v: np.ndarray, faces: np.ndarray) -> np.ndarray:
+    """Area-weighted vertex normals (smooth shading for the colour channel)."""
+    tri = v[faces].astype(np.float64)
+    fn = np.cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0])
+    vn = np.zeros((len(v), 3))
+    for k in range(3):
+        np.add.at(vn, faces[:, k], fn)
+    norm = np.linalg.norm(vn, axis=1, keepdims=True)
+    vn = np.divide(vn, norm, out=np.zeros_like(vn), where=norm > 0)
+    return vn.astype(np.float32)
+
+
+def _normals_from_depth(depth: np.ndarray, pixel: float) -> np.ndarray:
+    """Camera-space unit normals estimated from depth gradients (x right, y up, z to camera).
+
+    An estimate: exact inside smooth regions, rough on creases and silhouette edges.
+    """
+    covered = depth > 0
+    d = depth.astype(np.float64)
+    gy, gx = np.gradient(d, pixel, axis=(1, 2))
+    # Depth grows away from the camera; image rows run downwards, camera y upwards.
+    n = np.stack([gx, -gy, np.ones_like(d)], axis=-1)
+    edge = covered & ~(np.roll(covered, 1, 1) & np.roll(covered, -1, 1)
+                       & np.roll(covered, 1, 2) & np.roll(covered, -1, 2))
+    n[edge] = (0.0, 0.0, 1.0)
+    n /= np.linalg.norm(n, axis=-1, keepdims=True)
+    n[~covered] = 0.0
+    return n.astype(np.float32)
