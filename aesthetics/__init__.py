@@ -1,0 +1,35 @@
+"""aesthetics: image- and geometry-based measures of 3D shapes, behind one ``score`` API.
+
+Every measure is a plain function registered with its name, direction, range and needs
+(:func:`measures`); :func:`score` runs a set of them on a mesh (rendering its views only
+when a measure needs them) and returns a flat ``dict[str, float]``, NaN with a reason
+where a measure does not apply.
+
+``DEFAULT`` — the measures cheap enough to run on every candidate of an evolution (a few
+ms given the views): view_complexity, mirror_symmetry, normal_hist, area_hist,
+axis_symmetry, formula_symmetry, paper_fitness, radius_differential, print_checks.
+Opt-in (costlier or narrower): paper_fitness_power, faces, thinnest_wall.
+"""
+
+from . import _load  # noqa: F401  (registers the measures)
+from .complexity import view_complexity
+from .distribution import dfn, normalized_entropy
+from .formula import faces, paper_fitness, paper_fitness_power, radius_differential
+from .histograms import area_differences, area_hist, dihedral_angles, normal_hist
+from .mirror import mirror_symmetry
+from .printability import print_checks, printability, thinnest_wall
+from .registry import Measure, NotApplicable, get, measures, register
+from .registry import default_names as _default_names
+from .score import Scores, score
+from .symmetry import axis_symmetry, formula_symmetry
+
+#: Names of the default measure set (see the module docstring).
+DEFAULT: tuple[str, ...] = _default_names()
+
+__all__ = [
+    "DEFAULT", "Measure", "NotApplicable", "Scores", "area_differences", "area_hist",
+    "axis_symmetry", "dfn", "dihedral_angles", "faces", "formula_symmetry", "get",
+    "measures", "mirror_symmetry", "normal_hist", "normalized_entropy", "paper_fitness",
+    "paper_fitness_power", "print_checks", "printability", "radius_differential",
+    "register", "score", "thinnest_wall", "view_complexity",
+]

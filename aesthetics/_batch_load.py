@@ -1,0 +1,104 @@
+"""Loading a user's mesh file for scoring: the faults ``gielis.load_mesh`` leaves, and size.
+
+``gielis.load_mesh`` already rejects missing, empty, truncated, garbage, face-less and
+non-finite files. Two more kinds reach scoring otherwise: meshes whose triangles have no
+area (nothing to render, every histogram empty) and non-regular paths (a FIFO would block
+the reader forever). Meshes over the triangle limit are simplified, because render and
+measure time grow with the triangle count while the scores barely move (DESIGN.md: an 8k
+grid differs from a 64k one in 0.6 % of silhouette pixels).
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import trimesh
+
+from gielis import MeshError, load_mesh
+
+from ._batch_record import is_regular_file
+
+__all__ = ["prepare_mesh", "simplify_to", "MAX_TRIANGLES"]
+
+#: Default triangle limit: well above a resolution-256 supershape (130k), and a 200k-triangle
+#: mesh still renders in a fraction of a second under llvmpipe.
+MAX_TRIANGLES = 200_000
+
+#: A face counts as zero-area below this fraction of the squared bounding-box diagonal:
+#: relative, so the test does not depend on the file's units.
+_AREA_EPS = 1e-14
+
+
+def prepare_mesh(path: str | Path, *, max_triangles: int | None = MAX_TRIANGLES
+                 ) -> tuple[trimesh.Trimesh, list[str], int | None]:
+    """Load ``path`` and make it fit to score.
+
+    Returns
+    -------
+    mesh : trimesh.Trimesh
+    notes : list of str
+        Repairs made (zero-area faces dropped, simplification).
+    simplified_from : int or None
+        The original triangle count when the mesh was simplified.
+
+    Raises
+    ------
+    gielis.MeshError
+        With a one-line fault for every kind of file that cannot be scored.
+    """
+    path = Path(path)
+    if path.exists() and not path.is_dir() and not is_regular_file(path):
+        raise MeshError(path, "is not a regular file (a pipe, socket or device)")
+    mesh = load_mesh(path)
+    notes: list[str] = []
+    diag2 = float(np.sum(mesh.extents ** 2))
+    if not diag2 > 0:
+        raise MeshError(path, "has all its vertices at one point (zero size)")
+    area = mesh.area_faces
+    degenerate = ~(area > _AREA_EPS * diag2)
+    if degenerate.all():
+        raise MeshError(path, f"all {len(area)} faces have zero area (degenerate triangles)")
+    if degenerate.any():
+        mesh.update_faces(~degenerate)
+        mesh.remove_unreferenced_vertices()
+        notes.append(f"dropped {int(degenerate.sum())} zero-area faces")
+    simplified_from = None
+    if max_triangles is not None and len(mesh.faces) > max_triangles:
+        n = len(mesh.faces)
+        mesh = simplify_to(mesh, max_triangles, path)
+        simplified_from = n
+        notes.append(f"simplified from {n} to {len(mesh.faces)} triangles")
+    return mesh, notes, simplified_from
+
+
+def simplify_to(mesh: trimesh.Trimesh, max_triangles: int, path: str | Path = "mesh"
+                ) -> trimesh.Trimesh:
+    """Quadric-decimate ``mesh`` to at most ``max_triangles`` with ``fast_simplification``.
+
+    Raises
+    ------
+    gielis.MeshError
+        When the library fails or returns a mesh that is empty or still over the limit.
+    """
+    import fast_simplification
+
+    if max_triangles < 4:
+        raise MeshError(path, f"cannot simplify to {max_triangles} triangles (need >= 4)")
+    n = len(mesh.faces)
+    # The library wants plain writable C arrays, not trimesh's tracked (cached) arrays.
+    v = np.array(mesh.vertices, dtype=np.float64, order="C", copy=True)
+    f = np.array(mesh.faces, dtype=np.int64, order="C", copy=True)
+    # Ask for a little below the limit: decimation stops near, not exactly at, the target.
+    reduction = 1.0 - 0.98 * max_triangles / n
+    try:
+        pts, faces = fast_simplification.simplify(v, f, target_reduction=reduction)
+    except Exception as e:  # a C++ extension; report whatever it raised as the reason
+        raise MeshError(path, f"has {n} triangles, over the limit {max_triangles}, and "
+                        f"simplifying it failed ({type(e).__name__}: {e})") from None
+    if len(faces) == 0 or len(faces) > max_triangles:
+        raise MeshError(path, f"has {n} triangles, over the limit {max_triangles}, and "
+                        f"simplification gave {len(faces)}; raise --max-triangles")
+    out = trimesh.Trimesh(pts, faces, process=False)
+    out.remove_unreferenced_vertices()
+    return out

@@ -1,0 +1,10 @@
+"""Imports every measure module so its ``@register`` decorators run."""
+
+from . import (  # noqa: F401
+    complexity,
+    formula,
+    histograms,
+    mirror,
+    printability,
+    symmetry,
+)

@@ -1,0 +1,73 @@
+"""Mirror symmetry of the rendered silhouettes: each view against its own reflection."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ._checks import check_views
+from .polar import N_ANGLES, polar_stack
+from .registry import register
+
+__all__ = ["mirror_symmetry", "view_mirror_symmetry"]
+
+
+def view_mirror_symmetry(views) -> np.ndarray:
+    """Best-axis mirror symmetry of each view's silhouette, in [0, 1].
+
+    In polar coordinates about the image centre (:func:`aesthetics.polar.polar_stack`,
+    16 rings x 64 sectors), reflecting about the axis at angle α maps the angle a to
+    2α - a, so the overlap of a view with its reflection for every axis at once is a
+    circular self-convolution along the angle, done by FFT for all views and rings
+    together. A view scores the best overlap over the 64 axes, area-weighted over the
+    rings and divided by the view's own energy: 1 for a silhouette with a mirror axis
+    through the centre. Independent of the camera's roll.
+
+    Returns
+    -------
+    (N,) float64
+    """
+    views = check_views(views)
+    p = polar_stack(np.asarray(views.silhouette, dtype=np.float32)).astype(np.float64)
+    nr = p.shape[1]
+    edges = np.arange(nr + 1) / nr
+    ring = (edges[1:] ** 2 - edges[:-1] ** 2)[None, :, None]
+    f = np.fft.rfft(p, axis=-1)
+    conv = np.fft.irfft(f * f, n=N_ANGLES, axis=-1)  # conv[s] = Σ_a p[a] p[s - a]
+    overlap = (conv * ring).sum(axis=1)  # (N, A): one value per reflection axis
+    energy = (p * p * ring).sum(axis=(1, 2))
+    with np.errstate(invalid="ignore", divide="ignore"):
+        s = np.where(energy > 0, overlap.max(axis=1) / energy, 1.0)
+    return np.clip(s, 0.0, 1.0)
+
+
+@register("mirror_symmetry", direction="maximize", range=(0.0, 1.0), needs=("views",),
+          default=True)
+def mirror_symmetry(views) -> float:
+    """Mirror symmetry of the shape's silhouettes: the mean over views of each view's best
+    reflection overlap (:func:`view_mirror_symmetry`).
+
+    A shape with a mirror plane shows a symmetric outline from every direction in that
+    plane; shapes symmetric about several planes (spheres, ellipsoids, boxes) come close to
+    1 from most directions, lopsided ones score clearly less. The image centre is the
+    shape's framing centre, which lies on any mirror plane of the shape.
+
+    Returns
+    -------
+    float
+        In [0, 1]; 1 for a sphere; higher is more symmetric.
+
+    References
+    ----------
+    Paper 000 §3.2 (symmetry as an aesthetic objective); Bergen, S., Ross, B. J. (2013),
+    Aesthetic 3D model evolution, GPEM 14(3) (symmetry measures of 3D models).
+
+    Examples
+    --------
+    >>> import numpy as np, trimesh, render
+    >>> r = render.get_renderer(64)
+    >>> blob = trimesh.creation.icosphere(3)
+    >>> blob.vertices *= 1 + 0.5 * np.maximum(blob.vertices @ [0.6, 0.8, 0.0], 0)[:, None] ** 3
+    >>> mirror_symmetry(r.render(blob)) <= mirror_symmetry(r.render(trimesh.creation.box()))
+    True
+    """
+    return float(view_mirror_symmetry(views).mean())

@@ -1,0 +1,127 @@
+"""The measure registry: each measure is one function registered with what it means.
+
+A measure is a plain function that takes some of ``mesh``, ``views`` and ``genome`` as
+keyword arguments (the registry records which) plus keyword-only options, and returns a
+float, or a ``dict[str, float]`` when it yields several numbers (flat names such as
+``normal_hist_dfn``). A measure that does not apply to its input raises
+:class:`NotApplicable` with the reason; :func:`aesthetics.score` turns that into NaN.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+
+__all__ = ["Measure", "NotApplicable", "register", "measures", "get", "default_names",
+           "INPUTS", "DIRECTIONS"]
+
+#: What a measure may need.
+INPUTS = ("mesh", "views", "genome")
+#: How a measure is read: higher is better, lower is better, or closest to a target value.
+DIRECTIONS = ("maximize", "minimize", "target")
+
+
+class NotApplicable(ValueError):
+    """The measure does not apply to this input (no genome, open mesh, ...); the message
+    says why. :func:`aesthetics.score` reports it as NaN with this reason."""
+
+
+@dataclass(frozen=True)
+class Measure:
+    """One registered measure.
+
+    Attributes
+    ----------
+    name : str
+        Registry name; also the score key unless ``outputs`` names several.
+    func : callable
+        The function; called as ``func(**{need: value for need in needs})``.
+    direction : str
+        ``"maximize"``, ``"minimize"`` or ``"target"`` (then ``target`` holds the value).
+    range : tuple of float
+        ``(low, high)``; ``inf`` where unbounded.
+    needs : tuple of str
+        Subset of ``("mesh", "views", "genome")``.
+    outputs : tuple of str
+        The flat score names it yields (``(name,)`` for a single number).
+    default : bool
+        In :data:`DEFAULT`, the set cheap enough to run on every candidate of an evolution.
+    target : float or None
+        The best value when ``direction == "target"``.
+    """
+
+    name: str
+    func: Callable
+    direction: str
+    range: tuple[float, float]
+    needs: tuple[str, ...]
+    outputs: tuple[str, ...]
+    default: bool = False
+    target: float | None = None
+
+    @property
+    def doc(self) -> str:
+        return (self.func.__doc__ or "").strip()
+
+    @property
+    def summary(self) -> str:
+        """The first line of the docstring."""
+        return self.doc.split("\n", 1)[0]
+
+
+_REGISTRY: dict[str, Measure] = {}
+
+
+def register(name: str, *, direction: str, range: tuple[float, float], needs: tuple[str, ...],
+             outputs: tuple[str, ...] | None = None, default: bool = False,
+             target: float | None = None) -> Callable[[Callable], Callable]:
+    """Decorator adding a measure function to the registry; returns the function unchanged.
+
+    Raises
+    ------
+    ValueError
+        For an unknown direction or need, a target direction without a target, or a name
+        (or output name) that is already registered.
+    """
+    if direction not in DIRECTIONS:
+        raise ValueError(f"direction={direction!r} is not one of {DIRECTIONS}")
+    bad = [n for n in needs if n not in INPUTS]
+    if bad or not needs:
+        raise ValueError(f"needs={needs!r} must be a non-empty subset of {INPUTS}")
+    if (direction == "target") != (target is not None):
+        raise ValueError(f"target={target!r} must be given exactly when direction='target'")
+    lo, hi = range
+    if not lo <= hi:
+        raise ValueError(f"range={range!r} must be (low, high) with low <= high")
+    outs = tuple(outputs) if outputs else (name,)
+
+    def deco(func: Callable) -> Callable:
+        taken = {o for m in _REGISTRY.values() for o in (m.name, *m.outputs)}
+        clash = [o for o in {name, *outs} if o in taken]
+        if clash:
+            raise ValueError(f"measure name {clash[0]!r} is already registered")
+        _REGISTRY[name] = Measure(name, func, direction, (float(lo), float(hi)), tuple(needs),
+                                  outs, bool(default), None if target is None else float(target))
+        return func
+
+    return deco
+
+
+def measures() -> dict[str, Measure]:
+    """All registered measures by name, in registration order."""
+    from . import _load  # noqa: F401  (importing the measure modules registers them)
+
+    return dict(_REGISTRY)
+
+
+def get(name: str) -> Measure:
+    """The measure called ``name``; raises ValueError naming the known ones otherwise."""
+    reg = measures()
+    if name not in reg:
+        raise ValueError(f"unknown measure {name!r}; known: {', '.join(reg)}")
+    return reg[name]
+
+
+def default_names() -> tuple[str, ...]:
+    """Names of the measures flagged ``default`` (see :data:`aesthetics.DEFAULT`)."""
+    return tuple(n for n, m in measures().items() if m.default)

@@ -1,0 +1,123 @@
+"""``score``: run a set of measures on one shape, rendering its views only when needed."""
+
+from __future__ import annotations
+
+import inspect
+import math
+from collections.abc import Iterable, Mapping
+
+from .registry import Measure, NotApplicable, default_names, get
+
+__all__ = ["score", "Scores", "VIEW_SIZE", "VIEW_SET", "CHANNELS"]
+
+#: How :func:`score` renders views it was not given (DESIGN.md: 42 views at 128 px).
+VIEW_SIZE = 128
+VIEW_SET = "icosphere-42"
+CHANNELS = ("silhouette", "depth")
+
+
+class Scores(dict):
+    """A flat ``dict[str, float]`` of scores; ``reasons`` maps each NaN score to why.
+
+    ``reasons`` is filled when :func:`score` is called with ``explain=True`` (empty
+    otherwise); it holds one entry per NaN output.
+    """
+
+    def __init__(self, *args, reasons: dict[str, str] | None = None, **kw):
+        super().__init__(*args, **kw)
+        self.reasons: dict[str, str] = dict(reasons or {})
+
+
+def _resolve(names) -> list[Measure]:
+    if names is None:
+        names = default_names()
+    elif isinstance(names, str):
+        names = [names]
+    out, seen = [], set()
+    for n in names:
+        m = get(n)
+        if m.name not in seen:
+            seen.add(m.name)
+            out.append(m)
+    return out
+
+
+def _render(mesh):
+    import render  # imported lazily: OSMesa is only needed when views are
+
+    return render.get_renderer(VIEW_SIZE, VIEW_SET).render(mesh, channels=CHANNELS)
+
+
+def score(mesh, views=None, genome: Mapping[str, float] | None = None,
+          measures: Iterable[str] | str | None = None, explain: bool = False,
+          options: Mapping[str, Mapping] | None = None) -> Scores:
+    """Score one shape with registered measures.
+
+    Parameters
+    ----------
+    mesh : trimesh.Trimesh or None
+        The shape. Measures that need a mesh are NaN without one.
+    views : render.ViewSet, optional
+        Precomputed views. When a requested measure needs views and none are given they are
+        rendered once, lazily, by the process's renderer
+        (``render.get_renderer(128, "icosphere-42")``, silhouette and depth).
+    genome : mapping, optional
+        The genes, for the formula-based measures (NaN without).
+    measures : iterable of str or str, optional
+        Registry names (see :func:`aesthetics.measures`); default :data:`aesthetics.DEFAULT`.
+    explain : bool
+        Fill ``Scores.reasons`` with the reason for each NaN.
+    options : mapping, optional
+        Keyword options per measure, e.g. ``{"thinnest_wall": {"size_mm": 50}}``.
+
+    Returns
+    -------
+    Scores
+        ``dict[str, float]`` keyed by each measure's outputs (``normal_hist_dfn``, ...), in
+        request order; NaN where a measure does not apply, with ``.reasons`` (explain=True).
+
+    Raises
+    ------
+    ValueError
+        For an unknown measure name or malformed inputs (a measure's own checks).
+
+    Examples
+    --------
+    >>> import trimesh
+    >>> s = score(trimesh.creation.box(), measures=["axis_symmetry", "paper_fitness"],
+    ...           explain=True)
+    >>> s["axis_symmetry"] > 0.99, math.isnan(s["paper_fitness"]), sorted(s.reasons)
+    (True, True, ['paper_fitness'])
+    """
+    chosen = _resolve(measures)
+    options = dict(options or {})
+    unknown = [k for k in options if k not in {m.name for m in chosen}]
+    if unknown:
+        raise ValueError(f"options given for measure(s) not requested: {unknown}")
+    out = Scores()
+    inputs = {"mesh": mesh, "views": views, "genome": genome}
+    for m in chosen:
+        try:
+            if "views" in m.needs and inputs["views"] is None:
+                if mesh is None:
+                    raise NotApplicable("no views and no mesh to render them from")
+                inputs["views"] = _render(mesh)
+            val = m.func(**{k: inputs[k] for k in m.needs}, **options.get(m.name, {}))
+        except NotApplicable as exc:
+            for o in m.outputs:
+                out[o] = math.nan
+                if explain:
+                    out.reasons[o] = f"{m.name}: {exc}"
+            continue
+        vals = val if isinstance(val, Mapping) else {m.outputs[0]: val}
+        for o in m.outputs:
+            v = float(vals[o])
+            out[o] = v
+            if explain and math.isnan(v):
+                out.reasons[o] = f"{m.name}: undefined for this input"
+    return out
+
+
+def _signature_ok(m: Measure) -> bool:  # used by the tests: a measure takes its needs
+    params = inspect.signature(m.func).parameters
+    return all(n in params for n in m.needs)
