@@ -11,12 +11,13 @@ configure_environment()
 from .errors import RenderError  # noqa: E402
 from .framing import framing  # noqa: E402
 from .pictures import contact_sheet, save_png, turntable  # noqa: E402
-from .renderer import CHANNELS, PROJECTIONS, Renderer, get_renderer  # noqa: E402
+from .renderer import CHANNELS, PICTURE_MARGIN, PROJECTIONS, Renderer, get_renderer  # noqa: E402
 from .viewpoints import VIEWPOINT_SETS, register_viewpoints, viewpoints  # noqa: E402
 from .viewset import ViewSet  # noqa: E402
 
 __all__ = [
     "CHANNELS",
+    "PICTURE_MARGIN",
     "PROJECTIONS",
     "RenderError",
     "Renderer",

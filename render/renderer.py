@@ -14,7 +14,7 @@ from .tiled import TileContext
 from .viewpoints import viewpoints
 from .viewset import ViewSet
 
-__all__ = ["Renderer", "get_renderer", "CHANNELS", "PROJECTIONS"]
+__all__ = ["Renderer", "get_renderer", "CHANNELS", "PROJECTIONS", "PICTURE_MARGIN"]
 
 CHANNELS = ("silhouette", "depth", "color", "normals")
 PROJECTIONS = ("orthographic", "perspective")
@@ -28,8 +28,11 @@ _MAX_BUFFER = 4096
 #: multisampling, and people notice jagged edges.
 _COLOR_SUPERSAMPLE = 2
 
+#: Border for pictures people look at, so shapes do not touch their frame.
+PICTURE_MARGIN = 0.08
+
 _BACKGROUND = (0.94, 0.94, 0.95)
-_BASE_COLOR = (0.80, 0.52, 0.36, 1.0)
+_BASE_COLOR = (0.78, 0.42, 0.26, 1.0)
 
 
 class Renderer:
@@ -100,7 +103,7 @@ class Renderer:
     # -- scene --------------------------------------------------------------------------
     def _build_scene(self):
         pr = self._pr
-        scene = pr.Scene(bg_color=(*_BACKGROUND, 1.0), ambient_light=(0.22, 0.22, 0.24))
+        scene = pr.Scene(bg_color=(*_BACKGROUND, 1.0), ambient_light=(0.12, 0.12, 0.14))
         if self.projection == "orthographic":
             mag = 1.0 + self.margin
             cam = pr.OrthographicCamera(xmag=mag, ymag=mag, znear=_ZNEAR, zfar=_ZFAR)
@@ -111,9 +114,9 @@ class Renderer:
         # Lights ride on the camera so every view is lit alike: a warm key from the upper
         # left, a cool fill from the right and a rim from behind.
         for color, intensity, pose in (
-            ((1.0, 0.97, 0.92), 3.2, _light_pose(-0.6, 0.8, 1.0)),
-            ((0.85, 0.9, 1.0), 1.3, _light_pose(1.0, -0.1, 0.6)),
-            ((1.0, 1.0, 1.0), 1.8, _light_pose(0.1, 0.9, -1.0)),
+            ((1.0, 0.96, 0.90), 2.4, _light_pose(-0.7, 0.8, 1.0)),
+            ((0.80, 0.88, 1.0), 0.8, _light_pose(1.0, -0.2, 0.5)),
+            ((1.0, 1.0, 1.0), 1.4, _light_pose(0.2, 1.0, -0.9)),
         ):
             scene.add(
                 pr.DirectionalLight(color=color, intensity=intensity),

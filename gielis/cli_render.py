@@ -1,0 +1,119 @@
+"""``gielis render``: contact sheets and turntable sprites of a mesh file or a preset."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+
+__all__ = ["add_parser", "run"]
+
+_VIEW_SETS = {"20": "dodecahedron-20", "42": "icosphere-42", "162": "icosphere-162"}
+
+_EXAMPLES = """examples:
+  gielis render --preset star -o star.png
+  gielis render shape.stl -o sheet.png --channel depth --views 162 --size 128
+  gielis render --preset heart -o heart-spin.png --turntable 24 --size 256
+"""
+
+
+def add_parser(subparsers) -> argparse.ArgumentParser:
+    """Add the ``render`` sub-parser to ``subparsers`` (from ``add_subparsers``)."""
+    p = subparsers.add_parser(
+        "render",
+        help="render a mesh file or preset as a contact sheet or turntable PNG",
+        description="Render a mesh from many viewpoints into one PNG: a contact sheet of all "
+        "views, or with --turntable N, N frames around the vertical axis side by side "
+        "(the frame width is stored in the PNG's 'frame_width' text chunk).",
+        epilog=_EXAMPLES,
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
+    src = p.add_mutually_exclusive_group(required=True)
+    src.add_argument("file", nargs="?", help="mesh file (STL, OBJ, PLY, 3MF, ...)")
+    src.add_argument("--preset", metavar="NAME", help="a named shape (see 'gielis presets')")
+    p.add_argument("-o", "--output", required=True, metavar="PNG", help="PNG file to write")
+    p.add_argument("--views", default="42", metavar="N|NAME",
+                   help="viewpoints: 20, 42, 162, or a set name such as fibonacci-60 "
+                   "(default 42)")
+    p.add_argument("--size", type=int, default=256, metavar="PX",
+                   help="pixels per view or frame (default 256)")
+    p.add_argument("--channel", choices=("color", "depth", "silhouette", "normals"),
+                   default="color", help="what the sheet shows (default color)")
+    p.add_argument("--turntable", type=int, metavar="N",
+                   help="write N colour frames around the vertical axis as one sprite")
+    p.add_argument("--resolution", type=int, default=128, metavar="N",
+                   help="mesh resolution for --preset (default 128)")
+    p.set_defaults(func=run)
+    return p
+
+
+def _fail(message: str, code: int) -> int:
+    print(f"gielis render: error: {message}", file=sys.stderr)
+    return code
+
+
+def _load(args):
+    import gielis
+
+    if args.preset:
+        return gielis.preset(args.preset).mesh(args.resolution), args.preset
+    return gielis.load_mesh(args.file), args.file
+
+
+def run(args: argparse.Namespace) -> int:
+    """Render as the arguments say; returns the exit code (0 ok, 1 failure, 2 bad arguments)."""
+    from gielis.errors import GielisError, ParameterError
+
+    try:
+        return _run(args)
+    except (ParameterError, ValueError) as e:
+        if getattr(args, "traceback", False):
+            raise
+        return _fail(str(e), 2 if isinstance(e, ParameterError) or _is_arg_error(e) else 1)
+    except (GielisError, OSError) as e:
+        if getattr(args, "traceback", False):
+            raise
+        return _fail(str(e), 1)
+
+
+def _is_arg_error(e: Exception) -> bool:
+    return isinstance(e, _ArgError)
+
+
+class _ArgError(ValueError):
+    """A bad option value: exit code 2."""
+
+
+def _run(args) -> int:
+    views = _VIEW_SETS.get(str(args.views), str(args.views))
+    if not 8 <= args.size <= 1024:
+        raise _ArgError(f"--size must be between 8 and 1024 pixels, got {args.size}")
+    if args.turntable is not None and not 1 <= args.turntable <= 360:
+        raise _ArgError(f"--turntable must be between 1 and 360 frames, got {args.turntable}")
+    if not str(args.output).lower().endswith(".png"):
+        raise _ArgError(f"-o/--output must name a .png file, got {args.output!r}")
+    import render
+
+    try:
+        render.viewpoints(views)
+    except ValueError as e:
+        raise _ArgError(f"--views: {e}") from None
+    mesh, source = _load(args)
+    # Files may be open or badly wound: draw back faces too so no face goes missing.
+    cull = bool(args.preset)
+    renderer = render.Renderer(args.size, views, margin=render.PICTURE_MARGIN, cull=cull)
+    with renderer:
+        if args.turntable:
+            sprite, frame = render.turntable(mesh, args.turntable, args.size, renderer=renderer)
+            text = {"frame_width": frame, "frame_height": frame, "frames": args.turntable,
+                    "source": source}
+            render.save_png(args.output, sprite, text)
+            print(f"wrote {args.output}: {args.turntable} frames of {frame}x{frame} px")
+            return 0
+        channels = ("silhouette", "depth") + ((args.channel,) if args.channel in
+                                               ("color", "normals") else ())
+        vs = renderer.render(mesh, channels)
+        sheet = render.contact_sheet(vs, args.channel)
+        render.save_png(args.output, sheet, {"views": views, "channel": args.channel,
+                                             "tile": args.size, "source": source})
+    print(f"wrote {args.output}: {vs.n_views} {args.channel} views of {args.size} px")
+    return 0

@@ -1,0 +1,38 @@
+"""The platform choice happens at import, so it is tested in fresh interpreters."""
+
+import os
+import subprocess
+import sys
+
+import pytest
+
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+
+
+def _run(code: str, **env) -> str:
+    e = {k: v for k, v in os.environ.items() if k not in ("PYOPENGL_PLATFORM", "LP_NUM_THREADS")}
+    e.update(env)
+    e["PYTHONPATH"] = ROOT
+    out = subprocess.run([sys.executable, "-c", code], env=e, capture_output=True, text=True,
+                         timeout=60, cwd=ROOT)
+    assert out.returncode == 0, out.stderr
+    return out.stdout.strip()
+
+
+def test_import_selects_osmesa_and_single_threaded_llvmpipe():
+    code = "import os, render; print(os.environ['PYOPENGL_PLATFORM'], os.environ['LP_NUM_THREADS'])"
+    assert _run(code) == "osmesa 0"
+
+
+def test_user_choices_win():
+    code = ("import os, render; "
+            "print(os.environ['PYOPENGL_PLATFORM'], os.environ.get('LP_NUM_THREADS'))")
+    assert _run(code, PYOPENGL_PLATFORM="egl") == "egl None"
+    assert _run(code, LP_NUM_THREADS="2") == "osmesa 2"
+
+
+@pytest.mark.slow
+def test_render_in_a_fresh_process():
+    code = ("import render, trimesh; r = render.Renderer(32, 'dodecahedron-20'); "
+            "print(r.render(trimesh.creation.icosphere()).silhouette.shape)")
+    assert _run(code) == "(20, 32, 32)"

@@ -1,0 +1,44 @@
+import numpy as np
+import pytest
+from PIL import Image
+
+import render
+from render.pictures import BACKGROUND
+
+
+def test_contact_sheet_lays_out_every_view(renderer, star):
+    vs = renderer.render(star, ("depth", "color"))
+    for channel in ("color", "depth", "silhouette"):
+        sheet = render.contact_sheet(vs, channel, gap=4)
+        assert sheet.dtype == np.uint8
+        assert sheet.shape == (6 * 68 + 4, 7 * 68 + 4, 3)  # 42 views: 7 columns, 6 rows
+        assert (sheet[0] == BACKGROUND).all()
+        assert (sheet[4:68, 4:68] != BACKGROUND).any(axis=-1).mean() > 0.3
+
+
+def test_depth_pictures_show_near_as_light(renderer, sphere):
+    vs = renderer.render(sphere)
+    rgb = render.pictures.depth_to_rgb(vs.depth[:1])[0].astype(int)
+    assert rgb[32, 32].sum() > rgb[32, 4].sum()
+
+
+def test_missing_channel_is_a_clear_error(renderer, star):
+    vs = renderer.render(star)
+    with pytest.raises(ValueError, match="no colour"):
+        render.contact_sheet(vs, "color")
+    with pytest.raises(ValueError, match="unknown channel"):
+        render.contact_sheet(vs, "x-ray")
+
+
+def test_turntable_is_a_horizontal_sprite_of_frames(star, tmp_path):
+    sprite, frame = render.turntable(star, frames=6, size=48)
+    assert frame == 48 and sprite.shape == (48, 6 * 48, 3)
+    frames = sprite.reshape(48, 6, 48, 3).swapaxes(0, 1).astype(int)
+    # the star has six-fold symmetry about z: a sixth of a turn looks the same...
+    assert np.abs(frames[0] - frames[1]).mean() < 1.0
+    # ...and an eighth of a turn does not
+    eighth, _ = render.turntable(star, frames=8, size=48)
+    assert np.abs(eighth[:, :48].astype(int) - eighth[:, 48:96]).mean() > 5
+    path = render.save_png(tmp_path / "spin.png", sprite, {"frame_width": frame})
+    img = Image.open(path)
+    assert img.size == (6 * 48, 48) and img.text["frame_width"] == "48"

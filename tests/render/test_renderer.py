@@ -1,0 +1,244 @@
+import numpy as np
+import pytest
+import trimesh
+from scipy.spatial.transform import Rotation
+
+import render
+from render import Renderer, RenderError, ViewSet
+
+
+def _radius_px(sil):
+    """Radius of a disc from its area, and the farthest covered pixel centre from the middle."""
+    n = sil.shape[-1]
+    yy, xx = np.mgrid[:n, :n] + 0.5 - n / 2
+    far = np.sqrt(xx**2 + yy**2)[sil].max()
+    return np.sqrt(sil.sum() / np.pi), far
+
+
+def test_render_returns_the_viewset_contract(renderer, star):
+    vs = renderer.render(star)
+    assert isinstance(vs, ViewSet)
+    assert vs.directions.shape == (42, 3) and vs.up.shape == (42, 3)
+    assert vs.silhouette.shape == (42, 64, 64) and vs.silhouette.dtype == bool
+    assert vs.depth.shape == (42, 64, 64) and vs.depth.dtype == np.float32
+    assert vs.color is None and vs.normals is None
+    assert vs.projection == "orthographic"
+    assert np.array_equal(vs.depth > 0, vs.silhouette)
+    covered = vs.depth[vs.silhouette]
+    assert covered.min() >= 1.0 - 1e-3 and covered.max() <= 3.0 + 1e-3
+    assert np.allclose((vs.up * vs.directions).sum(axis=1), 0, atol=1e-12)
+
+
+def test_sphere_is_a_disc_of_half_the_frame_in_every_view(renderer, sphere):
+    vs = renderer.render(sphere)
+    for sil in vs.silhouette:
+        r_area, r_far = _radius_px(sil)
+        assert r_area == pytest.approx(32, abs=0.6)
+        assert r_far <= 32
+        assert sil[32, 0] and sil[32, 63] and sil[0, 32] and sil[63, 32]
+
+
+def test_cube_seen_along_an_axis_is_a_centred_square():
+    cube = trimesh.creation.box(extents=(2, 2, 2))
+    axes = np.array([[1, 0, 0], [0, 1, 0], [0, 0, 1], [-1, 0, 0], [0, -1, 0], [0, 0, -1.0]])
+    with Renderer(size=96, views=axes) as r:
+        vs = r.render(cube, ("depth",))
+    side = 96 / np.sqrt(3)  # the half-diagonal sqrt(3) is scaled to 1
+    for sil, depth in zip(vs.silhouette, vs.depth, strict=True):
+        rows, cols = np.nonzero(sil)
+        h, w = np.ptp(rows) + 1, np.ptp(cols) + 1
+        assert abs(h - side) <= 1.5 and abs(w - side) <= 1.5
+        assert sil.sum() == h * w  # filled: a square, not a diamond or disc
+        assert abs((rows.min() + rows.max()) / 2 - 47.5) <= 0.5
+        # a face seen square-on sits at one depth: 2 - 1/sqrt(3)
+        assert np.allclose(depth[sil], 2 - 1 / np.sqrt(3), atol=2e-3)
+
+
+def test_antipodal_silhouettes_mirror_each_other(renderer, lump):
+    vs = renderer.render(lump)
+    d = vs.directions
+    opposite = np.argmin(d @ -d.T * -1, axis=1)
+    for i, j in enumerate(opposite):
+        assert np.allclose(d[j], -d[i])
+        mirrored = vs.silhouette[j][:, ::-1]
+        assert (mirrored != vs.silhouette[i]).mean() < 0.003
+
+
+def test_depth_is_nearer_where_the_surface_is_nearer(renderer, sphere):
+    vs = renderer.render(sphere)
+    n = 64
+    yy, xx = (np.mgrid[:n, :n] + 0.5 - n / 2) / (n / 2)
+    rr = xx**2 + yy**2
+    inside = rr < 0.9
+    expected = 2 - np.sqrt(1 - rr[inside])  # a unit sphere seen from distance 2
+    for depth in vs.depth:
+        assert np.abs(depth[inside] - expected).max() < 0.02
+        # the middle of the sphere is its nearest point
+        assert depth[31:33, 31:33].max() < depth[inside].mean()
+
+
+def test_depth_orders_two_boxes_by_distance():
+    near = trimesh.creation.box(extents=(0.5, 0.5, 0.5))
+    near.apply_translation([0.5, 0, 0.6])
+    far = trimesh.creation.box(extents=(0.5, 0.5, 0.5))
+    far.apply_translation([-0.5, 0, -0.6])
+    scene = trimesh.util.concatenate([near, far])
+    with Renderer(size=64, views=np.array([[0, 0, 1.0]])) as r:
+        vs = r.render(scene)
+    d = vs.depth[0]
+    cols = np.nonzero(vs.silhouette[0].any(axis=0))[0]
+    left, right = d[:, cols.min() + 2], d[:, cols.max() - 2]
+    # +x is on the right of a camera looking down from +z with +y up
+    assert right[right > 0].mean() < left[left > 0].mean()
+
+
+def test_translating_and_scaling_leave_views_unchanged(renderer, star):
+    a = renderer.render(star)
+    moved = star.copy()
+    moved.apply_scale(37.0)
+    moved.apply_translation([120.0, -40.0, 7.5])
+    b = renderer.render(moved)
+    assert (a.silhouette != b.silhouette).mean() < 1e-4
+    both = a.silhouette & b.silhouette
+    assert np.abs(a.depth[both] - b.depth[both]).max() < 1e-3
+
+
+def test_rotating_a_sphere_leaves_views_unchanged(renderer):
+    ball = trimesh.creation.icosphere(subdivisions=5)
+    a = renderer.render(ball)
+    spun = ball.copy()
+    spun.apply_transform(trimesh.transformations.random_rotation_matrix(np.random.default_rng(1)
+                                                                       .random(3)))
+    spun.apply_translation([5, 5, 5])
+    b = renderer.render(spun)
+    assert (a.silhouette != b.silhouette).mean() < 0.002
+
+
+def test_rotating_a_shape_rotates_its_framing(renderer, lump):
+    R = Rotation.from_euler("zyx", [0.4, 1.0, -0.3]).as_matrix()
+    turned = trimesh.Trimesh(lump.vertices @ R.T + 3.0, lump.faces, process=False)
+    a, b = renderer.render(lump), renderer.render(turned)
+    assert np.allclose(b.meta["centre"], R @ a.meta["centre"] + 3.0)
+    assert b.meta["radius"] == pytest.approx(a.meta["radius"])
+
+
+def test_same_mesh_gives_identical_arrays_every_run(renderer, star):
+    a = renderer.render(star, ("depth", "color"))
+    b = renderer.render(star, ("depth", "color"))
+    with Renderer(size=64) as fresh:
+        c = fresh.render(star, ("depth", "color"))
+    for x in (b, c):
+        assert np.array_equal(a.silhouette, x.silhouette)
+        assert np.array_equal(a.depth, x.depth)
+        assert np.array_equal(a.color, x.color)
+
+
+def test_color_and_normals_channels(renderer, sphere):
+    vs = renderer.render(sphere, ("color", "normals"))
+    assert vs.depth is None
+    assert vs.color.shape == (42, 64, 64, 3) and vs.color.dtype == np.uint8
+    assert vs.normals.shape == (42, 64, 64, 3) and vs.normals.dtype == np.float32
+    bg = vs.color[:, 0, 0]
+    assert (bg == bg[0]).all() and bg[0].min() > 200  # light neutral background
+    assert np.abs(vs.color[:, 32, 32].astype(int) - bg).sum(axis=1).min() > 30
+    assert np.allclose(vs.normals[:, 32, 32], [0, 0, 1], atol=0.05)
+    assert (vs.normals[~vs.silhouette] == 0).all()
+    # a normal right of the centre leans right (+x), one above leans up (+y)
+    assert (vs.normals[:, 32, 52, 0] > 0.5).all() and (vs.normals[:, 12, 32, 1] > 0.5).all()
+
+
+def test_unculled_render_matches_for_a_closed_mesh(renderer, star):
+    a = renderer.render(star)
+    b = renderer.render(star, cull=False)
+    assert np.array_equal(a.silhouette, b.silhouette)
+    # back faces can only tie with front ones along the rim, within depth precision
+    assert np.abs(a.depth - b.depth).max() < 3e-3
+
+
+def test_open_mesh_keeps_its_faces_without_culling(renderer):
+    bowl = trimesh.creation.icosphere(subdivisions=3)
+    bowl.update_faces(bowl.triangles_center[:, 2] < 0.3)
+    bowl.faces = bowl.faces[:, ::-1]  # wound inwards: culling would drop the near faces
+    assert renderer.render(bowl, cull=False).silhouette.sum() > \
+        renderer.render(bowl, cull=True).silhouette.sum()
+
+
+def test_perspective_sphere_fits_the_frame(sphere):
+    with Renderer(size=64, views="dodecahedron-20", projection="perspective") as r:
+        vs = r.render(sphere)
+    for sil in vs.silhouette:
+        r_area, r_far = _radius_px(sil)
+        assert 28 < r_area <= 32.5 and r_far <= 32.5
+    covered = vs.depth[vs.silhouette]
+    assert covered.min() == pytest.approx(1.0, abs=0.01)
+
+
+def test_custom_directions_per_call(renderer, star):
+    dirs = np.array([[0, 0, 1.0], [1, 0, 0]])
+    vs = renderer.render(star, directions=dirs)
+    assert vs.silhouette.shape == (2, 64, 64)
+    assert np.allclose(vs.directions, dirs)
+
+
+@pytest.mark.parametrize("fault", ["empty", "nan", "inf"])
+def test_unusable_meshes_are_clear_errors(renderer, fault):
+    if fault == "empty":
+        mesh, match = trimesh.Trimesh(), "empty mesh"
+    else:
+        m = trimesh.creation.box()
+        v = m.vertices.copy()
+        v[0, 0] = np.nan if fault == "nan" else np.inf
+        mesh, match = trimesh.Trimesh(v, m.faces, process=False), "non-finite"
+    with pytest.raises(ValueError, match=match):
+        renderer.render(mesh)
+
+
+def test_bad_arguments_are_clear_errors(renderer, star):
+    with pytest.raises(ValueError, match="unknown channel"):
+        renderer.render(star, ("colour",))
+    with pytest.raises(ValueError, match="unknown projection"):
+        Renderer(projection="fisheye")
+    with pytest.raises(ValueError, match="unknown viewpoint set"):
+        Renderer(views="cube-6")
+
+
+def test_shader_program_cache_stays_at_its_first_size(star):
+    with Renderer(size=32, views="dodecahedron-20") as r:
+        r.render(star)
+        first = r.program_cache_size
+        for i in range(300):
+            r.render(star if i % 2 else trimesh.creation.icosphere(2))
+        assert r.program_cache_size == first == 1
+        r.render(star, ("color",))
+        with_color = r.program_cache_size
+        for _ in range(20):
+            r.render(star, ("color",))
+        assert r.program_cache_size == with_color
+
+
+def test_context_cache_key_is_an_integer(renderer):
+    from OpenGL import contextdata
+
+    renderer._ctx.make_current()
+    a, b = contextdata.getContext(), contextdata.getContext()
+    assert isinstance(a, int) and a == b
+
+
+def test_get_renderer_is_cached_per_settings():
+    a = render.get_renderer(32, "dodecahedron-20")
+    assert render.get_renderer(32, "dodecahedron-20") is a
+    assert render.get_renderer(48, "dodecahedron-20") is not a
+
+
+def test_missing_osmesa_is_one_line_saying_what_to_install(monkeypatch):
+    from render import backend
+
+    monkeypatch.setattr(backend, "_osmesa_library_present", lambda: False)
+    monkeypatch.setenv("PYOPENGL_PLATFORM", "osmesa")
+    with pytest.raises(RenderError) as err:
+        backend.load_pyrender()
+    msg = str(err.value)
+    assert "apt-get install libosmesa6" in msg and "\n" not in msg
+    import gielis
+
+    assert isinstance(err.value, gielis.GielisError)
