@@ -50,7 +50,10 @@ def prepare_mesh(path: str | Path, *, max_triangles: int | None = MAX_TRIANGLES
     path = Path(path)
     if path.exists() and not path.is_dir() and not is_regular_file(path):
         raise MeshError(path, "is not a regular file (a pipe, socket or device)")
-    mesh = load_mesh(path)
+    try:
+        mesh = load_mesh(path)
+    except MeshError as e:
+        raise MeshError(path, _plainer(e.fault)) from None
     notes: list[str] = []
     diag2 = float(np.sum(mesh.extents ** 2))
     if not diag2 > 0:
@@ -70,6 +73,22 @@ def prepare_mesh(path: str | Path, *, max_triangles: int | None = MAX_TRIANGLES
         simplified_from = n
         notes.append(f"simplified from {n} to {len(mesh.faces)} triangles")
     return mesh, notes, simplified_from
+
+
+#: load_mesh names trimesh's class for files that hold something other than triangles;
+#: users know these by what they lack.
+_KINDS = {
+    "PointCloud": "has no faces (only vertices: it reads as a point cloud)",
+    "Path3D": "has no faces (only lines or curves)",
+    "Path2D": "has no faces (a 2D drawing)",
+}
+
+
+def _plainer(fault: str) -> str:
+    for kind, text in _KINDS.items():
+        if f"holds a {kind}," in fault:
+            return text
+    return fault
 
 
 def simplify_to(mesh: trimesh.Trimesh, max_triangles: int, path: str | Path = "mesh"

@@ -12,7 +12,7 @@ import math
 
 import trimesh
 
-from .registry import Measure, NotApplicable, default_names, measures
+from .registry import default_names, measures
 
 __all__ = ["file_measures", "output_names", "registry_scorer", "RENDER_SIZE", "RENDER_VIEWS"]
 
@@ -59,49 +59,39 @@ def output_names(names: tuple[str, ...]) -> tuple[str, ...]:
 def registry_scorer(mesh: trimesh.Trimesh, names: tuple[str, ...], *,
                     size: int = RENDER_SIZE, views: str = RENDER_VIEWS
                     ) -> tuple[dict[str, float], dict[str, str]]:
-    """Score ``mesh`` with the named registry measures.
+    """Score ``mesh`` with the named measures through :func:`aesthetics.score`.
 
     Views are rendered once, only if some measure needs them, with the process's cached
-    renderer (:func:`render.get_renderer`). A measure that does not apply, or fails on this
-    mesh, gives NaN for each of its outputs with the reason, so one odd file never loses the
-    other scores.
+    renderer (:func:`render.get_renderer`). A measure that does not apply gives NaN with
+    the reason; one that fails on this mesh does too (it is re-run alone to find which), so
+    one odd file never loses the other scores.
     """
+    import aesthetics  # the package's public score(), whichever module holds it
+
+    score = aesthetics.score
     reg = measures()
-    chosen = [reg[n] for n in names]
     viewset = None
-    if any("views" in m.needs for m in chosen):
+    if any("views" in reg[n].needs for n in names):
         import render  # imported here: it picks the OpenGL platform, workers only need it now
 
         viewset = render.get_renderer(size, views).render(mesh, channels=("silhouette", "depth"))
+    try:
+        s = score(mesh, views=viewset, measures=list(names), explain=True)
+        return dict(s), dict(s.reasons)
+    except Exception:  # noqa: BLE001  (isolate the failing measure below)
+        pass
     scores: dict[str, float] = {}
     reasons: dict[str, str] = {}
-    inputs = {"mesh": mesh, "views": viewset, "genome": None}
-    for m in chosen:
-        _run_one(m, inputs, scores, reasons)
+    for n in names:
+        try:
+            s = score(mesh, views=viewset, measures=[n], explain=True)
+            scores.update(s)
+            reasons.update(s.reasons)
+        except Exception as e:  # a measure failing on one file must not stop the batch
+            for o in reg[n].outputs:
+                scores[o] = math.nan
+                reasons[o] = f"{n} failed: {type(e).__name__}: {_one_line(e)}"
     return scores, reasons
-
-
-def _run_one(m: Measure, inputs: dict, scores: dict, reasons: dict) -> None:
-    try:
-        value = m.func(**{k: inputs[k] for k in m.needs})
-    except NotApplicable as e:
-        _all_nan(m, str(e), scores, reasons)
-        return
-    except Exception as e:  # a measure failing on one file must not stop the batch
-        _all_nan(m, f"{m.name} failed: {type(e).__name__}: {_one_line(e)}", scores, reasons)
-        return
-    values = value if isinstance(value, dict) else {m.outputs[0]: value}
-    for o in m.outputs:
-        v = values.get(o, math.nan)
-        scores[o] = float(v) if v is not None else math.nan
-        if math.isnan(scores[o]):
-            reasons.setdefault(o, f"{m.name} gave no value")
-
-
-def _all_nan(m: Measure, reason: str, scores: dict, reasons: dict) -> None:
-    for o in m.outputs:
-        scores[o] = math.nan
-        reasons[o] = reason
 
 
 def _one_line(e: BaseException) -> str:

@@ -1,0 +1,88 @@
+"""The plain-text table ``gielis score`` prints: one row per file, best first when sorted."""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+
+from ._batch_record import FileResult
+
+__all__ = ["format_table", "sort_results", "printability_label"]
+
+_FILE_WIDTH = 40
+
+
+def printability_label(rec: FileResult) -> str:
+    """A few words for the printability column: ``ok``, or what is wrong, or ``-``."""
+    pr = rec.printability
+    if not pr:
+        return "-"
+    if pr.get("ok"):
+        return "ok"
+    if "watertight" not in pr:  # read back from a CSV: only the reasons are left
+        return "no"
+    words = []
+    if not pr.get("watertight"):
+        words.append("open")
+    if pr.get("watertight") is not False and not pr.get("volume_positive", True):
+        words.append("inside-out")
+    if not pr.get("winding_consistent", True):
+        words.append("bad winding")
+    if not pr.get("fits_build_volume", True):
+        words.append("too big")
+    if any("thinnest wall" in r for r in pr.get("reasons", [])):
+        words.append("thin wall")
+    return ", ".join(words) or "no"
+
+
+def sort_results(results: Sequence[FileResult], key: str, direction: str,
+                 target: float | None = None) -> list[FileResult]:
+    """Best first by score ``key``; files without that score (failed, NaN) go last."""
+    def rank(r: FileResult) -> tuple[int, float]:
+        v = r.scores.get(key, math.nan) if r.ok else math.nan
+        if math.isnan(v):
+            return 1, 0.0
+        if direction == "maximize":
+            return 0, -v
+        if direction == "target" and target is not None:
+            return 0, abs(v - target)
+        return 0, v
+
+    return sorted(results, key=rank)
+
+
+def _fmt(v: float | None) -> str:
+    if v is None or math.isnan(v):
+        return "-"
+    if v != 0 and (abs(v) >= 1e5 or abs(v) < 1e-3):
+        return f"{v:.3e}"
+    return f"{v:.4f}"
+
+
+def _short(name: str, width: int = _FILE_WIDTH) -> str:
+    # Keep the end of a long path: the file name tells files apart, the folders do not.
+    return name if len(name) <= width else "…" + name[-(width - 1):]
+
+
+def format_table(results: Sequence[FileResult], score_names: Sequence[str]) -> str:
+    """Rows of file, every score, printability and a note (the error for failed files)."""
+    head = ["file", *score_names, "printability", "note"]
+    rows = []
+    for r in results:
+        if r.ok:
+            note = "; ".join(r.notes)
+            cells = [_fmt(r.scores.get(n)) for n in score_names]
+        else:
+            note = f"FAILED: {r.error}"
+            cells = ["-"] * len(score_names)
+        rows.append([_short(r.file), *cells, printability_label(r), note])
+    widths = [max(len(h), *(len(row[i]) for row in rows)) if rows else len(h)
+              for i, h in enumerate(head)]
+    widths[-1] = len(head[-1])  # the note is last: never pad it
+
+    def line(cells: list[str]) -> str:
+        first = cells[0].ljust(widths[0])
+        mid = [c.rjust(w) for c, w in zip(cells[1:-2], widths[1:-2], strict=True)]
+        return "  ".join([first, *mid, cells[-2].ljust(widths[-2]), cells[-1]]).rstrip()
+
+    return "\n".join([line(head), *(line(row) for row in rows)])

@@ -1,0 +1,192 @@
+"""Scoring mesh files users bring: one file, or a folder of thousands.
+
+:func:`score_file` loads, checks and scores one file and never raises for a bad file: the
+returned :class:`FileResult` carries a one-line ``error`` instead. :func:`score_files` runs
+it over many files, in-process for ``workers=1`` or in spawned worker processes, each with
+its own renderer (DESIGN.md: one per process, results returned as numbers only).
+"""
+
+from __future__ import annotations
+
+import functools
+import time
+import warnings
+from collections.abc import Callable, Iterable, Iterator
+from pathlib import Path
+
+import numpy as np
+
+from ._batch_load import MAX_TRIANGLES, prepare_mesh
+from ._batch_pool import ordered_map
+from ._batch_record import FileResult, file_key
+from ._batch_score import RENDER_SIZE, RENDER_VIEWS, file_measures, output_names, registry_scorer
+
+__all__ = ["score_file", "score_files", "find_mesh_files", "FileResult", "MESH_EXTENSIONS",
+           "MAX_TRIANGLES", "file_measures", "output_names"]
+
+#: Extensions a folder is searched for: what trimesh loads as meshes or scenes, plus DXF
+#: (gielis reads its 3DFACE entities).
+MESH_EXTENSIONS = frozenset({
+    "stl", "stla", "stlb", "obj", "ply", "off", "3mf", "glb", "gltf", "dae", "zae", "xaml",
+    "3dxml", "step", "stp", "dxf",
+})
+
+Scorer = Callable[..., tuple[dict[str, float], dict[str, str]]]
+
+
+def find_mesh_files(paths: Iterable[str | Path], *, recursive: bool = False) -> list[Path]:
+    """The files to score for the paths a user gave, in a stable order.
+
+    A file is kept whatever its extension (the user named it; a bad one is reported when
+    scored); a path that does not exist is kept too, so it is reported rather than lost. A
+    folder gives its files with a mesh extension (:data:`MESH_EXTENSIONS`), sorted by name,
+    and with ``recursive`` those of its subfolders. Each file is listed once.
+    """
+    out: list[Path] = []
+    seen: set[str] = set()
+
+    def add(p: Path) -> None:
+        k = file_key(p)[0]
+        if k not in seen:
+            seen.add(k)
+            out.append(p)
+
+    for raw in paths:
+        p = Path(raw)
+        if not p.is_dir():
+            add(p)
+            continue
+        found = p.rglob("*") if recursive else p.iterdir()
+        for f in sorted(found, key=lambda q: str(q)):
+            if f.suffix.lower().lstrip(".") in MESH_EXTENSIONS and not f.is_dir() \
+                    and not f.name.startswith("."):
+                add(f)
+    return out
+
+
+def score_file(path: str | Path, measures: Iterable[str] | None = None, *,
+               max_triangles: int | None = MAX_TRIANGLES, wall_rays: int = 0,
+               size: int = RENDER_SIZE, views: str = RENDER_VIEWS,
+               scorer: Scorer | None = None) -> FileResult:
+    """Load and score one mesh file; a bad file gives a result with ``error`` set.
+
+    Parameters
+    ----------
+    path : str or Path
+    measures : iterable of str, optional
+        Registry measure names; default: the default set less the genome measures (see
+        :func:`file_measures`).
+    max_triangles : int or None
+        Meshes with more triangles are simplified to this many (None: never).
+    wall_rays : int
+        Surface samples for the printability report's thinnest-wall estimate; 0 skips it
+        (it costs about 0.3 s per 20k-triangle file at 64 rays).
+    size, views : int, str
+        Render settings for the view-based measures.
+    scorer : callable, optional
+        Stand-in for the registry scorer, ``scorer(mesh, names, size=, views=)`` ->
+        ``(scores, reasons)``; must be picklable when used with workers.
+
+    Returns
+    -------
+    FileResult
+        Scores are NaN with a reason where a measure does not apply (an open mesh has no
+        volume, say); the printability report says whether the mesh is watertight.
+
+    Examples
+    --------
+    >>> score_file("no/such/file.stl").error
+    'no such file'
+    """
+    names = file_measures(None if measures is None else tuple(measures))
+    return _score_one(Path(path), names=names, max_triangles=max_triangles,
+                      wall_rays=wall_rays, size=size, views=views,
+                      scorer=scorer or registry_scorer)
+
+
+def _score_one(path: Path, *, names: tuple[str, ...], max_triangles: int | None,
+               wall_rays: int, size: int, views: str, scorer: Scorer) -> FileResult:
+    from gielis import MeshError
+
+    from .printability import printability
+
+    t0 = time.perf_counter()
+    resolved, nbytes, mtime = file_key(path)
+    rec = FileResult(file=str(path), path=resolved, size=nbytes, mtime_ns=mtime)
+    try:
+        # Broken files make numpy and trimesh warn on the way to the error we report.
+        with warnings.catch_warnings(), np.errstate(all="ignore"):
+            warnings.simplefilter("ignore")
+            mesh, rec.notes, rec.simplified_from = prepare_mesh(path,
+                                                                max_triangles=max_triangles)
+            rec.triangles = int(len(mesh.faces))
+            rec.scores, rec.reasons = scorer(mesh, names, size=size, views=views)
+            rec.printability = _plain(printability(mesh, n_rays=wall_rays))
+    except MeshError as e:
+        rec.error = e.fault
+    except MemoryError:
+        rec.error = "ran out of memory while scoring (try a lower --max-triangles)"
+    except Exception as e:  # one odd file must not stop a batch of thousands
+        text = str(e).strip().splitlines()[0][:200] if str(e).strip() else ""
+        rec.error = f"scoring failed ({type(e).__name__}{': ' + text if text else ''})"
+    rec.seconds = time.perf_counter() - t0
+    return rec
+
+
+def _plain(report: dict) -> dict:
+    """The printability report with numpy scalars made plain Python (for JSON, pickling)."""
+    out = {}
+    for k, v in report.items():
+        if isinstance(v, bool | str) or v is None:
+            out[k] = v
+        elif isinstance(v, list | tuple):
+            out[k] = [x if isinstance(x, str) else float(x) for x in v]
+        else:
+            out[k] = bool(v) if type(v).__name__ == "bool_" else float(v)
+    return out
+
+
+def _crashed(path: Path, reason: str) -> FileResult:
+    resolved, nbytes, mtime = file_key(path)
+    return FileResult(file=str(path), path=resolved, size=nbytes, mtime_ns=mtime, error=reason)
+
+
+def score_files(paths: Iterable[str | Path], measures: Iterable[str] | None = None, *,
+                workers: int = 1, progress: Callable[[FileResult], None] | None = None,
+                max_triangles: int | None = MAX_TRIANGLES, wall_rays: int = 0,
+                size: int = RENDER_SIZE, views: str = RENDER_VIEWS,
+                scorer: Scorer | None = None) -> Iterator[FileResult]:
+    """Score many files; yields one :class:`FileResult` per path, in input order.
+
+    ``workers=1`` scores in this process (its renderer is reused across files); more
+    spawn that many worker processes, each keeping one renderer, and only the numbers come
+    back. A worker that crashes on a file gives that file an error and the batch goes on.
+    ``progress(result)`` is called as each result is yielded. Other parameters are those of
+    :func:`score_file`; measures are checked before any file is read.
+
+    Raises
+    ------
+    ValueError
+        For an unknown measure or ``workers < 1``.
+    """
+    names = file_measures(None if measures is None else tuple(measures))
+    if int(workers) < 1:
+        raise ValueError(f"workers={workers} must be >= 1")
+    paths = [Path(p) for p in paths]
+    job = functools.partial(_score_one, names=names, max_triangles=max_triangles,
+                            wall_rays=wall_rays, size=size, views=views,
+                            scorer=scorer or registry_scorer)
+    if int(workers) == 1 or len(paths) <= 1:
+        results: Iterator[FileResult] = (job(p) for p in paths)
+    else:
+        results = ordered_map(job, paths, workers=int(workers), on_crash=_crashed)
+    return _reporting(results, progress)
+
+
+def _reporting(results: Iterator[FileResult], progress) -> Iterator[FileResult]:
+    # A separate generator so that score_files checks its arguments when called, not
+    # when first iterated.
+    for rec in results:
+        if progress is not None:
+            progress(rec)
+        yield rec

@@ -1,0 +1,223 @@
+"""``gielis score``: score mesh files users bring, one or a folder of thousands."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+import time
+from pathlib import Path
+
+from .errors import GielisError, ParameterError
+
+__all__ = ["add_parser", "run"]
+
+_EXAMPLES = """examples:
+  gielis score model.stl
+  gielis score prints/ --recursive --sort view_complexity --json scores.json --csv scores.csv
+  gielis score a.stl b.obj c.ply --measures view_complexity,axis_symmetry
+  gielis score big-folder/ --workers 2 --json scores.json --resume
+  gielis score scan.stl --max-triangles 50000 --wall-rays 128
+
+A folder gives its files with a mesh extension (stl, obj, ply, off, 3mf, glb, gltf, dae,
+dxf, ...); --recursive also searches its subfolders. Broken files (empty, truncated, not a
+mesh, NaN coordinates, no faces, zero-area faces, unreadable) are reported with a one-line
+reason and the rest are scored. Meshes over --max-triangles are simplified to the limit.
+JSON and CSV are written atomically and saved every --save-every files, so an interrupted
+batch keeps what it scored; --resume then skips files already in the JSON (or CSV) whose
+path, size and modification time are unchanged.
+
+exit status:
+  0  every file was scored
+  1  some files could not be scored (see the note column / the "error" field)
+  2  bad arguments: no paths, unknown measure, bad --sort, no mesh files found, ...
+"""
+
+#: Save partial outputs at least this often during a batch, seconds.
+_SAVE_SECONDS = 30.0
+
+
+def add_parser(sub) -> None:
+    p = sub.add_parser(
+        "score", help="score mesh files (STL, OBJ, PLY, ...) with the aesthetic measures",
+        description="Score mesh files, or folders of them, with the aesthetic measures; "
+        "print a table and optionally write JSON, CSV and a gallery.",
+        epilog=_EXAMPLES, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("paths", nargs="+", metavar="PATH", help="mesh files and folders")
+    p.add_argument("-r", "--recursive", action="store_true",
+                   help="search folders' subfolders too")
+    p.add_argument("--measures", metavar="A,B,C",
+                   help="registry measures to run (default: the default set, less those "
+                   "that need formula genes; an unknown name lists the usable ones)")
+    p.add_argument("--sort", metavar="SCORE", help="sort the table best first by this score")
+    p.add_argument("--json", metavar="FILE", help="write every record as JSON")
+    p.add_argument("--csv", metavar="FILE", help="write one row per file as CSV")
+    p.add_argument("--gallery", metavar="DIR", help="write an HTML gallery of the scored files")
+    p.add_argument("-j", "--workers", type=int, default=1, metavar="N",
+                   help="worker processes, each with its own renderer (default 1: in-process)")
+    p.add_argument("--resume", action="store_true",
+                   help="skip files already scored in the existing --json/--csv output")
+    p.add_argument("--max-triangles", type=int, metavar="N", default=None,
+                   help="simplify meshes with more triangles to N (default 200000; 0: never)")
+    p.add_argument("--wall-rays", type=int, default=0, metavar="N",
+                   help="samples for the printability thinnest-wall estimate (default 0: "
+                   "skip; 64 costs about 0.3 s per 20k-triangle file)")
+    p.add_argument("--save-every", type=int, default=20, metavar="N",
+                   help="save partial JSON/CSV every N files (and every 30 s; default 20)")
+    p.add_argument("-q", "--quiet", action="store_true",
+                   help="no table and no progress bar (outputs and exit status only)")
+    p.set_defaults(func=run)
+
+
+def _check_args(args):
+    """Validate everything that can be checked before reading any file."""
+    from aesthetics.files import MAX_TRIANGLES, file_measures, output_names
+
+    if args.gallery:
+        try:
+            from gallery import build_scores_gallery  # noqa: F401
+        except ImportError:
+            raise ParameterError("--gallery is not available yet (the gallery package has "
+                                 "no scores gallery); use --json or --csv") from None
+    names = None
+    if args.measures is not None:
+        names = [s.strip() for s in args.measures.split(",") if s.strip()]
+        if not names:
+            raise ParameterError("--measures is empty: give measure names, e.g. "
+                                 "--measures view_complexity,axis_symmetry")
+    try:
+        measures = file_measures(names)
+    except ValueError as e:
+        raise ParameterError(f"--measures: {e}") from None
+    scores = output_names(measures)
+    if args.sort is not None and args.sort not in scores:
+        raise ParameterError(f"--sort {args.sort!r} is not a score of the chosen measures; "
+                             f"use one of {', '.join(scores)}")
+    if args.workers < 1:
+        raise ParameterError(f"--workers {args.workers} must be at least 1")
+    if args.save_every < 1:
+        raise ParameterError(f"--save-every {args.save_every} must be at least 1")
+    if args.wall_rays < 0:
+        raise ParameterError(f"--wall-rays {args.wall_rays} must be >= 0")
+    limit = MAX_TRIANGLES if args.max_triangles is None else args.max_triangles
+    if limit != 0 and limit < 4:
+        raise ParameterError(f"--max-triangles {limit} is too small: give at least 4, or 0 "
+                             "for no limit")
+    if args.resume and not (args.json or args.csv):
+        raise ParameterError("--resume needs --json or --csv: the output to resume from")
+    for out in (args.json, args.csv):
+        if out and Path(out).is_dir():
+            raise ParameterError(f"{out} is a folder; give a file name for the output")
+    return measures, scores, (limit or None)
+
+
+def _resumable(args, paths, scores):
+    """Earlier records still valid for these paths: same file, size, mtime and scores."""
+    from aesthetics._batch_io import read_results
+    from aesthetics._batch_record import file_key
+
+    old = []
+    for out in (args.json, args.csv):  # the JSON first: it keeps the reasons and notes
+        if out and Path(out).exists():
+            try:
+                old = read_results(out)
+            except (ValueError, OSError) as e:
+                raise GielisError(f"--resume: {e}") from None
+            break
+    by_key = {r.key: r for r in old}
+    kept = {}
+    for i, p in enumerate(paths):
+        r = by_key.get(file_key(p))
+        if r is not None and (not r.ok or all(s in r.scores for s in scores)):
+            r.file = str(p)
+            kept[i] = r
+    return kept
+
+
+class _Saver:
+    """Writes the outputs with what is done so far, every few files or seconds."""
+
+    def __init__(self, args, scores):
+        self.args, self.scores = args, scores
+        self.since, self.last = 0, time.monotonic()
+
+    def write(self, records, *, complete: bool) -> None:
+        from aesthetics._batch_io import write_csv, write_json
+
+        if self.args.json:
+            write_json(self.args.json, records, score_names=self.scores, complete=complete)
+        if self.args.csv:
+            write_csv(self.args.csv, records, score_names=self.scores)
+        self.since, self.last = 0, time.monotonic()
+
+    def tick(self, slots) -> None:
+        self.since += 1
+        due = self.since >= self.args.save_every or \
+            time.monotonic() - self.last >= _SAVE_SECONDS
+        if due and (self.args.json or self.args.csv):
+            self.write([r for r in slots if r is not None], complete=False)
+
+
+def run(args) -> int:
+    """Score the files; print the table; write the outputs. Returns the exit status."""
+    from aesthetics._batch_table import format_table, sort_results
+    from aesthetics.files import find_mesh_files, score_files
+    from aesthetics.registry import measures as registry
+
+    measures, scores, limit = _check_args(args)
+    paths = find_mesh_files(args.paths, recursive=args.recursive)
+    if not paths:
+        raise ParameterError(f"no mesh files found in {', '.join(args.paths)}"
+                             + ("" if args.recursive else " (try --recursive)"))
+    slots = [None] * len(paths)
+    if args.resume:
+        for i, r in _resumable(args, paths, scores).items():
+            slots[i] = r
+    todo = [i for i, r in enumerate(slots) if r is None]
+    saver = _Saver(args, scores)
+    t0 = time.perf_counter()
+    bar = _progress(len(todo), quiet=args.quiet, resumed=len(paths) - len(todo))
+    try:
+        results = score_files([paths[i] for i in todo], measures, workers=args.workers,
+                              max_triangles=limit, wall_rays=args.wall_rays)
+        for i, rec in zip(todo, results, strict=True):
+            slots[i] = rec
+            bar.update(1)
+            saver.tick(slots)
+    except KeyboardInterrupt:
+        bar.close()
+        done = [r for r in slots if r is not None]
+        if args.json or args.csv:
+            saver.write(done, complete=False)
+            print(f"gielis score: saved {len(done)} of {len(paths)} files; run the same "
+                  "command with --resume to score the rest", file=sys.stderr)
+        raise
+    bar.close()
+    records = [r for r in slots if r is not None]
+    if args.sort:
+        m = next(m for m in registry().values() if args.sort in m.outputs)
+        records = sort_results(records, args.sort, m.direction, m.target)
+    if args.json or args.csv:
+        saver.write(records, complete=True)
+    if args.gallery:
+        from gallery import build_scores_gallery
+
+        build_scores_gallery(records, args.gallery)
+    failed = sum(not r.ok for r in records)
+    if not args.quiet:
+        print(format_table(records, scores))
+        wrote = [o for o in (args.json, args.csv, args.gallery) if o]
+        print(f"scored {len(records) - failed} of {len(records)} files"
+              + (f" ({failed} failed)" if failed else "")
+              + (f", {len(paths) - len(todo)} from the earlier output" if args.resume else "")
+              + f" in {time.perf_counter() - t0:.1f} s"
+              + (f"; wrote {', '.join(wrote)}" if wrote else ""), file=sys.stderr)
+    return 1 if failed else 0
+
+
+def _progress(total: int, *, quiet: bool, resumed: int):
+    from tqdm import tqdm
+
+    # disable=None: tqdm draws only on a terminal, so piped or captured stderr stays clean.
+    return tqdm(total=total, unit="file", file=sys.stderr, desc="scoring",
+                disable=True if quiet or total < 2 else None, leave=False,
+                postfix={"resumed": resumed} if resumed else None)
