@@ -185,16 +185,17 @@ class Renderer:
         return np.concatenate(out)
 
     def _window_to_distance(self, window: np.ndarray) -> np.ndarray:
-        """OpenGL window depth in [0, 1] -> distance from the camera plane; 0 for background."""
-        background = window >= 1.0
-        w = window.astype(np.float64)
+        """OpenGL window depth in [0, 1] -> distance from the camera plane; 0 for background.
+
+        float32 is enough: the depth buffer holds 24 bits.
+        """
+        n, f = np.float32(_ZNEAR), np.float32(_ZFAR)
         if self.projection == "orthographic":
-            dist = _ZNEAR + w * (_ZFAR - _ZNEAR)  # orthographic depth is linear
+            dist = n + window * (f - n)  # orthographic depth is linear
         else:
-            ndc = 2.0 * w - 1.0
-            dist = 2.0 * _ZNEAR * _ZFAR / (_ZFAR + _ZNEAR - ndc * (_ZFAR - _ZNEAR))
-        dist[background] = 0.0
-        return dist.astype(np.float32)
+            dist = 2 * n * f / (f + n - (2 * window - 1) * (f - n))
+        dist[window >= 1.0] = 0.0
+        return dist
 
     def render(
         self,

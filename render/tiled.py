@@ -72,6 +72,8 @@ def _make_gl_renderer_class(pyrender):
             (GL.glEnable if cull else GL.glDisable)(GL.GL_CULL_FACE)
             GL.glCullFace(GL.GL_BACK)
             GL.glEnable(GL.GL_SCISSOR_TEST)
+            # Nothing reads the colour of a depth pass; masking it spares llvmpipe the writes.
+            GL.glColorMask(GL.GL_FALSE, GL.GL_FALSE, GL.GL_FALSE, GL.GL_FALSE)
             items = []
             for node in scene.mesh_nodes:
                 if not node.mesh.is_visible:
@@ -99,6 +101,7 @@ def _make_gl_renderer_class(pyrender):
                     )
                 prim._unbind()
                 program._unbind()
+            GL.glColorMask(GL.GL_TRUE, GL.GL_TRUE, GL.GL_TRUE, GL.GL_TRUE)
             GL.glFlush()
 
     return TiledGLRenderer

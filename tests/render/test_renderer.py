@@ -242,3 +242,15 @@ def test_missing_osmesa_is_one_line_saying_what_to_install(monkeypatch):
     import gielis
 
     assert isinstance(err.value, gielis.GielisError)
+
+
+def test_views_drawn_in_batches_match_views_drawn_alone(star):
+    # 60 colour views of 2 x 32 px do not fit one 256 x 256 buffer: four batches.
+    with Renderer(size=32, views="fibonacci-60") as r:
+        vs = r.render(star, ("depth", "color"))
+        for k in (0, 17, 59):
+            one = r.render(star, ("depth", "color"), directions=vs.directions[k : k + 1],
+                           up=vs.up[k : k + 1])
+            assert np.array_equal(one.silhouette[0], vs.silhouette[k])
+            assert np.allclose(one.depth[0], vs.depth[k], atol=1e-4)  # poses round alike
+            assert np.array_equal(one.color[0], vs.color[k])
