@@ -4,11 +4,13 @@ from __future__ import annotations
 
 import atexit
 import math
+import os
 
 import numpy as np
 
 from .backend import load_pyrender
 from .camera import CAMERA_DISTANCE, default_up, look_at_poses
+from .errors import RenderError
 from .framing import framing
 from .tiled import TileContext
 from .viewpoints import viewpoints
@@ -295,6 +297,7 @@ class Renderer:
 
 
 _CACHE: dict[tuple, Renderer] = {}
+_CACHE_PID: int | None = None
 
 
 def get_renderer(
@@ -306,6 +309,14 @@ def get_renderer(
     Worker processes call this instead of building a renderer per task: creating one costs
     45-85 ms and each context holds memory until closed (DESIGN.md).
     """
+    global _CACHE_PID
+    if _CACHE and _CACHE_PID != os.getpid():
+        # Forked from a process holding OSMesa contexts: using them deadlocks (DESIGN.md).
+        raise RenderError(
+            "render.get_renderer called in a forked process; start workers with the "
+            "'spawn' multiprocessing context"
+        )
+    _CACHE_PID = os.getpid()
     key = (int(size), views, projection, float(margin))
     if key not in _CACHE:
         if not _CACHE:
@@ -335,9 +346,7 @@ def _as_directions(directions) -> np.ndarray:
 
 def _light_pose(x: float, y: float, z: float) -> np.ndarray:
     """Pose of a directional light shining from camera-space (x, y, z) towards the centre."""
-    from .camera import look_at_poses as _look
-
-    pose = _look(np.array([[x, y, z]]), np.array([[0.0, 1.0, 0.0]]))[0]
+    pose = look_at_poses(np.array([[x, y, z]]), np.array([[0.0, 1.0, 0.0]]))[0]
     pose[:3, 3] = 0.0
     return pose
 

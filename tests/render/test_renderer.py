@@ -254,3 +254,17 @@ def test_views_drawn_in_batches_match_views_drawn_alone(star):
             assert np.array_equal(one.silhouette[0], vs.silhouette[k])
             assert np.allclose(one.depth[0], vs.depth[k], atol=1e-4)  # poses round alike
             assert np.array_equal(one.color[0], vs.color[k])
+
+
+@pytest.mark.slow
+def test_memory_stays_flat_over_many_candidates(star, sphere):
+    psutil = pytest.importorskip("psutil")
+    proc = psutil.Process()
+    with Renderer(size=64, views="icosphere-42") as r:
+        for i in range(50):
+            r.render(star if i % 2 else sphere)
+        base = proc.memory_info().rss
+        for i in range(500):
+            r.render(star if i % 2 else sphere)
+        growth = (proc.memory_info().rss - base) / 2**20
+    assert growth < 5, f"RSS grew {growth:.1f} MB over 500 candidates"
