@@ -1,0 +1,184 @@
+"""``gielis score``: the table, JSON/CSV, reasons, exit codes, interruption and resume."""
+
+from __future__ import annotations
+
+import csv
+import json
+import math
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+
+import gielis
+from gielis.cli import main
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "aesthetics"))
+from _broken_files import BROKEN, GOOD, make_broken, make_good  # noqa: E402
+
+MEASURES = "axis_symmetry,print_checks,view_complexity"
+
+
+@pytest.fixture(scope="module")
+def mixed(tmp_path_factory):
+    d = tmp_path_factory.mktemp("mixed")
+    make_good(d)
+    make_broken(d)
+    return d
+
+
+def _score(capsys, *argv):
+    rc = main(["score", *map(str, argv)])
+    out = capsys.readouterr()
+    return rc, out.out, out.err
+
+
+def test_mixed_folder_reports_every_broken_file_and_scores_the_rest(mixed, tmp_path, capsys):
+    js, cs = tmp_path / "s.json", tmp_path / "s.csv"
+    rc, out, err = _score(capsys, mixed, "--measures", MEASURES, "--json", js, "--csv", cs)
+    assert rc == 1
+    lines = {ln.split()[0].rsplit("/", 1)[-1]: ln for ln in out.splitlines()[1:]}
+    for name, phrase in BROKEN.values():
+        assert "FAILED" in lines[name] and phrase in lines[name], lines[name]
+    for name in GOOD:
+        assert "FAILED" not in lines[name]
+    assert "open" in lines["open.ply"] and " ok" in lines["star.stl"]
+    assert f"scored {len(GOOD)} of {len(GOOD) + len(BROKEN)} files" in err
+
+    doc = json.loads(js.read_text())
+    assert doc["complete"] and "view_complexity" in doc["scores"]
+    files = {Path(f["file"]).name: f for f in doc["files"]}
+    assert set(files) == {n for n, _ in BROKEN.values()} | set(GOOD)
+    for name, phrase in BROKEN.values():
+        assert phrase in files[name]["error"]
+    assert files["star.stl"]["error"] is None
+    assert set(files["star.stl"]["scores"]) == set(doc["scores"])
+    assert files["open.ply"]["printability"]["watertight"] is False
+
+    rows = {Path(r["file"]).name: r for r in csv.DictReader(cs.open())}
+    assert set(rows) == set(files)
+    assert all(rows[n]["error"] for n, _ in BROKEN.values())
+    assert float(rows["star.stl"]["view_complexity"]) == pytest.approx(
+        files["star.stl"]["scores"]["view_complexity"])
+    assert rows["open.ply"]["printable"] == "no"
+
+
+def test_all_good_exits_0_and_sort_puts_best_first(mixed, capsys):
+    rc, out, _ = _score(capsys, *(mixed / n for n in GOOD), "--measures", MEASURES,
+                        "--sort", "view_complexity")
+    assert rc == 0
+    col = out.splitlines()[0].split().index("view_complexity")
+    values = [float(ln.split()[col]) for ln in out.splitlines()[1:]]
+    assert values == sorted(values, reverse=True)  # view_complexity is maximized
+
+
+@pytest.mark.parametrize("argv,needle", [
+    (["--measures", "nope"], "unknown measure 'nope'"),
+    (["--measures", "paper_fitness"], "needs a genome"),
+    (["--sort", "nope"], "--sort 'nope' is not a score"),
+    (["--gallery", "g"], "--gallery is not available yet"),
+    (["--resume"], "--resume needs --json or --csv"),
+    (["--workers", "0"], "--workers 0"),
+    (["--max-triangles", "2"], "--max-triangles 2 is too small"),
+])
+def test_bad_arguments_exit_2_with_one_line(mixed, capsys, argv, needle):
+    rc, out, err = _score(capsys, mixed / "star.stl", *argv)
+    assert rc == 2 and needle in err and len(err.strip().splitlines()) == 1 and not out
+
+
+def test_no_paths_and_empty_folder_exit_2(tmp_path, capsys):
+    with pytest.raises(SystemExit) as e:
+        main(["score"])
+    assert e.value.code == 2
+    rc, _, err = _score(capsys, tmp_path)
+    assert rc == 2 and "no mesh files found" in err
+
+
+def _folder_of(tmp_path, n):
+    d = tmp_path / "in"
+    d.mkdir()
+    for i in range(n):
+        gielis.export_mesh(gielis.preset("sphere").mesh(8 + i), d / f"m{i:02d}.stl")
+    (d / "bad.stl").write_bytes(b"")
+    return d
+
+
+def test_interrupted_batch_resumes_with_nothing_twice_and_nothing_lost(tmp_path, capsys,
+                                                                       monkeypatch):
+    import aesthetics.files as files
+
+    def numbers(mesh, names):  # a stand-in measure: the triangle count, for every output
+        return {o: float(len(mesh.faces)) for o in files.output_names(names)}, {}
+
+    d = _folder_of(tmp_path, 8)
+    js, cs = tmp_path / "s.json", tmp_path / "s.csv"
+    seen: list[int] = []
+
+    def scorer(mesh, names, **_):
+        if len(seen) == 5:
+            raise KeyboardInterrupt  # as if Ctrl-C arrived while scoring the sixth mesh
+        seen.append(len(mesh.faces))
+        return numbers(mesh, names)
+
+    monkeypatch.setattr(files, "registry_scorer", scorer)
+    argv = ["score", str(d), "--measures", "axis_symmetry", "--json", str(js),
+            "--csv", str(cs), "--save-every", "2"]
+    assert main(argv) == 130
+    assert "run the same command with --resume" in capsys.readouterr().err
+    doc = json.loads(js.read_text())
+    assert not doc["complete"] and len(doc["files"]) == 6  # 5 scored + the bad one (first)
+    first = {f["file"] for f in doc["files"]}
+
+    seen.clear()
+    seen_again: list[int] = []
+
+    def scorer2(mesh, names, **_):
+        seen_again.append(len(mesh.faces))
+        return numbers(mesh, names)
+
+    monkeypatch.setattr(files, "registry_scorer", scorer2)
+    assert main([*argv, "--resume"]) == 1  # the empty file still fails
+    doc = json.loads(js.read_text())
+    assert doc["complete"] and len(doc["files"]) == 9
+    assert len(seen_again) == 9 - len(first)  # only the unscored files were scored
+    tri = [f["scores"]["axis_symmetry"] for f in doc["files"] if f["error"] is None]
+    assert sorted(tri) == sorted(2 * (8 + i) * (8 + i - 1) for i in range(8))
+    assert len(list(csv.DictReader(cs.open()))) == 9
+
+    # touching a file makes resume score it again; the rest are kept
+    seen_again.clear()
+    p = d / "m03.stl"
+    os.utime(p, ns=(p.stat().st_atime_ns, p.stat().st_mtime_ns + 10**9))
+    assert main([*argv, "--resume"]) == 1
+    assert seen_again == [2 * 11 * 10]
+
+
+@pytest.mark.slow
+def test_killed_process_leaves_valid_json_and_resume_completes(tmp_path):
+    d = _folder_of(tmp_path, 12)
+    js = tmp_path / "s.json"
+    cmd = [sys.executable, "-m", "gielis.cli", "score", str(d), "--json", str(js),
+           "--save-every", "1", "--measures", "view_complexity,axis_symmetry"]
+    proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    deadline = time.monotonic() + 60
+    while time.monotonic() < deadline:
+        if js.exists() and len(json.loads(js.read_text())["files"]) >= 3:
+            break
+        time.sleep(0.05)
+    proc.send_signal(signal.SIGKILL)
+    proc.wait()
+    partial = json.loads(js.read_text())  # never half-written, even when killed
+    done = len(partial["files"])
+    assert 3 <= done and not os.listdir(tmp_path / "in") == []
+    out = subprocess.run([*cmd, "--resume"], capture_output=True, text=True)
+    assert out.returncode == 1, out.stderr
+    doc = json.loads(js.read_text())
+    assert doc["complete"] and len(doc["files"]) == 13
+    assert len({f["path"] for f in doc["files"]}) == 13
+    assert f", {done} from the earlier output" in out.stderr
+    assert all(not math.isnan(f["scores"]["axis_symmetry"] or math.nan)
+               for f in doc["files"] if f["error"] is None)
