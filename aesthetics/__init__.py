@@ -20,7 +20,7 @@ from .mirror import mirror_symmetry
 from .printability import print_checks, printability, thinnest_wall
 from .registry import Measure, NotApplicable, get, measures, register
 from .registry import default_names as _default_names
-from .score import Scores, score
+from .scoring import Scores, score
 from .symmetry import axis_symmetry, formula_symmetry
 
 #: Names of the default measure set (see the module docstring).

@@ -80,7 +80,11 @@ def paper_fitness_power(mesh: trimesh.Trimesh, genome: Mapping[str, float]) -> d
       applicable) when D <= 0.
     - ``paper_fitness_factor`` = D·|n22 - n23| / (m1 + m2 + 1): the factor reading.
 
-    Both are higher-is-fitter, unbounded, and 0 (or -inf in log) when n22 = n23.
+    Returns
+    -------
+    dict
+        Both higher-is-fitter and unbounded; the factor is 0 and the log10 power -inf when
+        n22 = n23.
 
     References
     ----------
@@ -155,6 +159,8 @@ def radius_differential(genome: Mapping[str, float], *, resolution: int = GRID) 
     lp = lr2[:, None] + lq
     lp = lp[np.isfinite(lp)]
     spread = float(lp.max() - lp.min())
+    if spread < 1e-12:  # a sphere, up to rounding of cos² + sin²
+        return 1.0
     return float(np.exp(spread)) if spread < 700 else float("inf")
 
 

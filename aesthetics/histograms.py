@@ -23,10 +23,12 @@ from .registry import register
 __all__ = ["dihedral_angles", "area_differences", "ANGLE_EDGES", "AREA_EDGES",
            "normal_hist", "area_hist"]
 
-#: Fixed bins for the signed dihedral angle, degrees: 72 bins of 5° over (-180, 180].
-ANGLE_EDGES = np.linspace(-180.0, 180.0, 73)
-#: Fixed bins for the signed relative area difference: 40 bins over [-1, 1].
-AREA_EDGES = np.linspace(-1.0, 1.0, 41)
+#: Fixed bins for the signed dihedral angle, degrees: 73 bins of 5° centred on -180, ...,
+#: 0, ..., 180. A flat edge's angle is 0 up to rounding, of either sign, so 0 must be a bin
+#: centre, not an edge, or moving the mesh would move flat edges between bins.
+ANGLE_EDGES = np.linspace(-182.5, 182.5, 74)
+#: Fixed bins for the signed relative area difference: 41 bins over [-1, 1], 0 at a centre.
+AREA_EDGES = np.linspace(-1.0, 1.0, 42)
 
 
 def dihedral_angles(mesh: trimesh.Trimesh) -> np.ndarray:
@@ -68,15 +70,22 @@ def _tests(values: np.ndarray, edges: np.ndarray, prefix: str) -> dict[str, floa
 
 
 @register("normal_hist", direction="minimize", range=(0.0, np.inf), needs=("mesh",),
-          outputs=("normal_hist_dfn", "normal_hist_entropy"), default=True)
+          outputs=("normal_hist_dfn", "normal_hist_entropy"), default=True,
+          output_directions={"normal_hist_entropy": "maximize"})
 def normal_hist(mesh: trimesh.Trimesh) -> dict[str, float]:
     """Distribution tests on the histogram of signed dihedral angles (Bergen & Ross 2013).
 
-    ``normal_hist_dfn``: deviation from normality of the 5°-bin histogram of
+    ``normal_hist_dfn``: deviation from normality of the 5° histogram of
     :func:`dihedral_angles`, ``>= 0``, lower is closer to a bell curve (the registry's
     direction, after Ross et al. 2006). ``normal_hist_entropy``: its normalized entropy in
     [0, 1], higher is a more varied surface (read it as "maximize" for variety). A finely
-    meshed smooth shape puts almost every edge in the bins next to 0°.
+    meshed smooth shape puts almost every edge in the bin at 0°.
+
+    Returns
+    -------
+    dict
+        ``normal_hist_dfn`` in [0, inf), minimize; ``normal_hist_entropy`` in [0, 1],
+        maximize.
 
     References
     ----------
@@ -94,13 +103,19 @@ def normal_hist(mesh: trimesh.Trimesh) -> dict[str, float]:
 
 
 @register("area_hist", direction="minimize", range=(0.0, np.inf), needs=("mesh",),
-          outputs=("area_hist_dfn", "area_hist_entropy"), default=True)
+          outputs=("area_hist_dfn", "area_hist_entropy"), default=True,
+          output_directions={"area_hist_entropy": "maximize"})
 def area_hist(mesh: trimesh.Trimesh) -> dict[str, float]:
     """Distribution tests on the histogram of adjacent-face area differences (Bergen & Ross).
 
     ``area_hist_dfn`` (``>= 0``, lower is closer to normal) and ``area_hist_entropy``
-    ([0, 1], higher is more varied) of the 40-bin histogram of :func:`area_differences`.
-    A uniformly tessellated mesh puts everything in the middle bins.
+    ([0, 1], higher is more varied) of the 41-bin histogram of :func:`area_differences`.
+    A uniformly tessellated mesh puts everything in the middle bin.
+
+    Returns
+    -------
+    dict
+        ``area_hist_dfn`` in [0, inf), minimize; ``area_hist_entropy`` in [0, 1], maximize.
 
     References
     ----------

@@ -63,11 +63,13 @@ def mirror_symmetry(views) -> float:
 
     Examples
     --------
-    >>> import numpy as np, trimesh, render
+    >>> import trimesh, render
     >>> r = render.get_renderer(64)
-    >>> blob = trimesh.creation.icosphere(3)
-    >>> blob.vertices *= 1 + 0.5 * np.maximum(blob.vertices @ [0.6, 0.8, 0.0], 0)[:, None] ** 3
-    >>> mirror_symmetry(r.render(blob)) <= mirror_symmetry(r.render(trimesh.creation.box()))
+    >>> chiral = trimesh.util.concatenate([  # three bars along x, y, z of different lengths
+    ...     trimesh.creation.box(extents=e).apply_translation(t) for e, t in [
+    ...         ((2, .5, .5), (.75, 0, 0)), ((.5, 1.5, .5), (0, .5, 0)),
+    ...         ((.5, .5, 1), (0, 0, .5))]])
+    >>> mirror_symmetry(r.render(chiral)) < mirror_symmetry(r.render(trimesh.creation.box()))
     True
     """
     return float(view_mirror_symmetry(views).mean())

@@ -26,15 +26,17 @@ _SUPERSAMPLE = 4
 def polar_matrix(size: int, n_radii: int = N_RADII, n_angles: int = N_ANGLES) -> sp.csr_matrix:
     """Sparse (size², n_radii·n_angles) matrix averaging image pixels into polar bins.
 
-    Each pixel is split into 4 x 4 sub-pixels, each falling in one (radius, angle) bin of the
-    disc inscribed in the image (radius 1 = the unit bounding sphere's edge), so every bin is
-    an exact area average over the pixels it covers and none is empty at 64 px and up.
+    Each pixel is split into 4 x 4 sub-pixels (finer below 128 px), each falling in one
+    (radius, angle) bin of the disc inscribed in the image (radius 1 = the unit bounding
+    sphere's edge), so every bin is an area average over the pixels it covers and none is
+    empty.
     Unlike point-sampling (cv2.warpPolar, skimage.transform.warp_polar), no pixel is skipped
     at the outer radii, where 64 angles span fewer samples than pixels.
     """
     if size < 8:
         raise ValueError(f"size={size} is too small for polar binning (>= 8 px)")
-    s = _SUPERSAMPLE
+    # finer sub-pixels for small images, so the innermost ring's sectors are never empty
+    s = max(_SUPERSAMPLE, -(-512 // size))
     c = (np.arange(size * s) + 0.5) / s  # sub-pixel centres, pixel units
     y, x = np.meshgrid(c - size / 2, c - size / 2, indexing="ij")
     rad = np.hypot(x, y) / (size / 2)

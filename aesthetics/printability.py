@@ -148,6 +148,12 @@ def print_checks(mesh: trimesh.Trimesh) -> dict[str, float]:
     ``printable_basic`` is 1 when all three hold. 1 is better. The build volume always fits
     at the default print size; see :func:`printability` for the full report.
 
+    Returns
+    -------
+    dict
+        ``printable_basic``, ``watertight``, ``winding_consistent``, ``volume_positive``:
+        each 0 or 1, maximize.
+
     References
     ----------
     Paper 001 §IV (a best shape that could not be printed).
@@ -177,6 +183,11 @@ def thinnest_wall(mesh: trimesh.Trimesh, *, size_mm: float = SIZE_MM,
     The minimum over :func:`wall_thickness` at ``n_rays`` area-weighted samples; an
     estimate (an upper bound on the true minimum). Higher is sturdier; under about 1 mm an
     FDM print fails. Costly (all rays against all triangles): not in the default set.
+
+    Returns
+    -------
+    float
+        ``thinnest_wall_mm`` in [0, inf); higher is sturdier.
 
     References
     ----------

@@ -10,7 +10,7 @@ float, or a ``dict[str, float]`` when it yields several numbers (flat names such
 from __future__ import annotations
 
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 __all__ = ["Measure", "NotApplicable", "register", "measures", "get", "default_names",
            "INPUTS", "DIRECTIONS"]
@@ -48,6 +48,8 @@ class Measure:
         In :data:`DEFAULT`, the set cheap enough to run on every candidate of an evolution.
     target : float or None
         The best value when ``direction == "target"``.
+    output_directions : dict
+        Directions of outputs that differ from ``direction`` (see :meth:`direction_of`).
     """
 
     name: str
@@ -58,6 +60,13 @@ class Measure:
     outputs: tuple[str, ...]
     default: bool = False
     target: float | None = None
+    output_directions: dict = field(default_factory=dict)
+
+    def direction_of(self, output: str) -> str:
+        """The direction of one output (``normal_hist_entropy`` is maximized, its DFN not)."""
+        if output not in self.outputs:
+            raise ValueError(f"{self.name} has no output {output!r}; it has {self.outputs}")
+        return self.output_directions.get(output, self.direction)
 
     @property
     def doc(self) -> str:
@@ -74,7 +83,8 @@ _REGISTRY: dict[str, Measure] = {}
 
 def register(name: str, *, direction: str, range: tuple[float, float], needs: tuple[str, ...],
              outputs: tuple[str, ...] | None = None, default: bool = False,
-             target: float | None = None) -> Callable[[Callable], Callable]:
+             target: float | None = None,
+             output_directions: dict[str, str] | None = None) -> Callable[[Callable], Callable]:
     """Decorator adding a measure function to the registry; returns the function unchanged.
 
     Raises
@@ -94,6 +104,11 @@ def register(name: str, *, direction: str, range: tuple[float, float], needs: tu
     if not lo <= hi:
         raise ValueError(f"range={range!r} must be (low, high) with low <= high")
     outs = tuple(outputs) if outputs else (name,)
+    od = dict(output_directions or {})
+    bad = [k for k, v in od.items() if k not in outs or v not in ("maximize", "minimize")]
+    if bad:
+        raise ValueError(f"output_directions={od!r}: {bad[0]!r} is not an output with a "
+                         "maximize/minimize direction")
 
     def deco(func: Callable) -> Callable:
         taken = {o for m in _REGISTRY.values() for o in (m.name, *m.outputs)}
@@ -101,7 +116,8 @@ def register(name: str, *, direction: str, range: tuple[float, float], needs: tu
         if clash:
             raise ValueError(f"measure name {clash[0]!r} is already registered")
         _REGISTRY[name] = Measure(name, func, direction, (float(lo), float(hi)), tuple(needs),
-                                  outs, bool(default), None if target is None else float(target))
+                                  outs, bool(default), None if target is None else float(target),
+                                  od)
         return func
 
     return deco

@@ -34,22 +34,26 @@ def mirror_distance(t: np.ndarray, w: np.ndarray) -> float:
 
 
 @register("axis_symmetry", direction="maximize", range=(0.0, 1.0), needs=("mesh",),
-          default=True)
-def axis_symmetry(mesh: trimesh.Trimesh) -> float:
+          outputs=("axis_symmetry", "axis_symmetry_mean"), default=True)
+def axis_symmetry(mesh: trimesh.Trimesh) -> dict[str, float]:
     """Symmetry of the surface's distribution along its principal axes (Bergen & Ross 2013).
 
     The surface is sampled by its face centroids weighted by face area (the limit of
     area-weighted random samples, without the noise), centred on the area-weighted mean and
     projected on each principal axis of the area-weighted covariance. Along each axis the
     cumulative distribution is compared with its mirror image by the 1-Wasserstein distance
-    W, which is at most 2·E|t|; the axis scores ``1 - W / (2 E|t|)`` and the measure is the
-    mean over the three axes. Invariant to rotation, translation and scale.
+    W, which is at most 2·E|t|; the axis scores ``1 - W / (2 E|t|)``. ``axis_symmetry`` is
+    the best of the three axes (a shape with one mirror plane, like the heart, is
+    symmetric along that plane's normal only, which is a principal axis), and
+    ``axis_symmetry_mean`` the mean over the three. A symmetric projection is necessary for
+    a mirror plane, not sufficient (a centrally symmetric shape scores 1 on every axis).
+    Invariant to rotation, translation and scale.
 
     Returns
     -------
-    float
-        In [0, 1]; 1 when every axis distribution equals its mirror (any mirror- or
-        point-symmetric shape), lower for a lopsided one. Higher is more symmetric.
+    dict
+        Both in [0, 1]; 1 when the distribution along an axis (every axis, for the mean)
+        equals its mirror; lower for lopsided shapes. Higher is more symmetric.
 
     References
     ----------
@@ -61,7 +65,8 @@ def axis_symmetry(mesh: trimesh.Trimesh) -> float:
     >>> import trimesh
     >>> egg = trimesh.creation.icosphere(3)
     >>> egg.vertices[egg.vertices[:, 2] > 0, 2] *= 2.0
-    >>> axis_symmetry(egg) < axis_symmetry(trimesh.creation.icosphere(3))
+    >>> ball = trimesh.creation.icosphere(3)
+    >>> axis_symmetry(egg)["axis_symmetry_mean"] < axis_symmetry(ball)["axis_symmetry_mean"]
     True
     """
     mesh = check_mesh(mesh)
@@ -80,7 +85,8 @@ def axis_symmetry(mesh: trimesh.Trimesh) -> float:
             scores.append(1.0)  # flat along this axis: trivially symmetric
             continue
         scores.append(1.0 - mirror_distance(t[:, k], w) / spread)
-    return float(np.clip(np.mean(scores), 0.0, 1.0))
+    scores = np.clip(scores, 0.0, 1.0)
+    return {"axis_symmetry": float(scores.max()), "axis_symmetry_mean": float(scores.mean())}
 
 
 def _factor_symmetry(m: float, n1: float, n2: float, n3: float, a: float, b: float) -> float:

@@ -1,0 +1,40 @@
+"""Shapes and a renderer shared by the aesthetics tests."""
+
+import os
+import sys
+
+import pytest
+import trimesh
+
+# pytest runs with --import-mode=importlib: put this folder on the path for the helpers
+sys.path.insert(0, os.path.dirname(__file__))
+
+from aesthetics_testshapes import (  # noqa: E402
+    CUBE,
+    HEART,
+    STAR,
+    ellipsoid,
+    lopsided,
+    supershape,
+)
+
+
+@pytest.fixture(scope="session")
+def shapes() -> dict[str, trimesh.Trimesh]:
+    return {"sphere": trimesh.creation.icosphere(4), "ellipsoid": ellipsoid(2.0),
+            "cube": supershape(CUBE), "box": trimesh.creation.box(), "star": supershape(STAR),
+            "heart": supershape(HEART), "lopsided": lopsided()}
+
+
+@pytest.fixture(scope="session")
+def renderer():
+    render = pytest.importorskip("render")
+    try:
+        return render.get_renderer(128, "icosphere-42")
+    except Exception as exc:  # no OSMesa on this machine
+        pytest.skip(f"no offscreen renderer: {exc}")
+
+
+@pytest.fixture(scope="session")
+def views(shapes, renderer):
+    return {name: renderer.render(m) for name, m in shapes.items()}

@@ -1,0 +1,73 @@
+import numpy as np
+import pytest
+from aesthetics_testshapes import rotated
+
+from aesthetics import view_complexity
+from aesthetics.complexity import mds_spread, pairwise_distances
+
+
+def vc(vs):
+    return view_complexity(vs)["view_complexity"]
+
+
+def test_sphere_is_zero_and_simplest(views):
+    c = {k: vc(v) for k, v in views.items()}
+    assert c["sphere"] < 0.01
+    assert all(c["sphere"] < 0.05 * v for k, v in c.items() if k != "sphere")
+
+
+def test_ellipsoid_below_cube(views):
+    assert vc(views["ellipsoid"]) < vc(views["cube"])
+    assert vc(views["ellipsoid"]) < vc(views["box"])
+
+
+def test_mds_variant_orders_the_same(views):
+    mds = {k: view_complexity(v)["view_complexity_mds"] for k, v in views.items()}
+    assert mds["sphere"] < 0.01 < mds["ellipsoid"] < mds["cube"]
+
+
+def test_invariant_to_camera_roll(shapes, renderer):
+    rng = np.random.default_rng(5)
+    d = renderer.directions
+    up = np.cross(d, rng.normal(size=d.shape))
+    up /= np.linalg.norm(up, axis=1)[:, None]
+    for name in ("ellipsoid", "cube", "star"):
+        a = vc(renderer.render(shapes[name]))
+        b = vc(renderer.render(shapes[name], directions=d, up=up))
+        assert b == pytest.approx(a, rel=0.02), name
+
+
+@pytest.mark.parametrize("scale", [1e-3, 0.5, 40.0, 1e4])
+def test_invariant_to_uniform_scale(shapes, renderer, scale):
+    m = shapes["star"].copy()
+    m.apply_scale(scale)
+    m.apply_translation((3.0, -1.0, 2.0))
+    assert vc(renderer.render(m)) == pytest.approx(vc(renderer.render(shapes["star"])),
+                                                   rel=0.01)
+
+
+@pytest.mark.parametrize("name", ["ellipsoid", "heart"])
+def test_rotations_at_42_views(shapes, renderer, name):
+    # 42 views sample direction space coarsely: shapes with sharp view changes (cube, star)
+    # spread 3-4 % (std) at 42 views; the descriptor itself is held to 5 % at 162 views below
+    base = vc(renderer.render(shapes[name]))
+    for seed in range(4):
+        assert vc(renderer.render(rotated(shapes[name], seed))) == pytest.approx(base, rel=0.05)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("name", ["cube", "box", "star"])
+def test_rotations_at_162_views(shapes, name):
+    import render
+
+    r = render.get_renderer(128, "icosphere-162")
+    vals = np.array([vc(r.render(rotated(shapes[name], s) if s else shapes[name]))
+                     for s in range(6)])
+    assert np.all(np.abs(vals / vals[0] - 1) < 0.05), vals
+
+
+def test_distance_helpers():
+    x = np.random.default_rng(0).normal(size=(10, 4))
+    d = pairwise_distances(x)
+    assert np.allclose(d, np.linalg.norm(x[:, None] - x[None], axis=-1), atol=1e-6)
+    assert mds_spread(d) > 0 and mds_spread(np.zeros((5, 5))) == 0

@@ -1,0 +1,64 @@
+import math
+
+import pytest
+import trimesh
+from aesthetics_testshapes import STAR, supershape
+
+import aesthetics
+
+
+def test_default_score_is_flat_floats(views):
+    mesh = supershape(STAR)
+    s = aesthetics.score(mesh, views=views["star"], genome=STAR)
+    outs = [o for n in aesthetics.DEFAULT for o in aesthetics.get(n).outputs]
+    assert list(s) == outs
+    assert all(isinstance(v, float) and math.isfinite(v) for v in s.values())
+
+
+def test_not_applicable_gives_nan_and_reason():
+    s = aesthetics.score(trimesh.creation.box(),
+                         measures=["paper_fitness", "faces", "axis_symmetry"], explain=True)
+    assert math.isnan(s["paper_fitness"]) and math.isnan(s["faces"])
+    assert "genome" in s.reasons["paper_fitness"]
+    assert "axis_symmetry" not in s.reasons and s["axis_symmetry"] > 0.99
+
+
+def test_reasons_empty_without_explain():
+    s = aesthetics.score(trimesh.creation.box(), measures=["paper_fitness"])
+    assert math.isnan(s["paper_fitness"]) and s.reasons == {}
+
+
+def test_views_rendered_only_when_needed(monkeypatch):
+    from aesthetics import scoring as score_mod
+
+    calls = []
+    monkeypatch.setattr(score_mod, "_render", lambda mesh: calls.append(1))
+    aesthetics.score(trimesh.creation.box(), measures=["axis_symmetry", "normal_hist"])
+    assert calls == []
+
+
+def test_views_rendered_lazily_once(renderer, monkeypatch):
+    from aesthetics import scoring as score_mod
+
+    calls = []
+    real = score_mod._render
+    monkeypatch.setattr(score_mod, "_render", lambda mesh: calls.append(1) or real(mesh))
+    s = aesthetics.score(trimesh.creation.box(),
+                         measures=["view_complexity", "mirror_symmetry"])
+    assert calls == [1] and s["view_complexity"] > 0
+
+
+def test_options_reach_the_measure():
+    box = trimesh.creation.box()
+    a = aesthetics.score(box, measures=["thinnest_wall"],
+                         options={"thinnest_wall": {"size_mm": 50, "n_rays": 32}})
+    b = aesthetics.score(box, measures=["thinnest_wall"],
+                         options={"thinnest_wall": {"size_mm": 100, "n_rays": 32}})
+    assert a["thinnest_wall_mm"] == pytest.approx(b["thinnest_wall_mm"] / 2)
+    with pytest.raises(ValueError, match="not requested"):
+        aesthetics.score(box, measures=["axis_symmetry"], options={"faces": {}})
+
+
+def test_bad_mesh_type_raises():
+    with pytest.raises(ValueError, match="trimesh"):
+        aesthetics.score("mesh.stl", measures=["axis_symmetry"])

@@ -1,0 +1,63 @@
+import numpy as np
+import pytest
+import trimesh
+from aesthetics_testshapes import CUBE, HEART, SPHERE, STAR, lopsided, rotated, supershape
+
+from aesthetics import axis_symmetry, formula_symmetry
+from aesthetics.registry import NotApplicable
+from aesthetics.symmetry import mirror_distance
+
+
+@pytest.mark.parametrize("genes", [SPHERE, CUBE, STAR, HEART])
+def test_axis_symmetry_of_mirror_symmetric_supershapes(genes):
+    # every spherical product is mirror-symmetric about z = 0 and the heart about y = 0
+    assert axis_symmetry(supershape(genes))["axis_symmetry"] > 0.999
+
+
+def test_axis_symmetry_of_boxes_and_ellipsoids_is_one():
+    for m in (trimesh.creation.box(extents=(1, 2, 3)), trimesh.creation.icosphere(3)):
+        s = axis_symmetry(m)
+        assert s["axis_symmetry"] == pytest.approx(1, abs=1e-6)
+        assert s["axis_symmetry_mean"] == pytest.approx(1, abs=1e-6)
+
+
+def test_lopsided_clearly_less():
+    s = axis_symmetry(lopsided())
+    assert s["axis_symmetry"] < 0.95 and s["axis_symmetry_mean"] < 0.9
+
+
+def test_axis_symmetry_invariant_to_pose_and_scale():
+    m = lopsided()
+    s = axis_symmetry(m)
+    m2 = rotated(m, 3)
+    m2.apply_scale(7.0)
+    m2.apply_translation((5, -2, 1))
+    s2 = axis_symmetry(m2)
+    assert s2["axis_symmetry"] == pytest.approx(s["axis_symmetry"], rel=1e-6)
+    assert s2["axis_symmetry_mean"] == pytest.approx(s["axis_symmetry_mean"], rel=1e-6)
+
+
+def test_mirror_distance_exact():
+    t = np.array([0.0, 1.0])  # mass 1/2 at 0 and 1; mirror at 0 and -1
+    assert mirror_distance(t, np.ones(2)) == pytest.approx(1.0)  # W1 = 1/2 * 2
+
+
+def test_formula_symmetry_reading():
+    # r(0) = 1 always; r(π/m) = (2^(-n2/2) + 2^(-n3/2))^(-1/n1)
+    g = dict(STAR)
+    s = formula_symmetry(g)
+    r1 = (2 ** (-10 / 2) + 2 ** (-10 / 2)) ** (-1 / 5)
+    assert s["formula_symmetry_r1"] == pytest.approx(1 / r1)
+    assert s["formula_symmetry"] == pytest.approx(
+        0.5 * (s["formula_symmetry_r1"] + s["formula_symmetry_r2"]))
+    assert formula_symmetry(SPHERE)["formula_symmetry"] == 1.0
+    # n1 = n2 = n3 = 2, m = 4: the circle
+    circle = dict(m1=4, n11=2, n12=2, n13=2, m2=4, n21=2, n22=2, n23=2)
+    assert formula_symmetry(circle)["formula_symmetry"] == pytest.approx(1.0)
+
+
+def test_formula_symmetry_needs_genome():
+    with pytest.raises(NotApplicable):
+        formula_symmetry(None)
+    with pytest.raises(NotApplicable, match="n21"):
+        formula_symmetry({k: v for k, v in STAR.items() if k != "n21"})
