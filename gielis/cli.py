@@ -62,6 +62,9 @@ def main(argv: list[str] | None = None) -> int:
             raise
         print(f"gielis {args.command}: error: {e}", file=sys.stderr)
         return 1
+    except BrokenPipeError:  # output piped into head & co.: stop quietly
+        sys.stderr.close()
+        return 0
     except KeyboardInterrupt:
         print(f"gielis {args.command}: interrupted", file=sys.stderr)
         return 130

@@ -1,0 +1,49 @@
+"""Writing a run's final set for people and printers: STL, PNG, a turntable, a CSV."""
+
+from __future__ import annotations
+
+import csv
+import os
+from pathlib import Path
+
+from gielis.io import export_mesh
+
+__all__ = ["export_front", "PRINT_SIZE_MM"]
+
+#: Longest side of the exported STL files.
+PRINT_SIZE_MM = 60.0
+
+
+def export_front(run_dir: Path, space, front: list[dict], *, resolution: int = 96,
+                 picture_size: int = 256, turntable_frames: int = 24,
+                 turntable_size: int = 160) -> Path:
+    """Write ``best/NN.stl`` (60 mm), ``best/NN.png`` (a lit view), ``best/NN-turntable.png``
+    (a sprite of frames around the vertical axis) and ``best/front.csv``."""
+    from render import save_png, turntable
+
+    out = Path(run_dir) / "best"
+    out.mkdir(parents=True, exist_ok=True)
+    rows = []
+    for i, member in enumerate(front):
+        shape = space.shape(member["genome"])
+        mesh = shape.mesh() if space.kind == "donut" else shape.mesh(resolution)
+        stem = f"{i:02d}"
+        export_mesh(mesh, out / f"{stem}.stl", size_mm=PRINT_SIZE_MM)
+        export_mesh(mesh, out / f"{stem}.3mf", size_mm=PRINT_SIZE_MM)
+        hero, _ = turntable(mesh, frames=1, size=picture_size, elevation=25.0)
+        save_png(out / f"{stem}.png", hero)
+        sprite, fw = turntable(mesh, frames=turntable_frames, size=turntable_size)
+        save_png(out / f"{stem}-turntable.png", sprite, {"frame_width": fw,
+                                                         "frames": turntable_frames})
+        rows.append({"rank": i, **member["genome"],
+                     **{f"objective:{k}": v for k, v in member["objectives"].items()},
+                     **member["measures"]})
+    if rows:
+        tmp = out / ".front.csv.tmp"
+        fields = list(dict.fromkeys(k for r in rows for k in r))
+        with open(tmp, "w", newline="") as f:
+            w = csv.DictWriter(f, fieldnames=fields)
+            w.writeheader()
+            w.writerows(rows)
+        os.replace(tmp, out / "front.csv")
+    return out

@@ -1,0 +1,143 @@
+"""The run store: one SQLite file holding every evaluation and a checkpoint per generation.
+
+SQLite in WAL mode commits each write atomically, so a run killed at any instant (even
+``kill -9``) leaves the evaluations made so far and the last whole generation's
+checkpoint; ``gielis evolve --resume`` continues from there.
+"""
+
+from __future__ import annotations
+
+import json
+import pickle
+import sqlite3
+import time
+from pathlib import Path
+
+__all__ = ["RunStore", "STORE_NAME"]
+
+STORE_NAME = "run.sqlite"
+_KEEP_CHECKPOINTS = 3
+
+_SCHEMA = """
+CREATE TABLE IF NOT EXISTS evaluations (
+    generation INTEGER NOT NULL,
+    idx        INTEGER NOT NULL,
+    key        TEXT NOT NULL,
+    genome     TEXT NOT NULL,
+    measures   TEXT NOT NULL,
+    reasons    TEXT NOT NULL,
+    objectives TEXT,
+    valid      INTEGER NOT NULL,
+    reason     TEXT,
+    seconds    REAL NOT NULL,
+    reused     INTEGER NOT NULL,
+    created    REAL NOT NULL,
+    PRIMARY KEY (generation, idx)
+);
+CREATE INDEX IF NOT EXISTS evaluations_key ON evaluations(key);
+CREATE TABLE IF NOT EXISTS checkpoints (
+    generation INTEGER PRIMARY KEY,
+    state      BLOB NOT NULL,
+    n_evals    INTEGER NOT NULL,
+    summary    TEXT NOT NULL,
+    created    REAL NOT NULL
+);
+CREATE TABLE IF NOT EXISTS meta (key TEXT PRIMARY KEY, value TEXT NOT NULL);
+"""
+
+
+class RunStore:
+    """Evaluations, checkpoints and run metadata of one run folder."""
+
+    def __init__(self, path: str | Path):
+        self.path = Path(path)
+        self.db = sqlite3.connect(str(self.path), timeout=30)
+        self.db.execute("PRAGMA journal_mode=WAL")
+        self.db.execute("PRAGMA synchronous=NORMAL")
+        self.db.executescript(_SCHEMA)
+        self.db.commit()
+
+    # --- evaluations ------------------------------------------------------------------
+    def add_evaluation(self, generation: int, idx: int, key: str, ev, objectives,
+                       reused: bool) -> None:
+        self.db.execute(
+            "INSERT OR REPLACE INTO evaluations VALUES (?,?,?,?,?,?,?,?,?,?,?,?)",
+            (generation, idx, key, json.dumps(ev.genome), json.dumps(ev.measures),
+             json.dumps(ev.reasons), None if objectives is None else json.dumps(objectives),
+             int(ev.valid), ev.reason, float(ev.seconds), int(reused), time.time()))
+
+    def set_objectives(self, generation: int, idx: int, objectives, reason) -> None:
+        """Record an evaluation's objective values (None when infeasible, with why)."""
+        self.db.execute("UPDATE evaluations SET objectives = ?, reason = COALESCE(reason, ?) "
+                        "WHERE generation = ? AND idx = ?",
+                        (None if objectives is None else json.dumps(objectives), reason,
+                         generation, idx))
+
+    def commit(self) -> None:
+        self.db.commit()
+
+    def evaluations(self, generation: int | None = None) -> list[dict]:
+        q = ("SELECT generation, idx, key, genome, measures, reasons, objectives, valid, reason,"
+             " seconds, reused FROM evaluations")
+        args: tuple = ()
+        if generation is not None:
+            q += " WHERE generation = ?"
+            args = (generation,)
+        rows = self.db.execute(q + " ORDER BY generation, idx", args).fetchall()
+        return [{"generation": r[0], "idx": r[1], "key": r[2], "genome": json.loads(r[3]),
+                 "measures": json.loads(r[4]), "reasons": json.loads(r[5]),
+                 "objectives": None if r[6] is None else json.loads(r[6]), "valid": bool(r[7]),
+                 "reason": r[8], "seconds": r[9], "reused": bool(r[10])} for r in rows]
+
+    def computed(self) -> list[dict]:
+        """One row per distinct genome actually evaluated (not reused), oldest first."""
+        return [r for r in self.evaluations() if not r["reused"]]
+
+    def count(self) -> int:
+        return self.db.execute("SELECT COUNT(*) FROM evaluations").fetchone()[0]
+
+    def count_infeasible(self) -> int:
+        """Evaluations that could not be meshed or scored (objectives undefined)."""
+        return self.db.execute(
+            "SELECT COUNT(*) FROM evaluations WHERE objectives IS NULL").fetchone()[0]
+
+    # --- checkpoints -------------------------------------------------------------------
+    def save_checkpoint(self, generation: int, algorithm, n_evals: int, summary: dict) -> None:
+        """Store the whole algorithm state after ``generation``, in the same transaction
+        as that generation's evaluations, and drop older checkpoints."""
+        self.db.execute("INSERT OR REPLACE INTO checkpoints VALUES (?,?,?,?,?)",
+                        (generation, pickle.dumps(algorithm, protocol=pickle.HIGHEST_PROTOCOL),
+                         n_evals, json.dumps(summary), time.time()))
+        self.db.execute("DELETE FROM checkpoints WHERE generation <= ?",
+                        (generation - _KEEP_CHECKPOINTS,))
+        self.db.commit()
+
+    def last_checkpoint(self):
+        """``(generation, algorithm, summary)`` of the newest checkpoint, or None."""
+        row = self.db.execute("SELECT generation, state, summary FROM checkpoints "
+                              "ORDER BY generation DESC LIMIT 1").fetchone()
+        if row is None:
+            return None
+        return row[0], pickle.loads(row[1]), json.loads(row[2])
+
+    def summaries(self) -> list[dict]:
+        rows = self.db.execute("SELECT generation, summary FROM checkpoints ORDER BY generation")
+        return [dict(json.loads(s), generation=g) for g, s in rows]
+
+    # --- metadata ------------------------------------------------------------------------
+    def set_meta(self, key: str, value) -> None:
+        self.db.execute("INSERT OR REPLACE INTO meta VALUES (?, ?)", (key, json.dumps(value)))
+        self.db.commit()
+
+    def get_meta(self, key: str, default=None):
+        row = self.db.execute("SELECT value FROM meta WHERE key = ?", (key,)).fetchone()
+        return default if row is None else json.loads(row[0])
+
+    def close(self) -> None:
+        self.db.close()
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.close()

@@ -1,0 +1,1 @@
+"""gallery: static HTML galleries of runs and of scored files."""

@@ -1,0 +1,31 @@
+import pytest
+
+from evolve import RunConfig
+
+#: Objectives that need no rendering, so runs are quick.
+FORMULA = ("formula_symmetry", "radius_differential")
+
+
+@pytest.fixture
+def quick_config():
+    def make(**kw):
+        base = dict(algorithm="nsga2", objectives=FORMULA, pop=12, generations=4, seed=5,
+                    workers=1, resolution=24, range="0-60")
+        base.update(kw)
+        return RunConfig(**base)
+    return make
+
+
+@pytest.fixture
+def table():
+    return _table
+
+
+def _table(run_dir):
+    """The store's evaluations without timings: what must repeat exactly."""
+    from evolve.store import RunStore
+
+    with RunStore(run_dir / "run.sqlite") as st:
+        rows = st.evaluations()
+    return [(r["generation"], r["idx"], r["key"], r["valid"], r["objectives"],
+             tuple(sorted(r["measures"].items()))) for r in rows]
