@@ -52,7 +52,8 @@ def known_objectives() -> dict[str, Objective]:
     out = {}
     for m in aesthetics.measures().values():
         for o in m.outputs:
-            out[o] = Objective(o, m.name, m.direction, m.target)
+            d = m.direction_of(o)
+            out[o] = Objective(o, m.name, d, m.target if d == "target" else None)
     return out
 
 

@@ -99,9 +99,10 @@ def run_evolve(args) -> int:
         from gielis.spaces import space
 
         space(args.range if args.genome == "supershape" else "donut")  # validate early
+        pop = d["pop"] if args.pop is None else args.pop
+        gens = d["generations"] if args.generations is None else args.generations
         config = RunConfig(algorithm=args.algorithm, objectives=objectives, genome=args.genome,
-                           range=args.range, pop=d["pop"] if args.pop is None else args.pop,
-                           generations=d["generations"] if args.generations is None else args.generations, seed=args.seed,
+                           range=args.range, pop=pop, generations=gens, seed=args.seed,
                            workers=args.workers, resolution=args.resolution,
                            crossover_rate=args.crossover_rate,
                            mutation_rate=args.mutation_rate, sigma=args.sigma)

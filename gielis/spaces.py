@@ -97,7 +97,8 @@ class ParameterSpace:
         x = np.asarray(x, dtype=np.float64).ravel()
         if x.size != len(self.genes):
             raise ParameterError(f"expected {len(self.genes)} genes, got {x.size}")
-        return {g.name: (int(v) if g.integer else float(v)) for g, v in zip(self.genes, x, strict=True)}
+        return {g.name: (int(v) if g.integer else float(v))
+                for g, v in zip(self.genes, x, strict=True)}
 
     def to_array(self, genome: dict) -> np.ndarray:
         return np.array([float(genome[n]) for n in self.names], dtype=np.float64)

@@ -99,7 +99,7 @@ def test_image_objectives_with_two_workers(tmp_path, quick_config, table):
     cfg = quick_config(objectives=("view_complexity", "mirror_symmetry"), pop=8,
                        generations=2, workers=2, resolution=32)
     res = run_evolution(cfg, tmp_path / "r", progress=lambda s: None)
-    one = run_evolution(quick_config(objectives=("view_complexity", "mirror_symmetry"),
+    run_evolution(quick_config(objectives=("view_complexity", "mirror_symmetry"),
                                      pop=8, generations=2, workers=1, resolution=32),
                         tmp_path / "one", export=False, progress=lambda s: None)
     assert table(tmp_path / "r") == table(tmp_path / "one")  # workers never change results
