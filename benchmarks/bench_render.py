@@ -52,16 +52,17 @@ def _number(vs) -> float:
 
 
 # -- (a) fast path, one process ------------------------------------------------------------
-def fast_path(ms, n: int) -> float:
+def fast_path(ms, n: int) -> tuple[float, float]:
+    """(candidates per wall-clock second, candidates per CPU second of this process)."""
     import render
 
     r = render.get_renderer(SIZE, VIEWS)
     for m in ms:
         r.render(m)  # warm-up: compile the program, fault in the buffers
-    t = time.perf_counter()
+    t, c = time.perf_counter(), time.process_time()
     for i in range(n):
         r.render(ms[i % len(ms)])
-    return n / (time.perf_counter() - t)
+    return n / (time.perf_counter() - t), n / (time.process_time() - c)
 
 
 # -- (b) two spawned workers -------------------------------------------------------------
@@ -78,18 +79,22 @@ def _worker_init(gs, barrier):
     barrier.wait()  # no worker takes a task before all are ready
 
 
-def _worker_task(i: int) -> float:
-    return _number(_W["renderer"].render(_W["meshes"][i % len(_W["meshes"])]))
+def _worker_task(i: int) -> tuple[float, float]:
+    c = time.process_time()
+    x = _number(_W["renderer"].render(_W["meshes"][i % len(_W["meshes"])]))
+    return x, time.process_time() - c
 
 
-def workers(gs, n: int, processes: int = 2) -> float:
+def workers(gs, n: int, processes: int = 2) -> tuple[float, float]:
+    """(candidates per wall-clock second, ``processes`` / mean CPU seconds per candidate)."""
     ctx = mp.get_context("spawn")  # a process that made an OSMesa context deadlocks a fork
     barrier = ctx.Barrier(processes + 1)
     with ctx.Pool(processes, initializer=_worker_init, initargs=(gs, barrier)) as pool:
         barrier.wait()
         t = time.perf_counter()
-        pool.map(_worker_task, range(n), chunksize=8)
-        return n / (time.perf_counter() - t)
+        out = pool.map(_worker_task, range(n), chunksize=8)
+        wall = n / (time.perf_counter() - t)
+    return wall, processes * n / sum(cpu for _, cpu in out)
 
 
 # -- (c) pyrender as it comes -------------------------------------------------------------
@@ -120,13 +125,13 @@ def _naive(gs, n: int, q) -> None:
         return out
 
     one(ms[0])
-    t = time.perf_counter()
+    t, c = time.perf_counter(), time.process_time()
     for i in range(n):
         one(ms[i % len(ms)])
-    q.put(n / (time.perf_counter() - t))
+    q.put((n / (time.perf_counter() - t), n / (time.process_time() - c)))
 
 
-def naive(gs, n: int) -> float:
+def naive(gs, n: int) -> tuple[float, float]:
     ctx = mp.get_context("spawn")
     q = ctx.Queue()
     p = ctx.Process(target=_naive, args=(gs, n, q))
@@ -176,13 +181,20 @@ def main(argv=None) -> int:
     print(f"{len(gs)} supershapes, {tris} triangles, {VIEWS}, {SIZE} px, silhouette + depth")
     print(f"PYOPENGL_PLATFORM={os.environ['PYOPENGL_PLATFORM']} "
           f"LP_NUM_THREADS={os.environ.get('LP_NUM_THREADS')} cpus={os.cpu_count()}")
-    a = fast_path(ms, n)
-    print(f"(a) fast path, one process : {a:6.1f} candidates/s  ({n} candidates)")
-    b = workers(gs, n * 2)
-    print(f"(b) two spawned workers    : {b:6.1f} candidates/s  ({2 * n} candidates)")
-    c = naive(gs, n_naive)
-    print(f"(c) pyrender as it comes   : {c:6.1f} candidates/s  ({n_naive} candidates)")
-    print(f"ratios: fast/naive {a / c:.1f}x, workers/naive {b / c:.1f}x, workers/fast {b / a:.2f}x")
+    print(f"load average before: {os.getloadavg()[0]:.2f}")
+    print("path                          wall cand/s   cand per CPU-second")
+    a, a_cpu = fast_path(ms, n)
+    print(f"(a) fast path, one process  : {a:6.1f}        {a_cpu:6.1f}   ({n} candidates)")
+    b, b_cpu = workers(gs, n * 2)
+    print(f"(b) two spawned workers     : {b:6.1f}        {b_cpu:6.1f}   ({2 * n} candidates;"
+          " CPU figure = 2 / CPU s per candidate)")
+    c, c_cpu = naive(gs, n_naive)
+    print(f"(c) pyrender as it comes    : {c:6.1f}        {c_cpu:6.1f}   ({n_naive} candidates)")
+    print(f"ratios (wall): fast/naive {a / c:.1f}x, workers/naive {b / c:.1f}x, "
+          f"workers/fast {b / a:.2f}x")
+    print(f"ratios (CPU) : fast/naive {a_cpu / c_cpu:.1f}x, workers/naive {b_cpu / c_cpu:.1f}x")
+    print(f"load average after timing: {os.getloadavg()[0]:.2f} (other work on the machine "
+          "lowers the wall-clock figures; the CPU-second ones are steadier)")
     base, peak, growth = memory(ms, n_mem)
     print(f"memory over {n_mem} candidates after 50 warm-up: RSS {base:.1f} MB -> peak "
           f"{peak:.1f} MB, growth {growth:.2f} MB")
