@@ -1,7 +1,17 @@
-"""``make demo``: the main job on defaults, printing where the results are."""
+"""``make demo``: the main job on defaults, printing where the results are.
+
+1. Paper 001's 25 evolved shapes as printable STL;
+2. contact sheets of every preset (lit views from 20 directions);
+3. a short NSGA-II run over image-based measures and the formula fitness;
+4. that run's HTML gallery (once the gallery package provides it).
+
+Running it again reuses what is already there: a finished run is kept, an interrupted
+one is resumed.
+"""
 
 from __future__ import annotations
 
+import os
 import sys
 import time
 from pathlib import Path
@@ -10,6 +20,8 @@ from .io import export_mesh
 from .presets import PRESETS, preset
 
 OUT = Path("out/demo")
+#: The demo run: small enough for a minute or two on 2 cores.
+DEMO_RUN = dict(algorithm="nsga2", pop=24, generations=8, seed=1)
 
 
 def write_presets(out: Path) -> Path:
@@ -23,12 +35,61 @@ def write_presets(out: Path) -> Path:
     return folder
 
 
+def write_sheets(out: Path) -> Path:
+    """A contact sheet (20 lit views) of every preset."""
+    import render
+
+    folder = out / "sheets"
+    r = render.get_renderer(160, "dodecahedron-20", margin=0.06)
+    for i, name in enumerate(PRESETS, 1):
+        vs = r.render(preset(name).mesh(96), ("color",))
+        render.save_png(folder / f"{name}.png", render.contact_sheet(vs, "color", columns=5))
+        print(f"\r  contact sheets: {i}/{len(PRESETS)}", end="", flush=True)
+    print()
+    return folder
+
+
+def run_demo_evolution(out: Path) -> Path:
+    from evolve import RunConfig, run_evolution
+    from evolve.store import STORE_NAME
+
+    run_dir = out / "run"
+    done = (run_dir / "summary.json").exists()
+    if done:
+        print(f"  evolution: reusing the finished run in {run_dir}")
+        return run_dir
+    resume = (run_dir / STORE_NAME).exists()
+    cfg = RunConfig(**DEMO_RUN, workers=os.cpu_count() or 1)
+    print(f"  evolution: NSGA-II, pop {cfg.pop}, {cfg.generations} generations, objectives "
+          "view_complexity, mirror_symmetry, paper_fitness"
+          + (" (resuming)" if resume else ""))
+    run_evolution(cfg, run_dir, resume=resume, progress=lambda s: print("    " + s, flush=True))
+    return run_dir
+
+
+def write_gallery(run_dir: Path, out: Path) -> Path | None:
+    try:
+        from gallery import build_run_gallery
+    except ImportError:
+        return None
+    return Path(build_run_gallery(run_dir, out / "gallery"))
+
+
 def main(argv: list[str] | None = None) -> int:
     t0 = time.perf_counter()
     print("gielis demo")
-    folder = write_presets(OUT)
-    print(f"Done in {time.perf_counter() - t0:.1f} s.")
-    print(f"Paper 001 presets (STL, 60 mm): {folder.resolve()}")
+    presets_dir = write_presets(OUT)
+    sheets = write_sheets(OUT)
+    run_dir = run_demo_evolution(OUT)
+    site = write_gallery(run_dir, OUT)
+    print(f"Done in {time.perf_counter() - t0:.0f} s. Results:")
+    print(f"  paper 001 presets (STL, 60 mm): {presets_dir.resolve()}")
+    print(f"  contact sheets (PNG):           {sheets.resolve()}")
+    print(f"  evolution run:                  {run_dir.resolve()}  (gielis show {run_dir})")
+    print(f"  best shapes (STL, 3MF, PNG):    {(run_dir / 'best').resolve()}")
+    if site is not None:
+        index = site / "index.html" if site.is_dir() else site
+        print(f"  gallery:                        {index.resolve()}")
     return 0
 
 
