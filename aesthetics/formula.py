@@ -16,6 +16,7 @@ import numpy as np
 import trimesh
 
 from ._checks import check_mesh, gene
+from ._meshfacts import facts
 from ._superformula import GRID, log_radius
 from .registry import NotApplicable, register
 
@@ -27,9 +28,10 @@ VOLUME_CONSTANT = 200000.0
 
 def _dividend(mesh: trimesh.Trimesh) -> float:
     mesh = check_mesh(mesh)
-    if not mesh.is_watertight:
+    mf = facts(mesh)
+    if not mf.watertight:
         raise NotApplicable("the mesh is not watertight: its enclosed volume V̄ is undefined")
-    vol = float(mesh.volume)
+    vol = mf.volume
     sd = np.std(mesh.vertices, axis=0)
     return (VOLUME_CONSTANT - vol) + float(sd.sum())
 

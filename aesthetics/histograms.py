@@ -17,6 +17,7 @@ import numpy as np
 import trimesh
 
 from ._checks import check_mesh
+from ._meshfacts import dihedral, facts
 from .distribution import dfn, normalized_entropy
 from .registry import register
 
@@ -34,8 +35,9 @@ AREA_EDGES = np.linspace(-1.0, 1.0, 42)
 def dihedral_angles(mesh: trimesh.Trimesh) -> np.ndarray:
     """Signed angle between adjacent face normals across each interior edge, degrees.
 
-    In (-180, 180]: 0 where the surface is flat, positive across a convex edge, negative
-    across a concave one (a cube's edges give +90).
+    In [-180, 180]: 0 where the surface is flat, positive across a convex edge, negative
+    across a concave one (a cube's edges give +90). One value per edge shared by exactly two
+    faces (the same pairs as trimesh's ``face_adjacency``).
 
     Examples
     --------
@@ -45,18 +47,19 @@ def dihedral_angles(mesh: trimesh.Trimesh) -> np.ndarray:
     True
     """
     mesh = check_mesh(mesh)
-    ang = np.degrees(mesh.face_adjacency_angles)
-    return np.where(mesh.face_adjacency_convex, ang, -ang)
+    return dihedral(facts(mesh), np.asarray(mesh.vertices, dtype=np.float64),
+                    np.asarray(mesh.faces, dtype=np.int64))
 
 
 def area_differences(mesh: trimesh.Trimesh) -> np.ndarray:
     """Signed relative area difference (A_f - A_g)/(A_f + A_g) of adjacent faces, in [-1, 1].
 
-    The pair order is trimesh's ``face_adjacency``; the sign is arbitrary but fixed, so the
-    histogram of a mesh is reproducible (and symmetric in expectation).
+    Each pair's order comes from the mesh's edge order; the sign is arbitrary but fixed, so
+    the histogram of a mesh is reproducible (and symmetric in expectation).
     """
     mesh = check_mesh(mesh)
-    a = mesh.area_faces[mesh.face_adjacency]
+    mf = facts(mesh)
+    a = mf.area[mf.adjacency]
     s = a[:, 0] + a[:, 1]
     with np.errstate(invalid="ignore", divide="ignore"):
         d = np.where(s > 0, (a[:, 0] - a[:, 1]) / s, 0.0)

@@ -27,7 +27,7 @@ def view_mirror_symmetry(views) -> np.ndarray:
     (N,) float64
     """
     views = check_views(views)
-    p = polar_stack(np.asarray(views.silhouette, dtype=np.float32)).astype(np.float64)
+    p = polar_stack(np.asarray(views.silhouette)).astype(np.float64)
     nr = p.shape[1]
     edges = np.arange(nr + 1) / nr
     ring = (edges[1:] ** 2 - edges[:-1] ** 2)[None, :, None]

@@ -13,8 +13,8 @@ from functools import lru_cache
 import numpy as np
 import scipy.sparse as sp
 
-__all__ = ["polar_matrix", "polar_stack", "angular_spectrum", "N_RADII", "N_ANGLES",
-           "N_HARMONICS"]
+__all__ = ["polar_matrix", "polar_stack", "angular_spectrum", "N_RADII",
+           "N_ANGLES", "N_HARMONICS"]
 
 N_RADII = 16
 N_ANGLES = 64
@@ -54,15 +54,32 @@ def polar_matrix(size: int, n_radii: int = N_RADII, n_angles: int = N_ANGLES) ->
     return (m @ sp.diags(1.0 / counts)).astype(np.float32).tocsr()
 
 
+@lru_cache(maxsize=8)
+def _gather_plan(size: int, n_radii: int, n_angles: int):
+    """The polar matrix as (pixel index, weight) runs per bin, for gather + reduceat."""
+    m = polar_matrix(size, n_radii, n_angles).tocsc()
+    m.sort_indices()
+    return m.indices.astype(np.intp), m.data.astype(np.float32), m.indptr[:-1].astype(np.intp)
+
+
 def polar_stack(images: np.ndarray, n_radii: int = N_RADII,
                 n_angles: int = N_ANGLES) -> np.ndarray:
-    """(N, H, W) views -> (N, n_radii, n_angles) polar images, one sparse matrix product."""
+    """(N, H, W) views -> (N, n_radii, n_angles) polar images.
+
+    The bins are weighted sums over the pixels they cover (:func:`polar_matrix`): gathered
+    for all views at once and summed with ``np.add.reduceat``, which reads the stack in its
+    own row order (no transposed copy of it).
+    """
+    images = np.asarray(images)
+    if images.ndim != 3 or images.shape[1] != images.shape[2]:
+        raise ValueError(f"views must be an (N, H, W) square stack, got {images.shape}")
     n, h, w = images.shape
-    if h != w:
-        raise ValueError(f"views must be square, got {h}x{w}")
-    flat = images.reshape(n, h * w).astype(np.float32, copy=False)
-    out = (polar_matrix(h, n_radii, n_angles).T @ flat.T).T
-    return np.asarray(out).reshape(n, n_radii, n_angles)
+    idx, wts, starts = _gather_plan(h, n_radii, n_angles)
+    flat = images.reshape(n, h * w)
+    if flat.dtype == bool:
+        flat = flat.view(np.uint8)  # gather bytes, not floats
+    g = np.multiply(flat[:, idx], wts, dtype=np.float32)
+    return np.add.reduceat(g, starts, axis=1).reshape(n, n_radii, n_angles)
 
 
 def angular_spectrum(polar: np.ndarray, n_harmonics: int = N_HARMONICS) -> np.ndarray:

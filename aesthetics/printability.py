@@ -12,6 +12,7 @@ import numpy as np
 import trimesh
 
 from ._checks import check_mesh
+from ._meshfacts import facts
 from .registry import NotApplicable, register
 
 __all__ = ["printability", "wall_thickness", "print_checks", "thinnest_wall"]
@@ -55,13 +56,15 @@ def wall_thickness(mesh: trimesh.Trimesh, *, n_rays: int = N_RAYS, seed: int = 0
     """
     mesh = check_mesh(mesh)
     rng = np.random.default_rng(seed)
-    w = mesh.area_faces / mesh.area_faces.sum()
-    idx = rng.choice(len(mesh.faces), size=min(int(n_rays), len(mesh.faces)), replace=False,
-                     p=w)
-    normals = mesh.face_normals[idx]
+    mf = facts(mesh)
+    w = mf.area / mf.area.sum()
+    idx = rng.choice(len(mesh.faces), size=min(int(n_rays), int(np.count_nonzero(w))),
+                     replace=False, p=w)
+    normals = mf.normals[idx]
     eps = 1e-6 * float(mesh.scale)
-    origins = mesh.triangles_center[idx] - eps * normals
-    return _ray_hits(origins, -normals, mesh.triangles) + eps
+    origins = mf.centers[idx] - eps * normals
+    tris = np.asarray(mesh.vertices, dtype=np.float64)[mesh.faces]
+    return _ray_hits(origins, -normals, tris) + eps
 
 
 def printability(mesh: trimesh.Trimesh, *, size_mm: float = SIZE_MM,
@@ -107,12 +110,14 @@ def printability(mesh: trimesh.Trimesh, *, size_mm: float = SIZE_MM,
     if not min_wall_mm >= 0:
         raise ValueError(f"min_wall_mm={min_wall_mm} must be >= 0")
     reasons = []
-    ext = mesh.extents
+    v = np.asarray(mesh.vertices, dtype=np.float64)
+    ext = v.max(axis=0) - v.min(axis=0)
     scale = size_mm / float(ext.max()) if ext.max() > 0 else np.nan
     dims = ext * scale
-    watertight = bool(mesh.is_watertight)
-    winding = bool(mesh.is_winding_consistent)
-    vol = float(mesh.volume) if watertight else float("nan")
+    mf = facts(mesh)
+    watertight = mf.watertight
+    winding = mf.winding_consistent
+    vol = mf.volume if watertight else float("nan")
     positive = bool(watertight and vol > 0)
     fits = bool(np.all(np.sort(dims) <= np.sort(bv) + 1e-9))
     if not watertight:
@@ -201,7 +206,7 @@ def thinnest_wall(mesh: trimesh.Trimesh, *, size_mm: float = SIZE_MM,
     True
     """
     mesh = check_mesh(mesh)
-    if not mesh.is_watertight:
+    if not facts(mesh).watertight:
         raise NotApplicable("the mesh is not watertight: wall thickness is undefined")
     r = printability(mesh, size_mm=size_mm, n_rays=n_rays)
     return r["thinnest_wall_mm"]

@@ -11,22 +11,37 @@ import numpy as np
 import trimesh
 
 from ._checks import check_mesh, gene
+from ._meshfacts import facts
 from ._superformula import log_radius
 from .registry import NotApplicable, register
 
-__all__ = ["axis_symmetry", "formula_symmetry", "mirror_distance"]
+__all__ = ["axis_symmetry", "formula_symmetry", "mirror_distance", "AXIS_BINS"]
 
 
-def mirror_distance(t: np.ndarray, w: np.ndarray) -> float:
+#: Bins of the cumulative distributions axis_symmetry compares (symmetric about 0).
+AXIS_BINS = 1024
+
+
+def mirror_distance(t: np.ndarray, w: np.ndarray, bins: int | None = None) -> float:
     """1-Wasserstein distance between a weighted 1-D distribution and its mirror (t -> -t).
 
-    Computed exactly as ∫|F(u) - G(u)| du over the merged sorted support, where F is the
-    weighted CDF of ``t`` and G(u) = 1 - F(-u) the CDF of ``-t``.
+    ``∫|F(u) - G(u)| du`` with F the weighted CDF of ``t`` and G(u) = 1 - F(-u) the CDF of
+    ``-t``: exact over the merged sorted support when ``bins`` is None, else on ``bins``
+    equal bins symmetric about 0 (one weighted bincount; a mirror-symmetric sample set
+    still gives exactly 0, and the error is at most one bin width).
     """
+    if bins is not None:
+        top = float(np.abs(t).max())
+        if top == 0:
+            return 0.0
+        idx = np.minimum(((t / top + 1.0) * (bins / 2)).astype(np.int64), bins - 1)
+        f = np.cumsum(np.bincount(idx, weights=w, minlength=bins)) / w.sum()
+        g = 1.0 - np.r_[f[::-1][1:], 0.0]  # P(-T <= u_k) at the same right edges
+        return float(np.abs(f - g).sum() * (2.0 * top / bins))
     order = np.argsort(t)
     ts, ws = t[order], w[order] / w.sum()
     cdf = np.cumsum(ws)
-    u = np.sort(np.concatenate([ts, -ts]))
+    u = np.sort(np.concatenate([ts, -ts[::-1]]), kind="stable")  # two sorted runs: a merge
     f = np.concatenate([[0.0], cdf])[np.searchsorted(ts, u, side="right")]
     # P(-T <= u) = P(T >= -u) = 1 - P(T < -u)
     g = 1.0 - np.concatenate([[0.0], cdf])[np.searchsorted(ts, -u, side="left")]
@@ -42,9 +57,9 @@ def axis_symmetry(mesh: trimesh.Trimesh) -> dict[str, float]:
     area-weighted random samples, without the noise), centred on the area-weighted mean and
     projected on each principal axis of the area-weighted covariance. Along each axis the
     cumulative distribution is compared with its mirror image by the 1-Wasserstein distance
-    W, which is at most 2·E|t|; the axis scores ``1 - W / (2 E|t|)``. ``axis_symmetry`` is
-    the best of the three axes (a shape with one mirror plane, like the heart, is
-    symmetric along that plane's normal only, which is a principal axis), and
+    W (on 1024 bins), which is at most 2·E|t|; the axis scores ``1 - W / (2 E|t|)``.
+    ``axis_symmetry`` is the best of the three axes (a shape with one mirror plane, like
+    the heart, is symmetric along that plane's normal only, which is a principal axis), and
     ``axis_symmetry_mean`` the mean over the three. A symmetric projection is necessary for
     a mirror plane, not sufficient (a centrally symmetric shape scores 1 on every axis).
     Invariant to rotation, translation and scale.
@@ -70,10 +85,11 @@ def axis_symmetry(mesh: trimesh.Trimesh) -> dict[str, float]:
     True
     """
     mesh = check_mesh(mesh)
-    w = mesh.area_faces
+    mf = facts(mesh)
+    w = mf.area
     if not w.sum() > 0:
         raise NotApplicable("the mesh has zero surface area")
-    c = mesh.triangles_center
+    c = mf.centers
     p = c - (w @ c) / w.sum()
     cov = (p * w[:, None]).T @ p / w.sum()
     _, axes = np.linalg.eigh(cov)
@@ -84,7 +100,7 @@ def axis_symmetry(mesh: trimesh.Trimesh) -> dict[str, float]:
         if spread <= 1e-12 * max(1.0, float(np.abs(p).max())):
             scores.append(1.0)  # flat along this axis: trivially symmetric
             continue
-        scores.append(1.0 - mirror_distance(t[:, k], w) / spread)
+        scores.append(1.0 - mirror_distance(t[:, k], w, AXIS_BINS) / spread)
     scores = np.clip(scores, 0.0, 1.0)
     return {"axis_symmetry": float(scores.max()), "axis_symmetry_mean": float(scores.mean())}
 

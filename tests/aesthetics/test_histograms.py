@@ -16,7 +16,7 @@ def test_box_dihedral_histogram_sits_at_plus_90():
 
 def test_supershape_cube_edges_are_convex_near_90():
     a = dihedral_angles(supershape(CUBE))
-    assert np.all(a > -1e-6)  # a convex shape: no concave edge
+    assert np.all(a > -1e-3)  # a convex shape: no concave edge (flat ones are 0 ± rounding)
     sharp = a[a > 5]
     assert sharp.size > 0 and sharp.max() < 91
 

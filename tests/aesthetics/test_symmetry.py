@@ -17,8 +17,8 @@ def test_axis_symmetry_of_mirror_symmetric_supershapes(genes):
 def test_axis_symmetry_of_boxes_and_ellipsoids_is_one():
     for m in (trimesh.creation.box(extents=(1, 2, 3)), trimesh.creation.icosphere(3)):
         s = axis_symmetry(m)
-        assert s["axis_symmetry"] == pytest.approx(1, abs=1e-6)
-        assert s["axis_symmetry_mean"] == pytest.approx(1, abs=1e-6)
+        assert s["axis_symmetry"] == pytest.approx(1, abs=1e-3)  # 1024-bin CDFs
+        assert s["axis_symmetry_mean"] == pytest.approx(1, abs=1e-3)
 
 
 def test_lopsided_clearly_less():

@@ -1,0 +1,93 @@
+"""The mesh facts several measures share, computed once per mesh with one sort of its edges.
+
+A new candidate's mesh arrives with trimesh's caches cold, and trimesh derives adjacency,
+watertightness, winding and volume through separate passes (about 2-3 ms each at 8064
+triangles). Here one cross product and one argsort of the directed edge keys give them
+all; the result is kept in the mesh's own trimesh cache, which trimesh clears when the
+vertices or faces change.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import trimesh
+
+__all__ = ["MeshFacts", "facts", "dihedral"]
+
+_KEY = "aesthetics_mesh_facts"
+
+
+@dataclass(frozen=True)
+class MeshFacts:
+    """Derived arrays of one mesh (see :func:`facts`)."""
+
+    area: np.ndarray  # (F,) face areas
+    normals: np.ndarray  # (F, 3) unit face normals (0 for degenerate faces)
+    centers: np.ndarray  # (F, 3) face centroids
+    adjacency: np.ndarray  # (E, 2) faces sharing each manifold interior edge
+    shared: np.ndarray  # (E, 2) the shared edge's vertex indices
+    watertight: bool  # every edge shared by exactly two faces
+    winding_consistent: bool  # each shared edge traversed once in each direction
+    volume: float  # signed enclosed volume (meaningful when watertight)
+
+
+def facts(mesh: trimesh.Trimesh) -> MeshFacts:
+    """The :class:`MeshFacts` of ``mesh``, from its cache when the data is unchanged."""
+    cache = mesh._cache
+    cache.verify()
+    got = cache.cache.get(_KEY)
+    if got is None:
+        got = _compute(np.asarray(mesh.vertices, dtype=np.float64),
+                       np.asarray(mesh.faces, dtype=np.int64))
+        cache.cache[_KEY] = got
+    return got
+
+
+def _compute(v: np.ndarray, f: np.ndarray) -> MeshFacts:
+    tri = v[f]
+    cross = np.cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0])
+    norm = np.sqrt(np.einsum("ij,ij->i", cross, cross))
+    area = 0.5 * norm
+    with np.errstate(invalid="ignore", divide="ignore"):
+        normals = np.where(norm[:, None] > 0, cross / norm[:, None], 0.0)
+    centers = tri.mean(axis=1)
+    volume = float(np.einsum("ij,ij->", tri[:, 0], cross) / 6.0)
+
+    nf = len(f)
+    a = f.reshape(-1)  # directed edges (f0,f1), (f1,f2), (f2,f0) of every face
+    b = f[:, [1, 2, 0]].reshape(-1)
+    lo, hi = np.minimum(a, b), np.maximum(a, b)
+    nv = max(int(v.shape[0]), 1)
+    key = lo * nv + hi
+    order = np.argsort(key, kind="stable")
+    ks = key[order]
+    # run lengths of equal undirected keys
+    starts = np.flatnonzero(np.r_[True, ks[1:] != ks[:-1]])
+    counts = np.diff(np.r_[starts, ks.size])
+    watertight = bool(np.all(counts == 2))
+    two = starts[counts == 2]
+    e1, e2 = order[two], order[two + 1]
+    adjacency = np.stack([e1 // 3, e2 // 3], axis=1)
+    shared = np.stack([lo[e1], hi[e1]], axis=1)
+    # consistent winding: the two faces traverse their shared edge in opposite directions
+    winding = bool(np.all(a[e1] != a[e2])) or nf == 0
+    return MeshFacts(area, normals, centers, adjacency, shared, watertight, winding, volume)
+
+
+def dihedral(mf: MeshFacts, v: np.ndarray, f: np.ndarray) -> np.ndarray:
+    """Signed dihedral angle in degrees per adjacency pair, positive across convex edges."""
+    n0 = mf.normals[mf.adjacency[:, 0]]
+    n1 = mf.normals[mf.adjacency[:, 1]]
+    ang = np.degrees(np.arccos(np.clip(np.einsum("ij,ij->i", n0, n1), -1.0, 1.0)))
+    # the vertex of the second face off the shared edge lies behind the first face's plane
+    # when the edge is convex
+    fb = f[mf.adjacency[:, 1]]
+    s = mf.shared
+    off = fb[(fb != s[:, :1]) & (fb != s[:, 1:])]
+    if off.shape[0] != len(fb):  # a face with a repeated vertex: fall back per row
+        mask = (fb != s[:, :1]) & (fb != s[:, 1:])
+        off = np.where(mask.any(axis=1), fb[np.arange(len(fb)), mask.argmax(axis=1)], fb[:, 0])
+    side = np.einsum("ij,ij->i", n0, v[off] - v[s[:, 0]])
+    return np.where(side <= 0, ang, -ang)

@@ -1,0 +1,119 @@
+"""Cost of the default measure set per candidate, given 42 precomputed views at 128 px.
+
+Run: ``.venv/bin/python benchmarks/bench_measures.py`` (``--repeat N``). The views are
+rendered once per shape beforehand; each timed call gets a fresh mesh (trimesh's cached
+adjacency cold, as for a new candidate), its views and genome. Next to it, in the same
+process, the baselines the measures replace: view complexity with a Python loop over the
+861 view pairs, and scikit-image SSIM over all pairs (DESIGN.md: ≈ 0.8 s a candidate).
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import platform
+import sys
+import time
+from datetime import date
+
+import numpy as np
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+sys.path.insert(0, ROOT)  # the editable install may predate some packages' __init__
+
+import trimesh  # noqa: E402
+
+import aesthetics  # noqa: E402
+import render  # noqa: E402  (sets PYOPENGL_PLATFORM before OpenGL loads)
+from aesthetics.complexity import view_descriptors  # noqa: E402
+from gielis import Supershape  # noqa: E402
+
+SHAPES = {
+    "star": dict(m1=6, n11=5, n12=10, n13=10, m2=4, n21=10, n22=10, n23=10),
+    "cube": dict(m1=4, n11=10, n12=10, n13=10, m2=4, n21=10, n22=10, n23=10),
+    "heart": dict(m1=3, n11=1.5, n12=12, n13=3, m2=0, n21=3, n22=0, n23=0),
+    "range20-run1": dict(m1=5, n11=7.1, n12=8.3, n13=6.1, m2=11, n21=12.8, n22=4.9, n23=17.5),
+    "range60-run4": dict(m1=7, n11=30.9, n12=27.0, n13=24.5, m2=6, n21=4.6, n22=24.5, n23=7.0),
+}
+
+
+def _fresh(mesh: trimesh.Trimesh) -> trimesh.Trimesh:
+    return trimesh.Trimesh(mesh.vertices.copy(), mesh.faces.copy(), process=False)
+
+
+def _best(fn, repeat: int) -> tuple[float, float]:
+    """Median and minimum wall time of ``fn()`` in milliseconds."""
+    t = []
+    for _ in range(repeat):
+        t0 = time.perf_counter()
+        fn()
+        t.append((time.perf_counter() - t0) * 1e3)
+    return float(np.median(t)), float(np.min(t))
+
+
+def _loop_complexity(views) -> float:
+    d = view_descriptors(views).astype(np.float64)
+    n = len(d)
+    total = 0.0
+    for i in range(n):
+        for j in range(i + 1, n):
+            total += float(np.sqrt(((d[i] - d[j]) ** 2).sum()))
+    return total / (n * (n - 1) / 2)
+
+
+def _ssim_all_pairs(views) -> float:
+    from skimage.metrics import structural_similarity
+
+    s = views.silhouette.astype(np.float64)
+    n = len(s)
+    return float(np.mean([1 - structural_similarity(s[i], s[j], data_range=1.0)
+                          for i in range(n) for j in range(i + 1, n)]))
+
+
+def main(argv=None) -> None:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("--repeat", type=int, default=30)
+    args = ap.parse_args(argv)
+
+    r = render.get_renderer(128, "icosphere-42")
+    cases = []
+    for name, g in SHAPES.items():
+        mesh = Supershape(**g).mesh(64)
+        cases.append((name, mesh, r.render(mesh, channels=("silhouette", "depth")), g))
+
+    print(f"bench_measures: {date.today()}, {platform.node()}, {os.cpu_count()} CPUs, "
+          f"{platform.processor() or platform.machine()}, Python {platform.python_version()}")
+    print(f"42 views at 128 px precomputed; mesh 64x64 grid (8064 triangles); "
+          f"median of {args.repeat}")
+    print(f"default set: {', '.join(aesthetics.DEFAULT)}\n")
+
+    totals = []
+    for name, mesh, vs, g in cases:
+        med, lo = _best(lambda m=mesh, v=vs, gg=g: aesthetics.score(_fresh(m), views=v,
+                                                                     genome=gg), args.repeat)
+        totals.append(med)
+        print(f"  default set, {name:13s} {med:7.2f} ms  (min {lo:.2f})")
+    print(f"  default set, mean           {np.mean(totals):7.2f} ms per candidate\n")
+
+    name, mesh, vs, g = cases[0]
+    print(f"per measure ({name}, fresh mesh each call):")
+    for m in aesthetics.DEFAULT:
+        med, _ = _best(lambda mm=m: aesthetics.score(_fresh(mesh), views=vs, genome=g,
+                                                     measures=[mm]), args.repeat)
+        print(f"  {m:20s} {med:7.2f} ms")
+    for m in ("paper_fitness_power", "thinnest_wall"):
+        med, _ = _best(lambda mm=m: aesthetics.score(_fresh(mesh), views=vs, genome=g,
+                                                     measures=[mm]), max(3, args.repeat // 10))
+        print(f"  {m:20s} {med:7.2f} ms  (opt-in)")
+
+    print("\nbaselines, same process:")
+    med, _ = _best(lambda: aesthetics.view_complexity(vs), args.repeat)
+    print(f"  view_complexity, matrix product      {med:8.2f} ms")
+    med, _ = _best(lambda: _loop_complexity(vs), max(3, args.repeat // 10))
+    print(f"  view_complexity, Python pair loop    {med:8.2f} ms")
+    med, _ = _best(lambda: _ssim_all_pairs(vs), 1)
+    print(f"  1 - SSIM over all 861 pairs (skimage) {med:7.0f} ms")
+
+
+if __name__ == "__main__":
+    main()
