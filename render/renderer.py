@@ -352,10 +352,14 @@ def _light_pose(x: float, y: float, z: float) -> np.ndarray:
 
 
 def _untile(buf: np.ndarray, tile: int, cols: int, rows: int) -> np.ndarray:
-    """Bottom-up buffer of rows x cols tiles -> (rows*cols, tile, tile, ...) top-down images."""
+    """Bottom-up buffer of rows x cols tiles -> (rows*cols, tile, tile, ...) top-down images.
+
+    Flipping the whole buffer turns each tile top-down and reverses the tile rows; undoing the
+    latter is another view, so the only copy is the final reshape.
+    """
     rest = buf.shape[2:]
-    t = buf.reshape(rows, tile, cols, tile, *rest).swapaxes(1, 2)
-    return t.reshape(rows * cols, tile, tile, *rest)[:, ::-1].copy()
+    t = buf[::-1].reshape(rows, tile, cols, tile, *rest)[::-1].swapaxes(1, 2)
+    return t.reshape(rows * cols, tile, tile, *rest)
 
 
 def _vertex_normals(v: np.ndarray, faces: np.ndarray) -> np.ndarray:
