@@ -13,9 +13,10 @@ __all__ = ["ViewSet"]
 class ViewSet:
     """N orthographic (or perspective) views of one mesh, framed identically.
 
-    Every mesh is centred on its bounding-sphere centre and scaled to the unit bounding
-    sphere before rendering, with the same framing for every view, so views compare across
-    shapes and files.
+    Every mesh is centred on its area-weighted surface centroid and scaled so its farthest
+    vertex lies on the unit sphere before rendering, with the same framing for every view, so
+    views compare across shapes and files (and do not change when the mesh is moved, scaled
+    or, for the views' set as a whole, rotated). See :func:`render.framing`.
 
     Attributes
     ----------
@@ -36,6 +37,9 @@ class ViewSet:
         a view's roll about its axis is arbitrary.
     projection : str
         ``"orthographic"`` or ``"perspective"``.
+    meta : dict
+        How the views were made: ``centre`` and ``radius`` of the framing (in the mesh's own
+        units), ``views`` (the viewpoint-set name) and ``margin``.
     """
 
     directions: np.ndarray
