@@ -10,7 +10,7 @@ configure_environment()
 
 from .errors import RenderError  # noqa: E402
 from .framing import framing  # noqa: E402
-from .pictures import contact_sheet, save_png, turntable  # noqa: E402
+from .pictures import contact_sheet, save_png, sheet, turntable  # noqa: E402
 from .renderer import CHANNELS, PICTURE_MARGIN, PROJECTIONS, Renderer, get_renderer  # noqa: E402
 from .viewpoints import VIEWPOINT_SETS, register_viewpoints, viewpoints  # noqa: E402
 from .viewset import ViewSet  # noqa: E402
@@ -28,6 +28,7 @@ __all__ = [
     "get_renderer",
     "register_viewpoints",
     "save_png",
+    "sheet",
     "turntable",
     "viewpoints",
 ]

@@ -9,7 +9,8 @@ import numpy as np
 
 from .viewset import ViewSet
 
-__all__ = ["contact_sheet", "turntable", "save_png", "depth_to_rgb", "silhouette_to_rgb"]
+__all__ = ["contact_sheet", "sheet", "turntable", "save_png", "depth_to_rgb",
+           "silhouette_to_rgb"]
 
 #: The sheet's background matches the colour renders' background, so tiles do not show seams.
 BACKGROUND = np.array([240, 240, 242], dtype=np.uint8)
@@ -89,6 +90,30 @@ def contact_sheet(
     return sheet
 
 
+def sheet(
+    mesh,
+    channel: str = "color",
+    *,
+    size: int = 192,
+    views: str = "icosphere-42",
+    cull: bool = True,
+) -> np.ndarray:
+    """A contact sheet of a mesh in one call (for demos and galleries).
+
+    Uses the process's cached renderer for ``size``/``views`` with the picture margin. Pass
+    ``cull=False`` for files that may be open or badly wound.
+
+    Returns
+    -------
+    (H, W, 3) uint8
+    """
+    from .renderer import PICTURE_MARGIN, get_renderer
+
+    r = get_renderer(size, views, margin=PICTURE_MARGIN)
+    extra = (channel,) if channel in ("color", "normals") else ()
+    return contact_sheet(r.render(mesh, ("silhouette", "depth", *extra), cull=cull), channel)
+
+
 def turntable(
     mesh,
     frames: int = 24,
@@ -117,11 +142,11 @@ def turntable(
     frame_width : int
         Equal to ``size``; a viewer steps through the sprite by this many pixels.
     """
-    from .renderer import get_renderer
+    from .renderer import PICTURE_MARGIN, get_renderer
 
     if frames < 1:
         raise ValueError(f"frames must be >= 1, got {frames}")
-    r = renderer or get_renderer(size, "dodecahedron-20", margin=0.06)
+    r = renderer or get_renderer(size, "dodecahedron-20", margin=PICTURE_MARGIN)
     if r.size != size:
         raise ValueError(f"renderer size {r.size} does not match size {size}")
     az = 2 * np.pi * np.arange(frames) / frames

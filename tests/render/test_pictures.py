@@ -42,3 +42,8 @@ def test_turntable_is_a_horizontal_sprite_of_frames(star, tmp_path):
     path = render.save_png(tmp_path / "spin.png", sprite, {"frame_width": frame})
     img = Image.open(path)
     assert img.size == (6 * 48, 48) and img.text["frame_width"] == "48"
+
+
+def test_sheet_in_one_call(star):
+    img = render.sheet(star, "silhouette", size=24, views="dodecahedron-20")
+    assert img.shape == (4 * 30 + 6, 5 * 30 + 6, 3)
