@@ -1,0 +1,165 @@
+"""The two builders: a gallery of a run folder and a gallery of scored files."""
+
+from __future__ import annotations
+
+import sys
+import time
+from collections.abc import Callable, Iterable
+from pathlib import Path
+
+from gielis.errors import GielisError
+
+from .entries import Entry
+from .plots import pair_plots
+from .render_jobs import progress_line, run_jobs
+from .run_source import load_run
+from .scores_source import load_scores
+from .site import write_site
+
+__all__ = ["build_run_gallery", "build_scores_gallery", "BuildReport"]
+
+
+class BuildReport(dict):
+    """What a build did: ``index`` (path), ``shapes``, ``failed``, ``seconds`` per phase."""
+
+
+def _render(entries: list[Entry], out: Path, *, workers: int, downloads: bool,
+            progress: Callable[[int, int], None] | None) -> list[str]:
+    jobs = [{"slug": e.slug, "source": e.source, "out": str(out), "featured": e.featured,
+             "reuse": e.reuse, "printability": e.printability is None,
+             "downloads": downloads} for e in entries]
+    by_slug = {e.slug: e for e in entries}
+    problems = []
+    for res in run_jobs(jobs, workers=workers, progress=progress):
+        e = by_slug[res["slug"]]
+        if res["error"]:
+            problems.append(f"{e.title}: {res['error']}")
+            e.featured = False
+        if res["printability"] is not None:
+            e.printability = res["printability"]
+        e.frame_width, e.frames = res["frame_width"], res["frames"]
+    return problems
+
+
+def _prepare_out(out_dir) -> Path:
+    out = Path(out_dir)
+    if out.exists() and not out.is_dir():
+        raise GielisError(f"{out} exists and is not a folder; give a folder for the gallery")
+    for sub in ("img", "files", "shapes", "static"):
+        (out / sub).mkdir(parents=True, exist_ok=True)
+    return out
+
+
+def _stderr_progress() -> Callable[[int, int], None]:
+    return progress_line(sys.stderr)
+
+
+def build_run_gallery(run_dir: str | Path, out_dir: str | Path, *, workers: int = 2,
+                      max_shapes: int = 500, per_objective: int = 10, turntables: int = 60,
+                      downloads: bool = True,
+                      progress: Callable[[int, int], None] | None | bool = True
+                      ) -> BuildReport:
+    """Write a static gallery of a ``gielis evolve`` run folder into ``out_dir``.
+
+    Parameters
+    ----------
+    run_dir : path
+        The run folder (``config.json``, ``run.sqlite``, ``summary.json``, ``best/``).
+    out_dir : path
+        The gallery folder; created if missing. Open ``out_dir/index.html`` from disk.
+    workers : int
+        Spawned worker processes for the pictures (1: render in this process).
+    max_shapes, per_objective, turntables : int
+        Which shapes get pages, and which get turntables: see :mod:`gallery.run_source`.
+    downloads : bool
+        Write STL and 3MF files for every shape (the final set's are copied from ``best/``).
+    progress : callable or bool
+        ``progress(done, total)``; True prints a line on stderr, False nothing.
+
+    Returns
+    -------
+    BuildReport
+    """
+    t0 = time.perf_counter()
+    entries, info = load_run(run_dir, max_shapes=max_shapes, per_objective=per_objective,
+                             turntables=turntables)
+    out = _prepare_out(out_dir)
+    t1 = time.perf_counter()
+    problems = _render(entries, out, workers=workers, downloads=downloads,
+                       progress=_stderr_progress() if progress is True else progress or None)
+    t2 = time.perf_counter()
+    cfg = info["config"]
+    objectives = [o for o in info["objectives"]]
+    measure_names = list(dict.fromkeys(objectives + [k for e in entries for k in e.measures]))
+    plots = pair_plots(entries, objectives) if len(objectives) >= 2 else []
+    t3 = time.perf_counter()
+    facts = [("algorithm", cfg.get("algorithm", "?")), ("genome", info["kind"]),
+             ("range", cfg.get("range", "—") if info["kind"] != "donut" else "—"),
+             ("generations", info["generations"] or "—"), ("population", cfg.get("pop", "—")),
+             ("evaluations", info["evaluations"]), ("infeasible", info["infeasible"]),
+             ("final set", info["final"]), ("shown", info["shown"]), ("seed", cfg.get("seed"))]
+    lede = (f"Shapes evolved with {cfg.get('algorithm', '?')} towards "
+            f"{', '.join(objectives) or 'its objectives'}. The final set is marked; the "
+            f"first {info['featured']} shapes have a turntable. Click a column to sort, a "
+            "shape to open its page.")
+    gens = sorted({e.generation for e in entries if e.generation is not None})
+    index = write_site(out, entries, title=f"Run {info['name']}", lede=lede, facts=facts,
+                       columns=measure_names, plots=plots, generations=gens,
+                       table_title="Shapes of the run", featured=info["featured"],
+                       space_label=None if info["kind"] == "donut" else cfg.get("range"))
+    t4 = time.perf_counter()
+    return BuildReport(index=index, shapes=len(entries), failed=problems,
+                       seconds={"read": t1 - t0, "render": t2 - t1, "plots": t3 - t2,
+                                "pages": t4 - t3, "total": t4 - t0})
+
+
+def build_scores_gallery(source: str | Path | Iterable, out_dir: str | Path, *,
+                         workers: int = 2, sort: str | None = None, turntables: int = 60,
+                         downloads: bool = True,
+                         progress: Callable[[int, int], None] | None | bool = True
+                         ) -> BuildReport:
+    """Write a static gallery of scored files: the ranking, each file's page, the failures.
+
+    Parameters
+    ----------
+    source : path or iterable
+        A ``gielis score --json`` file, or the records themselves (``FileResult`` objects
+        or their dicts), as ``gielis score --gallery`` passes them.
+    out_dir : path
+        The gallery folder; created if missing.
+    workers : int
+        Spawned worker processes for the pictures (1: render in this process).
+    sort : str, optional
+        The score that ranks the files (default: the batch's first score).
+    turntables : int
+        How many of the top-ranked files get the strip and the turntable.
+    downloads : bool
+        Write STL and 3MF files (60 mm) for every scored file.
+    progress : callable or bool
+        ``progress(done, total)``; True prints a line on stderr, False nothing.
+    """
+    t0 = time.perf_counter()
+    entries, failed, info = load_scores(source, sort=sort, turntables=turntables)
+    out = _prepare_out(out_dir)
+    t1 = time.perf_counter()
+    problems = _render(entries, out, workers=workers, downloads=downloads,
+                       progress=_stderr_progress() if progress is True else progress or None)
+    t2 = time.perf_counter()
+    names = list(dict.fromkeys(k for e in entries for k in e.measures))
+    sort_name = info["sort"]
+    if sort_name in names:
+        names.remove(sort_name)
+        names.insert(0, sort_name)
+    facts = [("files", info["files"]), ("scored", info["scored"]), ("failed", info["failed"]),
+             ("ranked by", sort_name or "—")]
+    lede = (f"{info['scored']} scored files, ranked by {sort_name or 'their first score'} "
+            "(best first). Click a column to sort, a shape to open its page."
+            + (f" {info['failed']} files could not be scored; they are listed below."
+               if info["failed"] else ""))
+    index = write_site(out, entries, title="Scored files", lede=lede, facts=facts,
+                       columns=names, plots=[], failed=failed, ranked=True,
+                       table_title="Ranking", featured=info["featured"])
+    t3 = time.perf_counter()
+    return BuildReport(index=index, shapes=len(entries), failed=problems,
+                       seconds={"read": t1 - t0, "render": t2 - t1, "pages": t3 - t2,
+                                "total": t3 - t0})

@@ -1,0 +1,66 @@
+"""One shape of a gallery, whatever it came from (a run's evaluation or a scored file)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+__all__ = ["Entry"]
+
+
+@dataclass
+class Entry:
+    """A shape listed in a gallery.
+
+    Attributes
+    ----------
+    slug : str
+        Safe, unique name of its page and assets (see :func:`gallery.names.slug`).
+    title : str
+        What people read: a file's name or ``generation 3 · #5``. Shown as text, escaped.
+    source : tuple
+        How to make its mesh in a worker: ``("genome", space_name, genome, resolution)`` or
+        ``("file", path)``.
+    measures : dict of str to float
+        Every score (NaN where a measure did not apply).
+    reasons : dict of str to str
+        Why a score is NaN.
+    genome : dict or None
+        The parameters, for shapes evolved from a genome.
+    genome_kind : str or None
+        ``"supershape"`` or ``"donut"``.
+    generation : int or None
+        The generation that made it (runs).
+    final : bool
+        In the run's final (Pareto) set.
+    featured : bool
+        Gets the multi-view strip and the turntable (see the builders' ``turntables``).
+    rank : int or None
+        Place in the ranking (scored files).
+    printability : dict or None
+        The :func:`aesthetics.printability` report, filled in by the render worker when
+        not known already.
+    reuse : dict
+        Pictures and downloads already made (``thumb``, ``turntable``, ``stl``, ``3mf``:
+        source paths) to copy instead of rendering again.
+    frame_width, frames : int
+        The turntable sprite's frame width and frame count, once made.
+    notes : list of str
+        Repairs made when scoring a file, shown on its page.
+    """
+
+    slug: str
+    title: str
+    source: tuple
+    measures: dict = field(default_factory=dict)
+    reasons: dict = field(default_factory=dict)
+    genome: dict | None = None
+    genome_kind: str | None = None
+    generation: int | None = None
+    final: bool = False
+    featured: bool = False
+    rank: int | None = None
+    printability: dict | None = None
+    reuse: dict = field(default_factory=dict)
+    frame_width: int = 0
+    frames: int = 0
+    notes: list = field(default_factory=list)

@@ -1,0 +1,66 @@
+"""What each score means, in a line people can read, and which way is better."""
+
+from __future__ import annotations
+
+import re
+
+__all__ = ["describe", "direction_word", "ARROWS"]
+
+#: How a direction reads in a table header and beside a value.
+ARROWS = {"maximize": "↑", "minimize": "↓", "target": "◎"}
+
+#: Plain words for the outputs whose measure docstring speaks for a group.
+_OUTPUT_NOTES = {
+    "view_complexity_mds": "The same idea, measured as the spread of the views once "
+                           "laid out by their differences.",
+    "normal_hist_dfn": "How far the folds' angle histogram is from a bell curve.",
+    "normal_hist_entropy": "How evenly the folds' angles spread over all bins.",
+    "area_hist_dfn": "How far the neighbouring-face size histogram is from a bell curve.",
+    "area_hist_entropy": "How evenly neighbouring-face size differences spread.",
+    "printable_basic": "1 when the surface is closed, consistently wound and encloses "
+                       "positive volume.",
+    "watertight": "1 when the surface has no holes or open edges.",
+    "winding_consistent": "1 when every face's normal points the same way (outward).",
+    "volume_positive": "1 when the enclosed volume is positive (not inside out).",
+    "axis_symmetry_mean": "The mean over the three principal axes, not the best one.",
+    "formula_symmetry_r1": "The same, for the first (longitude) superformula only.",
+    "formula_symmetry_r2": "The same, for the second (latitude) superformula only.",
+    "paper_fitness_factor": "The |n22 − n23| term read as a factor.",
+}
+
+
+def _first_paragraph(doc: str) -> str:
+    para = doc.strip().split("\n\n", 1)[0]
+    text = " ".join(line.strip() for line in para.splitlines())
+    text = re.sub(r"\s*\(:\w+:`[^`]*`\)", "", text)
+    text = re.sub(r":\w+:`([^`]*)`", r"\1", text)
+    return re.sub(r"``([^`]*)``", r"\1", text)
+
+
+def describe(measures: dict | None = None) -> dict[str, dict]:
+    """For every registered score name: ``measure``, ``explanation`` and ``direction``.
+
+    The explanation is the measure docstring's first paragraph (its plain summary),
+    with a note for outputs that are variants of the measure's main number.
+    """
+    import aesthetics
+
+    out = {}
+    for m in (measures or aesthetics.measures()).values():
+        text = _first_paragraph(m.doc)
+        for o in m.outputs:
+            note = _OUTPUT_NOTES.get(o)
+            d = m.direction_of(o)
+            out[o] = {"measure": m.name, "explanation": note or text, "direction": d,
+                      "target": m.target if d == "target" else None,
+                      "range": tuple(m.range)}
+    return out
+
+
+def direction_word(direction: str, target: float | None = None) -> str:
+    """``higher is better``, ``lower is better`` or ``closest to 1 is best``."""
+    if direction == "maximize":
+        return "higher is better"
+    if direction == "minimize":
+        return "lower is better"
+    return f"closest to {target:g} is best" if target is not None else "closest to target"

@@ -1,0 +1,77 @@
+"""``gielis gallery``: a static HTML gallery of a run folder or of scored files."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+from .errors import ParameterError
+
+__all__ = ["add_parser", "run"]
+
+_EXAMPLES = """examples:
+  gielis gallery runs/nsga2-demo -o site/
+  gielis gallery scores.json -o site/ --sort view_complexity
+  gielis gallery runs/big -o site/ --max-shapes 200 --turntables 30 --workers 2
+
+SOURCE is a run folder (written by 'gielis evolve') or a JSON file written by
+'gielis score ... --json FILE'. The gallery opens from disk (file://) with no server:
+open DIR/index.html. For a run, pages are made for the final set, the best
+--per-objective shapes of each objective, then the newest shapes, up to --max-shapes;
+the first --turntables of those also get a multi-view strip and a draggable turntable.
+Pictures already in the run's best/ folder are reused.
+"""
+
+
+def add_parser(sub) -> None:
+    p = sub.add_parser(
+        "gallery", help="write a static HTML gallery of a run or of scored files",
+        description="Write a static HTML gallery (index, a page per shape, pictures, STL "
+        "and 3MF) of a run folder or a 'gielis score --json' file.",
+        epilog=_EXAMPLES, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("source", metavar="SOURCE", help="a run folder or a scores JSON file")
+    p.add_argument("-o", "--output", metavar="DIR", required=True,
+                   help="the gallery folder to write (created if missing)")
+    p.add_argument("-j", "--workers", type=int, default=2, metavar="N",
+                   help="worker processes rendering pictures (default 2; 1: in-process)")
+    p.add_argument("--max-shapes", type=int, default=500, metavar="N",
+                   help="runs: most shapes to give pages (default 500)")
+    p.add_argument("--per-objective", type=int, default=10, metavar="N",
+                   help="runs: best shapes per objective always included (default 10)")
+    p.add_argument("--turntables", type=int, default=60, metavar="N",
+                   help="shapes that get a strip and a turntable, best first (default 60)")
+    p.add_argument("--sort", metavar="SCORE",
+                   help="scored files: the score that ranks them (default: the first)")
+    p.add_argument("--no-downloads", action="store_true",
+                   help="skip writing STL and 3MF files for shapes that lack them")
+    p.add_argument("-q", "--quiet", action="store_true", help="no progress line")
+    p.set_defaults(func=run)
+
+
+def run(args) -> int:
+    """Build the gallery; print the path of its index. Returns the exit status."""
+    from gallery import build_run_gallery, build_scores_gallery
+
+    for name in ("workers", "max_shapes", "turntables"):
+        if getattr(args, name) < (1 if name == "workers" else 0):
+            raise ParameterError(f"--{name.replace('_', '-')} {getattr(args, name)} "
+                                 "is too small")
+    if args.per_objective < 0:
+        raise ParameterError(f"--per-objective {args.per_objective} must be >= 0")
+    src = Path(args.source)
+    common = {"workers": args.workers, "turntables": args.turntables,
+              "downloads": not args.no_downloads, "progress": not args.quiet}
+    if src.is_dir():
+        if args.sort:
+            raise ParameterError("--sort is for scored files; a run's table sorts in the page")
+        report = build_run_gallery(src, args.output, max_shapes=args.max_shapes,
+                                   per_objective=args.per_objective, **common)
+    elif src.is_file():
+        report = build_scores_gallery(src, args.output, sort=args.sort, **common)
+    else:
+        raise ParameterError(f"{src}: no such run folder or scores file")
+    for line in report["failed"]:
+        print(f"gielis gallery: could not render {line}", file=sys.stderr)
+    print(report["index"])
+    return 0
