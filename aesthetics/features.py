@@ -7,6 +7,8 @@ import numpy as np
 
 __all__ = ["tilt_map"]
 
+_CHUNK = 6
+
 def tilt_map(views) -> np.ndarray:
     """Surface tilt seen in each pixel: sin of the angle between its normal and the view axis.
 
@@ -24,17 +26,25 @@ def tilt_map(views) -> np.ndarray:
         raise ValueError("views.depth is None: render the views with the 'depth' channel")
     depth = np.asarray(views.depth, dtype=np.float32)
     n, h, w = depth.shape
-    # ViewSet depth is 0 on the background; one zero row separates the views
-    tall = np.zeros((n, h + 1, w), dtype=np.float32)
-    tall[:, :h] = depth
-    tall = tall.reshape(n * (h + 1), w)
-    gx = cv2.Sobel(tall, cv2.CV_32F, 1, 0, ksize=3, borderType=cv2.BORDER_REPLICATE)
-    gy = cv2.Sobel(tall, cv2.CV_32F, 0, 1, ksize=3, borderType=cv2.BORDER_REPLICATE)
+    out = np.empty((n, h, w), dtype=np.float32)
+    k2 = np.float32((w / 16.0) ** 2)
     # the Sobel kernel weighs 8 x the per-pixel difference and a pixel spans 2/size units
-    np.multiply(gx, gx, out=gx)
-    gx += gy * gy
-    gx *= np.float32((w / 16.0) ** 2)  # slope²
-    np.divide(gx, gx + 1.0, out=gx)
-    np.sqrt(gx, out=gx)
-    gx *= tall > 0
-    return gx.reshape(n, h + 1, w)[:, :h]
+    for s in range(0, n, _CHUNK):  # a few views at a time: the temporaries stay in cache
+        part = depth[s:s + _CHUNK]
+        c = len(part)
+        # ViewSet depth is 0 on the background; one zero row separates the views
+        tall = np.zeros((c, h + 1, w), dtype=np.float32)
+        tall[:, :h] = part
+        tall = tall.reshape(c * (h + 1), w)
+        gx = cv2.Sobel(tall, cv2.CV_32F, 1, 0, ksize=3, borderType=cv2.BORDER_REPLICATE)
+        gy = cv2.Sobel(tall, cv2.CV_32F, 0, 1, ksize=3, borderType=cv2.BORDER_REPLICATE)
+        np.multiply(gx, gx, out=gx)
+        np.multiply(gy, gy, out=gy)
+        gx += gy
+        gx *= k2  # slope²
+        np.add(gx, 1.0, out=gy)
+        np.divide(gx, gy, out=gx)
+        np.sqrt(gx, out=gx)
+        gx *= tall > 0
+        out[s:s + c] = gx.reshape(c, h + 1, w)[:, :h]
+    return out

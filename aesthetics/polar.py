@@ -20,6 +20,7 @@ N_RADII = 16
 N_ANGLES = 64
 N_HARMONICS = 12
 _SUPERSAMPLE = 4
+_CHUNK = 6
 
 
 @lru_cache(maxsize=8)
@@ -78,8 +79,11 @@ def polar_stack(images: np.ndarray, n_radii: int = N_RADII,
     flat = images.reshape(n, h * w)
     if flat.dtype == bool:
         flat = flat.view(np.uint8)  # gather bytes, not floats
-    g = np.multiply(flat[:, idx], wts, dtype=np.float32)
-    return np.add.reduceat(g, starts, axis=1).reshape(n, n_radii, n_angles)
+    out = np.empty((n, n_radii * n_angles), dtype=np.float32)
+    for s in range(0, n, _CHUNK):  # a few views at a time: the gathered rows stay in cache
+        g = np.multiply(np.take(flat[s:s + _CHUNK], idx, axis=1), wts, dtype=np.float32)
+        out[s:s + _CHUNK] = np.add.reduceat(g, starts, axis=1)
+    return out.reshape(n, n_radii, n_angles)
 
 
 def angular_spectrum(polar: np.ndarray, n_harmonics: int = N_HARMONICS) -> np.ndarray:

@@ -43,12 +43,22 @@ def _fresh(mesh: trimesh.Trimesh) -> trimesh.Trimesh:
 
 def _best(fn, repeat: int) -> tuple[float, float]:
     """Median and minimum wall time of ``fn()`` in milliseconds."""
-    t = []
+    return _timed(fn, repeat)[:2]
+
+
+def _timed(fn, repeat: int) -> tuple[float, float, float]:
+    """Median and minimum wall time and median CPU time of ``fn()``, milliseconds.
+
+    On a shared machine the wall time includes waiting for a core; the process CPU time
+    mostly does not (BLAS/OpenCV threads would add to it; with 2 cores they hardly run).
+    """
+    t, c = [], []
     for _ in range(repeat):
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), time.process_time()
         fn()
         t.append((time.perf_counter() - t0) * 1e3)
-    return float(np.median(t)), float(np.min(t))
+        c.append((time.process_time() - c0) * 1e3)
+    return float(np.median(t)), float(np.min(t)), float(np.median(c))
 
 
 def _loop_complexity(views) -> float:
@@ -87,13 +97,17 @@ def main(argv=None) -> None:
           f"median of {args.repeat}")
     print(f"default set: {', '.join(aesthetics.DEFAULT)}\n")
 
-    totals = []
+    totals, mins, cpus = [], [], []
     for name, mesh, vs, g in cases:
-        med, lo = _best(lambda m=mesh, v=vs, gg=g: aesthetics.score(_fresh(m), views=v,
-                                                                     genome=gg), args.repeat)
+        med, lo, cpu = _timed(lambda m=mesh, v=vs, gg=g: aesthetics.score(
+            _fresh(m), views=v, genome=gg), args.repeat)
         totals.append(med)
-        print(f"  default set, {name:13s} {med:7.2f} ms  (min {lo:.2f})")
-    print(f"  default set, mean           {np.mean(totals):7.2f} ms per candidate\n")
+        mins.append(lo)
+        cpus.append(cpu)
+        print(f"  default set, {name:13s} {med:7.2f} ms wall median  (min {lo:.2f}, "
+              f"CPU {cpu:.2f})")
+    print(f"  default set, mean           {np.mean(totals):7.2f} ms wall median  "
+          f"(min {np.mean(mins):.2f}, CPU {np.mean(cpus):.2f}) per candidate\n")
 
     name, mesh, vs, g = cases[0]
     print(f"per measure ({name}, fresh mesh each call):")
