@@ -61,16 +61,23 @@ def view_complexity(views) -> dict[str, float]:
     map, invariant to the camera's roll) and ``view_complexity`` is the mean L2 distance
     over all pairs of views; ``view_complexity_mds`` the RMS spread of the views in a 3-D
     classical MDS embedding of the same distances. The views are framed to the unit
-    bounding sphere, so both are invariant to translation and uniform scale, and to
-    rotation up to the sampling of view directions (42 views: about 1-5 % std over random
-    rotations, the most for cube-like shapes; 162 views: about 1 %).
+    bounding sphere, so both are invariant to translation and uniform scale (0.00 % change
+    from 1e-3 to 1e4 x), and to rotation up to the sampling of view directions. Measured
+    over 10 random rotations at 128 px: with icosphere-42 the std is 0.5 % (ellipsoid),
+    1.4 % (heart), 2.6 % (star) and 5.1 % (cube, box), and a shape aligned with the view
+    set's own symmetry axes can sit up to 8-15 % off its rotated mean (icosphere-42 is
+    antipodal, so a centrally symmetric shape shows only 21 distinct silhouettes;
+    fibonacci-42 roughly halves the spread); with icosphere-162 every shape stays within
+    3 % of its unrotated value.
 
     Why this descriptor: pixel overlap (1 - IoU) depends on the camera's roll (8 % spread
     under rotation) and log-Hu moments are noisy for near-circular views (a sphere scores
     22); the angular spectra are roll-invariant by construction and a sphere's views give
     identical spectra. The tilt map, rather than the bare silhouette, tells a cube's
     face-on view (flat) from its corner-on one (three slanted faces), which silhouettes
-    alone hardly do once the roll is factored out; it ranks an ellipsoid 1:1:2 below a cube.
+    alone hardly do once the roll is factored out; it ranks an ellipsoid 1:1:2 below a cube
+    (icosphere-42: sphere 0.002, ellipsoid 0.31, cube preset 0.35, box 0.38, star 0.40;
+    means over rotations 0.32, 0.38, 0.39, 0.38).
 
     Returns
     -------

@@ -120,7 +120,8 @@ def radius_differential(genome: Mapping[str, float], *, resolution: int = GRID) 
 
     The vertex radii of the spherical product on gielis's ``resolution`` x ``resolution``
     grid (U longitudes, V + 1 latitudes, poles included): |p| = r2(φ)·√(r1(θ)² cos² φ +
-    sin² φ), computed in log space. 1 for a sphere; larger for shapes with "many different
+    sin² φ), computed in log space; not applicable to a donut genome (genes ``t``, ``c``).
+    1 for a sphere; larger for shapes with "many different
     radii", which the paper's users rated up alongside symmetry (read as maximize).
 
     Returns
@@ -140,6 +141,9 @@ def radius_differential(genome: Mapping[str, float], *, resolution: int = GRID) 
     """
     if int(resolution) < 3:
         raise ValueError(f"resolution={resolution} is out of range: must be >= 3")
+    if genome is not None and any(k in genome for k in ("t", "c")):
+        raise NotApplicable("a donut genome (t, c): radius_differential reads the spherical "
+                            "product's radii")
     u = v = int(resolution)
     theta = -np.pi + 2.0 * np.pi * np.arange(u) / u
     phi = -np.pi / 2 + np.pi * np.arange(v + 1) / v

@@ -60,3 +60,8 @@ def test_faces_is_u_plus_v():
     assert faces({"U": 40, "V": 25, "m1": 3}) == 65
     s = aesthetics.score(None, genome=STAR, measures=["faces"], explain=True)
     assert math.isnan(s["faces"]) and "U" in s.reasons["faces"]
+
+
+def test_radius_differential_not_for_donuts():
+    with pytest.raises(NotApplicable, match="donut"):
+        radius_differential(dict(SPHERE, t=2.0, c=0.0, U=64, V=32, R=1.0))
