@@ -1,0 +1,132 @@
+"""What the galleries write: self-contained folders, escaped names, the run's selection."""
+
+from __future__ import annotations
+
+import json
+import re
+from html.parser import HTMLParser
+from pathlib import Path
+from urllib.parse import unquote, urlsplit
+
+import pytest
+
+_URL_ATTRS = {"src", "href", "xlink:href", "action", "poster", "data"}
+_CSS_URL = re.compile(r"url\(\s*['\"]?([^'\")]+)['\"]?\s*\)")
+
+
+class _Refs(HTMLParser):
+    def __init__(self):
+        super().__init__()
+        self.refs: list[str] = []
+        self.scripts_inline: list[str] = []
+
+    def handle_starttag(self, tag, attrs):
+        for k, v in attrs:
+            if v is None:
+                continue
+            if k in _URL_ATTRS:
+                self.refs.append(v)
+            if k == "style":
+                self.refs += _CSS_URL.findall(v)
+
+
+def _references(path: Path) -> list[str]:
+    text = path.read_text(encoding="utf-8")
+    if path.suffix == ".css":
+        return _CSS_URL.findall(text)
+    parser = _Refs()
+    parser.feed(text)
+    return parser.refs + _CSS_URL.findall(re.sub(r"<[^>]*style=\"[^\"]*\"", "", text))
+
+
+def _bad_references(root: Path) -> list[str]:
+    bad = []
+    root = root.resolve()
+    files = [p for p in root.rglob("*") if p.suffix in (".html", ".svg", ".css")]
+    assert files
+    for f in files:
+        for ref in _references(f):
+            parts = urlsplit(ref)
+            if parts.scheme or parts.netloc or ref.startswith("/"):
+                bad.append(f"{f.name}: {ref} (not a relative link)")
+                continue
+            if not parts.path:  # "#id" fragments inside the page
+                continue
+            target = (f.parent / unquote(parts.path)).resolve()
+            if not target.is_relative_to(root):
+                bad.append(f"{f.name}: {ref} (outside the gallery)")
+            elif not target.exists():
+                bad.append(f"{f.name}: {ref} (missing)")
+    return bad
+
+
+@pytest.mark.parametrize("which", ["run_gallery", "scores_gallery"])
+def test_every_reference_resolves_inside_the_gallery(which, request):
+    root = request.getfixturevalue(which)
+    assert _bad_references(root) == []
+    assert not any("http" in p.read_text() for p in root.rglob("*.css"))
+    assert not any(re.search(r"<script[^>]+src=\"https?:", p.read_text())
+                   for p in root.rglob("*.html"))
+
+
+def test_hostile_file_name_is_text_and_asset_names_are_safe(scores_gallery, xss_name):
+    index = (scores_gallery / "index.html").read_text()
+    assert xss_name not in index                      # never raw HTML
+    assert "&lt;img src=x onerror=alert(1)&gt;.stl" in index
+    for p in scores_gallery.rglob("*"):
+        assert re.fullmatch(r"[a-z0-9.-]+", p.name), p.name
+
+
+def test_failed_files_are_listed_with_why(scores_gallery):
+    index = (scores_gallery / "index.html").read_text()
+    assert "empty.stl" in index and "garbage.stl" in index
+    assert "is empty (0 bytes)" in index
+
+
+def test_run_gallery_has_a_page_per_shape_with_downloads(run_gallery, run_dir):
+    summary = json.loads((run_dir / "summary.json").read_text())
+    pages = sorted((run_gallery / "shapes").glob("*.html"))
+    assert len(pages) >= len(summary["front"])
+    index = (run_gallery / "index.html").read_text()
+    assert index.count('class="final"') == len(summary["front"])
+    for page in pages:
+        html = page.read_text()
+        slug = page.stem
+        assert (run_gallery / "files" / f"{slug}.stl").is_file()
+        assert (run_gallery / "files" / f"{slug}.3mf").is_file()
+        assert "gielis shape --params &#34;m1=" in html
+        assert "higher is better" in html
+
+
+def test_final_set_renders_are_reused_from_the_run(run_gallery, run_dir):
+    reused = {p.read_bytes() for p in (run_dir / "best").glob("*-turntable.png")}
+    copied = {p.read_bytes() for p in (run_gallery / "img").glob("*-turntable.png")}
+    assert reused <= copied
+
+
+def test_run_selection_orders_final_set_first(run_dir):
+    from gallery.run_source import load_run
+
+    entries, info = load_run(run_dir, max_shapes=5, per_objective=1, turntables=2)
+    assert len(entries) == 5
+    assert [e.final for e in entries[: info["final"]]] == [True] * info["final"]
+    assert [e.featured for e in entries] == [True, True, False, False, False]
+    assert len({e.slug for e in entries}) == 5
+
+
+def test_scores_ranking_follows_direction(scores_json):
+    from gallery.scores_source import load_scores
+
+    entries, failed, _ = load_scores(scores_json, sort="view_complexity")
+    values = [e.measures["view_complexity"] for e in entries]
+    assert values == sorted(values, reverse=True)            # maximized: best first
+    assert [e.rank for e in entries] == [1, 2, 3]
+    assert len(failed) == 2
+
+
+def test_not_a_run_folder_is_a_parameter_error(tmp_path):
+    from gallery import build_run_gallery
+    from gielis.errors import ParameterError
+
+    with pytest.raises(ParameterError, match="not a run folder"):
+        build_run_gallery(tmp_path, tmp_path / "out", progress=False)
