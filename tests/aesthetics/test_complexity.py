@@ -50,9 +50,9 @@ def test_invariant_to_uniform_scale(shapes, renderer, scale):
 def test_rotations_at_42_views(shapes, renderer, name):
     # 42 views sample direction space coarsely: shapes with sharp view changes (cube, star)
     # spread 3-4 % (std) at 42 views; the descriptor itself is held to 5 % at 162 views below
-    base = vc(renderer.render(shapes[name]))
-    for seed in range(4):
-        assert vc(renderer.render(rotated(shapes[name], seed))) == pytest.approx(base, rel=0.05)
+    vals = np.array([vc(renderer.render(rotated(shapes[name], seed))) for seed in range(5)])
+    assert np.all(np.abs(vals / vals.mean() - 1) < 0.05), vals
+    assert vc(renderer.render(shapes[name])) == pytest.approx(vals.mean(), rel=0.05)
 
 
 @pytest.mark.slow
