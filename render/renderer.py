@@ -232,6 +232,8 @@ class Renderer:
         ValueError
             For an empty mesh, non-finite vertices or an unknown channel.
         """
+        if self.closed:
+            raise RenderError("this Renderer is closed; make a new one (or use get_renderer)")
         channels = tuple(channels)
         unknown = [c for c in channels if c not in CHANNELS]
         if unknown:
@@ -280,6 +282,11 @@ class Renderer:
         """Number of compiled shader programs pyrender holds (flat when the cache fix works)."""
         return len(self._ctx.renderer._program_cache._program_cache)
 
+    @property
+    def closed(self) -> bool:
+        """True once :meth:`close` has freed the context."""
+        return self._ctx is None
+
     def close(self) -> None:
         """Free the OpenGL context; the renderer cannot be used afterwards."""
         if self._ctx is not None:
@@ -318,6 +325,8 @@ def get_renderer(
         )
     _CACHE_PID = os.getpid()
     key = (int(size), views, projection, float(margin))
+    if key in _CACHE and _CACHE[key].closed:
+        del _CACHE[key]
     if key not in _CACHE:
         if not _CACHE:
             atexit.register(_close_all)

@@ -268,3 +268,12 @@ def test_memory_stays_flat_over_many_candidates(star, sphere):
             r.render(star if i % 2 else sphere)
         growth = (proc.memory_info().rss - base) / 2**20
     assert growth < 5, f"RSS grew {growth:.1f} MB over 500 candidates"
+
+
+def test_closed_renderers_say_so_and_the_cache_replaces_them(star):
+    r = render.get_renderer(24, "dodecahedron-20")
+    r.close()
+    with pytest.raises(RenderError, match="closed"):
+        r.render(star)
+    fresh = render.get_renderer(24, "dodecahedron-20")
+    assert fresh is not r and fresh.render(star).silhouette.any()
