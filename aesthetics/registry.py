@@ -131,11 +131,15 @@ def measures() -> dict[str, Measure]:
 
 
 def get(name: str) -> Measure:
-    """The measure called ``name``; raises ValueError naming the known ones otherwise."""
+    """The measure called ``name``, or the one with an output of that name
+    (``get("normal_hist_dfn")`` is ``normal_hist``); ValueError naming the known ones."""
     reg = measures()
-    if name not in reg:
-        raise ValueError(f"unknown measure {name!r}; known: {', '.join(reg)}")
-    return reg[name]
+    if name in reg:
+        return reg[name]
+    for m in reg.values():
+        if name in m.outputs:
+            return m
+    raise ValueError(f"unknown measure {name!r}; known: {', '.join(reg)}")
 
 
 def default_names() -> tuple[str, ...]:

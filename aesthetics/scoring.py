@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import inspect
 import math
 from collections.abc import Iterable, Mapping
 
@@ -64,7 +63,8 @@ def score(mesh, views=None, genome: Mapping[str, float] | None = None,
     genome : mapping, optional
         The genes, for the formula-based measures (NaN without).
     measures : iterable of str or str, optional
-        Registry names (see :func:`aesthetics.measures`); default :data:`aesthetics.DEFAULT`.
+        Registry names (see :func:`aesthetics.measures`) or output names (which run their
+        measure, with all its outputs); default :data:`aesthetics.DEFAULT`.
     explain : bool
         Fill ``Scores.reasons`` with the reason for each NaN.
     options : mapping, optional
@@ -117,7 +117,3 @@ def score(mesh, views=None, genome: Mapping[str, float] | None = None,
                 out.reasons[o] = f"{m.name}: undefined for this input"
     return out
 
-
-def _signature_ok(m: Measure) -> bool:  # used by the tests: a measure takes its needs
-    params = inspect.signature(m.func).parameters
-    return all(n in params for n in m.needs)

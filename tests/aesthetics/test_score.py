@@ -62,3 +62,9 @@ def test_options_reach_the_measure():
 def test_bad_mesh_type_raises():
     with pytest.raises(ValueError, match="trimesh"):
         aesthetics.score("mesh.stl", measures=["axis_symmetry"])
+
+
+def test_output_names_select_their_measure():
+    s = aesthetics.score(trimesh.creation.box(), measures=["normal_hist_dfn", "normal_hist"])
+    assert list(s) == ["normal_hist_dfn", "normal_hist_entropy"]
+    assert aesthetics.get("normal_hist_entropy").direction_of("normal_hist_entropy") == "maximize"
