@@ -17,11 +17,21 @@ from collections import deque
 from collections.abc import Callable, Iterable, Iterator
 from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
 from concurrent.futures.process import BrokenProcessPool
+from contextlib import contextmanager
 from typing import Any
 
-__all__ = ["ordered_map", "CRASH_REASON"]
+__all__ = ["ordered_map", "CRASH_REASON", "WorkersFailing"]
 
 CRASH_REASON = "the worker process crashed while scoring this file"
+
+#: Pools broken in a row with no result in between before giving up: workers that die
+#: whatever they run (a main module without ``if __name__ == "__main__"``, a broken
+#: install) would otherwise be respawned for every file.
+_MAX_BROKEN_IN_A_ROW = 6
+
+
+class WorkersFailing(RuntimeError):
+    """The worker processes die before finishing any task: not one file's fault."""
 
 
 def _init_worker() -> None:
@@ -33,6 +43,32 @@ def _init_worker() -> None:
     # Ctrl-C is the parent's to handle (it saves what was scored); workers just stop when
     # the pool shuts down, instead of each printing a traceback.
     signal.signal(signal.SIGINT, signal.SIG_IGN)
+
+
+#: Environment the workers start with. One thread per library: the workers already take a
+#: core each, and BLAS or llvmpipe thread pools in every worker fight each other for them.
+_WORKER_ENV = {"PYOPENGL_PLATFORM": "osmesa", "LP_NUM_THREADS": "0", "OMP_NUM_THREADS": "1",
+               "OPENBLAS_NUM_THREADS": "1", "MKL_NUM_THREADS": "1"}
+
+
+@contextmanager
+def _worker_environment():
+    """Set :data:`_WORKER_ENV` (values the user set win) while workers are spawned.
+
+    Spawned children read the parent's environment at start, before they import numpy or
+    OpenGL, which is the only time these settings take effect; restored afterwards.
+    """
+    saved = {k: os.environ.get(k) for k in _WORKER_ENV}
+    for k, v in _WORKER_ENV.items():
+        os.environ.setdefault(k, v)
+    try:
+        yield
+    finally:
+        for k, v in saved.items():
+            if v is None:
+                os.environ.pop(k, None)
+            else:
+                os.environ[k] = v
 
 
 def _new_pool(workers: int) -> ProcessPoolExecutor:
@@ -51,9 +87,11 @@ def ordered_map(func: Callable[[Any], Any], items: Iterable[Any], *, workers: in
     died while running it alone. At most ``window`` (default ``4 * workers``) items are in
     flight or waiting to be yielded.
     """
-    items = list(items)
-    window = window or 4 * workers
-    os.environ.setdefault("PYOPENGL_PLATFORM", "osmesa")  # spawned children inherit it
+    with _worker_environment():
+        yield from _ordered_map(func, list(items), workers, on_crash, window or 4 * workers)
+
+
+def _ordered_map(func, items: list, workers: int, on_crash, window: int) -> Iterator[Any]:
     queue = deque(range(len(items)))
     solo: deque[int] = deque()  # in flight when a worker died: re-run alone to find which
     results: dict[int, Any] = {}
@@ -61,6 +99,7 @@ def ordered_map(func: Callable[[Any], Any], items: Iterable[Any], *, workers: in
     pool = _new_pool(workers)
     inflight: dict[Future, int] = {}
     finished = False
+    broken_in_a_row = 0
     try:
         while nxt < len(items):
             if solo:
@@ -79,9 +118,16 @@ def ordered_map(func: Callable[[Any], Any], items: Iterable[Any], *, workers: in
                     i = inflight.pop(f)
                     try:
                         results[i] = f.result()
+                        broken_in_a_row = 0
                     except BrokenProcessPool:
                         crashed.append(i)
                 if crashed:
+                    broken_in_a_row += 1
+                    if broken_in_a_row >= _MAX_BROKEN_IN_A_ROW:
+                        raise WorkersFailing(
+                            f"worker processes died {broken_in_a_row} times in a row without "
+                            "finishing a file; run with one worker to see the error (a script "
+                            "using workers needs an `if __name__ == \"__main__\":` guard)")
                     crashed += list(inflight.values())
                     inflight.clear()
                     if alone:

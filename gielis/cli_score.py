@@ -16,6 +16,7 @@ _EXAMPLES = """examples:
   gielis score prints/ --recursive --sort view_complexity --json scores.json --csv scores.csv
   gielis score a.stl b.obj c.ply --measures view_complexity,axis_symmetry
   gielis score big-folder/ --workers 2 --json scores.json --resume
+  gielis score prints/ --json scores.json --gallery prints-gallery/ --sort mirror_symmetry
   gielis score scan.stl --max-triangles 50000 --wall-rays 128
 
 A folder gives its files with a mesh extension (stl, obj, ply, off, 3mf, glb, gltf, dae,
@@ -51,7 +52,8 @@ def add_parser(sub) -> None:
     p.add_argument("--sort", metavar="SCORE", help="sort the table best first by this score")
     p.add_argument("--json", metavar="FILE", help="write every record as JSON")
     p.add_argument("--csv", metavar="FILE", help="write one row per file as CSV")
-    p.add_argument("--gallery", metavar="DIR", help="write an HTML gallery of the scored files")
+    p.add_argument("--gallery", metavar="DIR",
+                   help="write a static HTML gallery of the scored files (ranked by --sort)")
     p.add_argument("-j", "--workers", type=int, default=1, metavar="N",
                    help="worker processes, each with its own renderer (default 1: in-process)")
     p.add_argument("--resume", action="store_true",
@@ -159,6 +161,7 @@ class _Saver:
 
 def run(args) -> int:
     """Score the files; print the table; write the outputs. Returns the exit status."""
+    from aesthetics._batch_pool import WorkersFailing
     from aesthetics._batch_table import format_table, sort_results
     from aesthetics.files import find_mesh_files, score_files
     from aesthetics.registry import measures as registry
@@ -183,6 +186,9 @@ def run(args) -> int:
             slots[i] = rec
             bar.update(1)
             saver.tick(slots)
+    except WorkersFailing as e:
+        bar.close()
+        raise GielisError(str(e)) from None
     except KeyboardInterrupt:
         bar.close()
         done = [r for r in slots if r is not None]
@@ -201,7 +207,9 @@ def run(args) -> int:
     if args.gallery:
         from gallery import build_scores_gallery
 
-        build_scores_gallery(records, args.gallery)
+        # The pictures render in their own spawned workers; only the records are passed.
+        build_scores_gallery(records, args.gallery, workers=args.workers, sort=args.sort,
+                             progress=not args.quiet)
     failed = sum(not r.ok for r in records)
     if not args.quiet:
         print(format_table(records, scores))

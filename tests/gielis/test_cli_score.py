@@ -80,7 +80,6 @@ def test_all_good_exits_0_and_sort_puts_best_first(mixed, capsys):
     (["--measures", "nope"], "unknown measure 'nope'"),
     (["--measures", "paper_fitness"], "needs a genome"),
     (["--sort", "nope"], "--sort 'nope' is not a score"),
-    (["--gallery", "g"], "--gallery is not available yet"),
     (["--resume"], "--resume needs --json or --csv"),
     (["--workers", "0"], "--workers 0"),
     (["--max-triangles", "2"], "--max-triangles 2 is too small"),
@@ -88,6 +87,15 @@ def test_all_good_exits_0_and_sort_puts_best_first(mixed, capsys):
 def test_bad_arguments_exit_2_with_one_line(mixed, capsys, argv, needle):
     rc, out, err = _score(capsys, mixed / "star.stl", *argv)
     assert rc == 2 and needle in err and len(err.strip().splitlines()) == 1 and not out
+
+
+def test_gallery_of_scored_files(mixed, tmp_path, capsys):
+    out = tmp_path / "gal"
+    rc, _, _ = _score(capsys, mixed / "star.stl", mixed / "empty.stl", "--measures", MEASURES,
+                      "--gallery", out, "--sort", "view_complexity")
+    assert rc == 1
+    index = (out / "index.html").read_text()
+    assert "star.stl" in index and "empty" in index
 
 
 def test_no_paths_and_empty_folder_exit_2(tmp_path, capsys):
