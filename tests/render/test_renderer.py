@@ -206,8 +206,9 @@ def test_shader_program_cache_stays_at_its_first_size(star):
     with Renderer(size=32, views="dodecahedron-20") as r:
         r.render(star)
         first = r.program_cache_size
+        ball = trimesh.creation.icosphere(2)
         for i in range(300):
-            r.render(star if i % 2 else trimesh.creation.icosphere(2))
+            r.render(star if i % 2 else ball)
         assert r.program_cache_size == first == 1
         r.render(star, ("color",))
         with_color = r.program_cache_size
