@@ -21,8 +21,8 @@ def add_parser(subparsers) -> argparse.ArgumentParser:
     p = subparsers.add_parser(
         "render",
         help="render a mesh file or preset as a contact sheet or turntable PNG",
-        description="Render a mesh from many viewpoints into one PNG: a contact sheet of all "
-        "views, or with --turntable N, N frames around the vertical axis side by side "
+        description="Render a mesh from many viewpoints into one PNG: a contact sheet of all\n"
+        "views, or with --turntable N, N frames around the vertical axis side by side\n"
         "(the frame width is stored in the PNG's 'frame_width' text chunk).",
         epilog=_EXAMPLES,
         formatter_class=argparse.RawDescriptionHelpFormatter,
