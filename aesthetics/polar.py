@@ -10,6 +10,7 @@ from __future__ import annotations
 
 from functools import lru_cache
 
+import cv2
 import numpy as np
 import scipy.sparse as sp
 
@@ -20,6 +21,8 @@ N_RADII = 16
 N_ANGLES = 64
 N_HARMONICS = 12
 _SUPERSAMPLE = 4
+#: Views larger than this are 2 x 2 area-averaged (repeatedly) before polar binning.
+_BINNING_SIZE = 64
 _CHUNK = 6
 
 
@@ -75,6 +78,13 @@ def polar_stack(images: np.ndarray, n_radii: int = N_RADII,
     if images.ndim != 3 or images.shape[1] != images.shape[2]:
         raise ValueError(f"views must be an (N, H, W) square stack, got {images.shape}")
     n, h, w = images.shape
+    if h > _BINNING_SIZE and h % 2 == 0:
+        # 2 x 2 area averages first (all views as one tall image; blocks never straddle two
+        # views): the same bin averages to within the pixel grid, a quarter of the gathers
+        tall = images.reshape(n * h, w)
+        tall = tall.astype(np.float32) if tall.dtype == bool else tall
+        images = cv2.resize(tall, (w // 2, n * h // 2), interpolation=cv2.INTER_AREA)
+        return polar_stack(images.reshape(n, h // 2, w // 2), n_radii, n_angles)
     idx, wts, starts = _gather_plan(h, n_radii, n_angles)
     flat = images.reshape(n, h * w)
     if flat.dtype == bool:
