@@ -76,8 +76,8 @@ def view_complexity(views) -> dict[str, float]:
     identical spectra. The tilt map, rather than the bare silhouette, tells a cube's
     face-on view (flat) from its corner-on one (three slanted faces), which silhouettes
     alone hardly do once the roll is factored out; it ranks an ellipsoid 1:1:2 below a cube
-    (icosphere-42: sphere 0.002, ellipsoid 0.31, cube preset 0.35, box 0.38, star 0.40;
-    means over rotations 0.32, 0.38, 0.39, 0.38).
+    (icosphere-42: sphere 0.002, ellipsoid 0.31, cube preset 0.34, box 0.38, star 0.40;
+    means over 10 random rotations 0.32, 0.37, 0.39, 0.37).
 
     Returns
     -------
