@@ -5,6 +5,8 @@ from __future__ import annotations
 import cv2
 import numpy as np
 
+from .registry import NotApplicable
+
 __all__ = ["tilt_map"]
 
 _CHUNK = 6
@@ -23,7 +25,7 @@ def tilt_map(views) -> np.ndarray:
     (N, H, W) float32
     """
     if views.depth is None:
-        raise ValueError("views.depth is None: render the views with the 'depth' channel")
+        raise NotApplicable("views.depth is None: render the views with the 'depth' channel")
     depth = np.asarray(views.depth, dtype=np.float32)
     n, h, w = depth.shape
     out = np.empty((n, h, w), dtype=np.float32)

@@ -68,3 +68,13 @@ def test_output_names_select_their_measure():
     s = aesthetics.score(trimesh.creation.box(), measures=["normal_hist_dfn", "normal_hist"])
     assert list(s) == ["normal_hist_dfn", "normal_hist_entropy"]
     assert aesthetics.get("normal_hist_entropy").direction_of("normal_hist_entropy") == "maximize"
+
+
+def test_views_without_depth_give_nan_with_reason(views):
+    import dataclasses
+
+    sil_only = dataclasses.replace(views["star"], depth=None)
+    s = aesthetics.score(None, views=sil_only, measures=["view_complexity", "mirror_symmetry"],
+                         explain=True)
+    assert math.isnan(s["view_complexity"]) and "depth" in s.reasons["view_complexity"]
+    assert s["mirror_symmetry"] > 0.9
