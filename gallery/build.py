@@ -55,7 +55,7 @@ def _stderr_progress() -> Callable[[int, int], None]:
 
 
 def build_run_gallery(run_dir: str | Path, out_dir: str | Path, *, workers: int = 2,
-                      max_shapes: int = 500, per_objective: int = 10, turntables: int = 60,
+                      max_shapes: int = 500, per_objective: int = 10, turntables: int = 30,
                       downloads: bool = True,
                       progress: Callable[[int, int], None] | None | bool = True
                       ) -> BuildReport:
@@ -114,7 +114,7 @@ def build_run_gallery(run_dir: str | Path, out_dir: str | Path, *, workers: int 
 
 
 def build_scores_gallery(source: str | Path | Iterable, out_dir: str | Path, *,
-                         workers: int = 2, sort: str | None = None, turntables: int = 60,
+                         workers: int = 2, sort: str | None = None, turntables: int = 30,
                          downloads: bool = True,
                          progress: Callable[[int, int], None] | None | bool = True
                          ) -> BuildReport:

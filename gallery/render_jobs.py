@@ -21,10 +21,10 @@ import numpy as np
 __all__ = ["make_assets", "run_jobs", "THUMB_SIZE", "STRIP_SIZE", "TURNTABLE_SIZE",
            "TURNTABLE_FRAMES", "PRINT_SIZE_MM"]
 
-THUMB_SIZE = 192
-STRIP_SIZE = 192
-TURNTABLE_SIZE = 160
-TURNTABLE_FRAMES = 24
+THUMB_SIZE = 160
+STRIP_SIZE = 160
+TURNTABLE_SIZE = 144
+TURNTABLE_FRAMES = 18
 PRINT_SIZE_MM = 60.0
 #: The strip's views: (azimuth, elevation) in degrees: front, side, top, from below.
 STRIP_VIEWS = ((0.0, 15.0), (90.0, 15.0), (30.0, 80.0), (45.0, -35.0))

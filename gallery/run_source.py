@@ -9,7 +9,7 @@ of priority, up to ``max_shapes``:
 
 Each gets a page with its measures, parameters, printability and STL/3MF downloads. The
 first ``turntables`` of them in that order (so the final set and the per-objective bests
-first) also get the multi-view strip and the draggable turntable, which cost about 0.5 s
+first) also get the multi-view strip and the draggable turntable, which cost about 1 s
 of rendering each; the others show their lit view. Infeasible genomes are counted, not
 shown.
 """
@@ -41,7 +41,7 @@ def _finite(v) -> bool:
 
 
 def load_run(run_dir: str | Path, *, max_shapes: int = 500, per_objective: int = 10,
-             turntables: int = 60) -> tuple[list[Entry], RunInfo]:
+             turntables: int = 30) -> tuple[list[Entry], RunInfo]:
     """Read a run folder into gallery entries (see the module docstring for the choice).
 
     Raises

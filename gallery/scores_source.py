@@ -49,7 +49,7 @@ def _sort_key(direction: str, target: float | None):
 
 
 def load_scores(source: str | Path | Iterable, *, sort: str | None = None,
-                turntables: int = 60) -> tuple[list[Entry], list[dict], dict]:
+                turntables: int = 30) -> tuple[list[Entry], list[dict], dict]:
     """Read scored-file records into entries (ranked) and failures ``{title, error}``.
 
     Parameters

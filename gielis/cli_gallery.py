@@ -39,8 +39,8 @@ def add_parser(sub) -> None:
                    help="runs: most shapes to give pages (default 500)")
     p.add_argument("--per-objective", type=int, default=10, metavar="N",
                    help="runs: best shapes per objective always included (default 10)")
-    p.add_argument("--turntables", type=int, default=60, metavar="N",
-                   help="shapes that get a strip and a turntable, best first (default 60)")
+    p.add_argument("--turntables", type=int, default=30, metavar="N",
+                   help="shapes that get a strip and a turntable, best first (default 30)")
     p.add_argument("--sort", metavar="SCORE",
                    help="scored files: the score that ranks them (default: the first)")
     p.add_argument("--no-downloads", action="store_true",

@@ -108,3 +108,14 @@ def test_scores_index_ranks_and_lists_failures(page, scores_gallery, shot, xss_n
     assert _all_images_loaded(page) == []
     shot(page, "scores-shape")
     assert page.problems == []
+
+
+def test_page_without_turntable_shows_its_lit_view(page, run_gallery, shot):
+    _open(page, run_gallery / "index.html")
+    page.locator("#shapes tbody tr").last.locator("a.name").click()
+    page.wait_for_load_state("load")
+    assert page.locator("#turntable").count() == 0
+    assert page.locator("img.still").count() == 1
+    assert _all_images_loaded(page) == []
+    shot(page, "run-shape-still")
+    assert page.problems == []

@@ -1,0 +1,119 @@
+"""Gallery build time for a 500-shape run: total, per phase, 2 spawned workers vs serial.
+
+A synthetic run folder is written first (``config.json``, ``run.sqlite`` with 500 feasible
+evaluations over 10 generations, ``summary.json`` with a 10-shape final set, no ``best/``
+pictures), so every picture and download is made by the gallery itself. Its measures are
+random numbers: this measures the gallery (meshing, rendering, exports, plots, pages),
+not scoring. Each shape gets a page, a thumbnail, STL and 3MF; the default 30 get the
+multi-view strip and the 18-frame turntable.
+
+Run ``python benchmarks/bench_gallery.py`` (about 3 minutes on 2 cores: the serial
+baseline is the slow half) or ``--quick`` (100 shapes, no baseline). Record the output
+in benchmarks/RESULTS.md.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import platform
+import shutil
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+
+
+class _Ev:
+    def __init__(self, genome, measures):
+        self.genome, self.measures, self.reasons = genome, measures, {}
+        self.valid, self.reason, self.seconds = True, None, 0.1
+
+
+def make_run(run_dir: Path, n: int, seed: int = 0) -> None:
+    """A run folder with ``n`` distinct feasible random supershapes and made-up scores."""
+    import gielis
+    from evolve.store import RunStore
+
+    space = gielis.space("0-20")
+    rng = np.random.default_rng(seed)
+    run_dir.mkdir(parents=True)
+    objectives = ["view_complexity", "mirror_symmetry", "paper_fitness"]
+    cfg = {"config": {"algorithm": "nsga2", "objectives": objectives, "genome": "supershape",
+                      "range": "0-20", "pop": n // 10, "generations": 10, "seed": seed,
+                      "resolution": 64}}
+    (run_dir / "config.json").write_text(json.dumps(cfg))
+    store = RunStore(run_dir / "run.sqlite")
+    front, seen = [], set()
+    while len(seen) < n:
+        g = space.sample(rng)
+        key = ",".join(f"{k}={float(v):.12g}" for k, v in g.items())
+        if key in seen:
+            continue
+        try:
+            space.shape(g).mesh(16)
+        except gielis.GielisError:
+            continue
+        i = len(seen)
+        seen.add(key)
+        m = {"view_complexity": float(rng.uniform(0.1, 0.5)),
+             "mirror_symmetry": float(rng.uniform(0.8, 1.0)),
+             "paper_fitness": float(rng.uniform(1e3, 2e5))}
+        store.add_evaluation(i // (n // 10), i % (n // 10), key, _Ev(g, m),
+                             [-m[o] for o in objectives], False)
+        if len(front) < 10:
+            front.append({"genome": g, "measures": m, "objectives": m})
+    store.commit()
+    store.db.close()
+    (run_dir / "summary.json").write_text(json.dumps(
+        {"generations": 10, "evaluations": n, "invalid": 0, "front": front}))
+
+
+def build(run_dir: Path, out: Path, workers: int, turntables: int) -> dict:
+    from gallery import build_run_gallery
+
+    if out.exists():
+        shutil.rmtree(out)
+    t0 = time.perf_counter()
+    rep = build_run_gallery(run_dir, out, workers=workers, turntables=turntables,
+                            progress=False)
+    wall = time.perf_counter() - t0
+    assert not rep["failed"], rep["failed"][:3]
+    n_pages = len(list((out / "shapes").glob("*.html")))
+    return {"wall": wall, "n_pages": n_pages, **rep["seconds"]}
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--shapes", type=int, default=500)
+    ap.add_argument("--turntables", type=int, default=30)
+    ap.add_argument("--quick", action="store_true", help="100 shapes, no serial baseline")
+    args = ap.parse_args()
+    n = 100 if args.quick else args.shapes
+    tmp = Path(tempfile.mkdtemp(prefix="bench-gallery-"))
+    try:
+        t0 = time.perf_counter()
+        make_run(tmp / "run", n)
+        print(f"synthetic run of {n} shapes written in {time.perf_counter() - t0:.1f} s")
+        print(f"machine: {platform.processor() or platform.machine()}, "
+              f"{__import__('os').cpu_count()} cores; {time.strftime('%Y-%m-%d')}")
+        rows = [("2 workers", build(tmp / "run", tmp / "g2", 2, args.turntables))]
+        if not args.quick:
+            rows.append(("serial (1 process)", build(tmp / "run", tmp / "g1", 1,
+                                                      args.turntables)))
+        print(f"{'build':<20}{'total s':>9}{'read':>7}{'render':>8}{'plots':>7}"
+              f"{'pages':>7}{'shape pages':>13}")
+        for name, r in rows:
+            print(f"{name:<20}{r['wall']:>9.1f}{r['read']:>7.2f}{r['render']:>8.1f}"
+                  f"{r['plots']:>7.2f}{r['pages']:>7.2f}{r['n_pages']:>13}")
+        if len(rows) == 2:
+            print(f"serial / 2 workers = {rows[1][1]['wall'] / rows[0][1]['wall']:.2f}x")
+        verdict = "under" if rows[0][1]["wall"] < 60 else "OVER"
+        print(f"{n} shapes with 2 workers: {rows[0][1]['wall']:.1f} s, {verdict} a minute")
+    finally:
+        shutil.rmtree(tmp, ignore_errors=True)
+
+
+if __name__ == "__main__":
+    main()
