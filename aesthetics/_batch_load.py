@@ -2,7 +2,8 @@
 
 ``gielis.load_mesh`` already rejects missing, empty, truncated, garbage, face-less and
 non-finite files. Two more kinds reach scoring otherwise: meshes whose triangles have no
-area (nothing to render, every histogram empty) and non-regular paths (a FIFO would block
+area (nothing to render, every histogram empty; a mesh with only some is scored as it is,
+with a note) and non-regular paths (a FIFO would block
 the reader forever). Meshes over the triangle limit are simplified, because render and
 measure time grow with the triangle count while the scores barely move (DESIGN.md: an 8k
 grid differs from a 64k one in 0.6 % of silhouette pixels).
@@ -38,7 +39,7 @@ def prepare_mesh(path: str | Path, *, max_triangles: int | None = MAX_TRIANGLES
     -------
     mesh : trimesh.Trimesh
     notes : list of str
-        Repairs made (zero-area faces dropped, simplification).
+        What was noticed or done (zero-area faces, simplification).
     simplified_from : int or None
         The original triangle count when the mesh was simplified.
 
@@ -63,9 +64,9 @@ def prepare_mesh(path: str | Path, *, max_triangles: int | None = MAX_TRIANGLES
     if degenerate.all():
         raise MeshError(path, f"all {len(area)} faces have zero area (degenerate triangles)")
     if degenerate.any():
-        mesh.update_faces(~degenerate)
-        mesh.remove_unreferenced_vertices()
-        notes.append(f"dropped {int(degenerate.sum())} zero-area faces")
+        # Kept, not dropped: removing them can open a closed mesh (a supershape's pole fan
+        # may hold zero-area slivers) and change what printability reports about the file.
+        notes.append(f"{int(degenerate.sum())} of {len(area)} faces have zero area")
     simplified_from = None
     if max_triangles is not None and len(mesh.faces) > max_triangles:
         n = len(mesh.faces)

@@ -68,7 +68,7 @@ class FileResult:
     simplified_from : int or None
         The file's own triangle count when it was simplified to the limit.
     notes : list of str
-        Repairs made before scoring (zero-area faces dropped, simplification).
+        What loading noticed or did (zero-area faces, simplification).
     seconds : float
         Wall time spent on this file in its worker.
     """

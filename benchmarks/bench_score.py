@@ -142,18 +142,20 @@ def main() -> None:
               f"PYOPENGL_PLATFORM={os.environ['PYOPENGL_PLATFORM']}")
 
         load_before = os.getloadavg()[0]
-        with MemorySampler() as mem_plain:
-            t, c = time.perf_counter(), cpu_seconds()
-            plain = plain_loop(paths, names)
-            t_plain, c_plain = time.perf_counter() - t, cpu_seconds() - c
-        t, c = time.perf_counter(), cpu_seconds()
-        one, _ = batch(paths, names, 1, [])
-        t_one, c_one = time.perf_counter() - t, cpu_seconds() - c
+        # The batch first, while this process is small: the plain loop's renderers grow it.
         marks = [max(1, round(n * q)) for q in (0.25, 0.5, 0.75, 1.0)]
         with MemorySampler() as mem_batch:
             t, c = time.perf_counter(), cpu_seconds()
             recs, at_marks = batch(paths, names, args.workers, marks)
             t_batch, c_batch = time.perf_counter() - t, cpu_seconds() - c
+        t, c = time.perf_counter(), cpu_seconds()
+        one, _ = batch(paths, names, 1, [])
+        t_one, c_one = time.perf_counter() - t, cpu_seconds() - c
+        with MemorySampler() as mem_plain:
+            t, c = time.perf_counter(), cpu_seconds()
+            plain = plain_loop(paths, names)
+            t_plain, c_plain = time.perf_counter() - t, cpu_seconds() - c
+        load_after = os.getloadavg()[0]
 
     failed = [r for r in recs if not r.ok]
     diffs = [(abs(a[k] - r.scores[k]), k, r.file) for a, r in zip(plain, recs, strict=True)
@@ -161,7 +163,8 @@ def main() -> None:
     worst = max(diffs, default=(0.0, "-", "-"))
     per_file = sum(r.seconds for r in recs) / max(1, len(recs))
     mb = 1 / 2**20
-    print(f"load average before: {load_before:.2f} (other users of the CPUs slow every figure)")
+    print(f"load average before {load_before:.2f}, after {load_after:.2f} (other users of the "
+          "CPUs slow every figure)")
     print("mode              files/s  CPU s per file  wall s")
     print(f"plain loop      : {n / t_plain:7.2f}  {c_plain / n:14.3f}  {t_plain:6.1f}   peak "
           f"{mem_plain.peak * mb:.0f} MB")

@@ -64,12 +64,12 @@ def test_good_files_score_and_open_mesh_says_so(folder):
     assert recs["scene.glb"].triangles == 12 + 320  # both meshes of the scene, flattened
 
 
-def test_partly_degenerate_mesh_is_repaired_and_noted(tmp_path):
+def test_partly_degenerate_mesh_is_scored_as_it_is_with_a_note(tmp_path):
     m = trimesh.creation.box()
     faces = np.vstack([m.faces, [[0, 0, 1], [2, 2, 2]]])
     trimesh.Trimesh(m.vertices, faces, process=False).export(tmp_path / "d.obj")
     r = score_file(tmp_path / "d.obj", MESH_ONLY)
-    assert r.ok and r.triangles == 12 and "dropped 2 zero-area faces" in r.notes
+    assert r.ok and r.triangles == 14 and "2 of 14 faces have zero area" in r.notes
 
 
 def test_over_the_limit_is_simplified_or_refused(tmp_path):
