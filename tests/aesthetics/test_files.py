@@ -197,3 +197,28 @@ def test_failed_write_keeps_the_old_output(tmp_path, monkeypatch):
     with pytest.raises(OSError):
         write_json(out, good * 3, score_names=["x"], complete=True)
     assert out.read_text() == before and os.listdir(tmp_path) == ["s.json"]
+
+
+def test_failed_simplification_is_refused_with_the_reason(tmp_path, monkeypatch):
+    import fast_simplification
+
+    def broken(*a, **k):
+        raise RuntimeError("decimation blew up")
+
+    monkeypatch.setattr(fast_simplification, "simplify", broken)
+    gielis.export_mesh(gielis.preset("star").mesh(32), tmp_path / "s.stl")
+    r = score_file(tmp_path / "s.stl", MESH_ONLY, max_triangles=500)
+    assert "over the limit 500" in r.error and "decimation blew up" in r.error
+
+
+def dying_scorer(mesh, names, **_):
+    os._exit(4)
+
+
+@pytest.mark.slow
+def test_workers_that_always_die_stop_the_batch_with_a_clear_error(folder):
+    from aesthetics._batch_pool import WorkersFailing
+
+    paths = [folder / n for n in GOOD] * 3
+    with pytest.raises(WorkersFailing, match="died .* times in a row"):
+        list(score_files(paths, MESH_ONLY, workers=2, scorer=dying_scorer))
