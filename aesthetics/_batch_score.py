@@ -38,6 +38,8 @@ def file_measures(names: list[str] | tuple[str, ...] | None = None) -> tuple[str
         return tuple(n for n in default_names() if n in usable)
     out = []
     for n in names:
+        # An output name (normal_hist_dfn) stands for the measure that yields it.
+        n = next((m.name for m in reg.values() if n in m.outputs), n) if n not in reg else n
         if n not in reg:
             raise ValueError(f"unknown measure {n!r}; for files use one of {', '.join(usable)}")
         if n not in usable:

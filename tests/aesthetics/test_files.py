@@ -222,3 +222,9 @@ def test_workers_that_always_die_stop_the_batch_with_a_clear_error(folder):
     paths = [folder / n for n in GOOD] * 3
     with pytest.raises(WorkersFailing, match="died .* times in a row"):
         list(score_files(paths, MESH_ONLY, workers=2, scorer=dying_scorer))
+
+
+def test_an_output_name_selects_its_measure(folder):
+    from aesthetics.files import file_measures
+
+    assert file_measures(["normal_hist_dfn", "normal_hist"]) == ("normal_hist",)
