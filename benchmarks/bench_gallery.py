@@ -16,7 +16,9 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import platform
+import resource
 import shutil
 import tempfile
 import time
@@ -75,13 +77,23 @@ def build(run_dir: Path, out: Path, workers: int, turntables: int) -> dict:
 
     if out.exists():
         shutil.rmtree(out)
+    load = os.getloadavg()[0]
+    cpu0 = _cpu_seconds()
     t0 = time.perf_counter()
     rep = build_run_gallery(run_dir, out, workers=workers, turntables=turntables,
                             progress=False)
     wall = time.perf_counter() - t0
+    cpu = _cpu_seconds() - cpu0
     assert not rep["failed"], rep["failed"][:3]
     n_pages = len(list((out / "shapes").glob("*.html")))
-    return {"wall": wall, "n_pages": n_pages, **rep["seconds"]}
+    return {"wall": wall, "n_pages": n_pages, "cpu": cpu, "load": load, **rep["seconds"]}
+
+
+def _cpu_seconds() -> float:
+    """User + system CPU seconds of this process and its finished children (the workers)."""
+    me, kids = resource.getrusage(resource.RUSAGE_SELF), resource.getrusage(
+        resource.RUSAGE_CHILDREN)
+    return me.ru_utime + me.ru_stime + kids.ru_utime + kids.ru_stime
 
 
 def main() -> None:
@@ -96,21 +108,23 @@ def main() -> None:
         t0 = time.perf_counter()
         make_run(tmp / "run", n)
         print(f"synthetic run of {n} shapes written in {time.perf_counter() - t0:.1f} s")
-        print(f"machine: {platform.processor() or platform.machine()}, "
-              f"{__import__('os').cpu_count()} cores; {time.strftime('%Y-%m-%d')}")
+        print(f"machine: {platform.machine()}, {os.cpu_count()} cores, no GPU (OSMesa); "
+              f"{time.strftime('%Y-%m-%d')}")
         rows = [("2 workers", build(tmp / "run", tmp / "g2", 2, args.turntables))]
         if not args.quick:
             rows.append(("serial (1 process)", build(tmp / "run", tmp / "g1", 1,
                                                       args.turntables)))
         print(f"{'build':<20}{'total s':>9}{'read':>7}{'render':>8}{'plots':>7}"
-              f"{'pages':>7}{'shape pages':>13}")
+              f"{'pages':>7}{'shape pages':>13}{'CPU s':>8}{'load before':>13}")
         for name, r in rows:
             print(f"{name:<20}{r['wall']:>9.1f}{r['read']:>7.2f}{r['render']:>8.1f}"
-                  f"{r['plots']:>7.2f}{r['pages']:>7.2f}{r['n_pages']:>13}")
+                  f"{r['plots']:>7.2f}{r['pages']:>7.2f}{r['n_pages']:>13}{r['cpu']:>8.1f}"
+                  f"{r['load']:>13.2f}")
         if len(rows) == 2:
             print(f"serial / 2 workers = {rows[1][1]['wall'] / rows[0][1]['wall']:.2f}x")
         verdict = "under" if rows[0][1]["wall"] < 60 else "OVER"
-        print(f"{n} shapes with 2 workers: {rows[0][1]['wall']:.1f} s, {verdict} a minute")
+        print(f"{n} shapes with 2 workers: {rows[0][1]['wall']:.1f} s, {verdict} a minute; "
+              f"load average after: {os.getloadavg()[0]:.2f}")
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
 

@@ -78,6 +78,9 @@ def load_scores(source: str | Path | Iterable, *, sort: str | None = None,
                   notes=list(r.notes))
         entries.append(e)
     names = list(dict.fromkeys(k for e in entries for k in e.measures))
+    if sort is not None and entries and sort not in names:
+        raise ParameterError(f"--sort {sort!r} is not a score in this batch; use one of "
+                             f"{', '.join(names)}")
     sort = sort or (names[0] if names else None)
     if sort is not None:
         direction, target = "maximize", None

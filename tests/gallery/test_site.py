@@ -130,3 +130,24 @@ def test_not_a_run_folder_is_a_parameter_error(tmp_path):
 
     with pytest.raises(ParameterError, match="not a run folder"):
         build_run_gallery(tmp_path, tmp_path / "out", progress=False)
+
+
+def test_shape_command_names_the_genome_kind():
+    from gallery.entries import Entry
+    from gallery.site import shape_command
+
+    donut = Entry(slug="d", title="d", source=(), genome={"m1": 3.0, "t1": 0.5},
+                  genome_kind="donut")
+    assert shape_command(donut) == 'gielis shape --genome donut --params "m1=3,t1=0.5" ' \
+                                   '-o shape.stl'
+    wide = Entry(slug="s", title="s", source=(), genome={"m1": 6.0}, genome_kind="supershape")
+    assert "--range 0-120" in shape_command(wide, "0-120")
+    assert shape_command(Entry(slug="f", title="f", source=())) is None
+
+
+def test_unknown_sort_score_is_a_parameter_error(scores_json):
+    from gallery.scores_source import load_scores
+    from gielis.errors import ParameterError
+
+    with pytest.raises(ParameterError, match="not a score in this batch"):
+        load_scores(scores_json, sort="no_such_score")
