@@ -22,6 +22,7 @@ from .registry import Measure, NotApplicable, get, measures, register
 from .registry import default_names as _default_names
 from .scoring import Scores, score
 from .symmetry import axis_symmetry, formula_symmetry
+from .files import FileResult, score_file, score_files  # noqa: E402  (needs the registry)
 
 #: Names of the default measure set (see the module docstring).
 DEFAULT: tuple[str, ...] = _default_names()
@@ -31,5 +32,6 @@ __all__ = [
     "axis_symmetry", "dfn", "dihedral_angles", "faces", "formula_symmetry", "get",
     "measures", "mirror_symmetry", "normal_hist", "normalized_entropy", "paper_fitness",
     "paper_fitness_power", "print_checks", "printability", "radius_differential",
-    "register", "score", "thinnest_wall", "view_complexity",
+    "register", "score", "thinnest_wall", "view_complexity", "FileResult", "score_file",
+    "score_files",
 ]

@@ -17,8 +17,8 @@ from .registry import default_names, measures
 __all__ = ["file_measures", "output_names", "registry_scorer", "RENDER_SIZE", "RENDER_VIEWS"]
 
 #: Rendering settings for view-based measures: the ones DESIGN.md measured (42 views, 128 px).
-RENDER_SIZE = 128
-RENDER_VIEWS = "icosphere-42"
+from .scoring import VIEW_SET as RENDER_VIEWS  # noqa: E402
+from .scoring import VIEW_SIZE as RENDER_SIZE  # noqa: E402
 
 
 def file_measures(names: list[str] | tuple[str, ...] | None = None) -> tuple[str, ...]:

@@ -63,12 +63,11 @@ def view_complexity(views) -> dict[str, float]:
     classical MDS embedding of the same distances. The views are framed to the unit
     bounding sphere, so both are invariant to translation and uniform scale (0.00 % change
     from 1e-3 to 1e4 x), and to rotation up to the sampling of view directions. Measured
-    over 10 random rotations at 128 px: with icosphere-42 the std is 0.5 % (ellipsoid),
-    1.4 % (heart), 2.6 % (star) and 5.1 % (cube, box), and a shape aligned with the view
-    set's own symmetry axes can sit up to 8-15 % off its rotated mean (icosphere-42 is
-    antipodal, so a centrally symmetric shape shows only 21 distinct silhouettes;
-    fibonacci-42 roughly halves the spread); with icosphere-162 every shape stays within
-    3 % of its unrotated value.
+    over 10 poses (the original and 9 random rotations) at 128 px with :func:`score`'s
+    default fibonacci-42 views, the largest deviation from the mean is 0.7 % (ellipsoid),
+    3.9 % (star) and 4.2 % (cube, box). With icosphere-42 it is 2-8 %: that set is
+    antipodal and an orthographic view from -d mirrors the one from d, so it shows only
+    21 distinct views; with icosphere-162 every shape stays within 3 %.
 
     Why this descriptor: pixel overlap (1 - IoU) depends on the camera's roll (8 % spread
     under rotation) and log-Hu moments are noisy for near-circular views (a sphere scores

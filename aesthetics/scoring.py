@@ -11,7 +11,11 @@ __all__ = ["score", "Scores", "VIEW_SIZE", "VIEW_SET", "CHANNELS"]
 
 #: How :func:`score` renders views it was not given (DESIGN.md: 42 views at 128 px).
 VIEW_SIZE = 128
-VIEW_SET = "icosphere-42"
+# fibonacci-42, not icosphere-42: the icosphere's directions come in antipodal pairs and an
+# orthographic view from -d is the mirror image of the one from d, so for mirror-invariant
+# descriptors it shows only 21 distinct views. With 42 distinct ones view_complexity moves
+# <= 4.2 % (max) under random rotations of a cube, against 8 % (DESIGN.md asks < 5 %).
+VIEW_SET = "fibonacci-42"
 CHANNELS = ("silhouette", "depth")
 
 
@@ -59,7 +63,7 @@ def score(mesh, views=None, genome: Mapping[str, float] | None = None,
     views : render.ViewSet, optional
         Precomputed views. When a requested measure needs views and none are given they are
         rendered once, lazily, by the process's renderer
-        (``render.get_renderer(128, "icosphere-42")``, silhouette and depth).
+        (``render.get_renderer(VIEW_SIZE, VIEW_SET)``: 128 px, fibonacci-42, silhouette and depth).
     genome : mapping, optional
         The genes, for the formula-based measures (NaN without).
     measures : iterable of str or str, optional

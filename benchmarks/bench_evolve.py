@@ -38,7 +38,7 @@ def _render_only(args) -> int:
         mesh = sp.shape(genome).mesh(64)
     except InvalidShape:
         return 0
-    vs = render.get_renderer(128, "icosphere-42").render(mesh, ("silhouette", "depth"))
+    vs = render.get_renderer(128, "fibonacci-42").render(mesh, ("silhouette", "depth"))
     return int(vs.silhouette.sum())
 
 

@@ -85,7 +85,7 @@ def main(argv=None) -> None:
     ap.add_argument("--repeat", type=int, default=30)
     args = ap.parse_args(argv)
 
-    r = render.get_renderer(128, "icosphere-42")
+    r = render.get_renderer(128, "fibonacci-42")
     cases = []
     for name, g in SHAPES.items():
         mesh = Supershape(**g).mesh(64)

@@ -31,7 +31,7 @@ class RunConfig:
     workers: int = field(default_factory=lambda: os.cpu_count() or 1)
     resolution: int = 64
     render_size: int = 128
-    views: str = "icosphere-42"
+    views: str = "fibonacci-42"  # aesthetics.scoring.VIEW_SET: see why there
     crossover_rate: float = 0.5
     mutation_rate: float = 0.1
     sigma: float = 0.1

@@ -41,7 +41,7 @@ def genome_key(genome: dict) -> str:
 
 
 def evaluate_genome(space, genome: dict, measures: tuple[str, ...], resolution: int = 64,
-                    render_size: int = 128, views: str = "icosphere-42") -> Evaluation:
+                    render_size: int = 128, views: str = "fibonacci-42") -> Evaluation:
     """Mesh ``genome`` in ``space`` and score it; an invalid shape is a result, not an error."""
     import aesthetics
     from gielis.errors import GielisError
@@ -100,7 +100,7 @@ class Evaluator:
     """
 
     def __init__(self, space, measures, *, workers: int = 1, resolution: int = 64,
-                 render_size: int = 128, views: str = "icosphere-42"):
+                 render_size: int = 128, views: str = "fibonacci-42"):
         self.space = space
         self.measures = tuple(measures)
         self.workers = max(1, int(workers))

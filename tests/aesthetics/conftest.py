@@ -30,7 +30,9 @@ def shapes() -> dict[str, trimesh.Trimesh]:
 def renderer():
     render = pytest.importorskip("render")
     try:
-        return render.get_renderer(128, "icosphere-42")
+        from aesthetics.scoring import VIEW_SET, VIEW_SIZE
+
+        return render.get_renderer(VIEW_SIZE, VIEW_SET)  # what score() renders with
     except Exception as exc:  # no OSMesa on this machine
         pytest.skip(f"no offscreen renderer: {exc}")
 

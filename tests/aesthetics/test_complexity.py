@@ -46,13 +46,23 @@ def test_invariant_to_uniform_scale(shapes, renderer, scale):
                                                    rel=0.01)
 
 
-@pytest.mark.parametrize("name", ["ellipsoid", "heart"])
-def test_rotations_at_42_views(shapes, renderer, name):
-    # 42 views sample direction space coarsely: shapes with sharp view changes (cube, star)
-    # spread 3-4 % (std) at 42 views; the descriptor itself is held to 5 % at 162 views below
-    vals = np.array([vc(renderer.render(rotated(shapes[name], seed))) for seed in range(5)])
+@pytest.mark.parametrize("name", ["ellipsoid", "heart", "cube", "box", "star"])
+def test_rotations_at_the_default_42_views(shapes, renderer, name):
+    # score()'s 42 views (fibonacci-42, no antipodal pairs): the original pose and eight
+    # random rotations all lie within 5 % of their mean
+    poses = [shapes[name]] + [rotated(shapes[name], seed) for seed in range(1, 9)]
+    vals = np.array([vc(renderer.render(m)) for m in poses])
     assert np.all(np.abs(vals / vals.mean() - 1) < 0.05), vals
-    assert vc(renderer.render(shapes[name])) == pytest.approx(vals.mean(), rel=0.05)
+
+
+def test_antipodal_view_pairs_are_why_icosphere_42_is_not_the_default(shapes):
+    import render
+
+    # an orthographic view from -d mirrors the one from d: the icosphere's 42 views hold
+    # only 21 distinct silhouettes, the Fibonacci set's 42 are all distinct directions
+    ico, fib = render.viewpoints("icosphere-42"), render.viewpoints("fibonacci-42")
+    assert np.isclose(ico @ ico.T, -1).any(axis=1).all()
+    assert not np.isclose(fib @ fib.T, -1).any()
 
 
 @pytest.mark.slow
