@@ -14,6 +14,7 @@ Opt-in (costlier or narrower): paper_fitness_power, faces, thinnest_wall.
 from . import _load  # noqa: F401  (registers the measures)
 from .complexity import view_complexity
 from .distribution import dfn, normalized_entropy
+from .files import FileResult, score_file, score_files  # noqa: E402  (needs the registry)
 from .formula import faces, paper_fitness, paper_fitness_power, radius_differential
 from .histograms import area_differences, area_hist, dihedral_angles, normal_hist
 from .mirror import mirror_symmetry
@@ -22,7 +23,6 @@ from .registry import Measure, NotApplicable, get, measures, register
 from .registry import default_names as _default_names
 from .scoring import Scores, score
 from .symmetry import axis_symmetry, formula_symmetry
-from .files import FileResult, score_file, score_files  # noqa: E402  (needs the registry)
 
 #: Names of the default measure set (see the module docstring).
 DEFAULT: tuple[str, ...] = _default_names()

@@ -55,8 +55,8 @@ def main() -> None:
     print(f"{'resolution':>10} {'triangles':>10} {'fast ms':>9} {'naive ms':>9} {'ratio':>7}")
     for res in (32, 64, 128, 256):
         shape.mesh(res)  # warm the topology cache once, as a run does
-        fast = best_of(lambda: shape.mesh(res), 20 if res < 256 else 5)
-        naive = best_of(lambda: naive_mesh(shape.genome, res), 3 if res < 256 else 1)
+        fast = best_of(lambda r=res: shape.mesh(r), 20 if res < 256 else 5)
+        naive = best_of(lambda r=res: naive_mesh(shape.genome, r), 3 if res < 256 else 1)
         print(f"{res:>10} {2 * res * (res - 1):>10} {fast * 1e3:>9.2f} {naive * 1e3:>9.1f} "
               f"{naive / fast:>6.0f}x")
 
