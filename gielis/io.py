@@ -91,8 +91,11 @@ def _flatten(obj, path) -> trimesh.Trimesh:
         if not geoms:
             raise MeshError(path, "holds no triangle mesh (a scene with no mesh geometry)")
         obj = trimesh.util.concatenate(geoms) if len(geoms) > 1 else geoms[0]
+    if isinstance(obj, trimesh.PointCloud):
+        raise MeshError(path, "has no faces (only points)")
     if not isinstance(obj, trimesh.Trimesh):
-        raise MeshError(path, f"holds a {type(obj).__name__}, not a triangle mesh")
+        raise MeshError(path, f"has no faces (holds a {type(obj).__name__}, not a triangle "
+                        "mesh)")
     return obj
 
 
@@ -108,6 +111,8 @@ def load_mesh(path: str | Path) -> trimesh.Trimesh:
         raise MeshError(path, "no such file")
     if path.is_dir():
         raise MeshError(path, "is a folder, not a mesh file")
+    if not path.is_file():  # a pipe or device would block the reader forever
+        raise MeshError(path, "is not a regular file (a pipe, socket or device)")
     try:
         size = path.stat().st_size
         with open(path, "rb"):
@@ -159,6 +164,9 @@ def _check_stl(path: Path, size: int) -> None:
     if n == 0:
         raise MeshError(path, "has no faces (binary STL with a triangle count of 0)")
     expected = 84 + 50 * n
+    if 50 * n > 100 * size:  # not a cut-off file: the count itself is garbage
+        raise MeshError(path, f"is not a valid STL: its header claims {n} triangles "
+                        f"({expected} bytes) but the file has {size} bytes")
     if size < expected:
         raise MeshError(path, f"is truncated: header says {n} triangles ({expected} bytes), "
                         f"file has {size} bytes")

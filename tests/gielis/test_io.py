@@ -1,3 +1,4 @@
+import os
 import struct
 
 import numpy as np
@@ -71,7 +72,7 @@ def _ascii_stl(vertices):
 @pytest.mark.parametrize("name,content,fault", [
     ("empty.stl", b"", "empty"),
     ("garbage.stl", bytes(np.random.default_rng(0).integers(0, 256, 3000, dtype=np.uint8)),
-     ""),
+     "not a valid STL"),
     ("short.stl", b"\x00" * 40, "truncated"),
     ("nofaces.stl", b"\x00" * 80 + struct.pack("<I", 0), "no faces"),
     ("nan.stl", _ascii_stl([[(0, 0, 0), (1, 0, 0), ("nan", 1, 0)]]).encode(), "NaN"),
@@ -93,6 +94,20 @@ def test_truncated_binary_stl(tmp_path, star):
     data = path.read_bytes()
     path.write_bytes(data[: len(data) // 2])
     with pytest.raises(MeshError, match="truncated"):
+        load_mesh(path)
+
+
+def test_pipe_is_refused_not_read_forever(tmp_path):
+    fifo = tmp_path / "pipe.stl"
+    os.mkfifo(fifo)
+    with pytest.raises(MeshError, match="not a regular file"):
+        load_mesh(fifo)
+
+
+def test_point_cloud_has_no_faces(tmp_path):
+    path = tmp_path / "points.ply"
+    trimesh.PointCloud(np.random.default_rng(1).random((50, 3))).export(path)
+    with pytest.raises(MeshError, match="no faces"):
         load_mesh(path)
 
 
