@@ -91,7 +91,10 @@ def page(browser):
     p.on("console", lambda m: p.problems.append(f"console {m.type}: {m.text}")
          if m.type == "error" else None)
     p.on("pageerror", lambda e: p.problems.append(f"page error: {e}"))
-    p.on("requestfailed", lambda r: p.problems.append(f"failed request: {r.url}"))
+    # A navigation cancels the old page's pending (lazy) image loads: ERR_ABORTED is that,
+    # not a missing file (missing files fail with ERR_FILE_NOT_FOUND).
+    p.on("requestfailed", lambda r: p.problems.append(f"failed request: {r.url} ({r.failure})")
+         if "ERR_ABORTED" not in (r.failure or "") else None)
     yield p
     ctx.close()
 
