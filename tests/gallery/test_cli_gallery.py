@@ -26,3 +26,14 @@ def test_bad_json_exits_2(tmp_path, capsys):
     bad.write_text("{not json")
     assert main(["gallery", str(bad), "-o", str(tmp_path / "o")]) == 2
     assert "not a 'gielis score --json' file" in capsys.readouterr().err
+
+
+def test_score_gallery_option_builds_a_gallery(tmp_path, capsys):
+    import gielis
+
+    gielis.export_mesh(gielis.preset("star").mesh(24), tmp_path / "star.stl")
+    site = tmp_path / "site"
+    assert main(["score", str(tmp_path / "star.stl"), "--measures", "print_checks",
+                 "--gallery", str(site), "-q"]) == 0
+    assert (site / "index.html").is_file()
+    assert len(list((site / "shapes").glob("*.html"))) == 1
