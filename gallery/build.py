@@ -20,7 +20,14 @@ __all__ = ["build_run_gallery", "build_scores_gallery", "BuildReport"]
 
 
 class BuildReport(dict):
-    """What a build did: ``index`` (path), ``shapes``, ``failed``, ``seconds`` per phase."""
+    """What a build did: ``index`` (path), ``shapes``, ``failed``, ``seconds`` per phase.
+
+    It is path-like too: ``Path(report)`` is the gallery's ``index.html``, so callers that
+    only want the page to open can treat the builders as returning its path.
+    """
+
+    def __fspath__(self) -> str:
+        return str(self["index"])
 
 
 def _render(entries: list[Entry], out: Path, *, workers: int, downloads: bool,

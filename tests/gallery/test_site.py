@@ -151,3 +151,12 @@ def test_unknown_sort_score_is_a_parameter_error(scores_json):
 
     with pytest.raises(ParameterError, match="not a score in this batch"):
         load_scores(scores_json, sort="no_such_score")
+
+
+def test_build_report_is_the_index_path(scores_json, tmp_path):
+    from gallery import build_scores_gallery
+
+    rep = build_scores_gallery(scores_json, tmp_path / "g", workers=1, turntables=0,
+                               downloads=False, progress=False)
+    assert Path(rep) == tmp_path / "g" / "index.html" == rep["index"]
+    assert rep["shapes"] == 3 and rep["failed"] == []
