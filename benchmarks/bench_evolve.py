@@ -66,9 +66,10 @@ def main() -> None:
         with RunStore(run_dir / "run.sqlite") as st:
             genomes = [r["genome"] for r in st.computed()]
             per_gen = [s["seconds"] for s in st.summaries()]
+            computed = [s["computed"] for s in st.summaries()]
         # Pool start-up (spawn + imports + first renderer) is paid once per run: report
         # the steady rate over generations 2.. as well as the whole.
-        steady = (res.n_computed - args.pop) / sum(per_gen[1:]) if len(per_gen) > 1 else 0.0
+        steady = sum(computed[1:]) / sum(per_gen[1:]) if len(per_gen) > 1 else 0.0
 
         sj = space("0-60").to_json()
         ctx = mp.get_context("spawn")

@@ -104,18 +104,20 @@ class RunStore:
     # --- checkpoints -------------------------------------------------------------------
     def save_checkpoint(self, generation: int, algorithm, n_evals: int, summary: dict) -> None:
         """Store the whole algorithm state after ``generation``, in the same transaction
-        as that generation's evaluations, and drop older checkpoints."""
+        as that generation's evaluations; states older than the last few are dropped, the
+        per-generation summaries are kept."""
         self.db.execute("INSERT OR REPLACE INTO checkpoints VALUES (?,?,?,?,?)",
                         (generation, pickle.dumps(algorithm, protocol=pickle.HIGHEST_PROTOCOL),
                          n_evals, json.dumps(summary), time.time()))
-        self.db.execute("DELETE FROM checkpoints WHERE generation <= ?",
+        # Old states are dropped (they are large); their summaries stay as the run's history.
+        self.db.execute("UPDATE checkpoints SET state = x'' WHERE generation <= ?",
                         (generation - _KEEP_CHECKPOINTS,))
         self.db.commit()
 
     def last_checkpoint(self):
         """``(generation, algorithm, summary)`` of the newest checkpoint, or None."""
-        row = self.db.execute("SELECT generation, state, summary FROM checkpoints "
-                              "ORDER BY generation DESC LIMIT 1").fetchone()
+        row = self.db.execute("SELECT generation, state, summary FROM checkpoints WHERE "
+                              "length(state) > 0 ORDER BY generation DESC LIMIT 1").fetchone()
         if row is None:
             return None
         return row[0], pickle.loads(row[1]), json.loads(row[2])
