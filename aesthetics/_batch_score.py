@@ -76,7 +76,11 @@ def registry_scorer(mesh: trimesh.Trimesh, names: tuple[str, ...], *,
     if any("views" in reg[n].needs for n in names):
         import render  # imported here: it picks the OpenGL platform, workers only need it now
 
-        viewset = render.get_renderer(size, views).render(mesh, channels=("silhouette", "depth"))
+        # Back-face culling is exact only for a closed, consistently wound mesh; on an open
+        # or badly wound file it would drop faces seen through the holes.
+        cull = bool(mesh.is_watertight and mesh.is_winding_consistent)
+        viewset = render.get_renderer(size, views).render(mesh, channels=("silhouette", "depth"),
+                                                          cull=cull)
     try:
         s = score(mesh, views=viewset, measures=list(names), explain=True)
         return dict(s), dict(s.reasons)

@@ -91,14 +91,16 @@ def plain_loop(paths: list[Path], names: tuple[str, ...]) -> list[dict]:
     """Load, new renderer, render, score, close: one file at a time, in this process."""
     import aesthetics
     import render
+    from aesthetics._batch_score import RENDER_SIZE, RENDER_VIEWS
     from aesthetics.printability import printability
 
     out = []
     for p in paths:
         mesh = gielis.load_mesh(p)
-        r = render.Renderer(128, "icosphere-42")
+        r = render.Renderer(RENDER_SIZE, RENDER_VIEWS)  # the views score_files renders
         try:
-            views = r.render(mesh, channels=("silhouette", "depth"))
+            cull = bool(mesh.is_watertight and mesh.is_winding_consistent)
+            views = r.render(mesh, channels=("silhouette", "depth"), cull=cull)
             s = dict(aesthetics.score(mesh, views=views, measures=list(names)))
         finally:
             r.close()
