@@ -8,15 +8,18 @@ per run: results are cached by genome.
 
 from __future__ import annotations
 
-import math
 import multiprocessing as mp
 import os
 import time
 from collections.abc import Callable, Iterable
 from concurrent.futures import ProcessPoolExecutor
+from concurrent.futures.process import BrokenProcessPool
 from dataclasses import dataclass, field
 
-__all__ = ["Evaluation", "evaluate_genome", "Evaluator", "genome_key"]
+__all__ = ["Evaluation", "evaluate_genome", "Evaluator", "genome_key", "CRASH_REASON"]
+
+#: Why a genome is infeasible when evaluating it kills its worker (a crash in a C library).
+CRASH_REASON = "the worker process crashed while evaluating this genome"
 
 
 @dataclass
@@ -100,7 +103,7 @@ class Evaluator:
     """
 
     def __init__(self, space, measures, *, workers: int = 1, resolution: int = 64,
-                 render_size: int = 128, views: str = "fibonacci-42"):
+                 render_size: int = 128, views: str = "fibonacci-42", task=None):
         self.space = space
         self.measures = tuple(measures)
         self.workers = max(1, int(workers))
@@ -109,6 +112,7 @@ class Evaluator:
         self.views = views
         self.cache: dict[str, Evaluation] = {}
         self._pool: ProcessPoolExecutor | None = None
+        self._task = task or _worker_task  # module-level, so spawned workers can unpickle it
         self.n_computed = 0
 
     def _pool_get(self) -> ProcessPoolExecutor:
@@ -152,9 +156,29 @@ class Evaluator:
         sj = self.space.to_json()
         tasks = [(sj, g, self.measures, self.resolution, self.render_size, self.views)
                  for g in genomes]
-        chunk = max(1, min(8, math.ceil(len(tasks) / (4 * self.workers))))
-        for d in self._pool_get().map(_worker_task, tasks, chunksize=chunk):
-            yield Evaluation(**d)
+        i = 0
+        while i < len(tasks):
+            futures = [self._pool_get().submit(self._task, t) for t in tasks[i:]]
+            try:
+                for f in futures:
+                    yield Evaluation(**f.result())
+                    i += 1
+            except BrokenProcessPool:
+                # A worker died: the first unfinished genome, or one in flight with it. Run
+                # that one alone; if it kills its worker again it is the culprit.
+                self._reset_pool()
+                try:
+                    d = self._pool_get().submit(self._task, tasks[i]).result()
+                except BrokenProcessPool:
+                    self._reset_pool()
+                    d = Evaluation(tasks[i][1], False, CRASH_REASON).to_dict()
+                yield Evaluation(**d)
+                i += 1
+
+    def _reset_pool(self) -> None:
+        if self._pool is not None:
+            self._pool.shutdown(wait=False, cancel_futures=True)
+            self._pool = None
 
     def close(self) -> None:
         if self._pool is not None:
