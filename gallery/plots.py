@@ -41,6 +41,8 @@ def scatter_svg(entries: list[Entry], x: str, y: str, *, href: str = "shapes/{}.
                         s=size, c=colour, edgecolors="white", linewidths=0.6,
                         label=label, zorder=3 if final else 2)
         sc.set_urls([href.format(e.slug) for e in group])
+    _scale(ax.set_xscale, [e.measures[x] for e in pts])
+    _scale(ax.set_yscale, [e.measures[y] for e in pts])
     ax.set_xlabel(x, fontsize=9)
     ax.set_ylabel(y, fontsize=9)
     ax.tick_params(labelsize=8, colors="#475569")
@@ -62,6 +64,15 @@ def scatter_svg(entries: list[Entry], x: str, y: str, *, href: str = "shapes/{}.
     # Scale with the page: drop the fixed size, keep the viewBox.
     svg = re.sub(r'<svg([^>]*?) width="[^"]*" height="[^"]*"', r'<svg\1', svg, count=1)
     return re.sub(r'(id="|href="#|url\(#)', rf"\1{prefix}-", svg)
+
+
+def _scale(set_scale, values: list[float]) -> None:
+    """A symmetric-log axis when values span many orders of magnitude (paper_fitness
+    reaches -1e14 for huge shapes beside +1e4 for most): on a linear axis all but the
+    outliers would sit in one pixel."""
+    mags = sorted(abs(v) for v in values if v != 0)
+    if len(mags) >= 2 and mags[-1] / max(mags[len(mags) // 2], 1e-300) > 1e3:
+        set_scale("symlog", linthresh=max(mags[len(mags) // 2], 1e-12))
 
 
 def pair_plots(entries: list[Entry], names: list[str], *, limit: int = 6,
