@@ -7,6 +7,7 @@ from dataclasses import asdict, dataclass, fields
 import numpy as np
 import trimesh
 
+from ._params import check_genes, number
 from .errors import InvalidShape, ParameterError
 from .superformula import log_superformula
 from .supershape import MAX_LOG_RADIUS
@@ -65,27 +66,13 @@ class Donut:
             if f.name in ("u_wrap", "v_wrap"):
                 object.__setattr__(self, f.name, bool(v))
                 continue
-            try:
-                v = float(v)
-            except (TypeError, ValueError):
-                raise ParameterError(f"{f.name}={v!r} is not a number") from None
-            if not np.isfinite(v):
-                raise ParameterError(f"{f.name}={v} is not finite")
+            v = number(f.name, v)
             if f.name in ("U", "V"):
                 if v != round(v) or v < 3:
                     raise ParameterError(f"{f.name}={v:g} is out of range: a whole number >= 3")
                 v = int(v)
             object.__setattr__(self, f.name, v)
-        for name in ("n11", "n21"):
-            if getattr(self, name) <= 0:
-                raise ParameterError(f"{name}={getattr(self, name):g} is out of range: "
-                                     "n1 must be > 0")
-        for name in ("m1", "m2", "n12", "n13", "n22", "n23"):
-            if getattr(self, name) < 0:
-                raise ParameterError(f"{name}={getattr(self, name):g} is out of range: "
-                                     "must be >= 0")
-        if self.R <= 0:
-            raise ParameterError(f"R={self.R:g} is out of range: must be > 0")
+        check_genes(self, positive=("R",))
 
     @property
     def genome(self) -> dict[str, float]:

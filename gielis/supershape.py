@@ -7,6 +7,7 @@ from dataclasses import asdict, dataclass, fields
 import numpy as np
 import trimesh
 
+from ._params import check_genes, number
 from .errors import InvalidShape, ParameterError
 from .superformula import log_superformula
 from .topology import sphere_faces
@@ -55,26 +56,8 @@ class Supershape:
 
     def __post_init__(self):
         for f in fields(self):
-            v = getattr(self, f.name)
-            try:
-                v = float(v)
-            except (TypeError, ValueError):
-                raise ParameterError(f"{f.name}={v!r} is not a number") from None
-            if not np.isfinite(v):
-                raise ParameterError(f"{f.name}={v} is not finite")
-            object.__setattr__(self, f.name, v)
-        for name in ("n11", "n21"):
-            if getattr(self, name) <= 0:
-                raise ParameterError(f"{name}={getattr(self, name):g} is out of range: "
-                                     "n1 must be > 0 (r = (...)^(-1/n1))")
-        for name in ("m1", "m2", "n12", "n13", "n22", "n23"):
-            if getattr(self, name) < 0:
-                raise ParameterError(f"{name}={getattr(self, name):g} is out of range: "
-                                     "must be >= 0")
-        for name in ("a1", "b1", "a2", "b2"):
-            if getattr(self, name) <= 0:
-                raise ParameterError(f"{name}={getattr(self, name):g} is out of range: "
-                                     "must be > 0")
+            object.__setattr__(self, f.name, number(f.name, getattr(self, f.name)))
+        check_genes(self, positive=("a1", "b1", "a2", "b2"))
 
     # --- genome views -------------------------------------------------------------
     @property
