@@ -27,8 +27,10 @@ $(STAMP): pyproject.toml
 demo: setup
 	$(BIN)/python -m gielis.demo
 
+# The tests, then the docstring examples (each measure's doctest shows one property).
 test: sysdeps-test $(STAMP)
 	$(BIN)/python -m pytest -q --timeout=900 tests $(PYTEST_ARGS)
+	$(BIN)/python -m pytest -q --doctest-modules gielis render aesthetics evolve gallery
 
 # The quick loop while developing: everything but the slow tests.
 test-fast: sysdeps-test $(STAMP)
