@@ -17,10 +17,10 @@ from pymoo.problems.static import StaticProblem
 from gielis.errors import ParameterError
 from gielis.spaces import space as make_space
 
-from .algorithms import build_algorithm
+from .algorithms import ALGORITHM_DEFAULTS, build_algorithm
 from .config import RunConfig
-from .evaluate import Evaluator, genome_key
-from .objectives import resolve_objectives
+from .evaluate import Evaluation, Evaluator, genome_key
+from .objectives import DEFAULT_OBJECTIVES, resolve_objectives
 from .problem import ShapeProblem, objective_matrix
 from .store import STORE_NAME, RunStore
 
@@ -109,9 +109,6 @@ def run_evolution(config: RunConfig | None = None, run_dir: str | Path = "runs/r
     if config is None:
         config = RunConfig()
     if not config.objectives:
-        from .algorithms import ALGORITHM_DEFAULTS
-        from .objectives import DEFAULT_OBJECTIVES
-
         config.objectives = tuple(ALGORITHM_DEFAULTS.get(config.algorithm, {}).get(
             "objectives") or DEFAULT_OBJECTIVES)
     objectives = resolve_objectives(config.objectives)
@@ -134,8 +131,6 @@ def run_evolution(config: RunConfig | None = None, run_dir: str | Path = "runs/r
                           resolution=config.resolution, render_size=config.render_size,
                           views=config.views)
     for row in store.computed():  # a resumed run never evaluates a genome twice
-        from .evaluate import Evaluation
-
         evaluator.cache[row["key"]] = Evaluation(row["genome"], row["valid"], row["reason"],
                                                  row["measures"], row["reasons"],
                                                  row["seconds"])
