@@ -11,13 +11,11 @@ and lets results come back in input order without holding them all.
 from __future__ import annotations
 
 import multiprocessing
-import os
 import signal
 from collections import deque
 from collections.abc import Callable, Iterable, Iterator
 from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
 from concurrent.futures.process import BrokenProcessPool
-from contextlib import contextmanager
 from typing import Any
 
 __all__ = ["ordered_map", "CRASH_REASON", "WorkersFailing"]
@@ -35,40 +33,10 @@ class WorkersFailing(RuntimeError):
 
 
 def _init_worker() -> None:
-    # Before anything imports OpenGL in this process (DESIGN.md): OSMesa, and single-threaded
-    # llvmpipe, since the workers already take one core each.
-    os.environ.setdefault("PYOPENGL_PLATFORM", "osmesa")
-    if os.environ["PYOPENGL_PLATFORM"] == "osmesa":
-        os.environ.setdefault("LP_NUM_THREADS", "0")
+    # The OpenGL and thread settings came with the environment (render.worker_environment).
     # Ctrl-C is the parent's to handle (it saves what was scored); workers just stop when
     # the pool shuts down, instead of each printing a traceback.
     signal.signal(signal.SIGINT, signal.SIG_IGN)
-
-
-#: Environment the workers start with. One thread per library: the workers already take a
-#: core each, and BLAS or llvmpipe thread pools in every worker fight each other for them.
-_WORKER_ENV = {"PYOPENGL_PLATFORM": "osmesa", "LP_NUM_THREADS": "0", "OMP_NUM_THREADS": "1",
-               "OPENBLAS_NUM_THREADS": "1", "MKL_NUM_THREADS": "1"}
-
-
-@contextmanager
-def _worker_environment():
-    """Set :data:`_WORKER_ENV` (values the user set win) while workers are spawned.
-
-    Spawned children read the parent's environment at start, before they import numpy or
-    OpenGL, which is the only time these settings take effect; restored afterwards.
-    """
-    saved = {k: os.environ.get(k) for k in _WORKER_ENV}
-    for k, v in _WORKER_ENV.items():
-        os.environ.setdefault(k, v)
-    try:
-        yield
-    finally:
-        for k, v in saved.items():
-            if v is None:
-                os.environ.pop(k, None)
-            else:
-                os.environ[k] = v
 
 
 def _new_pool(workers: int) -> ProcessPoolExecutor:
@@ -87,7 +55,9 @@ def ordered_map(func: Callable[[Any], Any], items: Iterable[Any], *, workers: in
     died while running it alone. At most ``window`` (default ``4 * workers``) items are in
     flight or waiting to be yielded.
     """
-    with _worker_environment():
+    from render import worker_environment
+
+    with worker_environment():
         yield from _ordered_map(func, list(items), workers, on_crash, window or 4 * workers)
 
 

@@ -9,7 +9,6 @@ per run: results are cached by genome.
 from __future__ import annotations
 
 import multiprocessing as mp
-import os
 import time
 from collections.abc import Callable, Iterable
 from concurrent.futures import ProcessPoolExecutor
@@ -72,11 +71,6 @@ def evaluate_genome(space, genome: dict, measures: tuple[str, ...], resolution: 
     return Evaluation(genome, True, None, values, reasons, time.perf_counter() - t0)
 
 
-def _worker_init() -> None:
-    os.environ.setdefault("PYOPENGL_PLATFORM", "osmesa")
-    import render  # noqa: F401  (configures OpenGL before anything imports it)
-
-
 def _worker_task(args) -> dict:
     space_json, genome, measures, resolution, size, views = args
     from gielis.spaces import ParameterSpace
@@ -117,8 +111,7 @@ class Evaluator:
 
     def _pool_get(self) -> ProcessPoolExecutor:
         if self._pool is None:
-            self._pool = ProcessPoolExecutor(self.workers, mp_context=mp.get_context("spawn"),
-                                             initializer=_worker_init)
+            self._pool = ProcessPoolExecutor(self.workers, mp_context=mp.get_context("spawn"))
         return self._pool
 
     def evaluate(self, genomes: list[dict],
@@ -153,9 +146,15 @@ class Evaluator:
                 yield evaluate_genome(self.space, g, self.measures, self.resolution,
                                       self.render_size, self.views)
             return
+        from render import worker_environment
+
         sj = self.space.to_json()
         tasks = [(sj, g, self.measures, self.resolution, self.render_size, self.views)
                  for g in genomes]
+        with worker_environment():  # the pool starts (and restarts) processes on submit
+            yield from self._compute_in_pool(tasks)
+
+    def _compute_in_pool(self, tasks: list) -> Iterable[Evaluation]:
         i = 0
         while i < len(tasks):
             futures = [self._pool_get().submit(self._task, t) for t in tasks[i:]]

@@ -141,13 +141,6 @@ def _sprite_info(path: Path) -> tuple[int, int]:
     return fw, max(1, w // fw)
 
 
-def _init_worker() -> None:
-    import os
-
-    os.environ.setdefault("PYOPENGL_PLATFORM", "osmesa")
-    os.environ.setdefault("LP_NUM_THREADS", "0")
-
-
 def run_jobs(jobs: Iterable[dict], *, workers: int = 2,
              progress: Callable[[int, int], None] | None = None) -> Iterator[dict]:
     """Run :func:`make_assets` over ``jobs``; yields results as they finish.
@@ -163,8 +156,10 @@ def run_jobs(jobs: Iterable[dict], *, workers: int = 2,
             if progress:
                 progress(i + 1, len(jobs))
         return
-    ctx = multiprocessing.get_context("spawn")
-    with ctx.Pool(min(workers, len(jobs)), initializer=_init_worker) as pool:
+    from render import worker_environment
+
+    ctx = multiprocessing.get_context("spawn")  # ctx.Pool starts its processes here
+    with worker_environment(), ctx.Pool(min(workers, len(jobs))) as pool:
         for i, res in enumerate(pool.imap_unordered(make_assets, jobs, chunksize=1)):
             yield res
             if progress:

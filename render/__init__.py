@@ -4,7 +4,7 @@ Importing this package chooses the OpenGL platform (``PYOPENGL_PLATFORM=osmesa``
 already set) before anything imports OpenGL, so import ``render`` before ``pyrender``.
 """
 
-from .backend import configure_environment
+from .backend import WORKER_ENV, configure_environment, worker_environment
 
 configure_environment()
 
@@ -22,6 +22,7 @@ __all__ = [
     "RenderError",
     "Renderer",
     "VIEWPOINT_SETS",
+    "WORKER_ENV",
     "ViewSet",
     "contact_sheet",
     "framing",
@@ -31,4 +32,5 @@ __all__ = [
     "sheet",
     "turntable",
     "viewpoints",
+    "worker_environment",
 ]

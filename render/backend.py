@@ -9,10 +9,18 @@ from __future__ import annotations
 import ctypes
 import ctypes.util
 import os
+from contextlib import contextmanager
 
 from .errors import RenderError
 
-__all__ = ["configure_environment", "fix_context_cache", "load_pyrender", "OSMESA_HINT"]
+__all__ = ["configure_environment", "fix_context_cache", "load_pyrender", "OSMESA_HINT",
+           "WORKER_ENV", "worker_environment"]
+
+#: Environment spawned render workers start with (values the user set win). One thread per
+#: library: the workers already take a core each, and llvmpipe or BLAS thread pools in every
+#: worker would fight each other for the same cores.
+WORKER_ENV = {"PYOPENGL_PLATFORM": "osmesa", "LP_NUM_THREADS": "0", "OMP_NUM_THREADS": "1",
+              "OPENBLAS_NUM_THREADS": "1", "MKL_NUM_THREADS": "1"}
 
 OSMESA_HINT = (
     "OSMesa (offscreen OpenGL) is not available: install it with "
@@ -30,6 +38,27 @@ def configure_environment() -> None:
     os.environ.setdefault("PYOPENGL_PLATFORM", "osmesa")
     if os.environ["PYOPENGL_PLATFORM"] == "osmesa":
         os.environ.setdefault("LP_NUM_THREADS", "0")
+
+
+@contextmanager
+def worker_environment():
+    """Set :data:`WORKER_ENV` while worker processes are spawned, restore it afterwards.
+
+    A spawned child reads its environment at start, before it imports numpy or OpenGL,
+    which is the only time these settings take effect, so they must be in the parent's
+    environment whenever a pool starts (or restarts) a process. Values the user set win.
+    """
+    saved = {k: os.environ.get(k) for k in WORKER_ENV}
+    for k, v in WORKER_ENV.items():
+        os.environ.setdefault(k, v)
+    try:
+        yield
+    finally:
+        for k, v in saved.items():
+            if v is None:
+                os.environ.pop(k, None)
+            else:
+                os.environ[k] = v
 
 
 def _osmesa_library_present() -> bool:
