@@ -176,8 +176,9 @@ def run_evolution(config: RunConfig | None = None, run_dir: str | Path = "runs/r
                 raise _Stopped()
     except _Stopped:
         evaluator.close()
+        n_evals, n_invalid = store.count(), store.count_infeasible()
         store.close()
-        return RunResult(run_dir, generation, 0, evaluator.n_computed, -1, [],
+        return RunResult(run_dir, generation, n_evals, evaluator.n_computed, n_invalid, [],
                          time.perf_counter() - t_start)
     finally:
         evaluator.close()

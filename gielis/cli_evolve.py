@@ -93,9 +93,11 @@ def run_evolve(args) -> int:
         result = run_evolution(config, run_dir, resume=True)
     else:
         d = ALGORITHM_DEFAULTS[args.algorithm]
-        objectives = (tuple(resolve_objectives(args.objectives)) and
-                      tuple(s.strip() for s in args.objectives.split(",") if s.strip())
-                      ) if args.objectives else tuple(d["objectives"] or ())
+        if args.objectives:
+            resolve_objectives(args.objectives)  # one clear line now, not after the run starts
+            objectives = tuple(s.strip() for s in args.objectives.split(",") if s.strip())
+        else:
+            objectives = tuple(d["objectives"] or ())
         from gielis.spaces import space
 
         space(args.range if args.genome == "supershape" else "donut")  # validate early
