@@ -45,14 +45,22 @@ def framing(vertices: np.ndarray, faces: np.ndarray) -> tuple[np.ndarray, float]
     v = np.asarray(vertices, dtype=np.float64)
     f = np.asarray(faces, dtype=np.int64)
     check_mesh(v, f)
-    tri = v[f]
-    area = 0.5 * np.linalg.norm(np.cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0]), axis=1)
+    # Written out component by component: np.cross and fancy 3-D gathers cost 3x as much.
+    a = v[f[:, 0]]
+    e1, e2 = v[f[:, 1]] - a, v[f[:, 2]] - a
+    cross = np.empty_like(a)
+    cross[:, 0] = e1[:, 1] * e2[:, 2] - e1[:, 2] * e2[:, 1]
+    cross[:, 1] = e1[:, 2] * e2[:, 0] - e1[:, 0] * e2[:, 2]
+    cross[:, 2] = e1[:, 0] * e2[:, 1] - e1[:, 1] * e2[:, 0]
+    area = np.sqrt(np.einsum("ij,ij->i", cross, cross))  # twice the area; the ratio is what counts
     total = area.sum()
     if total > 0 and np.isfinite(total):
-        centre = (area[:, None] * tri.mean(axis=1)).sum(axis=0) / total
+        # Area-weighted triangle centroids (einsum, not BLAS: no thread pool woken for this).
+        centre = np.einsum("i,ij->j", area, 3 * a + e1 + e2) / (3 * total)
     else:  # a surface of zero area still has points to look at
         centre = v.mean(axis=0)
-    radius = float(np.sqrt(((v - centre) ** 2).sum(axis=1).max()))
+    d = v - centre
+    radius = float(np.sqrt(np.einsum("ij,ij->i", d, d).max()))
     if not (radius > 0 and np.isfinite(radius)):
         raise ValueError(f"cannot frame a mesh whose vertices all coincide (radius {radius})")
     return centre, radius

@@ -97,6 +97,7 @@ class Renderer:
         self._ctx = TileContext(self._pr, max(cols * size, big), max(rows * size, big))
         self._scene = self._build_scene()
         self._mesh_node = None
+        self._own_mvps = self._mvps(self._poses)
         self._material = self._pr.MetallicRoughnessMaterial(
             baseColorFactor=_BASE_COLOR, metallicFactor=0.0, roughnessFactor=0.55
         )
@@ -127,26 +128,35 @@ class Renderer:
             )
         return scene
 
-    def _set_mesh(self, mesh, with_normals: bool) -> tuple[np.ndarray, float]:
-        pr = self._pr
+    def _set_mesh(self, mesh) -> tuple[np.ndarray, float]:
+        """Frame ``mesh`` and hand it to the depth pass; the colour pass takes it on demand."""
         vertices = np.asarray(mesh.vertices, dtype=np.float64)
         faces = np.asarray(mesh.faces, dtype=np.int64)
         centre, radius = framing(vertices, faces)
-        v = ((vertices - centre) / radius).astype(np.float32)
-        normals = None
-        if with_normals:
-            normals = _vertex_normals(v, faces)
+        self._v = ((vertices - centre) / radius).astype(np.float32)
+        self._f = faces.astype(np.uint32)
+        self._ctx.make_current()
+        self._ctx.depth.upload(self._v, self._f)
+        self._drop_mesh_node()
+        return centre, radius
+
+    def _put_mesh_in_scene(self) -> None:
+        """Add the current mesh, with smooth normals, to pyrender's scene for the lit pass."""
+        pr = self._pr
         prim = pr.Primitive(
-            positions=v,
-            normals=normals,
-            indices=faces.astype(np.uint32),
+            positions=self._v,
+            normals=_vertex_normals(self._v, self._f),
+            indices=self._f,
             material=self._material,
             mode=pr.constants.GLTF.TRIANGLES,
         )
+        self._drop_mesh_node()
+        self._mesh_node = self._scene.add(pr.Mesh(primitives=[prim]))
+
+    def _drop_mesh_node(self) -> None:
         if self._mesh_node is not None:
             self._scene.remove_node(self._mesh_node)
-        self._mesh_node = self._scene.add(pr.Mesh(primitives=[prim]))
-        return centre, radius
+            self._mesh_node = None
 
     # -- drawing ------------------------------------------------------------------------
     def _layout(self, n: int, tile: int):
@@ -158,45 +168,54 @@ class Renderer:
             rects = [((i % cols) * tile, (i // cols) * tile, tile, tile) for i in range(count)]
             yield start, rects, cols, math.ceil(count / cols)
 
-    def _draw_depth(self, poses: np.ndarray, cull: bool) -> np.ndarray:
+    def _mvps(self, poses: np.ndarray) -> np.ndarray:
+        """Projection x view matrix of every camera pose, (N, 4, 4)."""
+        P = self._scene.main_camera_node.camera.get_projection_matrix(self.size, self.size)
+        return P @ np.linalg.inv(poses)
+
+    def _draw_depth(self, mvps: np.ndarray, cull: bool) -> np.ndarray:
         """Window depth of every view, (N, size, size), top row first."""
         ctx, tile = self._ctx, self.size
-        views = np.linalg.inv(poses)
-        P = self._scene.main_camera_node.camera.get_projection_matrix(tile, tile)
         ctx.make_current()
         out = []
-        for start, rects, cols, rows in self._layout(len(poses), tile):
-            batch = list(zip(views[start : start + len(rects)], rects, strict=True))
-            ctx.draw_depth(self._scene, batch, P, cull)
-            d, _ = ctx.read(cols * tile, rows * tile, depth=True, color=False)
+        for start, rects, cols, rows in self._layout(len(mvps), tile):
+            ctx.depth.draw(mvps[start : start + len(rects)], rects, cull)
+            d = ctx.depth.read(cols * tile, rows * tile)  # reused: _untile copies it
             out.append(_untile(d, tile, cols, rows)[: len(rects)])
-        return np.concatenate(out)
+        return out[0] if len(out) == 1 else np.concatenate(out)
 
     def _draw_color(self, poses: np.ndarray, tile: int) -> np.ndarray:
         """Lit colour of every view, (N, tile, tile, 3) uint8, through pyrender's own pass."""
         ctx = self._ctx
         flags = self._pr.RenderFlags.SKIP_CULL_FACES
         ctx.make_current()
+        if self._mesh_node is None:
+            self._put_mesh_in_scene()
         out = []
         for start, rects, cols, rows in self._layout(len(poses), tile):
             for pose, rect in zip(poses[start : start + len(rects)], rects, strict=True):
                 self._scene.set_pose(self._cam_node, pose)
                 ctx.draw(self._scene, flags, rect)
-            _, c = ctx.read(cols * tile, rows * tile, depth=False, color=True)
+            c = ctx.read_color(cols * tile, rows * tile)
             out.append(_untile(c, tile, cols, rows)[: len(rects)])
         return np.concatenate(out)
 
     def _window_to_distance(self, window: np.ndarray) -> np.ndarray:
         """OpenGL window depth in [0, 1] -> distance from the camera plane; 0 for background.
 
-        float32 is enough: the depth buffer holds 24 bits.
+        Works in place on ``window`` (float32 is enough: the depth buffer holds 24 bits).
         """
         n, f = np.float32(_ZNEAR), np.float32(_ZFAR)
-        if self.projection == "orthographic":
-            dist = n + window * (f - n)  # orthographic depth is linear
-        else:
-            dist = 2 * n * f / (f + n - (2 * window - 1) * (f - n))
-        dist[window >= 1.0] = 0.0
+        covered = window < 1.0
+        dist = window
+        if self.projection == "orthographic":  # orthographic depth is linear
+            dist *= f - n
+            dist += n
+        else:  # 2nf / (f + n - (2w - 1)(f - n))
+            dist *= -2 * (f - n)
+            dist += 2 * f
+            np.divide(2 * n * f, dist, out=dist)
+        dist *= covered
         return dist
 
     def render(
@@ -239,17 +258,18 @@ class Renderer:
         if unknown:
             raise ValueError(f"unknown channel(s) {unknown}; choose from {CHANNELS}")
         if directions is None:
-            dirs, ups, poses = self.directions, self.up, self._poses
+            dirs, ups, poses, mvps = self.directions, self.up, self._poses, self._own_mvps
         else:
             dirs = _as_directions(directions)
             ups = default_up(dirs) if up is None else np.asarray(up, dtype=np.float64)
             poses = look_at_poses(dirs, ups)
             ups = poses[:, :3, 1].copy()
+            mvps = self._mvps(poses)
         want_color = "color" in channels
-        centre, radius = self._set_mesh(mesh, with_normals=want_color)
+        centre, radius = self._set_mesh(mesh)
 
         cull = self.cull if cull is None else bool(cull)
-        depth = self._window_to_distance(self._draw_depth(poses, cull))
+        depth = self._window_to_distance(self._draw_depth(mvps, cull))
         self.renders += 1
         color = normals = None
         if want_color:
@@ -290,9 +310,7 @@ class Renderer:
     def close(self) -> None:
         """Free the OpenGL context; the renderer cannot be used afterwards."""
         if self._ctx is not None:
-            if self._mesh_node is not None:
-                self._scene.remove_node(self._mesh_node)
-                self._mesh_node = None
+            self._drop_mesh_node()
             self._ctx.close()
             self._ctx = None
 

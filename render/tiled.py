@@ -2,15 +2,17 @@
 
 Reading pixels back is a large share of a small view's cost under OSMesa, so all views of a
 candidate are drawn side by side and read back once (DESIGN.md measured 1.3-1.6x faster than
-one read per view). pyrender's own passes are kept; only the viewport it draws into changes.
+one read per view). The lit colour pass is pyrender's own, with only the viewport it draws into
+changed; the depth pass is :class:`render.depthpass.DepthPass`.
 """
 
 from __future__ import annotations
 
-import ctypes
 import os
 
 import numpy as np
+
+from .depthpass import DepthPass
 
 __all__ = ["TileContext"]
 
@@ -46,63 +48,6 @@ def _make_gl_renderer_class(pyrender):
             GL.glDepthMask(GL.GL_TRUE)
             GL.glDepthFunc(GL.GL_LESS)
             GL.glDepthRange(0.0, 1.0)
-
-        def draw_depth_tiles(self, scene, views, projection, cull: bool) -> None:
-            """Draw every mesh of ``scene`` depth-only into many tiles, with one flush.
-
-            pyrender's own pass would rebind the program, re-upload the projection and
-            flush once per view; for small views that overhead rivals the rasterising.
-            ``views`` is a sequence of (view_matrix, tile); ``projection`` the 4x4 matrix.
-            """
-            flags = pyrender.RenderFlags.DEPTH_ONLY
-            self._update_context(scene, flags)
-            if self.use_fbo:
-                self._configure_main_framebuffer()
-                GL.glBindFramebuffer(GL.GL_DRAW_FRAMEBUFFER, self._main_fb_ms)
-            else:
-                GL.glBindFramebuffer(GL.GL_DRAW_FRAMEBUFFER, 0)
-            GL.glEnable(GL.GL_DEPTH_TEST)
-            GL.glDepthMask(GL.GL_TRUE)
-            GL.glDepthFunc(GL.GL_LESS)
-            GL.glDepthRange(0.0, 1.0)
-            GL.glDisable(GL.GL_BLEND)
-            GL.glPolygonMode(GL.GL_FRONT_AND_BACK, GL.GL_FILL)
-            # Culling halves the fragments of a closed mesh but drops faces of a badly wound
-            # one, so it is the caller's choice.
-            (GL.glEnable if cull else GL.glDisable)(GL.GL_CULL_FACE)
-            GL.glCullFace(GL.GL_BACK)
-            GL.glEnable(GL.GL_SCISSOR_TEST)
-            # Nothing reads the colour of a depth pass; masking it spares llvmpipe the writes.
-            GL.glColorMask(GL.GL_FALSE, GL.GL_FALSE, GL.GL_FALSE, GL.GL_FALSE)
-            items = []
-            for node in scene.mesh_nodes:
-                if not node.mesh.is_visible:
-                    continue
-                for prim in node.mesh.primitives:
-                    program = self._get_primitive_program(
-                        prim, flags, pyrender.constants.ProgramFlags.USE_MATERIAL
-                    )
-                    items.append((prim, program, scene.get_pose(node)))
-            for x, y, w, h in (tile for _, tile in views):
-                GL.glScissor(x, y, w, h)
-                GL.glClear(GL.GL_DEPTH_BUFFER_BIT)
-            for prim, program, model in items:
-                program._bind()
-                program.set_uniform("P", projection)
-                program.set_uniform("M", model)
-                prim._bind()
-                n = prim.indices.size
-                for view, (x, y, w, h) in views:
-                    GL.glViewport(x, y, w, h)
-                    GL.glScissor(x, y, w, h)
-                    program.set_uniform("V", view)
-                    GL.glDrawElementsInstanced(
-                        prim.mode, n, GL.GL_UNSIGNED_INT, ctypes.c_void_p(0), 1
-                    )
-                prim._unbind()
-                program._unbind()
-            GL.glColorMask(GL.GL_TRUE, GL.GL_TRUE, GL.GL_TRUE, GL.GL_TRUE)
-            GL.glFlush()
 
     return TiledGLRenderer
 
@@ -142,6 +87,7 @@ class TileContext:
         self.platform.make_current()
         self.renderer = _make_gl_renderer_class(pyrender)(self.width, self.height)
         self.renderer.use_fbo = bool(self.platform.supports_framebuffers())
+        self.depth = DepthPass(self.width, self.height, own_framebuffer=self.renderer.use_fbo)
 
     def make_current(self) -> None:
         self.platform.make_current()
@@ -151,17 +97,12 @@ class TileContext:
         self.renderer.tile = tile
         self.renderer.render(scene, flags)
 
-    def draw_depth(self, scene, views, projection, cull: bool = False) -> None:
-        """Depth-only draw of many (view_matrix, tile) pairs; see ``draw_depth_tiles``."""
-        self.renderer.draw_depth_tiles(scene, views, projection, cull)
-
-    def read(self, width: int, height: int, depth: bool, color: bool):
-        """Read the bottom-left ``width`` x ``height`` of the buffer (rows bottom-up).
+    def read_color(self, width: int, height: int) -> np.ndarray:
+        """The colour of the bottom-left ``width`` x ``height`` of the buffer (rows bottom-up).
 
         Returns
         -------
-        depth : (height, width) float32 window depth in [0, 1] (1 = background), or None
-        color : (height, width, 3) uint8, or None
+        (height, width, 3) uint8
         """
         GL = self._gl
         GL.glDisable(GL.GL_SCISSOR_TEST)
@@ -169,23 +110,15 @@ class TileContext:
         if r.use_fbo:
             GL.glBindFramebuffer(GL.GL_READ_FRAMEBUFFER, r._main_fb_ms)
             GL.glBindFramebuffer(GL.GL_DRAW_FRAMEBUFFER, r._main_fb)
-            bits = (GL.GL_COLOR_BUFFER_BIT if color else 0) | (
-                GL.GL_DEPTH_BUFFER_BIT if depth else 0
-            )
-            GL.glBlitFramebuffer(0, 0, width, height, 0, 0, width, height, bits, GL.GL_NEAREST)
+            GL.glBlitFramebuffer(0, 0, width, height, 0, 0, width, height,
+                                 GL.GL_COLOR_BUFFER_BIT, GL.GL_NEAREST)
             GL.glBindFramebuffer(GL.GL_READ_FRAMEBUFFER, r._main_fb)
         else:
             GL.glBindFramebuffer(GL.GL_READ_FRAMEBUFFER, 0)
             GL.glReadBuffer(GL.GL_FRONT)
         GL.glPixelStorei(GL.GL_PACK_ALIGNMENT, 1)
-        d = c = None
-        if depth:
-            buf = GL.glReadPixels(0, 0, width, height, GL.GL_DEPTH_COMPONENT, GL.GL_FLOAT)
-            d = np.frombuffer(buf, dtype=np.float32).reshape(height, width)
-        if color:
-            buf = GL.glReadPixels(0, 0, width, height, GL.GL_RGB, GL.GL_UNSIGNED_BYTE)
-            c = np.frombuffer(buf, dtype=np.uint8).reshape(height, width, 3)
-        return d, c
+        buf = GL.glReadPixels(0, 0, width, height, GL.GL_RGB, GL.GL_UNSIGNED_BYTE)
+        return np.frombuffer(buf, dtype=np.uint8).reshape(height, width, 3)
 
     def close(self) -> None:
         """Free the GL resources and the context (safe to call twice)."""
@@ -193,6 +126,7 @@ class TileContext:
             return
         try:
             self.platform.make_current()
+            self.depth.delete()
             self.renderer.delete()
         finally:
             self.platform.delete_context()

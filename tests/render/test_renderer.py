@@ -203,18 +203,19 @@ def test_bad_arguments_are_clear_errors(renderer, star):
 
 
 def test_shader_program_cache_stays_at_its_first_size(star):
+    # Depth views use one program of the renderer's own; the lit colour views use pyrender's
+    # cache, which without the context-key fix compiles a new program on every render.
+    few = render.viewpoints("dodecahedron-20")[:2]
     with Renderer(size=32, views="dodecahedron-20") as r:
-        r.render(star)
+        depth_program = r._ctx.depth._program
+        r.render(star, ("color",), directions=few)
         first = r.program_cache_size
         ball = trimesh.creation.icosphere(2)
         for i in range(300):
-            r.render(star if i % 2 else ball)
-        assert r.program_cache_size == first == 1
-        r.render(star, ("color",))
-        with_color = r.program_cache_size
-        for _ in range(20):
-            r.render(star, ("color",))
-        assert r.program_cache_size == with_color
+            mesh = star if i % 2 else ball
+            r.render(mesh, ("color",) if i % 3 == 0 else ("depth",), directions=few)
+        assert r.program_cache_size == first >= 1
+        assert r._ctx.depth._program == depth_program
 
 
 def test_context_cache_key_is_an_integer(renderer):
