@@ -49,6 +49,7 @@ def main() -> None:
     ap.add_argument("--workers", type=int, default=2)
     args = ap.parse_args()
 
+    import render
     from evolve import RunConfig, RunStore, run_evolution
     from gielis import space
 
@@ -74,7 +75,9 @@ def main() -> None:
         sj = space("0-60").to_json()
         ctx = mp.get_context("spawn")
         t0 = time.perf_counter()
-        with ProcessPoolExecutor(args.workers, mp_context=ctx, initializer=_init) as pool:
+        with render.worker_environment(), ProcessPoolExecutor(
+            args.workers, mp_context=ctx, initializer=_init
+        ) as pool:
             list(pool.map(_render_only, [(sj, genomes[0])] * args.workers))  # warm
             t1 = time.perf_counter()
             list(pool.map(_render_only, [(sj, g) for g in genomes], chunksize=4))

@@ -87,9 +87,12 @@ def _worker_task(i: int) -> tuple[float, float]:
 
 def workers(gs, n: int, processes: int = 2) -> tuple[float, float]:
     """(candidates per wall-clock second, ``processes`` / mean CPU seconds per candidate)."""
+    import render
+
     ctx = mp.get_context("spawn")  # a process that made an OSMesa context deadlocks a fork
     barrier = ctx.Barrier(processes + 1)
-    with ctx.Pool(processes, initializer=_worker_init, initargs=(gs, barrier)) as pool:
+    with render.worker_environment(), ctx.Pool(processes, initializer=_worker_init,
+                                               initargs=(gs, barrier)) as pool:
         barrier.wait()
         t = time.perf_counter()
         out = pool.map(_worker_task, range(n), chunksize=8)

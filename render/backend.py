@@ -13,8 +13,8 @@ from contextlib import contextmanager
 
 from .errors import RenderError
 
-__all__ = ["configure_environment", "fix_context_cache", "load_pyrender", "OSMESA_HINT",
-           "WORKER_ENV", "worker_environment"]
+__all__ = ["configure_environment", "fix_context_cache", "load_pyrender", "main_process_threads",
+           "OSMESA_HINT", "WORKER_ENV", "worker_environment"]
 
 #: Environment spawned render workers start with (values the user set win). One thread per
 #: library: the workers already take a core each, and llvmpipe or BLAS thread pools in every
@@ -28,16 +28,33 @@ OSMESA_HINT = (
 )
 
 
-def configure_environment() -> None:
-    """Pick OSMesa unless the user chose a platform, and keep llvmpipe single-threaded.
+#: True once :func:`configure_environment` chose ``LP_NUM_THREADS`` itself (the user did not),
+#: so that spawned workers may be given their own value.
+_LP_CHOSEN_HERE = False
 
-    ``LP_NUM_THREADS=0`` makes llvmpipe rasterise in the calling thread: one process per core
-    (the spawned workers) is faster than llvmpipe's own thread pool fighting them for the same
+
+def main_process_threads(cpus: int | None = None) -> int:
+    """llvmpipe rasteriser threads for a process that renders alone: one core fewer than
+    there are, the calling thread keeping the last one to bin the next views' triangles while
+    the others rasterise the views before (0, the calling thread only, on one core)."""
+    cpus = os.cpu_count() if cpus is None else cpus
+    return max(int(cpus or 1) - 1, 0)
+
+
+def configure_environment() -> None:
+    """Pick OSMesa unless the user chose a platform, and size llvmpipe's thread pool.
+
+    A process rendering alone gets :func:`main_process_threads` rasteriser threads: on the
+    2-core machine the depth pass then draws and rasterises on both cores at once, 1.35x the
+    single-threaded rate (benchmarks/RESULTS.md). Spawned workers get ``LP_NUM_THREADS=0``
+    (:data:`WORKER_ENV`): one process per core beats thread pools fighting for the same
     cores (DESIGN.md, "Rendering facts"). Both are defaults only; a value the user set wins.
     """
+    global _LP_CHOSEN_HERE
     os.environ.setdefault("PYOPENGL_PLATFORM", "osmesa")
-    if os.environ["PYOPENGL_PLATFORM"] == "osmesa":
-        os.environ.setdefault("LP_NUM_THREADS", "0")
+    if os.environ["PYOPENGL_PLATFORM"] == "osmesa" and "LP_NUM_THREADS" not in os.environ:
+        os.environ["LP_NUM_THREADS"] = str(main_process_threads())
+        _LP_CHOSEN_HERE = True
 
 
 @contextmanager
@@ -46,11 +63,15 @@ def worker_environment():
 
     A spawned child reads its environment at start, before it imports numpy or OpenGL,
     which is the only time these settings take effect, so they must be in the parent's
-    environment whenever a pool starts (or restarts) a process. Values the user set win.
+    environment whenever a pool starts (or restarts) a process. Values the user set win; the
+    main process's own llvmpipe thread count (chosen here, not by the user) does not.
     """
     saved = {k: os.environ.get(k) for k in WORKER_ENV}
     for k, v in WORKER_ENV.items():
-        os.environ.setdefault(k, v)
+        if k == "LP_NUM_THREADS" and _LP_CHOSEN_HERE:
+            os.environ[k] = v
+        else:
+            os.environ.setdefault(k, v)
     try:
         yield
     finally:

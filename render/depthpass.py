@@ -17,10 +17,11 @@ import numpy as np
 
 __all__ = ["DepthPass"]
 
-#: Views drawn between flushes. llvmpipe bins a whole flush's triangles before rasterising
-#: them; half of 42 views per flush measured 3-4 % faster than one flush (its bins stay
-#: nearer the cache), a flush per view 12 % slower.
-_FLUSH_EVERY = 21
+#: Views drawn between flushes. llvmpipe bins a flush's triangles, then rasterises them: with
+#: a rasteriser thread it does so while the calling thread bins the next views, so 42 views
+#: in three flushes ran 1.35x one flush on 2 cores; single-threaded, 2-3 flushes are 3 % faster
+#: than one (the bins stay nearer the cache) and a flush per view 12 % slower.
+_FLUSH_EVERY = 14
 
 _VERTEX = """#version 330 core
 layout(location = 0) in vec3 position;

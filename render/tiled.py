@@ -87,7 +87,7 @@ class TileContext:
         self.platform.make_current()
         self.renderer = _make_gl_renderer_class(pyrender)(self.width, self.height)
         self.renderer.use_fbo = bool(self.platform.supports_framebuffers())
-        self.depth = DepthPass(self.width, self.height, own_framebuffer=self.renderer.use_fbo)
+        self.depth = DepthPass(self.width, self.height, own_framebuffer=True)
 
     def make_current(self) -> None:
         self.platform.make_current()

@@ -19,9 +19,26 @@ def _run(code: str, **env) -> str:
     return out.stdout.strip()
 
 
-def test_import_selects_osmesa_and_single_threaded_llvmpipe():
+def test_import_selects_osmesa_and_sizes_llvmpipe_threads():
     code = "import os, render; print(os.environ['PYOPENGL_PLATFORM'], os.environ['LP_NUM_THREADS'])"
-    assert _run(code) == "osmesa 0"
+    assert _run(code) == f"osmesa {max((os.cpu_count() or 1) - 1, 0)}"
+
+
+def test_main_process_keeps_a_core_for_binning():
+    from render.backend import main_process_threads
+
+    assert [main_process_threads(n) for n in (1, 2, 16)] == [0, 1, 15]
+
+
+def test_workers_rasterise_in_their_own_thread_unless_the_user_chose():
+    # Spawned workers take a core each: the main process's thread pool must not follow them.
+    code = ("import os, render; "
+            "ctx = render.worker_environment(); ctx.__enter__(); "
+            "print(os.environ['LP_NUM_THREADS']); "
+            "ctx.__exit__(None, None, None); print(os.environ['LP_NUM_THREADS'])")
+    main = str(max((os.cpu_count() or 1) - 1, 0))
+    assert _run(code).split() == ["0", main]
+    assert _run(code, LP_NUM_THREADS="3").split() == ["3", "3"]
 
 
 def test_user_choices_win():
