@@ -6,7 +6,7 @@ import numpy as np
 
 from ._checks import check_views
 from .features import tilt_map
-from .polar import angular_spectrum, polar_stack
+from .polar import _BINNING_SIZE, angular_spectrum, polar_stack
 from .registry import register
 
 __all__ = ["view_complexity", "view_descriptors", "pairwise_distances", "mds_spread"]
@@ -28,7 +28,10 @@ def view_descriptors(views) -> np.ndarray:
     (N, 208) float32
     """
     views = check_views(views)
-    return angular_spectrum(polar_stack(tilt_map(views)))
+    h = np.shape(views.silhouette)[1]
+    # polar_stack averages 2 x 2 blocks first above 64 px; tilt_map does it while in cache
+    half = 2 if h > _BINNING_SIZE and h % 2 == 0 else 1
+    return angular_spectrum(polar_stack(tilt_map(views, downsample=half)))
 
 
 def pairwise_distances(desc: np.ndarray) -> np.ndarray:

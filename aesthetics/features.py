@@ -11,7 +11,7 @@ __all__ = ["tilt_map"]
 
 _CHUNK = 6
 
-def tilt_map(views) -> np.ndarray:
+def tilt_map(views, downsample: int = 1) -> np.ndarray:
     """Surface tilt seen in each pixel: sin of the angle between its normal and the view axis.
 
     From the depth maps by Sobel derivatives (OpenCV): with slope s = |∇depth| (depth units
@@ -20,15 +20,25 @@ def tilt_map(views) -> np.ndarray:
     0 on the background. Needs ``views.depth``. All views go through OpenCV as one tall
     image, each followed by a row of background so no view's derivative sees the next.
 
+    Parameters
+    ----------
+    downsample : {1, 2}
+        2 returns 2 x 2 area averages of the map, (N, H/2, W/2), computed a few views at a
+        time while they are in cache: what :func:`aesthetics.polar.polar_stack` would make
+        of the full map first, to the same float32 values.
+
     Returns
     -------
-    (N, H, W) float32
+    (N, H, W) or (N, H/2, W/2) float32
     """
     if views.depth is None:
         raise NotApplicable("views.depth is None: render the views with the 'depth' channel")
     depth = np.asarray(views.depth, dtype=np.float32)
     n, h, w = depth.shape
-    out = np.empty((n, h, w), dtype=np.float32)
+    if downsample not in (1, 2) or (downsample == 2 and (h % 2 or w % 2)):
+        raise ValueError(f"downsample must be 1, or 2 for even sizes; got {downsample} "
+                         f"for {h}x{w} views")
+    out = np.empty((n, h // downsample, w // downsample), dtype=np.float32)
     k2 = np.float32((w / 16.0) ** 2)
     # the Sobel kernel weighs 8 x the per-pixel difference and a pixel spans 2/size units
     for s in range(0, n, _CHUNK):  # a few views at a time: the temporaries stay in cache
@@ -48,5 +58,11 @@ def tilt_map(views) -> np.ndarray:
         np.divide(gx, gy, out=gx)
         np.sqrt(gx, out=gx)
         gx *= tall > 0
-        out[s:s + c] = gx.reshape(c, h + 1, w)[:, :h]
+        full = gx.reshape(c, h + 1, w)[:, :h]
+        if downsample == 1:
+            out[s:s + c] = full
+        else:
+            small = cv2.resize(np.ascontiguousarray(full).reshape(c * h, w), (w // 2, c * h // 2),
+                               interpolation=cv2.INTER_AREA)
+            out[s:s + c] = small.reshape(c, h // 2, w // 2)
     return out

@@ -59,7 +59,7 @@ def area_differences(mesh: trimesh.Trimesh) -> np.ndarray:
     """
     mesh = check_mesh(mesh)
     mf = facts(mesh)
-    a = mf.area[mf.adjacency]
+    a = mf.area.take(mf.adjacency)
     s = a[:, 0] + a[:, 1]
     with np.errstate(invalid="ignore", divide="ignore"):
         d = np.where(s > 0, (a[:, 0] - a[:, 1]) / s, 0.0)

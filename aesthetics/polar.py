@@ -23,7 +23,6 @@ N_HARMONICS = 12
 _SUPERSAMPLE = 4
 #: Views larger than this are 2 x 2 area-averaged (repeatedly) before polar binning.
 _BINNING_SIZE = 64
-_CHUNK = 6
 
 
 @lru_cache(maxsize=8)
@@ -59,41 +58,34 @@ def polar_matrix(size: int, n_radii: int = N_RADII, n_angles: int = N_ANGLES) ->
 
 
 @lru_cache(maxsize=8)
-def _gather_plan(size: int, n_radii: int, n_angles: int):
-    """The polar matrix as (pixel index, weight) runs per bin, for gather + reduceat."""
-    m = polar_matrix(size, n_radii, n_angles).tocsc()
-    m.sort_indices()
-    return m.indices.astype(np.intp), m.data.astype(np.float32), m.indptr[:-1].astype(np.intp)
+def _bins_by_pixels(size: int, n_radii: int, n_angles: int) -> sp.csr_matrix:
+    """The transpose of :func:`polar_matrix`, (bins, pixels), row-compressed."""
+    return polar_matrix(size, n_radii, n_angles).T.tocsr()
 
 
 def polar_stack(images: np.ndarray, n_radii: int = N_RADII,
                 n_angles: int = N_ANGLES) -> np.ndarray:
     """(N, H, W) views -> (N, n_radii, n_angles) polar images.
 
-    The bins are weighted sums over the pixels they cover (:func:`polar_matrix`): gathered
-    for all views at once and summed with ``np.add.reduceat``, which reads the stack in its
-    own row order (no transposed copy of it).
+    The bins are weighted sums over the pixels they cover (:func:`polar_matrix`): one sparse
+    (bins x pixels) @ (pixels x views) product for all views at once.
     """
     images = np.asarray(images)
     if images.ndim != 3 or images.shape[1] != images.shape[2]:
         raise ValueError(f"views must be an (N, H, W) square stack, got {images.shape}")
     n, h, w = images.shape
+    if images.dtype != np.float32:
+        images = images.astype(np.float32)
     if h > _BINNING_SIZE and h % 2 == 0:
         # 2 x 2 area averages first (all views as one tall image; blocks never straddle two
-        # views): the same bin averages to within the pixel grid, a quarter of the gathers
-        tall = images.reshape(n * h, w)
-        tall = tall.astype(np.float32) if tall.dtype == bool else tall
-        images = cv2.resize(tall, (w // 2, n * h // 2), interpolation=cv2.INTER_AREA)
-        return polar_stack(images.reshape(n, h // 2, w // 2), n_radii, n_angles)
-    idx, wts, starts = _gather_plan(h, n_radii, n_angles)
-    flat = images.reshape(n, h * w)
-    if flat.dtype == bool:
-        flat = flat.view(np.uint8)  # gather bytes, not floats
-    out = np.empty((n, n_radii * n_angles), dtype=np.float32)
-    for s in range(0, n, _CHUNK):  # a few views at a time: the gathered rows stay in cache
-        g = np.multiply(np.take(flat[s:s + _CHUNK], idx, axis=1), wts, dtype=np.float32)
-        out[s:s + _CHUNK] = np.add.reduceat(g, starts, axis=1)
-    return out.reshape(n, n_radii, n_angles)
+        # views): the same bin averages to within the pixel grid, a quarter of the products
+        small = cv2.resize(images.reshape(n * h, w), (w // 2, n * h // 2),
+                           interpolation=cv2.INTER_AREA)
+        return polar_stack(small.reshape(n, h // 2, w // 2), n_radii, n_angles)
+    m = _bins_by_pixels(h, n_radii, n_angles)
+    # cv2.transpose: numpy's transposed copy of this (N, pixels) array costs 6x as much
+    pixels_by_views = cv2.transpose(np.ascontiguousarray(images.reshape(n, h * w)))
+    return cv2.transpose(m @ pixels_by_views).reshape(n, n_radii, n_angles)
 
 
 def angular_spectrum(polar: np.ndarray, n_harmonics: int = N_HARMONICS) -> np.ndarray:

@@ -40,3 +40,26 @@ def test_spectrum_mirror_invariant():
 def test_non_square_rejected():
     with pytest.raises(ValueError, match="square"):
         polar_stack(np.zeros((2, 32, 16), dtype=np.float32))
+
+
+def test_polar_stack_of_silhouettes_equals_that_of_their_float_images():
+    rng = np.random.default_rng(3)
+    sil = rng.random((5, 128, 128)) > 0.5
+    assert np.array_equal(polar_stack(sil), polar_stack(sil.astype(np.float32)))
+
+
+def test_tilt_map_downsampled_is_what_polar_binning_would_average():
+    # view_descriptors asks tilt_map for 2 x 2 averages; polar_stack must see the same values
+    import render
+    import trimesh
+
+    from aesthetics.features import tilt_map
+
+    with render.Renderer(size=128, views="dodecahedron-20") as r:
+        vs = r.render(trimesh.creation.box(extents=(1, 2, 3)))
+    full, half = tilt_map(vs), tilt_map(vs, downsample=2)
+    assert half.shape == (20, 64, 64)
+    assert np.array_equal(polar_stack(full), polar_stack(half))
+    assert np.allclose(half, full.reshape(20, 64, 2, 64, 2).mean(axis=(2, 4)), atol=1e-6)
+    with pytest.raises(ValueError, match="downsample"):
+        tilt_map(vs, downsample=3)
