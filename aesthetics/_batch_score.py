@@ -12,6 +12,7 @@ import math
 
 import trimesh
 
+from ._meshfacts import facts
 from .registry import default_names, measures
 
 __all__ = ["file_measures", "output_names", "registry_scorer", "RENDER_SIZE", "RENDER_VIEWS"]
@@ -78,7 +79,9 @@ def registry_scorer(mesh: trimesh.Trimesh, names: tuple[str, ...], *,
 
         # Back-face culling is exact only for a closed, consistently wound mesh; on an open
         # or badly wound file it would drop faces seen through the holes.
-        cull = bool(mesh.is_watertight and mesh.is_winding_consistent)
+        # The edge facts the measures share answer it (trimesh's own checks cost 8 ms more).
+        mf = facts(mesh)
+        cull = bool(mf.watertight and mf.winding_consistent)
         viewset = render.get_renderer(size, views).render(mesh, channels=("silhouette", "depth"),
                                                           cull=cull)
     try:

@@ -41,13 +41,13 @@ def tilt_map(views, downsample: int = 1) -> np.ndarray:
     out = np.empty((n, h // downsample, w // downsample), dtype=np.float32)
     k2 = np.float32((w / 16.0) ** 2)
     # the Sobel kernel weighs 8 x the per-pixel difference and a pixel spans 2/size units
+    # ViewSet depth is 0 on the background; one zero row separates the views
+    stack = np.zeros((min(_CHUNK, n), h + 1, w), dtype=np.float32)
     for s in range(0, n, _CHUNK):  # a few views at a time: the temporaries stay in cache
         part = depth[s:s + _CHUNK]
         c = len(part)
-        # ViewSet depth is 0 on the background; one zero row separates the views
-        tall = np.zeros((c, h + 1, w), dtype=np.float32)
-        tall[:, :h] = part
-        tall = tall.reshape(c * (h + 1), w)
+        stack[:c, :h] = part
+        tall = stack[:c].reshape(c * (h + 1), w)
         gx = cv2.Sobel(tall, cv2.CV_32F, 1, 0, ksize=3, borderType=cv2.BORDER_REPLICATE)
         gy = cv2.Sobel(tall, cv2.CV_32F, 0, 1, ksize=3, borderType=cv2.BORDER_REPLICATE)
         np.multiply(gx, gx, out=gx)

@@ -5,6 +5,7 @@ rendered once per shape beforehand; each timed call gets a fresh mesh (trimesh's
 adjacency cold, as for a new candidate), its views and genome. Next to it, in the same
 process, the baselines the measures replace: view complexity with a Python loop over the
 861 view pairs, and scikit-image SSIM over all pairs (DESIGN.md: ≈ 0.8 s a candidate).
+Like the workers, it runs with one BLAS and one OpenCV thread (the environment overrides).
 """
 
 from __future__ import annotations
@@ -16,7 +17,13 @@ import sys
 import time
 from datetime import date
 
-import numpy as np
+# Measured as the evolution and scoring workers run the measures: one BLAS, OpenMP and
+# OpenCV thread each (render.WORKER_ENV). Set before numpy and cv2 load, the only time it
+# takes effect; a value given in the environment wins.
+for _k in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS", "OPENCV_FOR_THREADS_NUM"):
+    os.environ.setdefault(_k, "1")
+
+import numpy as np  # noqa: E402
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, ROOT)  # the editable install may predate some packages' __init__

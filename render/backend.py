@@ -20,7 +20,8 @@ __all__ = ["configure_environment", "fix_context_cache", "load_pyrender", "main_
 #: library: the workers already take a core each, and llvmpipe or BLAS thread pools in every
 #: worker would fight each other for the same cores.
 WORKER_ENV = {"PYOPENGL_PLATFORM": "osmesa", "LP_NUM_THREADS": "0", "OMP_NUM_THREADS": "1",
-              "OPENBLAS_NUM_THREADS": "1", "MKL_NUM_THREADS": "1"}
+              "OPENBLAS_NUM_THREADS": "1", "MKL_NUM_THREADS": "1",
+              "OPENCV_FOR_THREADS_NUM": "1"}
 
 OSMESA_HINT = (
     "OSMesa (offscreen OpenGL) is not available: install it with "
