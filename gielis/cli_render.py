@@ -32,8 +32,8 @@ def add_parser(subparsers) -> argparse.ArgumentParser:
     src.add_argument("--preset", metavar="NAME", help="a named shape (see 'gielis presets')")
     p.add_argument("-o", "--output", required=True, metavar="PNG", help="PNG file to write")
     p.add_argument("--views", default="42", metavar="N|NAME",
-                   help="viewpoints: 20, 42, 162, or a set name such as fibonacci-60 "
-                   "(default 42)")
+                   help="viewpoints: 20, 42, 162 (regular sets), any other count N "
+                   "(fibonacci-N, evenly spread), or a set name (default 42)")
     p.add_argument("--size", type=int, default=256, metavar="PX",
                    help="pixels per view or frame (default 256)")
     p.add_argument("--channel", choices=("color", "depth", "silhouette", "normals"),
@@ -84,7 +84,9 @@ class _ArgError(ValueError):
 
 
 def _run(args) -> int:
-    views = _VIEW_SETS.get(str(args.views), str(args.views))
+    views = str(args.views)
+    # 20, 42 and 162 name the regular sets; any other count is spread evenly (Fibonacci)
+    views = _VIEW_SETS.get(views, f"fibonacci-{views}" if views.isdigit() else views)
     if not 8 <= args.size <= 1024:
         raise _ArgError(f"--size must be between 8 and 1024 pixels, got {args.size}")
     if args.turntable is not None and not 1 <= args.turntable <= 360:

@@ -275,10 +275,7 @@ class Renderer:
         if want_color:
             ss = _COLOR_SUPERSAMPLE
             big = self._draw_color(poses, ss * self.size)
-            n, h = big.shape[0], self.size
-            color = (
-                big.reshape(n, h, ss, h, ss, 3).mean(axis=(2, 4), dtype=np.float32) + 0.5
-            ).astype(np.uint8)
+            color = _downsample(big, ss)
         if "normals" in channels:
             normals = _normals_from_depth(depth, self._pixel_size())
         return ViewSet(
@@ -389,13 +386,33 @@ def _untile(buf: np.ndarray, tile: int, cols: int, rows: int) -> np.ndarray:
     return t.reshape(rows * cols, tile, tile, *rest)
 
 
+def _downsample(images: np.ndarray, factor: int) -> np.ndarray:
+    """(N, f·h, f·h, 3) uint8 -> (N, h, h, 3): the rounded mean of each f x f block.
+
+    OpenCV's area resampling of bytes, 6x faster than numpy's mean over the block axes and
+    the same values for f = 2 ((sum + 2) >> 2, that is the mean rounded half up).
+    """
+    import cv2
+
+    n, big = images.shape[:2]
+    h = big // factor
+    if factor == 1:
+        return images
+    if factor != 2:
+        blocks = images.reshape(n, h, factor, h, factor, 3)
+        return (blocks.mean(axis=(2, 4), dtype=np.float32) + 0.5).astype(np.uint8)
+    tall = np.ascontiguousarray(images).reshape(n * big, big, 3)
+    return cv2.resize(tall, (h, n * h), interpolation=cv2.INTER_AREA).reshape(n, h, h, 3)
+
+
 def _vertex_normals(v: np.ndarray, faces: np.ndarray) -> np.ndarray:
     """Area-weighted vertex normals (smooth shading for the colour channel)."""
     tri = v[faces].astype(np.float64)
     fn = np.cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0])
-    vn = np.zeros((len(v), 3))
-    for k in range(3):
-        np.add.at(vn, faces[:, k], fn)
+    idx = faces.reshape(-1)
+    # bincount per axis: np.add.at does the same scatter-add 5-10x slower
+    vn = np.stack([np.bincount(idx, weights=np.repeat(fn[:, k], 3), minlength=len(v))
+                   for k in range(3)], axis=1)
     norm = np.linalg.norm(vn, axis=1, keepdims=True)
     vn = np.divide(vn, norm, out=np.zeros_like(vn), where=norm > 0)
     return vn.astype(np.float32)

@@ -38,6 +38,13 @@ def test_file_sheets(tmp_path, channel):
     assert Image.open(out).text["channel"] == channel
 
 
+def test_any_view_count_is_an_even_spread(tmp_path):
+    out = tmp_path / "seven.png"
+    assert _run("--preset", "star", "-o", str(out), "--size", "16", "--views", "7",
+                "--resolution", "24") == 0
+    assert Image.open(out).text["views"] == "fibonacci-7"
+
+
 def test_turntable_sprite_says_its_frame_size(tmp_path):
     out = tmp_path / "spin.png"
     assert _run("--preset", "cube", "-o", str(out), "--size", "40", "--turntable", "5",
@@ -50,7 +57,8 @@ def test_turntable_sprite_says_its_frame_size(tmp_path):
 @pytest.mark.parametrize(
     "argv, code, words",
     [
-        (["--preset", "star", "--views", "7"], 2, "unknown viewpoint set"),
+        (["--preset", "star", "--views", "cube-6"], 2, "unknown viewpoint set"),
+        (["--preset", "star", "--views", "0"], 2, "unknown viewpoint set"),
         (["--preset", "star", "--size", "3"], 2, "--size"),
         (["--preset", "star", "--turntable", "0"], 2, "--turntable"),
         (["--preset", "no-such-shape"], 2, "no-such-shape"),

@@ -279,3 +279,11 @@ def test_closed_renderers_say_so_and_the_cache_replaces_them(star):
         r.render(star)
     fresh = render.get_renderer(24, "dodecahedron-20")
     assert fresh is not r and fresh.render(star).silhouette.any()
+
+
+def test_colour_supersampling_is_the_rounded_block_mean():
+    from render.renderer import _downsample
+
+    big = np.random.default_rng(0).integers(0, 256, (3, 40, 40, 3), dtype=np.uint8)
+    mean = big.reshape(3, 20, 2, 20, 2, 3).mean(axis=(2, 4))
+    assert np.array_equal(_downsample(big, 2), np.floor(mean + 0.5).astype(np.uint8))
