@@ -41,8 +41,9 @@ class DepthPass:
     width, height : int
         Size of the buffer the tiles lie in.
     own_framebuffer : bool
-        Draw into a framebuffer object of this pass (platforms whose default framebuffer is
-        pyrender's multisampled one); otherwise into the context's default framebuffer.
+        Draw into a framebuffer object of this pass (single-sampled, whatever the platform's
+        default framebuffer is; 2-3 % faster under OSMesa too); otherwise into the context's
+        default framebuffer.
     """
 
     def __init__(self, width: int, height: int, own_framebuffer: bool):

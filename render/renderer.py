@@ -10,6 +10,7 @@ import numpy as np
 
 from .backend import load_pyrender
 from .camera import CAMERA_DISTANCE, default_up, look_at_poses
+from .colorpass import ColorPass, Light
 from .errors import RenderError
 from .framing import framing
 from .tiled import TileContext
@@ -34,7 +35,16 @@ _COLOR_SUPERSAMPLE = 2
 PICTURE_MARGIN = 0.08
 
 _BACKGROUND = (0.94, 0.94, 0.95)
-_BASE_COLOR = (0.78, 0.42, 0.26, 1.0)
+_BASE_COLOR = (0.78, 0.42, 0.26)
+_AMBIENT = (0.12, 0.12, 0.14)
+_ROUGHNESS = 0.55
+#: Lights ride on the camera so every view is lit alike: a warm key from the upper left, a
+#: cool fill from the right and a rim from behind (camera space: x right, y up, z to viewer).
+_LIGHTS = (
+    Light((-0.7, 0.8, 1.0), (1.0, 0.96, 0.90), 2.4),
+    Light((1.0, -0.2, 0.5), (0.80, 0.88, 1.0), 0.8),
+    Light((0.2, 1.0, -0.9), (1.0, 1.0, 1.0), 1.4),
+)
 
 
 class Renderer:
@@ -95,38 +105,20 @@ class Renderer:
         rows = max(1, min(math.ceil(n / cols), _MAX_BUFFER // size))
         big = _COLOR_SUPERSAMPLE * size
         self._ctx = TileContext(self._pr, max(cols * size, big), max(rows * size, big))
-        self._scene = self._build_scene()
-        self._mesh_node = None
+        self._camera = self._make_camera()
+        self._color = None  # the lit pass, made when colour is first asked for
+        self._color_mesh = False  # whether it holds the current mesh
         self._own_mvps = self._mvps(self._poses)
-        self._material = self._pr.MetallicRoughnessMaterial(
-            baseColorFactor=_BASE_COLOR, metallicFactor=0.0, roughnessFactor=0.55
-        )
         self.renders = 0
 
-    # -- scene --------------------------------------------------------------------------
-    def _build_scene(self):
+    # -- camera -------------------------------------------------------------------------
+    def _make_camera(self):
         pr = self._pr
-        scene = pr.Scene(bg_color=(*_BACKGROUND, 1.0), ambient_light=(0.12, 0.12, 0.14))
         if self.projection == "orthographic":
             mag = 1.0 + self.margin
-            cam = pr.OrthographicCamera(xmag=mag, ymag=mag, znear=_ZNEAR, zfar=_ZFAR)
-        else:
-            half = math.atan(math.tan(math.asin(1.0 / CAMERA_DISTANCE)) * (1.0 + self.margin))
-            cam = pr.PerspectiveCamera(yfov=2 * half, aspectRatio=1.0, znear=_ZNEAR, zfar=_ZFAR)
-        self._cam_node = scene.add(cam, pose=np.eye(4))
-        # Lights ride on the camera so every view is lit alike: a warm key from the upper
-        # left, a cool fill from the right and a rim from behind.
-        for color, intensity, pose in (
-            ((1.0, 0.96, 0.90), 2.4, _light_pose(-0.7, 0.8, 1.0)),
-            ((0.80, 0.88, 1.0), 0.8, _light_pose(1.0, -0.2, 0.5)),
-            ((1.0, 1.0, 1.0), 1.4, _light_pose(0.2, 1.0, -0.9)),
-        ):
-            scene.add(
-                pr.DirectionalLight(color=color, intensity=intensity),
-                pose=pose,
-                parent_node=self._cam_node,
-            )
-        return scene
+            return pr.OrthographicCamera(xmag=mag, ymag=mag, znear=_ZNEAR, zfar=_ZFAR)
+        half = math.atan(math.tan(math.asin(1.0 / CAMERA_DISTANCE)) * (1.0 + self.margin))
+        return pr.PerspectiveCamera(yfov=2 * half, aspectRatio=1.0, znear=_ZNEAR, zfar=_ZFAR)
 
     def _set_mesh(self, mesh) -> tuple[np.ndarray, float]:
         """Frame ``mesh`` and hand it to the depth pass; the colour pass takes it on demand."""
@@ -137,26 +129,8 @@ class Renderer:
         self._f = faces.astype(np.uint32)
         self._ctx.make_current()
         self._ctx.depth.upload(self._v, self._f)
-        self._drop_mesh_node()
+        self._color_mesh = False
         return centre, radius
-
-    def _put_mesh_in_scene(self) -> None:
-        """Add the current mesh, with smooth normals, to pyrender's scene for the lit pass."""
-        pr = self._pr
-        prim = pr.Primitive(
-            positions=self._v,
-            normals=_vertex_normals(self._v, self._f),
-            indices=self._f,
-            material=self._material,
-            mode=pr.constants.GLTF.TRIANGLES,
-        )
-        self._drop_mesh_node()
-        self._mesh_node = self._scene.add(pr.Mesh(primitives=[prim]))
-
-    def _drop_mesh_node(self) -> None:
-        if self._mesh_node is not None:
-            self._scene.remove_node(self._mesh_node)
-            self._mesh_node = None
 
     # -- drawing ------------------------------------------------------------------------
     def _layout(self, n: int, tile: int):
@@ -170,7 +144,7 @@ class Renderer:
 
     def _mvps(self, poses: np.ndarray) -> np.ndarray:
         """Projection x view matrix of every camera pose, (N, 4, 4)."""
-        P = self._scene.main_camera_node.camera.get_projection_matrix(self.size, self.size)
+        P = self._camera.get_projection_matrix(self.size, self.size)
         return P @ np.linalg.inv(poses)
 
     def _draw_depth(self, mvps: np.ndarray, cull: bool) -> np.ndarray:
@@ -185,19 +159,24 @@ class Renderer:
         return out[0] if len(out) == 1 else np.concatenate(out)
 
     def _draw_color(self, poses: np.ndarray, tile: int) -> np.ndarray:
-        """Lit colour of every view, (N, tile, tile, 3) uint8, through pyrender's own pass."""
+        """Lit colour of every view, (N, tile, tile, 3) uint8 (:class:`render.colorpass.ColorPass`)."""
         ctx = self._ctx
-        flags = self._pr.RenderFlags.SKIP_CULL_FACES
         ctx.make_current()
-        if self._mesh_node is None:
-            self._put_mesh_in_scene()
+        if self._color is None:
+            self._color = ColorPass(ctx.width, ctx.height, base=_BASE_COLOR, ambient=_AMBIENT,
+                                    roughness=_ROUGHNESS, lights=_LIGHTS,
+                                    background=_BACKGROUND)
+        if not self._color_mesh:
+            self._color.upload(self._v, _vertex_normals(self._v, self._f), self._f)
+            self._color_mesh = True
+        views = np.linalg.inv(poses)
+        mvps = self._camera.get_projection_matrix(tile, tile) @ views
         out = []
         for start, rects, cols, rows in self._layout(len(poses), tile):
-            for pose, rect in zip(poses[start : start + len(rects)], rects, strict=True):
-                self._scene.set_pose(self._cam_node, pose)
-                ctx.draw(self._scene, flags, rect)
-            c = ctx.read_color(cols * tile, rows * tile)
-            out.append(_untile(c, tile, cols, rows)[: len(rects)])
+            k = len(rects)
+            self._color.draw(mvps[start : start + k], views[start : start + k], rects)
+            c = self._color.read(cols * tile, rows * tile)
+            out.append(_untile(c, tile, cols, rows)[:k])
         return np.concatenate(out)
 
     def _window_to_distance(self, window: np.ndarray) -> np.ndarray:
@@ -296,8 +275,9 @@ class Renderer:
     # -- introspection and lifetime -----------------------------------------------------
     @property
     def program_cache_size(self) -> int:
-        """Number of compiled shader programs pyrender holds (flat when the cache fix works)."""
-        return len(self._ctx.renderer._program_cache._program_cache)
+        """Shader programs this renderer holds: the depth pass's, and the colour pass's once
+        colour was asked for. Both are compiled once; nothing is compiled per render."""
+        return 1 + (self._color is not None)
 
     @property
     def closed(self) -> bool:
@@ -307,7 +287,10 @@ class Renderer:
     def close(self) -> None:
         """Free the OpenGL context; the renderer cannot be used afterwards."""
         if self._ctx is not None:
-            self._drop_mesh_node()
+            if self._color is not None:
+                self._ctx.make_current()
+                self._color.delete()
+                self._color = None
             self._ctx.close()
             self._ctx = None
 
@@ -366,13 +349,6 @@ def _as_directions(directions) -> np.ndarray:
     if (norm == 0).any():
         raise ValueError("directions must be non-zero vectors")
     return d / norm
-
-
-def _light_pose(x: float, y: float, z: float) -> np.ndarray:
-    """Pose of a directional light shining from camera-space (x, y, z) towards the centre."""
-    pose = look_at_poses(np.array([[x, y, z]]), np.array([[0.0, 1.0, 0.0]]))[0]
-    pose[:3, 3] = 0.0
-    return pose
 
 
 def _untile(buf: np.ndarray, tile: int, cols: int, rows: int) -> np.ndarray:

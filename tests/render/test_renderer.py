@@ -202,20 +202,30 @@ def test_bad_arguments_are_clear_errors(renderer, star):
         Renderer(views="cube-6")
 
 
+def _next_program_id(renderer) -> int:
+    """The id OpenGL hands the next program: it grows if renders leave programs behind."""
+    from OpenGL import GL
+
+    renderer._ctx.make_current()
+    probe = GL.glCreateProgram()
+    GL.glDeleteProgram(probe)
+    return int(probe)
+
+
 def test_shader_program_cache_stays_at_its_first_size(star):
-    # Depth views use one program of the renderer's own; the lit colour views use pyrender's
-    # cache, which without the context-key fix compiles a new program on every render.
+    # pyrender as it comes compiles and keeps a program per render under OSMesa (DESIGN.md);
+    # here each pass compiles one, once, whatever is rendered.
     few = render.viewpoints("dodecahedron-20")[:2]
     with Renderer(size=32, views="dodecahedron-20") as r:
-        depth_program = r._ctx.depth._program
         r.render(star, ("color",), directions=few)
-        first = r.program_cache_size
+        first, probe = r.program_cache_size, _next_program_id(r)
         ball = trimesh.creation.icosphere(2)
         for i in range(300):
             mesh = star if i % 2 else ball
             r.render(mesh, ("color",) if i % 3 == 0 else ("depth",), directions=few)
-        assert r.program_cache_size == first >= 1
-        assert r._ctx.depth._program == depth_program
+        assert r.program_cache_size == first == 2
+        # (Mesa may not hand a freed id out again at once: the probe itself can count one)
+        assert _next_program_id(r) - probe <= 1
 
 
 def test_context_cache_key_is_an_integer(renderer):
