@@ -11,9 +11,9 @@ lit as if they faced the camera.
 
 from __future__ import annotations
 
-import ctypes
-
 import numpy as np
+
+from .glpass import MeshPass
 
 __all__ = ["ColorPass", "Light"]
 
@@ -95,7 +95,7 @@ def fragment_source(base, ambient, roughness: float, lights) -> str:
                         "sum": "\n".join(total)}
 
 
-class ColorPass:
+class ColorPass(MeshPass):
     """Lit drawing of one mesh into many tiles, in a framebuffer of its own.
 
     Parameters
@@ -114,68 +114,24 @@ class ColorPass:
     def __init__(self, width: int, height: int, *, base, ambient, roughness: float,
                  lights, background):
         from OpenGL import GL
-        from OpenGL.GL import shaders
 
-        self._gl = GL
-        self.width, self.height = int(width), int(height)
+        super().__init__(width, height, _VERTEX,
+                         fragment_source(base, ambient, roughness, lights), attributes=2,
+                         renderbuffers=[(GL.GL_RGBA8, GL.GL_COLOR_ATTACHMENT0),
+                                        (GL.GL_DEPTH_COMPONENT24, GL.GL_DEPTH_ATTACHMENT)])
         self.background = tuple(float(c) for c in background)
-        self._program = shaders.compileProgram(
-            shaders.compileShader(_VERTEX, GL.GL_VERTEX_SHADER),
-            shaders.compileShader(fragment_source(base, ambient, roughness, lights),
-                                  GL.GL_FRAGMENT_SHADER),
-            validate=False,
-        )
-        self._mvp = GL.glGetUniformLocation(self._program, "MVP")
-        self._mv = GL.glGetUniformLocation(self._program, "MV")
-        self._vao = GL.glGenVertexArrays(1)
-        self._vbo, self._nbo, self._ebo = GL.glGenBuffers(3)
-        self._bytes = [0, 0, 0]
-        self._count = 0
-        GL.glBindVertexArray(self._vao)
-        for loc, buf in ((0, self._vbo), (1, self._nbo)):
-            GL.glBindBuffer(GL.GL_ARRAY_BUFFER, buf)
-            GL.glVertexAttribPointer(loc, 3, GL.GL_FLOAT, GL.GL_FALSE, 12, ctypes.c_void_p(0))
-            GL.glEnableVertexAttribArray(loc)
-        GL.glBindBuffer(GL.GL_ELEMENT_ARRAY_BUFFER, self._ebo)
-        GL.glBindVertexArray(0)
-        self._rbo = GL.glGenRenderbuffers(2)
-        self._fbo = GL.glGenFramebuffers(1)
-        GL.glBindFramebuffer(GL.GL_FRAMEBUFFER, self._fbo)
-        for rbo, fmt, attach in ((self._rbo[0], GL.GL_RGBA8, GL.GL_COLOR_ATTACHMENT0),
-                                 (self._rbo[1], GL.GL_DEPTH_COMPONENT24,
-                                  GL.GL_DEPTH_ATTACHMENT)):
-            GL.glBindRenderbuffer(GL.GL_RENDERBUFFER, rbo)
-            GL.glRenderbufferStorage(GL.GL_RENDERBUFFER, fmt, self.width, self.height)
-            GL.glFramebufferRenderbuffer(GL.GL_FRAMEBUFFER, attach, GL.GL_RENDERBUFFER, rbo)
-        status = GL.glCheckFramebufferStatus(GL.GL_FRAMEBUFFER)
-        GL.glBindFramebuffer(GL.GL_FRAMEBUFFER, 0)
-        if status != GL.GL_FRAMEBUFFER_COMPLETE:
-            raise RuntimeError(f"colour framebuffer incomplete (status {status:#x})")
+        self._mvp, self._mv = self.uniform("MVP"), self.uniform("MV")
 
     def upload(self, vertices: np.ndarray, normals: np.ndarray, faces: np.ndarray) -> None:
         """Make ``vertices``, unit vertex ``normals`` (V, 3) and ``faces`` the mesh to draw."""
-        from .depthpass import _fill
-
-        GL = self._gl
-        arrays = (np.ascontiguousarray(vertices, dtype=np.float32),
-                  np.ascontiguousarray(normals, dtype=np.float32),
-                  np.ascontiguousarray(faces, dtype=np.uint32))
-        GL.glBindVertexArray(self._vao)
-        for i, (target, buf, data) in enumerate(zip(
-                (GL.GL_ARRAY_BUFFER, GL.GL_ARRAY_BUFFER, GL.GL_ELEMENT_ARRAY_BUFFER),
-                (self._vbo, self._nbo, self._ebo), arrays, strict=True)):
-            self._bytes[i] = _fill(GL, target, buf, data, self._bytes[i])
-        GL.glBindVertexArray(0)
-        self._count = arrays[2].size
+        super().upload(vertices, normals, faces=faces)
 
     def draw(self, mvps: np.ndarray, mvs: np.ndarray, tiles) -> None:
         """Draw the mesh once per (MVP, model-view matrix, tile); no face culling."""
         GL = self._gl
         col = np.ascontiguousarray(np.swapaxes(mvps, 1, 2), dtype=np.float32)
         mv = np.ascontiguousarray(np.swapaxes(mvs, 1, 2), dtype=np.float32)
-        GL.glBindFramebuffer(GL.GL_DRAW_FRAMEBUFFER, self._fbo)
-        GL.glUseProgram(self._program)
-        GL.glBindVertexArray(self._vao)
+        self._begin()
         GL.glEnable(GL.GL_DEPTH_TEST)
         GL.glDepthMask(GL.GL_TRUE)
         GL.glDepthFunc(GL.GL_LESS)
@@ -191,30 +147,13 @@ class ColorPass:
             GL.glScissor(x, y, w, h)
             GL.glUniformMatrix4fv(self._mvp, 1, GL.GL_FALSE, a)
             GL.glUniformMatrix4fv(self._mv, 1, GL.GL_FALSE, b)
-            GL.glDrawElements(GL.GL_TRIANGLES, self._count, GL.GL_UNSIGNED_INT, None)
-        GL.glDisable(GL.GL_SCISSOR_TEST)
-        GL.glBindVertexArray(0)
-        GL.glUseProgram(0)
-        GL.glBindFramebuffer(GL.GL_DRAW_FRAMEBUFFER, 0)
+            self._draw_mesh()
+        self._end()
 
     def read(self, width: int, height: int) -> np.ndarray:
         """RGB of the bottom-left ``width`` x ``height`` (rows bottom-up), (H, W, 3) uint8."""
         GL = self._gl
         GL.glBindFramebuffer(GL.GL_READ_FRAMEBUFFER, self._fbo)
         GL.glReadBuffer(GL.GL_COLOR_ATTACHMENT0)
-        GL.glPixelStorei(GL.GL_PACK_ALIGNMENT, 1)
-        buf = GL.glReadPixels(0, 0, width, height, GL.GL_RGB, GL.GL_UNSIGNED_BYTE)
-        GL.glBindFramebuffer(GL.GL_READ_FRAMEBUFFER, 0)
+        buf = self._read(width, height, GL.GL_RGB, GL.GL_UNSIGNED_BYTE)
         return np.frombuffer(buf, dtype=np.uint8).reshape(height, width, 3)
-
-    def delete(self) -> None:
-        """Free the program, buffers and framebuffer (the context must be current)."""
-        GL = self._gl
-        if self._program is None:
-            return
-        GL.glDeleteProgram(self._program)
-        GL.glDeleteVertexArrays(1, [self._vao])
-        GL.glDeleteBuffers(3, [self._vbo, self._nbo, self._ebo])
-        GL.glDeleteFramebuffers(1, [self._fbo])
-        GL.glDeleteRenderbuffers(2, list(self._rbo))
-        self._program = None

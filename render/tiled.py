@@ -46,7 +46,7 @@ class TileContext:
             self.platform = PygletPlatform(self.width, self.height)
         self.platform.init_context()
         self.platform.make_current()
-        self.depth = DepthPass(self.width, self.height, own_framebuffer=True)
+        self.depth = DepthPass(self.width, self.height)
 
     def make_current(self) -> None:
         self.platform.make_current()
