@@ -1,4 +1,4 @@
-"""The per-process renderer: one OpenGL context, one scene, the mesh swapped per candidate."""
+"""The per-process renderer: one OpenGL context, two passes, the mesh swapped per candidate."""
 
 from __future__ import annotations
 

@@ -297,3 +297,15 @@ def test_colour_supersampling_is_the_rounded_block_mean():
     big = np.random.default_rng(0).integers(0, 256, (3, 40, 40, 3), dtype=np.uint8)
     mean = big.reshape(3, 20, 2, 20, 2, 3).mean(axis=(2, 4))
     assert np.array_equal(_downsample(big, 2), np.floor(mean + 0.5).astype(np.uint8))
+
+
+def test_the_inside_of_an_open_mesh_is_lit_not_black():
+    # Back faces seen through a hole are lit as if they faced the camera.
+    box = trimesh.creation.box()
+    top = box.face_normals[:, 2] > 0.5
+    cup = trimesh.Trimesh(box.vertices, box.faces[~top], process=False)
+    with Renderer(size=48, views=np.array([[0.0, 0.0, 1.0]])) as r:
+        vs = r.render(cup, ("color",), cull=False)
+    inside = vs.color[0, 20:28, 20:28].astype(float)
+    ambient_only = 255 * (0.78 * 0.12) ** (1 / 2.2)  # the red channel without any light
+    assert inside[..., 0].mean() > ambient_only + 60
