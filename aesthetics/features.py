@@ -18,7 +18,7 @@ def tilt_map(views, downsample: int = 1) -> np.ndarray:
     per unit of the framed sphere), tilt = s / √(1 + s²), in [0, 1): 0 where the surface
     faces the camera, → 1 at the outline and at occluding contours (where depth jumps).
     0 on the background. Needs ``views.depth``. All views go through OpenCV as one tall
-    image, each followed by a row of background so no view's derivative sees the next.
+    image, each followed by two rows of background so no view's derivative sees the next.
 
     Parameters
     ----------
@@ -39,30 +39,30 @@ def tilt_map(views, downsample: int = 1) -> np.ndarray:
         raise ValueError(f"downsample must be 1, or 2 for even sizes; got {downsample} "
                          f"for {h}x{w} views")
     out = np.empty((n, h // downsample, w // downsample), dtype=np.float32)
-    k2 = np.float32((w / 16.0) ** 2)
-    # the Sobel kernel weighs 8 x the per-pixel difference and a pixel spans 2/size units
-    # ViewSet depth is 0 on the background; one zero row separates the views
-    stack = np.zeros((min(_CHUNK, n), h + 1, w), dtype=np.float32)
+    # the Sobel kernel weighs 8 x the per-pixel difference and a pixel spans 2/size units:
+    # slope² = k2 · (gx² + gy²), and tilt = √(slope² / (1 + slope²)) = √(q / (1/k2 + q))
+    inv_k2 = np.float32((16.0 / w) ** 2)
+    # ViewSet depth is 0 on the background; two zero rows after each view keep its Sobel
+    # derivatives from seeing the next view and its 2 x 2 blocks from straddling two views
+    rows = h + 2
+    stack = np.zeros((min(_CHUNK, n), rows, w), dtype=np.float32)
     for s in range(0, n, _CHUNK):  # a few views at a time: the temporaries stay in cache
         part = depth[s:s + _CHUNK]
         c = len(part)
         stack[:c, :h] = part
-        tall = stack[:c].reshape(c * (h + 1), w)
+        tall = stack[:c].reshape(c * rows, w)
         gx = cv2.Sobel(tall, cv2.CV_32F, 1, 0, ksize=3, borderType=cv2.BORDER_REPLICATE)
         gy = cv2.Sobel(tall, cv2.CV_32F, 0, 1, ksize=3, borderType=cv2.BORDER_REPLICATE)
         np.multiply(gx, gx, out=gx)
         np.multiply(gy, gy, out=gy)
-        gx += gy
-        gx *= k2  # slope²
-        np.add(gx, 1.0, out=gy)
+        gx += gy  # q
+        np.add(gx, inv_k2, out=gy)
         np.divide(gx, gy, out=gx)
         np.sqrt(gx, out=gx)
         gx *= tall > 0
-        full = gx.reshape(c, h + 1, w)[:, :h]
         if downsample == 1:
-            out[s:s + c] = full
+            out[s:s + c] = gx.reshape(c, rows, w)[:, :h]
         else:
-            small = cv2.resize(np.ascontiguousarray(full).reshape(c * h, w), (w // 2, c * h // 2),
-                               interpolation=cv2.INTER_AREA)
-            out[s:s + c] = small.reshape(c, h // 2, w // 2)
+            small = cv2.resize(gx, (w // 2, c * rows // 2), interpolation=cv2.INTER_AREA)
+            out[s:s + c] = small.reshape(c, rows // 2, w // 2)[:, :h // 2]
     return out
