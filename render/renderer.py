@@ -159,7 +159,7 @@ class Renderer:
         return out[0] if len(out) == 1 else np.concatenate(out)
 
     def _draw_color(self, poses: np.ndarray, tile: int) -> np.ndarray:
-        """Lit colour of every view, (N, tile, tile, 3) uint8 (:class:`render.colorpass.ColorPass`)."""
+        """Lit colour of every view, (N, tile, tile, 3) uint8, by the colour pass."""
         ctx = self._ctx
         ctx.make_current()
         if self._color is None:

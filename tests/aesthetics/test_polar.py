@@ -50,9 +50,9 @@ def test_polar_stack_of_silhouettes_equals_that_of_their_float_images():
 
 def test_tilt_map_downsampled_is_what_polar_binning_would_average():
     # view_descriptors asks tilt_map for 2 x 2 averages; polar_stack must see the same values
-    import render
     import trimesh
 
+    import render
     from aesthetics.features import tilt_map
 
     with render.Renderer(size=128, views="dodecahedron-20") as r:
