@@ -17,6 +17,8 @@ import numpy as np
 import trimesh
 import xxhash
 
+from gielis.geometry import edge_cross
+
 __all__ = ["MeshFacts", "facts", "dihedral"]
 
 _KEY = "aesthetics_mesh_facts"
@@ -116,12 +118,7 @@ def _rows(x: np.ndarray, idx: np.ndarray) -> np.ndarray:
 
 
 def _compute(v: np.ndarray, f: np.ndarray) -> MeshFacts:
-    a = _rows(v, f[:, 0])
-    e1, e2 = _rows(v, f[:, 1]) - a, _rows(v, f[:, 2]) - a
-    cross = np.empty_like(a)  # written out: np.cross costs 3x as much
-    cross[:, 0] = e1[:, 1] * e2[:, 2] - e1[:, 2] * e2[:, 1]
-    cross[:, 1] = e1[:, 2] * e2[:, 0] - e1[:, 0] * e2[:, 2]
-    cross[:, 2] = e1[:, 0] * e2[:, 1] - e1[:, 1] * e2[:, 0]
+    a, e1, e2, cross = edge_cross(v, f)
     norm = np.sqrt(np.einsum("ij,ij->i", cross, cross))
     area = 0.5 * norm
     with np.errstate(invalid="ignore", divide="ignore"):

@@ -152,8 +152,6 @@ class ColorPass(MeshPass):
 
     def read(self, width: int, height: int) -> np.ndarray:
         """RGB of the bottom-left ``width`` x ``height`` (rows bottom-up), (H, W, 3) uint8."""
-        GL = self._gl
-        GL.glBindFramebuffer(GL.GL_READ_FRAMEBUFFER, self._fbo)
-        GL.glReadBuffer(GL.GL_COLOR_ATTACHMENT0)
+        GL = self._gl  # a framebuffer object reads its first colour attachment by default
         buf = self._read(width, height, GL.GL_RGB, GL.GL_UNSIGNED_BYTE)
         return np.frombuffer(buf, dtype=np.uint8).reshape(height, width, 3)

@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from gielis.geometry import edge_cross
+
 __all__ = ["framing", "framed_vertices", "check_mesh"]
 
 
@@ -45,13 +47,7 @@ def framing(vertices: np.ndarray, faces: np.ndarray) -> tuple[np.ndarray, float]
     v = np.asarray(vertices, dtype=np.float64)
     f = np.asarray(faces, dtype=np.int64)
     check_mesh(v, f)
-    # Written out component by component: np.cross and a 3-D gather cost 3x as much.
-    a = v.take(f[:, 0], axis=0)  # take: 4x faster than fancy indexing
-    e1, e2 = v.take(f[:, 1], axis=0) - a, v.take(f[:, 2], axis=0) - a
-    cross = np.empty_like(a)
-    cross[:, 0] = e1[:, 1] * e2[:, 2] - e1[:, 2] * e2[:, 1]
-    cross[:, 1] = e1[:, 2] * e2[:, 0] - e1[:, 0] * e2[:, 2]
-    cross[:, 2] = e1[:, 0] * e2[:, 1] - e1[:, 1] * e2[:, 0]
+    a, e1, e2, cross = edge_cross(v, f)
     area = np.sqrt(np.einsum("ij,ij->i", cross, cross))  # twice the area; the ratio is what counts
     total = area.sum()
     if total > 0 and np.isfinite(total):

@@ -12,7 +12,7 @@ __all__ = ["MeshPass"]
 class MeshPass:
     """One shader program drawing one triangle mesh into a framebuffer object of its own.
 
-    The mesh lives in ``len(attributes)`` float3 vertex buffers (attribute locations 0, 1,
+    The mesh lives in ``attributes`` float3 vertex buffers (attribute locations 0, 1,
     ...) and an index buffer, resized only when a mesh outgrows them, never recreated per
     mesh. Subclasses draw and read.
 

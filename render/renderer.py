@@ -8,6 +8,8 @@ import os
 
 import numpy as np
 
+from gielis.geometry import edge_cross
+
 from .backend import load_pyrender
 from .camera import CAMERA_DISTANCE, default_up, look_at_poses
 from .colorpass import ColorPass, Light
@@ -104,7 +106,7 @@ class Renderer:
         cols = max(1, min(math.ceil(math.sqrt(n)), _MAX_BUFFER // size))
         rows = max(1, min(math.ceil(n / cols), _MAX_BUFFER // size))
         big = _COLOR_SUPERSAMPLE * size
-        self._ctx = TileContext(self._pr, max(cols * size, big), max(rows * size, big))
+        self._ctx = TileContext(max(cols * size, big), max(rows * size, big))
         self._camera = self._make_camera()
         self._color = None  # the lit pass, made when colour is first asked for
         self._color_mesh = False  # whether it holds the current mesh
@@ -383,8 +385,7 @@ def _downsample(images: np.ndarray, factor: int) -> np.ndarray:
 
 def _vertex_normals(v: np.ndarray, faces: np.ndarray) -> np.ndarray:
     """Area-weighted vertex normals (smooth shading for the colour channel)."""
-    tri = v[faces].astype(np.float64)
-    fn = np.cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0])
+    fn = edge_cross(v, faces)[3]
     idx = faces.reshape(-1)
     # bincount per axis: np.add.at does the same scatter-add 5-10x slower
     vn = np.stack([np.bincount(idx, weights=np.repeat(fn[:, k], 3), minlength=len(v))

@@ -19,15 +19,16 @@ __all__ = ["TileContext"]
 class TileContext:
     """One OpenGL context for a ``width`` x ``height`` buffer of tiles, with its depth pass.
 
+    pyrender's platform classes make the context: call
+    :func:`render.backend.load_pyrender` first.
+
     Parameters
     ----------
-    pyrender : module
-        The imported pyrender (after :func:`render.backend.load_pyrender`).
     width, height : int
         Buffer size in pixels.
     """
 
-    def __init__(self, pyrender, width: int, height: int):
+    def __init__(self, width: int, height: int):
         self.width, self.height = int(width), int(height)
         name = os.environ.get("PYOPENGL_PLATFORM", "osmesa")
         if name == "osmesa":
