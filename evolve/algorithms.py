@@ -12,7 +12,6 @@ import numpy as np
 from pymoo.algorithms.moo.nsga2 import NSGA2
 from pymoo.algorithms.soo.nonconvex.ga import GA
 from pymoo.core.survival import Survival
-from pymoo.operators.crossover.nox import NoCrossover
 from pymoo.operators.crossover.sbx import SBX
 from pymoo.operators.mutation.gauss import GaussianMutation
 from pymoo.operators.mutation.pm import PM
@@ -22,7 +21,7 @@ from pymoo.util.nds.non_dominated_sorting import NonDominatedSorting
 
 from gielis.errors import ParameterError
 
-from .operators import QuantizeRepair, RateUniformCrossover, SpaceSampling
+from .operators import CloneParent, QuantizeRepair, RateUniformCrossover, SpaceSampling
 
 __all__ = ["ALGORITHMS", "register_algorithm", "build_algorithm", "ALGORITHM_DEFAULTS"]
 
@@ -82,7 +81,7 @@ def _ep(space, cfg):
     return _MuPlusLambdaGA(
         pop_size=int(cfg.get("mu", 1)), n_offsprings=lam,
         sampling=SpaceSampling(space, n=lam), selection=RandomSelection(),
-        crossover=NoCrossover(),
+        crossover=CloneParent(),
         mutation=GaussianMutation(sigma=float(cfg.get("sigma", 0.1)), prob=1.0, prob_var=1.0),
         repair=QuantizeRepair(space), eliminate_duplicates=False)
 

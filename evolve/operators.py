@@ -7,7 +7,7 @@ from pymoo.core.repair import Repair
 from pymoo.core.sampling import Sampling
 from pymoo.util.misc import crossover_mask
 
-__all__ = ["SpaceSampling", "QuantizeRepair", "RateUniformCrossover"]
+__all__ = ["SpaceSampling", "QuantizeRepair", "RateUniformCrossover", "CloneParent"]
 
 
 class SpaceSampling(Sampling):
@@ -55,3 +55,20 @@ class RateUniformCrossover(Crossover):
         _, n_matings, n_var = X.shape
         mask = random_state.random((n_matings, n_var)) < self.rate
         return crossover_mask(X, mask)
+
+
+class CloneParent(Crossover):
+    """Each child starts as a new copy of its one parent (evolutionary programming).
+
+    pymoo's ``NoCrossover`` hands back the parent individuals themselves; a mutation then
+    writes into them in place, so λ "children" of one parent are one object and the
+    parent's genome drifts while its stored fitness stays stale. Going through
+    :meth:`Crossover.do` with ``prob=1`` makes every child a new individual holding a
+    copy of the parent's genes, which the mutation may then change independently.
+    """
+
+    def __init__(self, **kwargs):
+        super().__init__(1, 1, prob=1.0, **kwargs)
+
+    def _do(self, problem, X, random_state=None, **kwargs):
+        return X.copy()

@@ -120,9 +120,12 @@ def run_evolution(config: RunConfig | None = None, run_dir: str | Path = "runs/r
         store.set_meta("status", "running")
 
     algorithm = build_algorithm(config.algorithm, space, config.to_dict())
-    algorithm.setup(problem, termination=("n_gen", config.generations), seed=config.seed,
+    # pymoo counts the initial population as a generation; the papers count the rounds of
+    # children after it ("10 generations" of a (1 + 100) EP is 10 x 100 children). The
+    # initial population is stored as generation 0 and ``generations`` rounds follow.
+    algorithm.setup(problem, termination=("n_gen", config.generations + 1), seed=config.seed,
                     verbose=False)
-    generation, hv_norm = 0, None
+    generation, hv_norm = -1, None
     ck = store.last_checkpoint() if resume else None
     if ck is not None:
         generation, algorithm, summary = ck
@@ -163,13 +166,15 @@ def run_evolution(config: RunConfig | None = None, run_dir: str | Path = "runs/r
             summary["hv_norm"] = hv_norm
             n_new = evaluator.n_computed - computed_before
             dt = time.perf_counter() - t0
-            summary.update(evals=len(evals), computed=n_new, seconds=dt)
+            distinct = len({genome_key(g) for g in genomes})
+            summary.update(evals=len(evals), computed=n_new, distinct=distinct, seconds=dt)
             store.save_checkpoint(generation, algorithm, store.count(), summary)
             best = "  ".join(f"{k}={v:.4g}" for k, v in summary["best"].items())
             hv = f"  hv={summary['hv']:.4f}" if summary["hv"] is not None else ""
             rate = n_new / dt if dt > 0 else math.inf
             say(f"gen {generation:>3}/{config.generations}  evals {len(evals):>4} "
-                f"(new {n_new:>4}, {rate:5.1f}/s)  invalid {int((G[:, 0] > 0).sum()):>3}  "
+                f"(distinct {distinct:>4}, new {n_new:>4}, {rate:5.1f}/s)  "
+                f"invalid {int((G[:, 0] > 0).sum()):>3}  "
                 f"best {best or '-'}{hv}")
             done_here += 1
             if stop_after is not None and done_here >= stop_after and algorithm.has_next():

@@ -4,7 +4,9 @@ import numpy as np
 import pytest
 
 from evolve import RunStore, run_evolution
+from evolve.evaluate import evaluate_genome
 from evolve.store import STORE_NAME
+from gielis import space
 
 
 def _dominates(a, b):
@@ -28,7 +30,7 @@ def test_stopped_and_resumed_equals_uninterrupted(tmp_path, quick_config, table)
     part = tmp_path / "part"
     run_evolution(quick_config(), part, export=False, stop_after=2, progress=lambda s: None)
     with RunStore(part / STORE_NAME) as st:
-        assert st.last_checkpoint()[0] == 2
+        assert st.last_checkpoint()[0] == 1  # generations 0 and 1
     res = run_evolution(None, part, resume=True, export=False, progress=lambda s: None)
     assert table(part) == table(tmp_path / "full")
     assert res.front == full.front
@@ -38,8 +40,8 @@ def test_store_holds_every_evaluation(tmp_path, quick_config, table):
     cfg = quick_config(pop=10, generations=3)
     res = run_evolution(cfg, tmp_path / "r", export=False, progress=lambda s: None)
     rows = table(tmp_path / "r")
-    assert [g for g, *_ in rows].count(1) == 10
-    assert len(rows) == res.n_evals == 30
+    assert [g for g, *_ in rows].count(0) == 10
+    assert len(rows) == res.n_evals == 40  # the initial population and 3 rounds
     with RunStore(tmp_path / "r" / STORE_NAME) as st:
         ev = st.evaluations()
     for r in ev:
@@ -82,7 +84,7 @@ def test_final_front_is_non_dominated(tmp_path, quick_config):
 
 
 def test_ep_never_loses_its_best(tmp_path, quick_config):
-    cfg = quick_config(algorithm="ep", objectives=("paper_fitness",), pop=20, generations=6)
+    cfg = quick_config(algorithm="ep", objectives=("paper_fitness",), pop=20, generations=5)
     res = run_evolution(cfg, tmp_path / "r", export=False, progress=lambda s: None)
     with RunStore(tmp_path / "r" / STORE_NAME) as st:
         bests = [s["best"]["paper_fitness"] for s in st.summaries()]
@@ -91,8 +93,31 @@ def test_ep_never_loses_its_best(tmp_path, quick_config):
     best_ever = max(-r["objectives"][0] for r in rows if r["objectives"] is not None)
     assert len(res.front) == 1
     assert res.front[0]["objectives"]["paper_fitness"] == pytest.approx(best_ever)
-    # (1 + lambda): generation 1 samples lambda genomes, later ones lambda children
-    assert [sum(1 for r in rows if r["generation"] == g) for g in range(1, 7)] == [20] * 6
+    # generation 0 samples lambda genomes; then `generations` rounds of lambda children
+    assert [sum(1 for r in rows if r["generation"] == g) for g in range(6)] == [20] * 6
+    assert res.generations == 5
+
+
+def test_ep_breeds_distinct_children_and_reports_a_true_best(tmp_path, quick_config):
+    """Each EP child is the parent mutated independently, and the reported best genome,
+    evaluated again from scratch, scores the reported objective (not a stale one)."""
+    cfg = quick_config(algorithm="ep", objectives=("paper_fitness",), pop=20, generations=4,
+                       seed=1)
+    res = run_evolution(cfg, tmp_path / "r", export=False, progress=lambda s: None)
+    with RunStore(tmp_path / "r" / STORE_NAME) as st:
+        rows = st.evaluations()
+        sums = st.summaries()
+    for g in range(5):
+        keys = [r["key"] for r in rows if r["generation"] == g]
+        assert len(set(keys)) >= 18, f"generation {g}: only {len(set(keys))} distinct children"
+    assert [s["distinct"] for s in sums] == [
+        len({r["key"] for r in rows if r["generation"] == g}) for g in range(5)]
+    best = res.front[0]
+    fresh = evaluate_genome(space("0-60"), best["genome"], ("paper_fitness",), resolution=24)
+    assert fresh.measures["paper_fitness"] == pytest.approx(best["objectives"]["paper_fitness"])
+    # the parent of each later generation is the best stored so far
+    stored = {r["key"]: -r["objectives"][0] for r in rows if r["objectives"] is not None}
+    assert best["objectives"]["paper_fitness"] == pytest.approx(max(stored.values()))
 
 
 def test_image_objectives_with_two_workers(tmp_path, quick_config, table):
