@@ -25,22 +25,21 @@ $(STAMP): pyproject.toml
 	@touch $(STAMP)
 
 demo: setup
-	$(BIN)/python -m gielis.demo
+	$(BIN)/python -m gielis.cli.demo
 
-# The tests, then the docstring examples (each measure's doctest shows one property).
+# The tests, the docstring examples among them (tests/test_doctests.py).
 test: sysdeps-test $(STAMP)
 	$(BIN)/python -m pytest -q --timeout=900 tests $(PYTEST_ARGS)
-	$(BIN)/python -m pytest -q --doctest-modules gielis render aesthetics evolve gallery
 
 # The quick loop while developing: everything but the slow tests.
 test-fast: sysdeps-test $(STAMP)
 	$(BIN)/python -m pytest -q -m "not slow" tests $(PYTEST_ARGS)
 
 lint: $(STAMP)
-	$(BIN)/ruff check gielis render aesthetics evolve gallery benchmarks tests
+	$(BIN)/ruff check gielis shapes render aesthetics filescore evolve gallery cli benchmarks tests
 
 format: $(STAMP)
-	$(BIN)/ruff format gielis render aesthetics evolve gallery benchmarks tests
+	$(BIN)/ruff format gielis shapes render aesthetics filescore evolve gallery cli benchmarks tests
 
 bench: setup
 	@for b in benchmarks/bench_*.py; do echo "== $$b"; $(BIN)/python $$b || exit 1; done

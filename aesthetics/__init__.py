@@ -1,4 +1,4 @@
-"""aesthetics: image- and geometry-based measures of 3D shapes, behind one ``score`` API.
+"""gielis.aesthetics: image- and geometry-based measures of 3D shapes, behind one ``score`` API.
 
 Every measure is a plain function registered with its name, direction, range and needs
 (:func:`measures`); :func:`score` runs a set of them on a mesh (rendering its views only
@@ -14,7 +14,6 @@ Opt-in (costlier or narrower): paper_fitness_power, faces, thinnest_wall.
 from . import _load  # noqa: F401  (registers the measures)
 from .complexity import view_complexity
 from .distribution import dfn, normalized_entropy
-from .files import FileResult, score_file, score_files  # noqa: E402  (needs the registry)
 from .formula import faces, paper_fitness, paper_fitness_power, radius_differential
 from .histograms import area_differences, area_hist, dihedral_angles, normal_hist
 from .mirror import mirror_symmetry
@@ -32,6 +31,5 @@ __all__ = [
     "axis_symmetry", "dfn", "dihedral_angles", "faces", "formula_symmetry", "get",
     "measures", "mirror_symmetry", "normal_hist", "normalized_entropy", "paper_fitness",
     "paper_fitness_power", "print_checks", "printability", "radius_differential",
-    "register", "score", "thinnest_wall", "view_complexity", "FileResult", "score_file",
-    "score_files",
+    "register", "score", "thinnest_wall", "view_complexity",
 ]

@@ -14,11 +14,14 @@ from collections.abc import Mapping
 
 import numpy as np
 import trimesh
+from gielis.shapes.superformula import log_superformula as log_radius
 
 from ._checks import check_mesh, gene
-from ._meshfacts import facts
-from ._superformula import GRID, log_radius
+from .meshfacts import facts
 from .registry import NotApplicable, register
+
+#: Grid the formula measures sample: the default mesh resolution, U = V = 64.
+GRID = 64
 
 __all__ = ["paper_fitness", "paper_fitness_power", "radius_differential", "faces"]
 

@@ -17,8 +17,8 @@ import numpy as np
 import trimesh
 
 from ._checks import check_mesh
-from ._meshfacts import dihedral, facts
 from .distribution import dfn, normalized_entropy
+from .meshfacts import dihedral, facts
 from .registry import register
 
 __all__ = ["dihedral_angles", "area_differences", "ANGLE_EDGES", "AREA_EDGES",

@@ -12,7 +12,7 @@ import numpy as np
 import trimesh
 
 from ._checks import check_mesh
-from ._meshfacts import facts
+from .meshfacts import facts
 from .registry import NotApplicable, register
 
 __all__ = ["printability", "wall_thickness", "print_checks", "thinnest_wall"]

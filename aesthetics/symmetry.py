@@ -9,10 +9,10 @@ from collections.abc import Mapping
 
 import numpy as np
 import trimesh
+from gielis.shapes.superformula import log_superformula as log_radius
 
 from ._checks import check_mesh, gene
-from ._meshfacts import facts
-from ._superformula import log_radius
+from .meshfacts import facts
 from .registry import NotApplicable, register
 
 __all__ = ["axis_symmetry", "formula_symmetry", "mirror_distance", "AXIS_BINS"]

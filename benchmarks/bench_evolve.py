@@ -29,9 +29,10 @@ def _init():
 
 def _render_only(args) -> int:
     space_json, genome = args
-    import render
+    import gielis.render as render
+    from gielis.shapes.spaces import ParameterSpace
+
     from gielis import InvalidShape
-    from gielis.spaces import ParameterSpace
 
     sp = ParameterSpace.from_json(space_json)
     try:
@@ -49,8 +50,9 @@ def main() -> None:
     ap.add_argument("--workers", type=int, default=2)
     args = ap.parse_args()
 
-    import render
-    from evolve import RunConfig, RunStore, run_evolution
+    import gielis.render as render
+    from gielis.evolve import RunConfig, RunStore, run_evolution
+
     from gielis import space
 
     print(f"# bench_evolve  {platform.node()}  {os.cpu_count()} cores  "

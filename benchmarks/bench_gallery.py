@@ -35,8 +35,9 @@ class _Ev:
 
 def make_run(run_dir: Path, n: int, seed: int = 0) -> None:
     """A run folder with ``n`` distinct feasible random supershapes and made-up scores."""
+    from gielis.evolve.store import RunStore
+
     import gielis
-    from evolve.store import RunStore
 
     space = gielis.space("0-20")
     rng = np.random.default_rng(seed)
@@ -73,7 +74,7 @@ def make_run(run_dir: Path, n: int, seed: int = 0) -> None:
 
 
 def build(run_dir: Path, out: Path, workers: int, turntables: int) -> dict:
-    from gallery import build_run_gallery
+    from gielis.gallery import build_run_gallery
 
     if out.exists():
         shutil.rmtree(out)

@@ -29,10 +29,10 @@ ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, ROOT)  # the editable install may predate some packages' __init__
 
 import trimesh  # noqa: E402
+from gielis.aesthetics.complexity import view_descriptors  # noqa: E402
 
 import aesthetics  # noqa: E402
 import render  # noqa: E402  (sets PYOPENGL_PLATFORM before OpenGL loads)
-from aesthetics.complexity import view_descriptors  # noqa: E402
 from gielis import Supershape  # noqa: E402
 
 SHAPES = {

@@ -54,8 +54,7 @@ def _number(vs) -> float:
 # -- (a) fast path, one process ------------------------------------------------------------
 def fast_path(ms, n: int) -> tuple[float, float]:
     """(candidates per wall-clock second, candidates per CPU second of this process)."""
-    import render
-
+    import gielis.render as render
     r = render.get_renderer(SIZE, VIEWS)
     for m in ms:
         r.render(m)  # warm-up: compile the program, fault in the buffers
@@ -70,8 +69,7 @@ _W: dict = {}
 
 
 def _worker_init(gs, barrier):
-    import render
-
+    import gielis.render as render
     _W["meshes"] = meshes(gs)
     _W["renderer"] = render.get_renderer(SIZE, VIEWS)
     for m in _W["meshes"]:
@@ -87,8 +85,7 @@ def _worker_task(i: int) -> tuple[float, float]:
 
 def workers(gs, n: int, processes: int = 2) -> tuple[float, float]:
     """(candidates per wall-clock second, ``processes`` / mean CPU seconds per candidate)."""
-    import render
-
+    import gielis.render as render
     ctx = mp.get_context("spawn")  # a process that made an OSMesa context deadlocks a fork
     barrier = ctx.Barrier(processes + 1)
     with render.worker_environment(), ctx.Pool(processes, initializer=_worker_init,
@@ -107,9 +104,8 @@ def _naive(gs, n: int, q) -> None:
         os.environ.pop("LP_NUM_THREADS", None)
     os.environ.setdefault("PYOPENGL_PLATFORM", "osmesa")
     import pyrender
-
-    from render.camera import look_at_poses
-    from render.viewpoints import viewpoints
+    from gielis.render.camera import look_at_poses
+    from gielis.render.viewpoints import viewpoints
 
     ms = meshes(gs)
     poses = look_at_poses(viewpoints(VIEWS))
@@ -147,10 +143,8 @@ def naive(gs, n: int) -> tuple[float, float]:
 # -- memory --------------------------------------------------------------------------------
 def memory(ms, n: int, warmup: int = 50) -> tuple[float, float, float]:
     """(RSS after warm-up, peak RSS after it, growth) in MB over ``n`` candidates."""
+    import gielis.render as render
     import psutil
-
-    import render
-
     proc = psutil.Process()
     r = render.get_renderer(SIZE, VIEWS)
     for i in range(warmup):

@@ -89,10 +89,10 @@ def make_files(folder: Path, n: int, resolution: int) -> list[Path]:
 
 def plain_loop(paths: list[Path], names: tuple[str, ...]) -> list[dict]:
     """Load, new renderer, render, score, close: one file at a time, in this process."""
-    import aesthetics
-    import render
-    from aesthetics._batch_score import RENDER_SIZE, RENDER_VIEWS
-    from aesthetics.printability import printability
+    import gielis.aesthetics as aesthetics
+    import gielis.render as render
+    from gielis.aesthetics.printability import printability
+    from gielis.filescore.scorer import RENDER_SIZE, RENDER_VIEWS
 
     out = []
     for p in paths:
@@ -111,7 +111,7 @@ def plain_loop(paths: list[Path], names: tuple[str, ...]) -> list[dict]:
 
 def batch(paths: list[Path], names: tuple[str, ...], workers: int, marks: list[int]
           ) -> tuple[list, list[int]]:
-    from aesthetics.files import score_files
+    from gielis.filescore.batch import score_files
 
     recs, mem = [], []
     for rec in score_files(paths, names, workers=workers):
@@ -131,7 +131,7 @@ def main() -> None:
     args = ap.parse_args()
     n = args.files or (30 if args.quick else 200)
 
-    from aesthetics.files import file_measures
+    from gielis.filescore.batch import file_measures
 
     names = file_measures()
     with tempfile.TemporaryDirectory(prefix="bench_score_") as tmp:

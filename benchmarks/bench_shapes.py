@@ -17,7 +17,7 @@ import numpy as np
 import trimesh
 
 from gielis import preset
-from gielis.topology import sphere_faces
+from gielis.shapes.topology import sphere_faces
 
 
 def naive_mesh(genome: dict, res: int) -> trimesh.Trimesh:

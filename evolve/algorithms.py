@@ -19,7 +19,7 @@ from pymoo.operators.selection.rnd import RandomSelection
 from pymoo.operators.survival.rank_and_crowding import RankAndCrowding
 from pymoo.util.nds.non_dominated_sorting import NonDominatedSorting
 
-from gielis.errors import ParameterError
+from gielis.shapes.errors import ParameterError
 
 from .operators import CloneParent, QuantizeRepair, RateUniformCrossover, SpaceSampling
 

@@ -9,7 +9,7 @@ import sys
 from dataclasses import asdict, dataclass, field, fields
 from pathlib import Path
 
-from gielis.errors import ParameterError
+from gielis.shapes.errors import ParameterError
 
 __all__ = ["RunConfig", "package_versions"]
 

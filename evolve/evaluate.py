@@ -45,8 +45,8 @@ def genome_key(genome: dict) -> str:
 def evaluate_genome(space, genome: dict, measures: tuple[str, ...], resolution: int = 64,
                     render_size: int = 128, views: str = "fibonacci-42") -> Evaluation:
     """Mesh ``genome`` in ``space`` and score it; an invalid shape is a result, not an error."""
-    import aesthetics
-    from gielis.errors import GielisError
+    import gielis.aesthetics as aesthetics
+    from gielis.shapes.errors import GielisError
 
     t0 = time.perf_counter()
     try:
@@ -57,8 +57,7 @@ def evaluate_genome(space, genome: dict, measures: tuple[str, ...], resolution: 
     try:
         viewset = None
         if any("views" in aesthetics.get(m).needs for m in measures):
-            import render
-
+            import gielis.render as render
             viewset = render.get_renderer(render_size, views).render(
                 mesh, channels=("silhouette", "depth"))
         scores = aesthetics.score(mesh, views=viewset, genome=genome, measures=list(measures),
@@ -73,7 +72,7 @@ def evaluate_genome(space, genome: dict, measures: tuple[str, ...], resolution: 
 
 def _worker_task(args) -> dict:
     space_json, genome, measures, resolution, size, views = args
-    from gielis.spaces import ParameterSpace
+    from gielis.shapes.spaces import ParameterSpace
 
     space = _SPACES.get(space_json)
     if space is None:
@@ -146,7 +145,7 @@ class Evaluator:
                 yield evaluate_genome(self.space, g, self.measures, self.resolution,
                                       self.render_size, self.views)
             return
-        from render import worker_environment
+        from gielis.render import worker_environment
 
         sj = self.space.to_json()
         tasks = [(sj, g, self.measures, self.resolution, self.render_size, self.views)

@@ -6,7 +6,7 @@ import csv
 import os
 from pathlib import Path
 
-from gielis.io import export_mesh
+from gielis.shapes.io import export_mesh
 
 __all__ = ["export_front", "PRINT_SIZE_MM"]
 
@@ -19,7 +19,7 @@ def export_front(run_dir: Path, space, front: list[dict], *, resolution: int = 9
                  turntable_size: int = 160) -> Path:
     """Write ``best/NN.stl`` (60 mm), ``best/NN.png`` (a lit view), ``best/NN-turntable.png``
     (a sprite of frames around the vertical axis) and ``best/front.csv``."""
-    from render import save_png, turntable
+    from gielis.render import save_png, turntable
 
     out = Path(run_dir) / "best"
     out.mkdir(parents=True, exist_ok=True)

@@ -5,7 +5,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from gielis.errors import ParameterError
+from gielis.shapes.errors import ParameterError
 
 __all__ = ["Objective", "resolve_objectives", "DEFAULT_OBJECTIVES", "known_objectives"]
 
@@ -47,8 +47,7 @@ class Objective:
 
 def known_objectives() -> dict[str, Objective]:
     """Every measure output the registry offers, as an objective."""
-    import aesthetics
-
+    import gielis.aesthetics as aesthetics
     out = {}
     for m in aesthetics.measures().values():
         for o in m.outputs:

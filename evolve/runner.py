@@ -14,8 +14,8 @@ from pymoo.core.evaluator import Evaluator as PymooEvaluator
 from pymoo.indicators.hv import HV
 from pymoo.problems.static import StaticProblem
 
-from gielis.errors import ParameterError
-from gielis.spaces import space as make_space
+from gielis.shapes.errors import ParameterError
+from gielis.shapes.spaces import space as make_space
 
 from .algorithms import ALGORITHM_DEFAULTS, build_algorithm
 from .config import RunConfig

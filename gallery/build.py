@@ -7,7 +7,7 @@ import time
 from collections.abc import Callable, Iterable
 from pathlib import Path
 
-from gielis.errors import GielisError
+from gielis.shapes.errors import GielisError
 
 from .entries import Entry
 from .plots import pair_plots

@@ -43,8 +43,7 @@ def describe(measures: dict | None = None) -> dict[str, dict]:
     The explanation is the measure docstring's first paragraph (its plain summary),
     with a note for outputs that are variants of the measure's main number.
     """
-    import aesthetics
-
+    import gielis.aesthetics as aesthetics
     out = {}
     for m in (measures or aesthetics.measures()).values():
         text = _first_paragraph(m.doc)

@@ -16,7 +16,9 @@ import time
 from collections.abc import Callable, Iterable, Iterator
 from pathlib import Path
 
+import gielis.shapes as shapes
 import numpy as np
+from gielis.filescore import prepare_mesh
 
 __all__ = ["make_assets", "run_jobs", "THUMB_SIZE", "STRIP_SIZE", "TURNTABLE_SIZE",
            "TURNTABLE_FRAMES", "PRINT_SIZE_MM"]
@@ -32,13 +34,9 @@ STRIP_VIEWS = ((0.0, 15.0), (90.0, 15.0), (30.0, 80.0), (45.0, -35.0))
 
 def _mesh(source: tuple):
     if source[0] == "genome":
-        import gielis
-
         _, space_name, genome, resolution = source
-        shape = gielis.space(space_name).shape(genome)
+        shape = shapes.space(space_name).shape(genome)
         return shape.mesh() if space_name == "donut" else shape.mesh(resolution)
-    from aesthetics._batch_load import prepare_mesh
-
     mesh, _, _ = prepare_mesh(source[1], max_triangles=200_000)
     return mesh
 
@@ -53,7 +51,7 @@ def _directions(views) -> tuple[np.ndarray, np.ndarray]:
 
 
 def _renderer(size: int):
-    from render import PICTURE_MARGIN, get_renderer
+    from gielis.render import PICTURE_MARGIN, get_renderer
 
     return get_renderer(size, "dodecahedron-20", margin=PICTURE_MARGIN)
 
@@ -102,8 +100,8 @@ def make_assets(job: dict) -> dict:
 
 
 def _make(mesh, todo: list[str], paths: dict, want_report: bool) -> dict:
-    from gielis import export_mesh
-    from render import save_png, turntable
+    from gielis.render import save_png, turntable
+    from gielis.shapes import export_mesh
 
     res = {}
     if "thumb" in todo:
@@ -123,7 +121,7 @@ def _make(mesh, todo: list[str], paths: dict, want_report: bool) -> dict:
         if fmt in todo:
             export_mesh(mesh, paths[fmt], size_mm=PRINT_SIZE_MM)
     if want_report:
-        from aesthetics.printability import printability
+        from gielis.aesthetics.printability import printability
 
         report = printability(mesh, size_mm=PRINT_SIZE_MM, n_rays=0)
         res["printability"] = {k: (v if isinstance(v, bool | str | list) or v is None
@@ -156,7 +154,7 @@ def run_jobs(jobs: Iterable[dict], *, workers: int = 2,
             if progress:
                 progress(i + 1, len(jobs))
         return
-    from render import worker_environment
+    from gielis.render import worker_environment
 
     ctx = multiprocessing.get_context("spawn")  # ctx.Pool starts its processes here
     with worker_environment(), ctx.Pool(min(workers, len(jobs))) as pool:

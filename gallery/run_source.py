@@ -20,7 +20,7 @@ import json
 import math
 from pathlib import Path
 
-from gielis.errors import ParameterError
+from gielis.shapes.errors import ParameterError
 
 from .entries import Entry
 from .names import slug
@@ -49,7 +49,7 @@ def load_run(run_dir: str | Path, *, max_shapes: int = 500, per_objective: int =
     ParameterError
         When the folder is not a run folder (no ``config.json`` or ``run.sqlite``).
     """
-    from evolve.store import STORE_NAME, RunStore
+    from gielis.evolve.store import STORE_NAME, RunStore
 
     run_dir = Path(run_dir)
     cfg_path, db_path = run_dir / "config.json", run_dir / STORE_NAME

@@ -11,7 +11,7 @@ import math
 from collections.abc import Iterable
 from pathlib import Path
 
-from gielis.errors import ParameterError
+from gielis.shapes.errors import ParameterError
 
 from .entries import Entry
 from .names import slug
@@ -20,8 +20,8 @@ __all__ = ["load_scores"]
 
 
 def _records(source) -> list:
-    from aesthetics._batch_io import read_results
-    from aesthetics._batch_record import FileResult
+    from gielis.filescore.outputs import read_results
+    from gielis.filescore.record import FileResult
 
     if isinstance(source, str | Path):
         path = Path(source)
@@ -62,8 +62,7 @@ def load_scores(source: str | Path | Iterable, *, sort: str | None = None,
     turntables : int
         How many of the top-ranked files get the strip and the turntable.
     """
-    import aesthetics
-
+    import gielis.aesthetics as aesthetics
     records = _records(source)
     entries, failed = [], []
     for r in records:

@@ -1,23 +1,47 @@
-"""gielis: Gielis superformula shapes, meshes and printable export.
+"""gielis: judge 3D shapes by how they look, and evolve better ones.
 
-The shapes (:class:`Supershape`, :class:`Donut`), their parameter spaces and the papers'
-presets, and mesh loading/export. ``render``, ``aesthetics``, ``evolve`` and ``gallery``
-are sibling packages.
+The packages, bottom to top (each imports only those below it):
+
+- :mod:`gielis.shapes` — superformula shapes, parameter spaces, presets, mesh load/export;
+- :mod:`gielis.render` — offscreen multi-view rendering of any mesh;
+- :mod:`gielis.aesthetics` — the measures, pure functions behind one ``score`` API;
+- :mod:`gielis.filescore` — scoring folders of user mesh files (pools, resume, JSON/CSV);
+- :mod:`gielis.evolve` and :mod:`gielis.gallery` — evolution runs and HTML galleries;
+- :mod:`gielis.cli` — the ``gielis`` command.
+
+The shapes' public names are re-exported here (``gielis.preset``, ``gielis.Supershape``,
+...), and each subpackage is an attribute (``gielis.render``). Both are loaded on first use,
+so ``import gielis`` (and ``gielis --help``) does not pay for numpy, trimesh or OpenGL.
 """
 
-from .donut import DONUT_GENES, Donut
-from .errors import GielisError, InvalidShape, MeshError, ParameterError
-from .io import EXPORTERS, export_mesh, load_mesh, scale_for_print
-from .presets import PRESETS, preset, presets
-from .spaces import RANGE_PRESETS, Gene, ParameterSpace, donut_space, space, supershape_space
-from .superformula import superformula
-from .supershape import GENES, Supershape
+from __future__ import annotations
 
-__all__ = [
+import importlib
+
+__version__ = "0.1.0"
+
+#: The shapes' public names, re-exported from :mod:`gielis.shapes`.
+_SHAPE_NAMES = (
     "GielisError", "InvalidShape", "MeshError", "ParameterError",
     "superformula", "Supershape", "GENES", "Donut", "DONUT_GENES",
     "Gene", "ParameterSpace", "RANGE_PRESETS", "space", "supershape_space", "donut_space",
     "PRESETS", "preset", "presets",
     "load_mesh", "export_mesh", "scale_for_print", "EXPORTERS",
-]
-__version__ = "0.1.0"
+)
+_SUBPACKAGES = ("shapes", "render", "aesthetics", "filescore", "evolve", "gallery", "cli")
+
+__all__ = [*_SHAPE_NAMES, *_SUBPACKAGES]
+
+
+def __getattr__(name: str):
+    # PEP 562 lazy attributes: importing a subpackage here on first use keeps the CLI's
+    # start-up light; the import graph is still one-way (subpackages never need this).
+    if name in _SUBPACKAGES:
+        return importlib.import_module(f"gielis.{name}")
+    if name in _SHAPE_NAMES:
+        return getattr(importlib.import_module("gielis.shapes"), name)
+    raise AttributeError(f"module 'gielis' has no attribute {name!r}")
+
+
+def __dir__():
+    return sorted({*globals(), *__all__})

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from gielis.errors import GielisError
+from gielis.shapes.errors import GielisError
 
 __all__ = ["RenderError"]
 

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from gielis.geometry import edge_cross
+from gielis.shapes.geometry import edge_cross
 
 __all__ = ["framing", "framed_vertices", "check_mesh"]
 

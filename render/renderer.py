@@ -8,7 +8,7 @@ import os
 
 import numpy as np
 
-from gielis.geometry import edge_cross
+from gielis.shapes.geometry import edge_cross
 
 from .backend import load_pyrender
 from .camera import CAMERA_DISTANCE, default_up, look_at_poses

@@ -30,7 +30,7 @@ def shapes() -> dict[str, trimesh.Trimesh]:
 def renderer():
     render = pytest.importorskip("render")
     try:
-        from aesthetics.scoring import VIEW_SET, VIEW_SIZE
+        from gielis.aesthetics.scoring import VIEW_SET, VIEW_SIZE
 
         return render.get_renderer(VIEW_SIZE, VIEW_SET)  # what score() renders with
     except Exception as exc:  # no OSMesa on this machine

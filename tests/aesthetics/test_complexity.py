@@ -1,9 +1,8 @@
 import numpy as np
 import pytest
 from aesthetics_testshapes import rotated
-
-from aesthetics import view_complexity
-from aesthetics.complexity import mds_spread, pairwise_distances
+from gielis.aesthetics import view_complexity
+from gielis.aesthetics.complexity import mds_spread, pairwise_distances
 
 
 def vc(vs):
@@ -56,8 +55,7 @@ def test_rotations_at_the_default_42_views(shapes, renderer, name):
 
 
 def test_antipodal_view_pairs_are_why_icosphere_42_is_not_the_default(shapes):
-    import render
-
+    import gielis.render as render
     # an orthographic view from -d mirrors the one from d: the icosphere's 42 views hold
     # only 21 distinct silhouettes, the Fibonacci set's 42 are all distinct directions
     ico, fib = render.viewpoints("icosphere-42"), render.viewpoints("fibonacci-42")
@@ -68,8 +66,7 @@ def test_antipodal_view_pairs_are_why_icosphere_42_is_not_the_default(shapes):
 @pytest.mark.slow
 @pytest.mark.parametrize("name", ["cube", "box", "star"])
 def test_rotations_at_162_views(shapes, name):
-    import render
-
+    import gielis.render as render
     r = render.get_renderer(128, "icosphere-162")
     vals = np.array([vc(r.render(rotated(shapes[name], s) if s else shapes[name]))
                      for s in range(6)])

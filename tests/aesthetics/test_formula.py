@@ -1,13 +1,12 @@
 import math
 
+import gielis.aesthetics as aesthetics
 import numpy as np
 import pytest
 import trimesh
 from aesthetics_testshapes import RANGE20_RUN1, SPHERE, STAR, supershape
-
-import aesthetics
-from aesthetics import faces, paper_fitness, paper_fitness_power, radius_differential
-from aesthetics.registry import NotApplicable
+from gielis.aesthetics import faces, paper_fitness, paper_fitness_power, radius_differential
+from gielis.aesthetics.registry import NotApplicable
 
 
 def test_paper_fitness_hand_computed_for_range20_run1():

@@ -1,9 +1,8 @@
 import numpy as np
 import trimesh
 from aesthetics_testshapes import CUBE, supershape
-
-from aesthetics import area_differences, area_hist, dihedral_angles, normal_hist
-from aesthetics.histograms import ANGLE_EDGES
+from gielis.aesthetics import area_differences, area_hist, dihedral_angles, normal_hist
+from gielis.aesthetics.histograms import ANGLE_EDGES
 
 
 def test_box_dihedral_histogram_sits_at_plus_90():

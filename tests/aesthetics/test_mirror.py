@@ -1,8 +1,7 @@
 import numpy as np
 import pytest
-
-from aesthetics import mirror_symmetry
-from aesthetics.mirror import view_mirror_symmetry
+from gielis.aesthetics import mirror_symmetry
+from gielis.aesthetics.mirror import view_mirror_symmetry
 
 
 @pytest.mark.parametrize("name", ["sphere", "ellipsoid", "box", "star", "cube"])

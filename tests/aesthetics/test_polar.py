@@ -1,9 +1,8 @@
 import numpy as np
 import pytest
+from gielis.aesthetics.polar import angular_spectrum, polar_matrix, polar_stack
 from skimage.draw import polygon
 from skimage.transform import rotate
-
-from aesthetics.polar import angular_spectrum, polar_matrix, polar_stack
 
 
 def _square(size=128, half=30):
@@ -50,10 +49,9 @@ def test_polar_stack_of_silhouettes_equals_that_of_their_float_images():
 
 def test_tilt_map_downsampled_is_what_polar_binning_would_average():
     # view_descriptors asks tilt_map for 2 x 2 averages; polar_stack must see the same values
+    import gielis.render as render
     import trimesh
-
-    import render
-    from aesthetics.features import tilt_map
+    from gielis.aesthetics.features import tilt_map
 
     with render.Renderer(size=128, views="dodecahedron-20") as r:
         vs = r.render(trimesh.creation.box(extents=(1, 2, 3)))

@@ -2,9 +2,8 @@ import numpy as np
 import pytest
 import trimesh
 from aesthetics_testshapes import RANGE20_RUN5, STAR, supershape
-
-from aesthetics import print_checks, printability, thinnest_wall
-from aesthetics.printability import wall_thickness
+from gielis.aesthetics import print_checks, printability, thinnest_wall
+from gielis.aesthetics.printability import wall_thickness
 
 
 def test_closed_box_prints():

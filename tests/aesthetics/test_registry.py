@@ -1,10 +1,9 @@
 import inspect
 
+import gielis.aesthetics as aesthetics
 import numpy as np
 import pytest
-
-import aesthetics
-from aesthetics.registry import DIRECTIONS, INPUTS, register
+from gielis.aesthetics.registry import DIRECTIONS, INPUTS, register
 
 
 def test_every_measure_is_described():
@@ -41,7 +40,7 @@ def test_adding_a_measure_is_one_decorated_function():
         s = aesthetics.score(trimesh.creation.box(), measures=["test_only_measure"])
         assert s == {"test_only_measure": 0.5}
     finally:
-        from aesthetics import registry
+        from gielis.aesthetics import registry
         registry._REGISTRY.pop("test_only_measure")
 
 

@@ -1,10 +1,9 @@
 import math
 
+import gielis.aesthetics as aesthetics
 import pytest
 import trimesh
 from aesthetics_testshapes import STAR, supershape
-
-import aesthetics
 
 
 def test_default_score_is_flat_floats(views):
@@ -29,7 +28,7 @@ def test_reasons_empty_without_explain():
 
 
 def test_views_rendered_only_when_needed(monkeypatch):
-    from aesthetics import scoring as score_mod
+    from gielis.aesthetics import scoring as score_mod
 
     calls = []
     monkeypatch.setattr(score_mod, "_render", lambda mesh: calls.append(1))
@@ -38,7 +37,7 @@ def test_views_rendered_only_when_needed(monkeypatch):
 
 
 def test_views_rendered_lazily_once(renderer, monkeypatch):
-    from aesthetics import scoring as score_mod
+    from gielis.aesthetics import scoring as score_mod
 
     calls = []
     real = score_mod._render

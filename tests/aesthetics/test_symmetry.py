@@ -2,10 +2,9 @@ import numpy as np
 import pytest
 import trimesh
 from aesthetics_testshapes import CUBE, HEART, SPHERE, STAR, lopsided, rotated, supershape
-
-from aesthetics import axis_symmetry, formula_symmetry
-from aesthetics.registry import NotApplicable
-from aesthetics.symmetry import mirror_distance
+from gielis.aesthetics import axis_symmetry, formula_symmetry
+from gielis.aesthetics.registry import NotApplicable
+from gielis.aesthetics.symmetry import mirror_distance
 
 
 @pytest.mark.parametrize("genes", [SPHERE, CUBE, STAR, HEART])

@@ -1,6 +1,5 @@
 import pytest
-
-from evolve import RunConfig
+from gielis.evolve import RunConfig
 
 #: Objectives that need no rendering, so runs are quick.
 FORMULA = ("formula_symmetry", "radius_differential")
@@ -23,7 +22,7 @@ def table():
 
 def _table(run_dir):
     """The store's evaluations without timings: what must repeat exactly."""
-    from evolve.store import RunStore
+    from gielis.evolve.store import RunStore
 
     with RunStore(run_dir / "run.sqlite") as st:
         rows = st.evaluations()

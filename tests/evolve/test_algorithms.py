@@ -1,9 +1,9 @@
 import numpy as np
 import pytest
+from gielis.evolve.algorithms import ALGORITHM_DEFAULTS, build_algorithm
+from gielis.evolve.operators import QuantizeRepair, RateUniformCrossover
 from pymoo.core.problem import Problem
 
-from evolve.algorithms import ALGORITHM_DEFAULTS, build_algorithm
-from evolve.operators import QuantizeRepair, RateUniformCrossover
 from gielis import ParameterError, space
 
 

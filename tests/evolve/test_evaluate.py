@@ -1,6 +1,7 @@
 import os
 
-from evolve.evaluate import CRASH_REASON, Evaluator, _worker_task, genome_key
+from gielis.evolve.evaluate import CRASH_REASON, Evaluator, _worker_task, genome_key
+
 from gielis import space
 
 

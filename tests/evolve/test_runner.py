@@ -2,10 +2,10 @@ import json
 
 import numpy as np
 import pytest
+from gielis.evolve import RunStore, run_evolution
+from gielis.evolve.evaluate import evaluate_genome
+from gielis.evolve.store import STORE_NAME
 
-from evolve import RunStore, run_evolution
-from evolve.evaluate import evaluate_genome
-from evolve.store import STORE_NAME
 from gielis import space
 
 
@@ -73,7 +73,7 @@ def test_invalid_genomes_are_counted_not_fatal(tmp_path, quick_config):
 def test_final_front_is_non_dominated(tmp_path, quick_config):
     res = run_evolution(quick_config(pop=16, generations=5), tmp_path / "r", export=False,
                         progress=lambda s: None)
-    from evolve import resolve_objectives
+    from gielis.evolve import resolve_objectives
 
     objs = resolve_objectives(quick_config().objectives)
     F = np.array([[o.to_minimize(m["objectives"][o.name]) for o in objs] for m in res.front])

@@ -19,7 +19,7 @@ ARTIFACTS = Path(__file__).resolve().parents[2] / "test-artifacts"
 @pytest.fixture(scope="session")
 def run_dir(tmp_path_factory) -> Path:
     """A two-generation NSGA-II run (about 15 s), made once per session."""
-    from evolve import RunConfig, run_evolution
+    from gielis.evolve import RunConfig, run_evolution
 
     d = tmp_path_factory.mktemp("run") / "demo-run"
     run_evolution(RunConfig(algorithm="nsga2", objectives=("view_complexity", "mirror_symmetry"),
@@ -31,7 +31,7 @@ def run_dir(tmp_path_factory) -> Path:
 @pytest.fixture(scope="session")
 def run_gallery(run_dir, tmp_path_factory) -> Path:
     """The run's gallery, with turntables for the first four shapes."""
-    from gallery import build_run_gallery
+    from gielis.gallery import build_run_gallery
 
     out = tmp_path_factory.mktemp("run-gallery")
     build_run_gallery(run_dir, out, workers=2, turntables=4, progress=False)
@@ -41,9 +41,10 @@ def run_gallery(run_dir, tmp_path_factory) -> Path:
 @pytest.fixture(scope="session")
 def scores_json(tmp_path_factory) -> Path:
     """Scores of three good files (one with a hostile name) and two broken ones."""
+    from gielis.filescore.batch import score_files
+    from gielis.filescore.outputs import write_json
+
     import gielis
-    from aesthetics._batch_io import write_json
-    from aesthetics.files import score_files
 
     d = tmp_path_factory.mktemp("files")
     gielis.export_mesh(gielis.preset("star").mesh(48), d / "star.stl")
@@ -62,7 +63,7 @@ def scores_json(tmp_path_factory) -> Path:
 
 @pytest.fixture(scope="session")
 def scores_gallery(scores_json, tmp_path_factory) -> Path:
-    from gallery import build_scores_gallery
+    from gielis.gallery import build_scores_gallery
 
     out = tmp_path_factory.mktemp("scores-gallery")
     build_scores_gallery(scores_json, out, workers=1, turntables=2, progress=False)

@@ -105,7 +105,7 @@ def test_final_set_renders_are_reused_from_the_run(run_gallery, run_dir):
 
 
 def test_run_selection_orders_final_set_first(run_dir):
-    from gallery.run_source import load_run
+    from gielis.gallery.run_source import load_run
 
     entries, info = load_run(run_dir, max_shapes=5, per_objective=1, turntables=2)
     assert len(entries) == 5
@@ -115,7 +115,7 @@ def test_run_selection_orders_final_set_first(run_dir):
 
 
 def test_scores_ranking_follows_direction(scores_json):
-    from gallery.scores_source import load_scores
+    from gielis.gallery.scores_source import load_scores
 
     entries, failed, _ = load_scores(scores_json, sort="view_complexity")
     values = [e.measures["view_complexity"] for e in entries]
@@ -125,16 +125,16 @@ def test_scores_ranking_follows_direction(scores_json):
 
 
 def test_not_a_run_folder_is_a_parameter_error(tmp_path):
-    from gallery import build_run_gallery
-    from gielis.errors import ParameterError
+    from gielis.gallery import build_run_gallery
+    from gielis.shapes.errors import ParameterError
 
     with pytest.raises(ParameterError, match="not a run folder"):
         build_run_gallery(tmp_path, tmp_path / "out", progress=False)
 
 
 def test_shape_command_names_the_genome_kind():
-    from gallery.entries import Entry
-    from gallery.site import shape_command
+    from gielis.gallery.entries import Entry
+    from gielis.gallery.site import shape_command
 
     donut = Entry(slug="d", title="d", source=(), genome={"m1": 3.0, "t1": 0.5},
                   genome_kind="donut")
@@ -146,15 +146,15 @@ def test_shape_command_names_the_genome_kind():
 
 
 def test_unknown_sort_score_is_a_parameter_error(scores_json):
-    from gallery.scores_source import load_scores
-    from gielis.errors import ParameterError
+    from gielis.gallery.scores_source import load_scores
+    from gielis.shapes.errors import ParameterError
 
     with pytest.raises(ParameterError, match="not a score in this batch"):
         load_scores(scores_json, sort="no_such_score")
 
 
 def test_build_report_is_the_index_path(scores_json, tmp_path):
-    from gallery import build_scores_gallery
+    from gielis.gallery import build_scores_gallery
 
     rep = build_scores_gallery(scores_json, tmp_path / "g", workers=1, turntables=0,
                                downloads=False, progress=False)

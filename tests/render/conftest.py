@@ -2,10 +2,9 @@
 
 from __future__ import annotations
 
+import gielis.render as render
 import pytest
 import trimesh
-
-import render
 
 
 @pytest.fixture(scope="session")

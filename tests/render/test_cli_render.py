@@ -9,7 +9,7 @@ import pytest
 import trimesh
 from PIL import Image
 
-from gielis import cli_render
+from gielis.cli import render as cli_render
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 

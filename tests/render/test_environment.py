@@ -25,7 +25,7 @@ def test_import_selects_osmesa_and_sizes_llvmpipe_threads():
 
 
 def test_main_process_keeps_a_core_for_binning():
-    from render.backend import main_process_threads
+    from gielis.render.backend import main_process_threads
 
     assert [main_process_threads(n) for n in (1, 2, 16)] == [0, 1, 15]
 

@@ -1,10 +1,9 @@
+import gielis.render as render
 import numpy as np
 import pytest
 import trimesh
+from gielis.render import Renderer, RenderError, ViewSet
 from scipy.spatial.transform import Rotation
-
-import render
-from render import Renderer, RenderError, ViewSet
 
 
 def _radius_px(sil):
@@ -243,7 +242,7 @@ def test_get_renderer_is_cached_per_settings():
 
 
 def test_missing_osmesa_is_one_line_saying_what_to_install(monkeypatch):
-    from render import backend
+    from gielis.render import backend
 
     monkeypatch.setattr(backend, "_osmesa_library_present", lambda: False)
     monkeypatch.setenv("PYOPENGL_PLATFORM", "osmesa")
@@ -292,7 +291,7 @@ def test_closed_renderers_say_so_and_the_cache_replaces_them(star):
 
 
 def test_colour_supersampling_is_the_rounded_block_mean():
-    from render.renderer import _downsample
+    from gielis.render.renderer import _downsample
 
     big = np.random.default_rng(0).integers(0, 256, (3, 40, 40, 3), dtype=np.uint8)
     mean = big.reshape(3, 20, 2, 20, 2, 3).mean(axis=(2, 4))

@@ -1,7 +1,6 @@
 import numpy as np
 import pytest
-
-from render import viewpoints
+from gielis.render import viewpoints
 
 
 @pytest.mark.parametrize(

@@ -52,16 +52,16 @@ def _fail(message: str, code: int) -> int:
 
 
 def _load(args):
-    import gielis
+    from gielis.shapes import load_mesh, preset
 
     if args.preset:
-        return gielis.preset(args.preset).mesh(args.resolution), args.preset
-    return gielis.load_mesh(args.file), args.file
+        return preset(args.preset).mesh(args.resolution), args.preset
+    return load_mesh(args.file), args.file
 
 
 def run(args: argparse.Namespace) -> int:
     """Render as the arguments say; returns the exit code (0 ok, 1 failure, 2 bad arguments)."""
-    from gielis.errors import GielisError, ParameterError
+    from gielis.shapes.errors import GielisError, ParameterError
 
     try:
         return _run(args)
@@ -93,8 +93,7 @@ def _run(args) -> int:
         raise _ArgError(f"--turntable must be between 1 and 360 frames, got {args.turntable}")
     if not str(args.output).lower().endswith(".png"):
         raise _ArgError(f"-o/--output must name a .png file, got {args.output!r}")
-    import render
-
+    import gielis.render as render
     try:
         render.viewpoints(views)
     except ValueError as e:

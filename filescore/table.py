@@ -5,7 +5,7 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 
-from ._batch_record import FileResult
+from .record import FileResult
 
 __all__ = ["format_table", "sort_results", "printability_label"]
 

@@ -24,6 +24,8 @@ def log_superformula(theta, m: float, n1: float, n2: float, n3: float, a: float 
     for the large exponents of paper 001's ``0-240`` range; only the final radius can be
     out of range, and that is the caller's to judge.
     """
+    if n1 == 0:
+        raise ValueError(f"n1={n1} makes the superformula undefined (exponent -1/n1)")
     theta = np.asarray(theta, dtype=np.float64)
     t = m * theta / 4.0
     lc = _log_abs_pow(np.cos(t) / a, n2)

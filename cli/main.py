@@ -11,14 +11,15 @@ import argparse
 import importlib
 import importlib.util
 import sys
+from importlib.metadata import version
 
-from .errors import GielisError, ParameterError
+from gielis.shapes.errors import GielisError, ParameterError
 
 __all__ = ["main", "build_parser"]
 
 #: Subcommand modules, in the order ``gielis --help`` lists them.
-COMMAND_MODULES = ("gielis.cli_shape", "gielis.cli_render", "gielis.cli_score",
-                   "gielis.cli_evolve", "gielis.cli_gallery")
+COMMAND_MODULES = ("gielis.cli.shape", "gielis.cli.render", "gielis.cli.score",
+                   "gielis.cli.evolve", "gielis.cli.gallery")
 
 
 def _commands():
@@ -28,14 +29,12 @@ def _commands():
 
 
 def build_parser() -> argparse.ArgumentParser:
-    from . import __version__
-
     parser = argparse.ArgumentParser(
         prog="gielis",
         description="Judge 3D shapes by how they look and evolve better ones.",
         epilog="Run 'gielis COMMAND --help' for a command's options and examples.",
     )
-    parser.add_argument("--version", action="version", version=f"gielis {__version__}")
+    parser.add_argument("--version", action="version", version=f"gielis {version('gielis')}")
     parser.add_argument("--traceback", action="store_true",
                         help="show the full Python traceback on errors (for bug reports)")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")

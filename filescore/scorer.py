@@ -1,7 +1,7 @@
 """The measure step of file scoring: which measures apply to files, and running them.
 
 A *scorer* is any picklable function ``scorer(mesh, names, **render_opts) -> (scores,
-reasons)``; :func:`aesthetics.files.score_files` takes one so the batch machinery can be
+reasons)``; :func:`gielis.filescore.batch.score_files` takes one so the batch machinery can be
 tested with a stand-in, and the default one below runs the registry's measures with the
 process's cached renderer (one per worker, DESIGN.md).
 """
@@ -11,15 +11,14 @@ from __future__ import annotations
 import math
 
 import trimesh
-
-from ._meshfacts import facts
-from .registry import default_names, measures
+from gielis.aesthetics.meshfacts import facts
+from gielis.aesthetics.registry import default_names, measures
 
 __all__ = ["file_measures", "output_names", "registry_scorer", "RENDER_SIZE", "RENDER_VIEWS"]
 
 #: Rendering settings for view-based measures: the ones DESIGN.md measured (42 views, 128 px).
-from .scoring import VIEW_SET as RENDER_VIEWS  # noqa: E402
-from .scoring import VIEW_SIZE as RENDER_SIZE  # noqa: E402
+from gielis.aesthetics.scoring import VIEW_SET as RENDER_VIEWS  # noqa: E402
+from gielis.aesthetics.scoring import VIEW_SIZE as RENDER_SIZE  # noqa: E402
 
 
 def file_measures(names: list[str] | tuple[str, ...] | None = None) -> tuple[str, ...]:

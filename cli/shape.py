@@ -6,8 +6,7 @@ import argparse
 import json
 
 import numpy as np
-
-from .errors import ParameterError
+from gielis.shapes.errors import ParameterError
 
 __all__ = ["add_parser", "parse_params", "shape_from_args"]
 
@@ -70,10 +69,10 @@ def parse_params(text: str) -> dict[str, float]:
 
 def shape_from_args(args):
     """The shape object an argument namespace names (preset, params or random)."""
-    from .donut import Donut
-    from .presets import preset
-    from .spaces import space
-    from .supershape import Supershape
+    from gielis.shapes.donut import Donut
+    from gielis.shapes.presets import preset
+    from gielis.shapes.spaces import space
+    from gielis.shapes.supershape import Supershape
 
     if args.preset:
         return preset(args.preset)
@@ -85,8 +84,8 @@ def shape_from_args(args):
 
 
 def run_shape(args) -> int:
-    from .donut import Donut
-    from .io import export_mesh, scale_for_print
+    from gielis.shapes.donut import Donut
+    from gielis.shapes.io import export_mesh, scale_for_print
 
     if args.resolution < 3:
         raise ParameterError(f"--resolution {args.resolution} is out of range: must be >= 3")
@@ -119,7 +118,7 @@ def run_shape(args) -> int:
 
 
 def run_presets(args) -> int:
-    from .presets import presets
+    from gielis.shapes.presets import presets
 
     items = presets()
     width = max(map(len, items))

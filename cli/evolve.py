@@ -8,7 +8,7 @@ import os
 import time
 from pathlib import Path
 
-from .errors import ParameterError
+from gielis.shapes.errors import ParameterError
 
 __all__ = ["add_parser"]
 
@@ -28,7 +28,7 @@ its registry direction, or as NAME:max / NAME:min. Exit codes: 0 done, 1 failed,
 
 
 def add_parser(sub) -> None:
-    from evolve.algorithms import ALGORITHMS
+    from gielis.evolve.algorithms import ALGORITHMS
 
     p = sub.add_parser("evolve", help="evolve shapes (NSGA-II, paper EP, paper MOEA)",
                        description="Evolve superformula shapes with any mix of the measures "
@@ -75,10 +75,10 @@ def add_parser(sub) -> None:
 
 
 def run_evolve(args) -> int:
-    from evolve.algorithms import ALGORITHM_DEFAULTS
-    from evolve.config import RunConfig
-    from evolve.objectives import known_objectives, resolve_objectives
-    from evolve.runner import run_evolution
+    from gielis.evolve.algorithms import ALGORITHM_DEFAULTS
+    from gielis.evolve.config import RunConfig
+    from gielis.evolve.objectives import known_objectives, resolve_objectives
+    from gielis.evolve.runner import run_evolution
 
     if args.list_objectives:
         for name, o in known_objectives().items():
@@ -98,7 +98,7 @@ def run_evolve(args) -> int:
             objectives = tuple(s.strip() for s in args.objectives.split(",") if s.strip())
         else:
             objectives = tuple(d["objectives"] or ())
-        from gielis.spaces import space
+        from gielis.shapes.spaces import space
 
         space(args.range if args.genome == "supershape" else "donut")  # validate early
         pop = d["pop"] if args.pop is None else args.pop
@@ -151,7 +151,7 @@ def _print_front(run_dir: Path, front: list[dict], limit: int = 10) -> None:
 
 
 def _run_info(run_dir: Path) -> dict:
-    from evolve.store import STORE_NAME, RunStore
+    from gielis.evolve.store import STORE_NAME, RunStore
 
     cfg = json.loads((run_dir / "config.json").read_text())["config"]
     with RunStore(run_dir / STORE_NAME) as st:

@@ -16,9 +16,9 @@ from pathlib import Path
 import numpy as np
 import trimesh
 
-from gielis import MeshError, load_mesh
+from gielis.shapes import MeshError, load_mesh
 
-from ._batch_record import is_regular_file
+from .record import is_regular_file
 
 __all__ = ["prepare_mesh", "simplify_to", "MAX_TRIANGLES"]
 

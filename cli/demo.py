@@ -16,8 +16,8 @@ import sys
 import time
 from pathlib import Path
 
-from .io import export_mesh
-from .presets import PRESETS, preset
+from gielis.shapes.io import export_mesh
+from gielis.shapes.presets import PRESETS, preset
 
 OUT = Path("out/demo")
 #: The demo run: small enough for a minute or two on 2 cores.
@@ -37,8 +37,7 @@ def write_presets(out: Path) -> Path:
 
 def write_sheets(out: Path) -> Path:
     """A contact sheet (20 lit views) of every preset."""
-    import render
-
+    import gielis.render as render
     folder = out / "sheets"
     r = render.get_renderer(160, "dodecahedron-20", margin=0.06)
     for i, name in enumerate(PRESETS, 1):
@@ -50,8 +49,8 @@ def write_sheets(out: Path) -> Path:
 
 
 def run_demo_evolution(out: Path) -> Path:
-    from evolve import RunConfig, run_evolution
-    from evolve.store import STORE_NAME
+    from gielis.evolve import RunConfig, run_evolution
+    from gielis.evolve.store import STORE_NAME
 
     run_dir = out / "run"
     done = (run_dir / "summary.json").exists()
@@ -69,7 +68,7 @@ def run_demo_evolution(out: Path) -> Path:
 
 def write_gallery(run_dir: Path, out: Path) -> Path | None:
     try:
-        from gallery import build_run_gallery
+        from gielis.gallery import build_run_gallery
     except ImportError:
         return None
     return Path(build_run_gallery(run_dir, out / "gallery"))

@@ -55,7 +55,7 @@ def ordered_map(func: Callable[[Any], Any], items: Iterable[Any], *, workers: in
     died while running it alone. At most ``window`` (default ``4 * workers``) items are in
     flight or waiting to be yielded.
     """
-    from render import worker_environment
+    from gielis.render import worker_environment
 
     with worker_environment():
         yield from _ordered_map(func, list(items), workers, on_crash, window or 4 * workers)

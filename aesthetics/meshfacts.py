@@ -17,7 +17,7 @@ import numpy as np
 import trimesh
 import xxhash
 
-from gielis.geometry import edge_cross
+from gielis.shapes.geometry import edge_cross
 
 __all__ = ["MeshFacts", "facts", "dihedral"]
 

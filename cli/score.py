@@ -7,7 +7,7 @@ import sys
 import time
 from pathlib import Path
 
-from .errors import GielisError, ParameterError
+from gielis.shapes.errors import GielisError, ParameterError
 
 __all__ = ["add_parser", "run"]
 
@@ -72,11 +72,11 @@ def add_parser(sub) -> None:
 
 def _check_args(args):
     """Validate everything that can be checked before reading any file."""
-    from aesthetics.files import MAX_TRIANGLES, file_measures, output_names
+    from gielis.filescore.batch import MAX_TRIANGLES, file_measures, output_names
 
     if args.gallery:
         try:
-            from gallery import build_scores_gallery  # noqa: F401
+            from gielis.gallery import build_scores_gallery  # noqa: F401
         except ImportError:
             raise ParameterError("--gallery is not available yet (the gallery package has "
                                  "no scores gallery); use --json or --csv") from None
@@ -114,8 +114,8 @@ def _check_args(args):
 
 def _resumable(args, paths, scores):
     """Earlier records still valid for these paths: same file, size, mtime and scores."""
-    from aesthetics._batch_io import read_results
-    from aesthetics._batch_record import file_key
+    from gielis.filescore.outputs import read_results
+    from gielis.filescore.record import file_key
 
     old = []
     for out in (args.json, args.csv):  # the JSON first: it keeps the reasons and notes
@@ -143,7 +143,7 @@ class _Saver:
         self.since, self.last = 0, time.monotonic()
 
     def write(self, records, *, complete: bool) -> None:
-        from aesthetics._batch_io import write_csv, write_json
+        from gielis.filescore.outputs import write_csv, write_json
 
         if self.args.json:
             write_json(self.args.json, records, score_names=self.scores, complete=complete)
@@ -161,10 +161,10 @@ class _Saver:
 
 def run(args) -> int:
     """Score the files; print the table; write the outputs. Returns the exit status."""
-    from aesthetics._batch_pool import WorkersFailing
-    from aesthetics._batch_table import format_table, sort_results
-    from aesthetics.files import find_mesh_files, score_files
-    from aesthetics.registry import measures as registry
+    from gielis.aesthetics.registry import measures as registry
+    from gielis.filescore.batch import find_mesh_files, score_files
+    from gielis.filescore.pool import WorkersFailing
+    from gielis.filescore.table import format_table, sort_results
 
     measures, scores, limit = _check_args(args)
     paths = find_mesh_files(args.paths, recursive=args.recursive)
@@ -205,7 +205,7 @@ def run(args) -> int:
     if args.json or args.csv:
         saver.write(records, complete=True)
     if args.gallery:
-        from gallery import build_scores_gallery
+        from gielis.gallery import build_scores_gallery
 
         # The pictures render in their own spawned workers; only the records are passed.
         build_scores_gallery(records, args.gallery, workers=args.workers, sort=args.sort,

@@ -16,10 +16,10 @@ from pathlib import Path
 
 import numpy as np
 
-from ._batch_load import MAX_TRIANGLES, prepare_mesh
-from ._batch_pool import ordered_map
-from ._batch_record import FileResult, file_key
-from ._batch_score import RENDER_SIZE, RENDER_VIEWS, file_measures, output_names, registry_scorer
+from .load import MAX_TRIANGLES, prepare_mesh
+from .pool import ordered_map
+from .record import FileResult, file_key
+from .scorer import RENDER_SIZE, RENDER_VIEWS, file_measures, output_names, registry_scorer
 
 __all__ = ["score_file", "score_files", "find_mesh_files", "FileResult", "MESH_EXTENSIONS",
            "MAX_TRIANGLES", "file_measures", "output_names"]
@@ -106,9 +106,8 @@ def score_file(path: str | Path, measures: Iterable[str] | None = None, *,
 
 def _score_one(path: Path, *, names: tuple[str, ...], max_triangles: int | None,
                wall_rays: int, size: int, views: str, scorer: Scorer) -> FileResult:
-    from gielis import MeshError
-
-    from .printability import printability
+    from gielis.aesthetics.printability import printability
+    from gielis.shapes import MeshError
 
     t0 = time.perf_counter()
     resolved, nbytes, mtime = file_key(path)

@@ -17,7 +17,7 @@ import pytest
 import gielis
 from gielis.cli import main
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "aesthetics"))
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "filescore"))
 from _broken_files import BROKEN, GOOD, make_broken, make_good  # noqa: E402
 
 MEASURES = "axis_symmetry,print_checks,view_complexity"
@@ -117,7 +117,7 @@ def _folder_of(tmp_path, n):
 
 def test_interrupted_batch_resumes_with_nothing_twice_and_nothing_lost(tmp_path, capsys,
                                                                        monkeypatch):
-    import aesthetics.files as files
+    import gielis.filescore.batch as files
 
     def numbers(mesh, names):  # a stand-in measure: the triangle count, for every output
         return {o: float(len(mesh.faces)) for o in files.output_names(names)}, {}

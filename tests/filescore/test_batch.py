@@ -1,4 +1,4 @@
-"""aesthetics.files: scoring mesh files, good and broken, in-process and in workers."""
+"""gielis.filescore.batch: scoring mesh files, good and broken, in-process and in workers."""
 
 from __future__ import annotations
 
@@ -8,13 +8,12 @@ import os
 import numpy as np
 import pytest
 import trimesh
+from _broken_files import BROKEN, GOOD, make_broken, make_good
+from gielis.filescore.batch import FileResult, find_mesh_files, score_file, score_files
+from gielis.filescore.outputs import read_results, write_csv, write_json
+from gielis.filescore.pool import CRASH_REASON
 
 import gielis
-from aesthetics._batch_io import read_results, write_csv, write_json
-from aesthetics._batch_pool import CRASH_REASON
-from aesthetics.files import FileResult, find_mesh_files, score_file, score_files
-
-from ._broken_files import BROKEN, GOOD, make_broken, make_good
 
 MESH_ONLY = ("normal_hist", "area_hist", "axis_symmetry", "print_checks")
 
@@ -217,7 +216,7 @@ def dying_scorer(mesh, names, **_):
 
 @pytest.mark.slow
 def test_workers_that_always_die_stop_the_batch_with_a_clear_error(folder):
-    from aesthetics._batch_pool import WorkersFailing
+    from gielis.filescore.pool import WorkersFailing
 
     paths = [folder / n for n in GOOD] * 3
     with pytest.raises(WorkersFailing, match="died .* times in a row"):
@@ -225,6 +224,6 @@ def test_workers_that_always_die_stop_the_batch_with_a_clear_error(folder):
 
 
 def test_an_output_name_selects_its_measure(folder):
-    from aesthetics.files import file_measures
+    from gielis.filescore.batch import file_measures
 
     assert file_measures(["normal_hist_dfn", "normal_hist"]) == ("normal_hist",)

@@ -6,7 +6,7 @@ import argparse
 import sys
 from pathlib import Path
 
-from .errors import ParameterError
+from gielis.shapes.errors import ParameterError
 
 __all__ = ["add_parser", "run"]
 
@@ -51,7 +51,7 @@ def add_parser(sub) -> None:
 
 def run(args) -> int:
     """Build the gallery; print the path of its index. Returns the exit status."""
-    from gallery import build_run_gallery, build_scores_gallery
+    from gielis.gallery import build_run_gallery, build_scores_gallery
 
     for name in ("workers", "max_shapes", "turntables"):
         if getattr(args, name) < (1 if name == "workers" else 0):

@@ -16,7 +16,7 @@ import tempfile
 from collections.abc import Iterable
 from pathlib import Path
 
-from ._batch_record import FileResult
+from .record import FileResult
 
 __all__ = ["write_json", "write_csv", "read_results", "atomic_write_text", "FORMAT_VERSION"]
 

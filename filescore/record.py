@@ -1,4 +1,4 @@
-"""One scored file as a record: what :func:`aesthetics.files.score_file` returns.
+"""One scored file as a record: what :func:`gielis.filescore.batch.score_file` returns.
 
 Records hold numbers and short strings only, so they pickle cheaply from a worker process
 and round-trip through the JSON and CSV outputs (which is how ``--resume`` reads them back).

@@ -1,0 +1,23 @@
+"""gielis.shapes: the bottom floor — superformula shapes, parameter spaces, presets, mesh I/O.
+
+The shapes (:class:`Supershape`, :class:`Donut`), their parameter spaces and the papers'
+presets, loading and validating user meshes, and printable export. It imports only numpy,
+trimesh and small format libraries; every other gielis package may import it, it imports
+none of them.
+"""
+
+from .donut import DONUT_GENES, Donut
+from .errors import GielisError, InvalidShape, MeshError, ParameterError
+from .io import EXPORTERS, export_mesh, load_mesh, scale_for_print
+from .presets import PRESETS, preset, presets
+from .spaces import RANGE_PRESETS, Gene, ParameterSpace, donut_space, space, supershape_space
+from .superformula import superformula
+from .supershape import GENES, Supershape
+
+__all__ = [
+    "GielisError", "InvalidShape", "MeshError", "ParameterError",
+    "superformula", "Supershape", "GENES", "Donut", "DONUT_GENES",
+    "Gene", "ParameterSpace", "RANGE_PRESETS", "space", "supershape_space", "donut_space",
+    "PRESETS", "preset", "presets",
+    "load_mesh", "export_mesh", "scale_for_print", "EXPORTERS",
+]
