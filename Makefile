@@ -21,6 +21,8 @@ sysdeps-test:
 $(STAMP): pyproject.toml
 	@test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install --quiet --upgrade pip
+	@# opencv-python-headless (before the contrib wheel) and the contrib wheel both provide cv2
+	@$(BIN)/python -m pip uninstall --quiet --yes opencv-python-headless 2>/dev/null || true
 	$(BIN)/python -m pip install --quiet -e '.[dev]'
 	@touch $(STAMP)
 

@@ -89,7 +89,7 @@ def package_versions() -> dict[str, str]:
 
     out = {}
     for pkg in ("gielis", "pymoo", "numpy", "scipy", "trimesh", "pyrender2", "PyOpenGL",
-                "scikit-image", "opencv-python-headless"):
+                "scikit-image", "opencv-contrib-python-headless"):
         try:
             out[pkg] = version(pkg)
         except PackageNotFoundError:
