@@ -9,6 +9,7 @@ from __future__ import annotations
 from collections.abc import Callable
 
 import numpy as np
+from gielis.shapes.errors import ParameterError
 from pymoo.algorithms.moo.nsga2 import NSGA2
 from pymoo.algorithms.soo.nonconvex.ga import GA
 from pymoo.core.survival import Survival
@@ -18,8 +19,6 @@ from pymoo.operators.mutation.pm import PM
 from pymoo.operators.selection.rnd import RandomSelection
 from pymoo.operators.survival.rank_and_crowding import RankAndCrowding
 from pymoo.util.nds.non_dominated_sorting import NonDominatedSorting
-
-from gielis.shapes.errors import ParameterError
 
 from .operators import CloneParent, QuantizeRepair, RateUniformCrossover, SpaceSampling
 
@@ -54,7 +53,7 @@ def build_algorithm(name: str, space, config: dict):
 
 @register_algorithm("nsga2")
 def _nsga2(space, cfg):
-    """pymoo NSGA-II with SBX and polynomial mutation, children rounded to the space's grid."""
+    """Pymoo NSGA-II with SBX and polynomial mutation, children rounded to the space's grid."""
     return NSGA2(pop_size=cfg["pop"], sampling=SpaceSampling(space),
                  crossover=SBX(prob=0.9, eta=15), mutation=PM(eta=20),
                  repair=QuantizeRepair(space), eliminate_duplicates=True)
@@ -62,7 +61,8 @@ def _nsga2(space, cfg):
 
 class _MuPlusLambdaGA(GA):
     """A GA whose first generation (λ random genomes) is cut to μ survivors like every
-    later one; pymoo's GA keeps the whole initial sample."""
+    later one; pymoo's GA keeps the whole initial sample.
+    """
 
     def _initialize_advance(self, infills=None, **kwargs):
         self.pop = self.survival.do(self.problem, infills, n_survive=self.pop_size,
@@ -115,7 +115,8 @@ class ParetoFrontSurvival(Survival):
 def _paper_moea(space, cfg):
     """Paper 000's Experiment 2: parents are the current Pareto front, uniform crossover
     swapping each gene with probability ``crossover_rate`` (0.5 or 0.9), Gaussian
-    mutation of each gene with probability ``mutation_rate`` (0.01 or 0.1)."""
+    mutation of each gene with probability ``mutation_rate`` (0.01 or 0.1).
+    """
     n = int(cfg.get("pop") or 100)
     return GA(pop_size=n, n_offsprings=n, sampling=SpaceSampling(space),
               selection=RandomSelection(),

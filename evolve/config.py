@@ -9,6 +9,7 @@ import sys
 from dataclasses import asdict, dataclass, field, fields
 from pathlib import Path
 
+from gielis.shapes.atomic import atomic_write
 from gielis.shapes.errors import ParameterError
 
 __all__ = ["RunConfig", "package_versions"]
@@ -75,9 +76,7 @@ class RunConfig:
         data = {"config": self.to_dict(), "versions": package_versions(),
                 "python": sys.version.split()[0], "platform": platform.platform()}
         data.update(extra or {})
-        tmp = path.with_suffix(".tmp")
-        tmp.write_text(json.dumps(data, indent=2))
-        os.replace(tmp, path)
+        atomic_write(path, json.dumps(data, indent=2))
 
     @classmethod
     def read(cls, path: Path) -> RunConfig:

@@ -117,7 +117,8 @@ class Evaluator:
                  on_result: Callable[[int, Evaluation, bool], None] | None = None
                  ) -> list[Evaluation]:
         """Evaluate ``genomes`` in order; ``on_result(i, evaluation, reused)`` is called as
-        each one is known (cached ones first), so a caller can store them as they come."""
+        each one is known (cached ones first), so a caller can store them as they come.
+        """
         results: list[Evaluation | None] = [None] * len(genomes)
         todo: dict[str, list[int]] = {}
         for i, g in enumerate(genomes):

@@ -3,9 +3,10 @@
 from __future__ import annotations
 
 import csv
-import os
+import io
 from pathlib import Path
 
+from gielis.shapes.atomic import atomic_write
 from gielis.shapes.io import export_mesh
 
 __all__ = ["export_front", "PRINT_SIZE_MM"]
@@ -18,7 +19,8 @@ def export_front(run_dir: Path, space, front: list[dict], *, resolution: int = 9
                  picture_size: int = 256, turntable_frames: int = 24,
                  turntable_size: int = 160) -> Path:
     """Write ``best/NN.stl`` (60 mm), ``best/NN.png`` (a lit view), ``best/NN-turntable.png``
-    (a sprite of frames around the vertical axis) and ``best/front.csv``."""
+    (a sprite of frames around the vertical axis) and ``best/front.csv``.
+    """
     from gielis.render import save_png, turntable
 
     out = Path(run_dir) / "best"
@@ -39,11 +41,10 @@ def export_front(run_dir: Path, space, front: list[dict], *, resolution: int = 9
                      **{f"objective:{k}": v for k, v in member["objectives"].items()},
                      **member["measures"]})
     if rows:
-        tmp = out / ".front.csv.tmp"
         fields = list(dict.fromkeys(k for r in rows for k in r))
-        with open(tmp, "w", newline="") as f:
-            w = csv.DictWriter(f, fieldnames=fields)
-            w.writeheader()
-            w.writerows(rows)
-        os.replace(tmp, out / "front.csv")
+        text = io.StringIO(newline="")
+        w = csv.DictWriter(text, fieldnames=fields)
+        w.writeheader()
+        w.writerows(rows)
+        atomic_write(out / "front.csv", text.getvalue())
     return out

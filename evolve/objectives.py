@@ -58,7 +58,8 @@ def known_objectives() -> dict[str, Objective]:
 
 def resolve_objectives(names) -> tuple[Objective, ...]:
     """Objectives by output name, each read in its registry direction unless the name
-    ends in ``:max`` or ``:min``; unknown names raise ParameterError listing the choices."""
+    ends in ``:max`` or ``:min``; unknown names raise ParameterError listing the choices.
+    """
     if isinstance(names, str):
         names = [n.strip() for n in names.split(",") if n.strip()]
     if not names:

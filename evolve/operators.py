@@ -27,7 +27,8 @@ class SpaceSampling(Sampling):
 
 class QuantizeRepair(Repair):
     """Clip to the bounds and round to the space's grid after every variation, so
-    children are shapes the papers' tables could hold (m whole, n with one decimal)."""
+    children are shapes the papers' tables could hold (m whole, n with one decimal).
+    """
 
     def __init__(self, space):
         super().__init__()

@@ -10,12 +10,12 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
+from gielis.shapes.atomic import atomic_write
+from gielis.shapes.errors import ParameterError
+from gielis.shapes.spaces import space as make_space
 from pymoo.core.evaluator import Evaluator as PymooEvaluator
 from pymoo.indicators.hv import HV
 from pymoo.problems.static import StaticProblem
-
-from gielis.shapes.errors import ParameterError
-from gielis.shapes.spaces import space as make_space
 
 from .algorithms import ALGORITHM_DEFAULTS, build_algorithm
 from .config import RunConfig
@@ -198,7 +198,7 @@ def run_evolution(config: RunConfig | None = None, run_dir: str | Path = "runs/r
         from .export import export_front
 
         export_front(run_dir, space, front, resolution=max(config.resolution, 96))
-    (run_dir / "summary.json").write_text(json.dumps(
+    atomic_write(run_dir / "summary.json", json.dumps(
         {"generations": generation, "evaluations": n_evals, "invalid": n_invalid,
          "front": front}, indent=2))
     return RunResult(run_dir, generation, n_evals, evaluator.n_computed, n_invalid, front,

@@ -105,7 +105,8 @@ class RunStore:
     def save_checkpoint(self, generation: int, algorithm, n_evals: int, summary: dict) -> None:
         """Store the whole algorithm state after ``generation``, in the same transaction
         as that generation's evaluations; states older than the last few are dropped, the
-        per-generation summaries are kept."""
+        per-generation summaries are kept.
+        """
         self.db.execute("INSERT OR REPLACE INTO checkpoints VALUES (?,?,?,?,?)",
                         (generation, pickle.dumps(algorithm, protocol=pickle.HIGHEST_PROTOCOL),
                          n_evals, json.dumps(summary), time.time()))

@@ -11,10 +11,10 @@ import csv
 import io
 import json
 import math
-import os
-import tempfile
 from collections.abc import Iterable
 from pathlib import Path
+
+from gielis.shapes.atomic import atomic_write
 
 from .record import FileResult
 
@@ -29,19 +29,8 @@ _CSV_TAIL = ("notes", "seconds", "path", "size", "mtime_ns")
 
 
 def atomic_write_text(path: str | Path, text: str) -> None:
-    """Write ``text`` to ``path`` through a temporary file and ``os.replace``."""
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    try:
-        with os.fdopen(fd, "w", encoding="utf-8", newline="") as f:
-            f.write(text)
-            f.flush()
-            os.fsync(f.fileno())
-        os.replace(tmp, path)
-    finally:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
+    """Write ``text`` to ``path`` atomically and durably (:func:`gielis.shapes.atomic_write`)."""
+    atomic_write(path, text)
 
 
 def write_json(path: str | Path, results: Iterable[FileResult], *,

@@ -35,7 +35,8 @@ def file_key(path: str | Path) -> tuple[str, int, int]:
 
 def is_regular_file(path: Path) -> bool:
     """True for a regular file (not a folder, FIFO, socket or device, which would block
-    or make no sense to read as a mesh)."""
+    or make no sense to read as a mesh).
+    """
     try:
         return stat.S_ISREG(os.stat(path).st_mode)
     except OSError:

@@ -69,7 +69,8 @@ def scatter_svg(entries: list[Entry], x: str, y: str, *, href: str = "shapes/{}.
 def _scale(set_scale, values: list[float]) -> None:
     """A symmetric-log axis when values span many orders of magnitude (paper_fitness
     reaches -1e14 for huge shapes beside +1e4 for most): on a linear axis all but the
-    outliers would sit in one pixel."""
+    outliers would sit in one pixel.
+    """
     mags = sorted(abs(v) for v in values if v != 0)
     if len(mags) >= 2 and mags[-1] / max(mags[len(mags) // 2], 1e-300) > 1e3:
         set_scale("symlog", linthresh=max(mags[len(mags) // 2], 1e-12))

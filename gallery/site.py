@@ -3,10 +3,11 @@
 from __future__ import annotations
 
 import math
-import os
 import shutil
 from importlib import resources
 from pathlib import Path
+
+from gielis.shapes.atomic import atomic_write
 
 from .entries import Entry
 from .measure_info import ARROWS, describe, direction_word
@@ -43,22 +44,20 @@ def environment():
     """The Jinja2 environment: package templates, autoescaping on for every template."""
     from jinja2 import Environment, PackageLoader, StrictUndefined
 
-    env = Environment(loader=PackageLoader("gallery", "templates"), autoescape=True,
+    env = Environment(loader=PackageLoader("gielis.gallery", "templates"), autoescape=True,
                       undefined=StrictUndefined, trim_blocks=True, lstrip_blocks=True)
     env.globals.update(fmt=fmt, fmt_raw=_fmt_raw)
     return env
 
 
 def _write(path: Path, text: str) -> None:
-    tmp = path.with_name(f".{path.name}.tmp")
-    tmp.write_text(text, encoding="utf-8")
-    os.replace(tmp, path)
+    atomic_write(path, text)
 
 
 def _copy_static(out: Path) -> None:
     dest = out / "static"
     dest.mkdir(parents=True, exist_ok=True)
-    for item in resources.files("gallery").joinpath("static").iterdir():
+    for item in resources.files("gielis.gallery").joinpath("static").iterdir():
         if item.is_file() and not item.name.startswith("."):
             with resources.as_file(item) as src:
                 shutil.copyfile(src, dest / item.name)

@@ -6,6 +6,7 @@ trimesh and small format libraries; every other gielis package may import it, it
 none of them.
 """
 
+from .atomic import atomic_path, atomic_write
 from .donut import DONUT_GENES, Donut
 from .errors import GielisError, InvalidShape, MeshError, ParameterError
 from .io import EXPORTERS, export_mesh, load_mesh, scale_for_print
@@ -19,5 +20,5 @@ __all__ = [
     "superformula", "Supershape", "GENES", "Donut", "DONUT_GENES",
     "Gene", "ParameterSpace", "RANGE_PRESETS", "space", "supershape_space", "donut_space",
     "PRESETS", "preset", "presets",
-    "load_mesh", "export_mesh", "scale_for_print", "EXPORTERS",
+    "load_mesh", "export_mesh", "scale_for_print", "EXPORTERS", "atomic_write", "atomic_path",
 ]

@@ -2,14 +2,13 @@
 
 from __future__ import annotations
 
-import os
-import tempfile
 from collections.abc import Callable
 from pathlib import Path
 
 import numpy as np
 import trimesh
 
+from .atomic import atomic_path
 from .dxf import export_dxf, load_dxf
 from .errors import MeshError, ParameterError
 
@@ -46,7 +45,8 @@ register_exporter("dxf")(lambda mesh, path: export_dxf(mesh, path))
 
 def scale_for_print(mesh: trimesh.Trimesh, size_mm: float) -> trimesh.Trimesh:
     """A copy scaled so its longest bounding-box side is ``size_mm``, centred in x and y
-    and standing on z = 0 (the build plate)."""
+    and standing on z = 0 (the build plate).
+    """
     if not (np.isfinite(size_mm) and size_mm > 0):
         raise ParameterError(f"--size-mm {size_mm} is out of range: give a positive length in mm")
     out = mesh.copy()
@@ -73,15 +73,8 @@ def export_mesh(mesh: trimesh.Trimesh, path: str | Path, *, size_mm: float | Non
                              f"{', '.join(sorted(EXPORTERS))}")
     if size_mm is not None:
         mesh = scale_for_print(mesh, size_mm)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.stem}.", suffix=path.suffix)
-    os.close(fd)
-    try:
-        EXPORTERS[ext](mesh, Path(tmp))
-        os.replace(tmp, path)
-    finally:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
+    with atomic_path(path) as tmp:
+        EXPORTERS[ext](mesh, tmp)
     return path
 
 

@@ -82,7 +82,7 @@ class Supershape:
 
     # --- geometry -----------------------------------------------------------------
     def log_radii(self, resolution: int = 64) -> tuple[np.ndarray, np.ndarray]:
-        """log r1 at the U longitudes and log r2 at the V+1 latitudes (poles included)."""
+        """Log r1 at the U longitudes and log r2 at the V+1 latitudes (poles included)."""
         u = v = int(resolution)
         theta = -np.pi + 2.0 * np.pi * np.arange(u) / u
         phi = -np.pi / 2 + np.pi * np.arange(v + 1) / v
