@@ -4,6 +4,7 @@ PyPI has unrelated distributions called render, evolve, gallery and aesthetics; 
 that installed those generic names would break them, or be broken by them.
 """
 
+import shutil
 import subprocess
 import sys
 import venv
@@ -16,9 +17,18 @@ ROOT = Path(__file__).resolve().parents[2]
 
 @pytest.mark.slow
 def test_wheel_installs_only_names_under_gielis(tmp_path):
+    # build from a copy of the tracked files: setuptools leaves build/ in the source tree,
+    # and a stale build/ would put deleted modules into later wheels
+    src = tmp_path / "src"
+    files = subprocess.run(["git", "ls-files", "-co", "--exclude-standard"], cwd=ROOT,
+                           capture_output=True, text=True, check=True).stdout.split("\n")
+    for rel in filter(None, files):
+        if (ROOT / rel).is_file():
+            (src / rel).parent.mkdir(parents=True, exist_ok=True)
+            shutil.copy2(ROOT / rel, src / rel)
     wheels = tmp_path / "wheels"
     subprocess.run([sys.executable, "-m", "pip", "wheel", "--no-deps",
-                    "-q", "-w", str(wheels), str(ROOT)], check=True, capture_output=True,
+                    "-q", "-w", str(wheels), str(src)], check=True, capture_output=True,
                    timeout=300)
     (whl,) = wheels.glob("gielis-*.whl")
     env = tmp_path / "env"
