@@ -35,9 +35,22 @@ _LP_CHOSEN_HERE = False
 
 
 def main_process_threads(cpus: int | None = None) -> int:
-    """llvmpipe rasteriser threads for a process that renders alone: one core fewer than
-    there are, the calling thread keeping the last one to bin the next views' triangles while
-    the others rasterise the views before (0, the calling thread only, on one core)."""
+    """Return the llvmpipe rasteriser threads for a process that renders alone.
+
+    One core fewer than there are: the calling thread keeps the last one to bin the next
+    views' triangles while the others rasterise the views before (0, the calling thread
+    only, on one core).
+
+    Parameters
+    ----------
+    cpus : int, optional
+        The number of cores (default: ``os.cpu_count()``).
+
+    Returns
+    -------
+    int
+        The value for ``LP_NUM_THREADS``.
+    """
     cpus = os.cpu_count() if cpus is None else cpus
     return max(int(cpus or 1) - 1, 0)
 
@@ -49,7 +62,8 @@ def configure_environment() -> None:
     2-core machine the depth pass then draws and rasterises on both cores at once, 1.35x the
     single-threaded rate (benchmarks/RESULTS.md). Spawned workers get ``LP_NUM_THREADS=0``
     (:data:`WORKER_ENV`): one process per core beats thread pools fighting for the same
-    cores (DESIGN.md, "Rendering facts"). Both are defaults only; a value the user set wins.
+    cores (docs/ARCHITECTURE.md, "OSMesa facts"). Both are defaults only; a value the user
+    set wins.
     """
     global _LP_CHOSEN_HERE
     os.environ.setdefault("PYOPENGL_PLATFORM", "osmesa")
@@ -84,7 +98,7 @@ def worker_environment():
 
 
 def _osmesa_library_present() -> bool:
-    """True when the dynamic loader can find libOSMesa."""
+    """Tell whether the dynamic loader can find libOSMesa."""
     return ctypes.util.find_library("OSMesa") is not None
 
 
@@ -93,9 +107,11 @@ def fix_context_cache() -> None:
 
     Under PyOpenGL >= 3.1.9 with OSMesa it returns a new ctypes pointer object on every call,
     so pyrender's shader-program cache (keyed on it) never hits: every render compiles and keeps
-    a new program (DESIGN.md measured +0.5 MB and twice the time per view). Keying on the
-    integer address restores the cache. Patching is idempotent.
+    a new program (+0.5 MB and about twice the time per view; docs/ARCHITECTURE.md,
+    "OSMesa facts"). Keying on the integer address restores the cache. Patching is
+    idempotent.
     """
+    # OpenGL is imported only after configure_environment() chose the platform
     from OpenGL import contextdata
 
     if getattr(contextdata.getContext, "_gielis_fixed", False):
@@ -119,9 +135,10 @@ def load_pyrender():
     if os.environ["PYOPENGL_PLATFORM"] == "osmesa" and not _osmesa_library_present():
         raise RenderError(OSMESA_HINT)
     try:
+        # imported here, after the platform is set: PyOpenGL reads it at import time
         import pyrender
         from OpenGL import GL  # noqa: F401  (fails here, not mid-render, if GL is unusable)
-    except Exception as err:  # PyOpenGL raises assorted types when the library is missing
+    except Exception as err:  # noqa: BLE001  PyOpenGL raises assorted types when the library is missing
         if os.environ["PYOPENGL_PLATFORM"] == "osmesa":
             raise RenderError(f"{OSMESA_HINT} ({type(err).__name__}: {err})") from err
         raise RenderError(

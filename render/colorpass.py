@@ -19,10 +19,13 @@ __all__ = ["ColorPass", "Light"]
 
 
 class Light(tuple):
-    """A directional light riding on the camera: it shines from ``towards`` (camera space:
-    x right, y up, z towards the viewer) onto the shape with ``color`` x ``intensity``."""
+    """A directional light riding on the camera.
 
-    def __new__(cls, towards, color, intensity):
+    It shines from ``towards`` (camera space: x right, y up, z towards the viewer) onto
+    the shape with ``color`` x ``intensity``.
+    """
+
+    def __new__(cls, towards, color, intensity):  # noqa: D102
         return super().__new__(cls, (tuple(towards), tuple(color), float(intensity)))
 
 
@@ -81,7 +84,7 @@ def _vec(x) -> str:
 
 
 def fragment_source(base, ambient, roughness: float, lights) -> str:
-    """The fragment shader for one material and light set (constants baked in)."""
+    """Return the fragment shader for one material and light set (constants baked in)."""
     decl, total = [], []
     for i, (towards, color, intensity) in enumerate(lights):
         d = np.asarray(towards, dtype=np.float64)
@@ -113,6 +116,7 @@ class ColorPass(MeshPass):
 
     def __init__(self, width: int, height: int, *, base, ambient, roughness: float,
                  lights, background):
+        # OpenGL is imported after gielis.render chose the platform (PyOpenGL reads it once)
         from OpenGL import GL
 
         super().__init__(width, height, _VERTEX,

@@ -43,6 +43,7 @@ class DepthPass(MeshPass):
     """
 
     def __init__(self, width: int, height: int):
+        # OpenGL is imported after gielis.render chose the platform (PyOpenGL reads it once)
         from OpenGL import GL
 
         super().__init__(width, height, _VERTEX, _FRAGMENT, attributes=1,

@@ -3,10 +3,9 @@
 from __future__ import annotations
 
 import numpy as np
-
 from gielis.shapes.geometry import edge_cross
 
-__all__ = ["framing", "framed_vertices", "check_mesh"]
+__all__ = ["framing", "check_mesh"]
 
 
 def check_mesh(vertices: np.ndarray, faces: np.ndarray) -> None:
@@ -26,7 +25,7 @@ def check_mesh(vertices: np.ndarray, faces: np.ndarray) -> None:
 
 
 def framing(vertices: np.ndarray, faces: np.ndarray) -> tuple[np.ndarray, float]:
-    """The centre and radius that frame a mesh.
+    """Return the centre and radius that frame a mesh.
 
     The centre is the area-weighted centroid of the surface and the radius the largest vertex
     distance from it. Both move with the mesh under translation, uniform scaling and rotation,
@@ -60,11 +59,3 @@ def framing(vertices: np.ndarray, faces: np.ndarray) -> tuple[np.ndarray, float]
     if not (radius > 0 and np.isfinite(radius)):
         raise ValueError(f"cannot frame a mesh whose vertices all coincide (radius {radius})")
     return centre, radius
-
-
-def framed_vertices(vertices: np.ndarray, faces: np.ndarray) -> np.ndarray:
-    """Vertices moved and scaled into the unit bounding sphere, as float32 for OpenGL."""
-    centre, radius = framing(vertices, faces)
-    return ((np.asarray(vertices, dtype=np.float64) - centre) / radius).astype(np.float32)
-
-

@@ -30,8 +30,9 @@ class MeshPass:
 
     def __init__(self, width: int, height: int, vertex: str, fragment: str, attributes: int,
                  renderbuffers):
+        # OpenGL is imported after gielis.render chose the platform (PyOpenGL reads it once)
         from OpenGL import GL
-        from OpenGL.GL import shaders
+        from OpenGL.GL import shaders  # (the same)
 
         self._gl = GL
         self.width, self.height = int(width), int(height)
@@ -71,6 +72,7 @@ class MeshPass:
                                f"(status {status:#x})")
 
     def uniform(self, name: str) -> int:
+        """Return the location of the uniform ``name`` in this pass's program."""
         return self._gl.glGetUniformLocation(self._program, name)
 
     def upload(self, *attributes: np.ndarray, faces: np.ndarray) -> None:
@@ -108,7 +110,7 @@ class MeshPass:
         GL.glDrawElements(GL.GL_TRIANGLES, self._count, GL.GL_UNSIGNED_INT, None)
 
     def _read(self, width: int, height: int, fmt, kind, out=None):
-        """glReadPixels of the bottom-left ``width`` x ``height`` of this framebuffer."""
+        """GlReadPixels of the bottom-left ``width`` x ``height`` of this framebuffer."""
         GL = self._gl
         GL.glBindFramebuffer(GL.GL_READ_FRAMEBUFFER, self._fbo)
         GL.glPixelStorei(GL.GL_PACK_ALIGNMENT, 1)

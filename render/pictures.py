@@ -7,6 +7,7 @@ from pathlib import Path
 
 import numpy as np
 
+from .renderer import PICTURE_MARGIN, get_renderer
 from .viewset import ViewSet
 
 __all__ = ["contact_sheet", "sheet", "turntable", "save_png", "depth_to_rgb",
@@ -23,7 +24,7 @@ def depth_to_rgb(depth: np.ndarray) -> np.ndarray:
     The range is fixed by the framing (depths lie in [1, 3]), not stretched per view, so
     brightness means the same distance in every tile.
     """
-    import matplotlib
+    import matplotlib  # heavy (~0.3 s): only depth pictures need its colour map
 
     t = np.clip((3.0 - depth) / 2.0, 0.0, 1.0)  # 1 = nearest possible point
     rgb = (matplotlib.colormaps["magma"](0.15 + 0.8 * t)[..., :3] * 255).astype(np.uint8)
@@ -98,7 +99,7 @@ def sheet(
     views: str = "icosphere-42",
     cull: bool = True,
 ) -> np.ndarray:
-    """A contact sheet of a mesh in one call (for demos and galleries).
+    """Render a contact sheet of a mesh in one call (for demos and galleries).
 
     Uses the process's cached renderer for ``size``/``views`` with the picture margin. Pass
     ``cull=False`` for files that may be open or badly wound.
@@ -107,8 +108,6 @@ def sheet(
     -------
     (H, W, 3) uint8
     """
-    from .renderer import PICTURE_MARGIN, get_renderer
-
     r = get_renderer(size, views, margin=PICTURE_MARGIN)
     extra = (channel,) if channel in ("color", "normals") else ()
     return contact_sheet(r.render(mesh, ("silhouette", "depth", *extra), cull=cull), channel)
@@ -142,8 +141,6 @@ def turntable(
     frame_width : int
         Equal to ``size``; a viewer steps through the sprite by this many pixels.
     """
-    from .renderer import PICTURE_MARGIN, get_renderer
-
     if frames < 1:
         raise ValueError(f"frames must be >= 1, got {frames}")
     r = renderer or get_renderer(size, "dodecahedron-20", margin=PICTURE_MARGIN)
@@ -161,8 +158,9 @@ def turntable(
 
 def save_png(path, image: np.ndarray, text: dict[str, object] | None = None) -> Path:
     """Write an RGB image as PNG, with optional text chunks (e.g. a sprite's frame width)."""
+    # Pillow is loaded only by the processes that save pictures
     from PIL import Image
-    from PIL.PngImagePlugin import PngInfo
+    from PIL.PngImagePlugin import PngInfo  # (the same)
 
     info = PngInfo()
     for key, value in (text or {}).items():

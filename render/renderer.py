@@ -6,8 +6,8 @@ import atexit
 import math
 import os
 
+import cv2
 import numpy as np
-
 from gielis.shapes.geometry import edge_cross
 
 from .backend import load_pyrender
@@ -277,8 +277,11 @@ class Renderer:
     # -- introspection and lifetime -----------------------------------------------------
     @property
     def program_cache_size(self) -> int:
-        """Shader programs this renderer holds: the depth pass's, and the colour pass's once
-        colour was asked for. Both are compiled once; nothing is compiled per render."""
+        """Count the shader programs this renderer holds.
+
+        The depth pass's, and the colour pass's once colour was asked for. Both are
+        compiled once; nothing is compiled per render.
+        """
         return 1 + (self._color is not None)
 
     @property
@@ -311,14 +314,30 @@ def get_renderer(
     size: int = 128, views: str = "icosphere-42", projection: str = "orthographic",
     *, margin: float = 0.0,
 ) -> Renderer:
-    """The process's renderer for these settings, created on first use and kept.
+    """Return the process's renderer for these settings, created on first use and kept.
 
-    Worker processes call this instead of building a renderer per task: creating one costs
-    45-85 ms and each context holds memory until closed (DESIGN.md).
+    Worker processes call this instead of building a renderer per task: creating one takes
+    tens of milliseconds and each context holds memory until closed.
+
+    Parameters
+    ----------
+    size : int
+        Image side in pixels.
+    views : str
+        A viewpoint-set name (:func:`viewpoints`).
+    projection : str
+        ``orthographic`` or ``perspective``.
+    margin : float
+        Extra room around the framed mesh, as a fraction of its bounding radius.
+
+    Returns
+    -------
+    Renderer
+        The same object for the same settings within one process.
     """
     global _CACHE_PID
     if _CACHE and _CACHE_PID != os.getpid():
-        # Forked from a process holding OSMesa contexts: using them deadlocks (DESIGN.md).
+        # Forked from a process holding OSMesa contexts: using them deadlocks.
         raise RenderError(
             "render.get_renderer called in a forked process; start workers with the "
             "'spawn' multiprocessing context"
@@ -338,7 +357,7 @@ def _close_all() -> None:
     for r in _CACHE.values():
         try:
             r.close()
-        except Exception:  # at exit the GL library may already be gone; nothing to save
+        except Exception:  # noqa: BLE001  at exit the GL library may already be gone
             pass
     _CACHE.clear()
 
@@ -365,20 +384,15 @@ def _untile(buf: np.ndarray, tile: int, cols: int, rows: int) -> np.ndarray:
 
 
 def _downsample(images: np.ndarray, factor: int) -> np.ndarray:
-    """(N, f·h, f·h, 3) uint8 -> (N, h, h, 3): the rounded mean of each f x f block.
+    """(N, 2h, 2h, 3) uint8 -> (N, h, h, 3): the mean of each 2 x 2 block, rounded half up.
 
-    OpenCV's area resampling of bytes, 6x faster than numpy's mean over the block axes and
-    the same values for f = 2 ((sum + 2) >> 2, that is the mean rounded half up).
+    OpenCV's area resampling of bytes gives exactly ``(sum + 2) >> 2`` for a factor of 2,
+    the only factor used (``_COLOR_SUPERSAMPLE``).
     """
-    import cv2
-
+    if factor != 2:
+        raise ValueError(f"colour supersampling factor {factor} is not 2")
     n, big = images.shape[:2]
     h = big // factor
-    if factor == 1:
-        return images
-    if factor != 2:
-        blocks = images.reshape(n, h, factor, h, factor, 3)
-        return (blocks.mean(axis=(2, 4), dtype=np.float32) + 0.5).astype(np.uint8)
     tall = np.ascontiguousarray(images).reshape(n * big, big, 3)
     return cv2.resize(tall, (h, n * h), interpolation=cv2.INTER_AREA).reshape(n, h, h, 3)
 

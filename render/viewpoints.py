@@ -6,6 +6,7 @@ import re
 from collections.abc import Callable
 
 import numpy as np
+import trimesh
 
 __all__ = ["viewpoints", "VIEWPOINT_SETS", "register_viewpoints"]
 
@@ -14,7 +15,7 @@ VIEWPOINT_SETS: dict[str, Callable[[], np.ndarray]] = {}
 
 
 def register_viewpoints(name: str):
-    """Decorator adding a viewpoint-set function under ``name``."""
+    """Register a viewpoint-set function under ``name`` (a decorator)."""
 
     def wrap(fn):
         VIEWPOINT_SETS[name] = fn
@@ -29,8 +30,6 @@ def _unit(v: np.ndarray) -> np.ndarray:
 
 
 def _icosphere(subdivisions: int) -> np.ndarray:
-    import trimesh
-
     # trimesh's icosphere is deterministic: the same vertex order on every call.
     return _unit(trimesh.creation.icosphere(subdivisions=subdivisions).vertices)
 
@@ -66,7 +65,7 @@ def fibonacci(n: int) -> np.ndarray:
 
 
 def viewpoints(name: str = "icosphere-42") -> np.ndarray:
-    """Unit camera directions for a named viewpoint set.
+    """Return the unit camera directions of a named viewpoint set.
 
     Parameters
     ----------

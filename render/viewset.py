@@ -53,8 +53,10 @@ class ViewSet:
 
     @property
     def n_views(self) -> int:
+        """The number of views."""
         return int(self.directions.shape[0])
 
     @property
     def size(self) -> int:
+        """The image side in pixels."""
         return int(self.silhouette.shape[-1])
