@@ -84,13 +84,12 @@ def shape_from_args(args):
 
 
 def run_shape(args) -> int:
-    from gielis.shapes.donut import Donut
     from gielis.shapes.io import export_mesh, scale_for_print
 
     if args.resolution < 3:
         raise ParameterError(f"--resolution {args.resolution} is out of range: must be >= 3")
     shape = shape_from_args(args)
-    mesh = shape.mesh() if isinstance(shape, Donut) else shape.mesh(args.resolution)
+    mesh = shape.mesh(args.resolution)
     shown = scale_for_print(mesh, args.size_mm) if args.size_mm else mesh
     info = {
         "shape": type(shape).__name__,

@@ -15,6 +15,8 @@ from concurrent.futures import ProcessPoolExecutor
 from concurrent.futures.process import BrokenProcessPool
 from dataclasses import dataclass, field
 
+from gielis.shapes.spaces import genome_key
+
 __all__ = ["Evaluation", "evaluate_genome", "Evaluator", "genome_key", "CRASH_REASON"]
 
 #: Why a genome is infeasible when evaluating it kills its worker (a crash in a C library).
@@ -37,11 +39,6 @@ class Evaluation:
                 "measures": self.measures, "reasons": self.reasons, "seconds": self.seconds}
 
 
-def genome_key(genome: dict) -> str:
-    """A stable text key for a genome (genes in their order, 12 significant digits)."""
-    return ",".join(f"{k}={float(v):.12g}" for k, v in genome.items())
-
-
 def evaluate_genome(space, genome: dict, measures: tuple[str, ...], resolution: int = 64,
                     render_size: int = 128, views: str = "fibonacci-42") -> Evaluation:
     """Mesh ``genome`` in ``space`` and score it; an invalid shape is a result, not an error."""
@@ -51,7 +48,7 @@ def evaluate_genome(space, genome: dict, measures: tuple[str, ...], resolution: 
     t0 = time.perf_counter()
     try:
         shape = space.shape(genome)
-        mesh = shape.mesh() if space.kind == "donut" else shape.mesh(resolution)
+        mesh = shape.mesh(resolution)
     except GielisError as e:
         return Evaluation(genome, False, str(e), seconds=time.perf_counter() - t0)
     try:

@@ -28,7 +28,7 @@ def export_front(run_dir: Path, space, front: list[dict], *, resolution: int = 9
     rows = []
     for i, member in enumerate(front):
         shape = space.shape(member["genome"])
-        mesh = shape.mesh() if space.kind == "donut" else shape.mesh(resolution)
+        mesh = shape.mesh(resolution)
         stem = f"{i:02d}"
         export_mesh(mesh, out / f"{stem}.stl", size_mm=PRINT_SIZE_MM)
         export_mesh(mesh, out / f"{stem}.3mf", size_mm=PRINT_SIZE_MM)

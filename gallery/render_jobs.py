@@ -36,7 +36,7 @@ def _mesh(source: tuple):
     if source[0] == "genome":
         _, space_name, genome, resolution = source
         shape = shapes.space(space_name).shape(genome)
-        return shape.mesh() if space_name == "donut" else shape.mesh(resolution)
+        return shape.mesh(resolution)
     mesh, _, _ = prepare_mesh(source[1], max_triangles=200_000)
     return mesh
 

@@ -21,6 +21,7 @@ import math
 from pathlib import Path
 
 from gielis.shapes.errors import ParameterError
+from gielis.shapes.spaces import genome_key
 
 from .entries import Entry
 from .names import slug
@@ -30,10 +31,6 @@ __all__ = ["load_run", "RunInfo"]
 
 class RunInfo(dict):
     """What the index says about the run: its config, counts and objective names."""
-
-
-def _key(genome: dict) -> str:
-    return ",".join(f"{k}={float(v):.12g}" for k, v in genome.items())
 
 
 def _finite(v) -> bool:
@@ -85,7 +82,7 @@ def load_run(run_dir: str | Path, *, max_shapes: int = 500, per_objective: int =
     front = summary.get("front") or []
     final_keys = {}
     for i, member in enumerate(front):
-        final_keys[_key(member["genome"])] = i
+        final_keys[genome_key(member["genome"])] = i
 
     order: list[str] = [k for k in final_keys if k in by_key]
     for j, _ in enumerate(objectives):

@@ -25,6 +25,7 @@ _SHAPE_NAMES = (
     "GielisError", "InvalidShape", "MeshError", "ParameterError",
     "superformula", "Supershape", "GENES", "Donut", "DONUT_GENES",
     "Gene", "ParameterSpace", "RANGE_PRESETS", "space", "supershape_space", "donut_space",
+    "genome_key", "atomic_write",
     "PRESETS", "preset", "presets",
     "load_mesh", "export_mesh", "scale_for_print", "EXPORTERS",
 )

@@ -11,14 +11,23 @@ from .donut import DONUT_GENES, Donut
 from .errors import GielisError, InvalidShape, MeshError, ParameterError
 from .io import EXPORTERS, export_mesh, load_mesh, scale_for_print
 from .presets import PRESETS, preset, presets
-from .spaces import RANGE_PRESETS, Gene, ParameterSpace, donut_space, space, supershape_space
+from .spaces import (
+    RANGE_PRESETS,
+    Gene,
+    ParameterSpace,
+    donut_space,
+    genome_key,
+    space,
+    supershape_space,
+)
 from .superformula import superformula
 from .supershape import GENES, Supershape
 
 __all__ = [
     "GielisError", "InvalidShape", "MeshError", "ParameterError",
     "superformula", "Supershape", "GENES", "Donut", "DONUT_GENES",
-    "Gene", "ParameterSpace", "RANGE_PRESETS", "space", "supershape_space", "donut_space",
+    "Gene", "ParameterSpace", "genome_key", "RANGE_PRESETS", "space", "supershape_space",
+    "donut_space",
     "PRESETS", "preset", "presets",
     "load_mesh", "export_mesh", "scale_for_print", "EXPORTERS", "atomic_write", "atomic_path",
 ]

@@ -80,10 +80,12 @@ class Donut:
         return {g: getattr(self, g) for g in DONUT_GENES}
 
     def to_dict(self) -> dict:
+        """Return every parameter, wrap flags included, as a dict."""
         return asdict(self)
 
     @classmethod
     def from_dict(cls, d: dict) -> Donut:
+        """Build a donut from a dict of parameters; unknown names raise ParameterError."""
         known = {f.name for f in fields(cls)}
         unknown = sorted(set(d) - known)
         if unknown:
@@ -91,12 +93,8 @@ class Donut:
                                  f"{', '.join(DONUT_GENES)}, u_wrap, v_wrap")
         return cls(**d)
 
-    @property
-    def faces_objective(self) -> int:
-        """Paper 000 eq. 4: number of faces = setU + setV."""
-        return int(self.U + self.V)
-
     def vertices(self) -> np.ndarray:
+        """Return the grid's vertices, U·V of them with both wraps on (u-major order)."""
         u_n, v_n = self.U, self.V
         nu = u_n if self.u_wrap else u_n + 1
         nv = v_n if self.v_wrap else v_n + 1
@@ -123,8 +121,16 @@ class Donut:
         z = np.broadcast_to(self.R * r2 * np.sin(phi2), x.shape)
         return np.stack([x, y, z], axis=-1).reshape(-1, 3)
 
-    def mesh(self) -> trimesh.Trimesh:
-        """The donut as a triangle mesh (2UV triangles); a closed torus when both wrap."""
+    def mesh(self, resolution: int | None = None) -> trimesh.Trimesh:
+        """Return the donut as a triangle mesh (2UV triangles); a closed torus when both wrap.
+
+        Parameters
+        ----------
+        resolution : None
+            Accepted so that every shape kind meshes as ``shape.mesh(resolution)``; the
+            donut's grid is part of its genome (``U``, ``V``: paper 000's second objective is
+            their sum), so any value is ignored.
+        """
         verts = self.vertices()
         faces = grid_faces(self.U, self.V, self.u_wrap, self.v_wrap)
         mesh = trimesh.Trimesh(verts, faces, process=False, validate=False)
@@ -135,4 +141,5 @@ class Donut:
         return mesh
 
     def describe(self) -> str:
+        """Return the 13 evolved parameters as ``name=value`` text."""
         return ", ".join(f"{g}={getattr(self, g):g}" for g in DONUT_GENES)

@@ -59,7 +59,7 @@ for _hi, _rows in _PAPER001.items():
 
 
 def preset(name: str) -> Supershape:
-    """The named preset as a :class:`Supershape`.
+    """Return the named preset as a :class:`Supershape`.
 
     Examples
     --------

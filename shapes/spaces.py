@@ -11,7 +11,8 @@ from .donut import DONUT_GENES, Donut
 from .errors import ParameterError
 from .supershape import GENES, Supershape
 
-__all__ = ["Gene", "ParameterSpace", "RANGE_PRESETS", "supershape_space", "donut_space", "space"]
+__all__ = ["Gene", "ParameterSpace", "RANGE_PRESETS", "supershape_space", "donut_space", "space",
+           "genome_key"]
 
 #: Paper 001's five number ranges {0-20} ... {0-240}.
 RANGE_PRESETS = ("0-20", "0-40", "0-60", "0-120", "0-240")
@@ -28,6 +29,7 @@ class Gene:
     decimals: int | None = None
 
     def quantize(self, x):
+        """Clip ``x`` to the bounds and round it to the gene's grid (whole or ``decimals``)."""
         x = np.clip(np.asarray(x, dtype=np.float64), self.low, self.high)
         if self.integer:
             return np.round(x)
@@ -55,18 +57,22 @@ class ParameterSpace:
 
     @property
     def names(self) -> tuple[str, ...]:
+        """The gene names, in genome order."""
         return tuple(g.name for g in self.genes)
 
     @property
     def lower(self) -> np.ndarray:
+        """The genes' lower bounds."""
         return np.array([g.low for g in self.genes], dtype=np.float64)
 
     @property
     def upper(self) -> np.ndarray:
+        """The genes' upper bounds."""
         return np.array([g.high for g in self.genes], dtype=np.float64)
 
     @property
     def integer_mask(self) -> np.ndarray:
+        """True for the whole-number genes."""
         return np.array([g.integer for g in self.genes])
 
     def __len__(self) -> int:
@@ -94,6 +100,7 @@ class ParameterSpace:
         return self.to_genome(self.sample_array(rng, 1)[0])
 
     def to_genome(self, x) -> dict[str, float]:
+        """Return the genome (a dict, genes in order) for a vector of gene values."""
         x = np.asarray(x, dtype=np.float64).ravel()
         if x.size != len(self.genes):
             raise ParameterError(f"expected {len(self.genes)} genes, got {x.size}")
@@ -101,35 +108,41 @@ class ParameterSpace:
                 for g, v in zip(self.genes, x, strict=True)}
 
     def to_array(self, genome: dict) -> np.ndarray:
+        """Return a genome's gene values as a vector, in this space's order."""
         return np.array([float(genome[n]) for n in self.names], dtype=np.float64)
 
     def contains(self, genome: dict) -> bool:
+        """Tell whether every gene of ``genome`` lies within its bounds."""
         x = self.to_array(genome)
         return bool(np.all(x >= self.lower) and np.all(x <= self.upper))
 
     def shape(self, genome: dict):
-        """The shape object (``Supershape`` or ``Donut``) for a genome of this space."""
+        """Return the shape object (``Supershape`` or ``Donut``) for a genome of this space."""
         params = dict(self.fixed)
         params.update(genome)
         return (Supershape if self.kind == "supershape" else Donut).from_dict(params)
 
     # --- JSON round trip ------------------------------------------------------------
     def to_dict(self) -> dict:
+        """Return the space as plain data (see :meth:`from_dict`)."""
         return {"kind": self.kind, "label": self.label,
                 "genes": [g.__dict__.copy() for g in self.genes],
                 "fixed": dict(self.fixed)}
 
     def to_json(self) -> str:
+        """Return the space as JSON text (see :meth:`from_json`)."""
         return json.dumps(self.to_dict(), indent=2)
 
     @classmethod
     def from_dict(cls, d: dict) -> ParameterSpace:
+        """Rebuild a space from :meth:`to_dict`'s data."""
         return cls(kind=d["kind"], label=d.get("label", ""),
                    genes=tuple(Gene(**g) for g in d["genes"]),
                    fixed=tuple(sorted(d.get("fixed", {}).items())))
 
     @classmethod
     def from_json(cls, s: str) -> ParameterSpace:
+        """Rebuild a space from :meth:`to_json`'s text."""
         return cls.from_dict(json.loads(s))
 
 
@@ -146,7 +159,7 @@ def _parse_range(name: str) -> float:
 
 
 def supershape_space(range_name: str = "0-60") -> ParameterSpace:
-    """The papers' 8-gene space over one of paper 001's number ranges.
+    """Return the papers' 8-gene space over one of paper 001's number ranges.
 
     m1, m2 are whole numbers in 0..HIGH; n12, n13, n22, n23 lie in [0, HIGH] and
     n11, n21 in [0.1, HIGH] (n1 = 0 divides by zero), all with one decimal as in
@@ -165,7 +178,9 @@ def supershape_space(range_name: str = "0-60") -> ParameterSpace:
 
 
 def donut_space() -> ParameterSpace:
-    """The donut's 13 evolved genes (paper 000, Experiment 3; u_wrap = v_wrap = True fixed).
+    """Return the space of the donut's 13 evolved genes (paper 000, Experiment 3).
+
+    The wrap flags are fixed: u_wrap = v_wrap = True.
 
     Paper 000 gives no bounds, so these are our choice: m in 0..20 whole, n1 in
     [0.1, 20], n2, n3 in [0, 20], tube offset t in [1, 4], whole twist c in 0..3 (so the
@@ -187,7 +202,21 @@ def donut_space() -> ParameterSpace:
 
 
 def space(name: str = "0-60") -> ParameterSpace:
-    """A space by name: a range preset (``0-20`` ... ``0-240``) or ``donut``."""
+    """Return a space by name: a range preset (``0-20`` ... ``0-240``) or ``donut``."""
     if name == "donut":
         return donut_space()
     return supershape_space(name)
+
+
+def genome_key(genome: dict) -> str:
+    """Return a stable text key for a genome: its genes in order, 12 significant digits.
+
+    The one key used wherever genomes are compared or cached (the run store, the
+    evaluation cache, the gallery).
+
+    Examples
+    --------
+    >>> genome_key({"m1": 4, "n11": 0.30000000000000004})
+    'm1=4,n11=0.3'
+    """
+    return ",".join(f"{k}={float(v):.12g}" for k, v in genome.items())

@@ -66,10 +66,12 @@ class Supershape:
         return {g: getattr(self, g) for g in GENES}
 
     def to_dict(self) -> dict[str, float]:
+        """Return the genes and the a, b scales as a dict."""
         return asdict(self)
 
     @classmethod
     def from_dict(cls, d: dict) -> Supershape:
+        """Build a shape from a dict of all eight genes (a, b optional)."""
         known = {f.name for f in fields(cls)}
         unknown = sorted(set(d) - known)
         if unknown:
@@ -90,11 +92,6 @@ class Supershape:
         lr2 = log_superformula(phi, self.m2, self.n21, self.n22, self.n23, self.a2, self.b2)
         return lr1, lr2
 
-    def radii(self, resolution: int = 64) -> tuple[np.ndarray, np.ndarray]:
-        """r1(θ) on the U longitudes and r2(φ) on the V+1 latitudes (after validation)."""
-        lr1, lr2 = self._checked_log_radii(resolution)
-        return np.exp(lr1), np.exp(lr2)
-
     def _checked_log_radii(self, resolution: int):
         lr1, lr2 = self.log_radii(resolution)
         for name, lr in (("r1", lr1), ("r2", lr2)):
@@ -114,7 +111,7 @@ class Supershape:
         return lr1, lr2
 
     def vertices(self, resolution: int = 64) -> np.ndarray:
-        """The ``U(V-1)+2`` vertices of :meth:`mesh` (rings south to north, then poles)."""
+        """Return the ``U(V-1)+2`` vertices of :meth:`mesh` (rings south to north, then poles)."""
         u = v = int(resolution)
         if u < 3:
             raise ParameterError(f"resolution={resolution} is out of range: must be >= 3")
@@ -131,7 +128,7 @@ class Supershape:
         return np.concatenate([ring.reshape(-1, 3), poles])
 
     def mesh(self, resolution: int = 64) -> trimesh.Trimesh:
-        """A watertight, outward-wound triangle mesh on a ``resolution``² grid.
+        """Return a watertight, outward-wound triangle mesh on a ``resolution``² grid.
 
         ``U = V = resolution``: U periodic longitudes, V-1 latitude rings and two poles,
         so ``U(V-1)+2`` vertices and ``2U(V-1)`` triangles (8064 at the default 64).
@@ -153,4 +150,5 @@ class Supershape:
         return trimesh.Trimesh(verts, faces, process=False, validate=False)
 
     def describe(self) -> str:
+        """Return the eight genes as ``name=value`` text."""
         return ", ".join(f"{g}={getattr(self, g):g}" for g in GENES)

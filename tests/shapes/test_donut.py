@@ -35,8 +35,9 @@ def test_open_wraps_leave_boundaries():
     assert not m.is_watertight
 
 
-def test_faces_objective_is_u_plus_v():
-    assert Donut(**BASE, U=30, V=17).faces_objective == 47
+def test_the_grid_is_the_genome_not_the_resolution():
+    d = Donut(**BASE, U=30, V=17)
+    assert len(d.mesh(resolution=96).faces) == len(d.mesh().faces) == 2 * 30 * 17
 
 
 def test_bad_grid_is_rejected():
