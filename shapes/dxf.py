@@ -12,8 +12,9 @@ __all__ = ["export_dxf", "load_dxf"]
 
 def export_dxf(mesh: trimesh.Trimesh, path: str | Path) -> None:
     """Write ``mesh`` as one DXF polyface mesh (readable by AutoCAD and most CAD tools)."""
+    # ezdxf takes ~0.2 s to import and only DXF files need it
     import ezdxf
-    from ezdxf.render import MeshVertexMerger
+    from ezdxf.render import MeshVertexMerger  # (the same)
 
     doc = ezdxf.new("R2000")
     builder = MeshVertexMerger()
@@ -25,8 +26,9 @@ def export_dxf(mesh: trimesh.Trimesh, path: str | Path) -> None:
 
 def load_dxf(path: str | Path) -> trimesh.Trimesh:
     """Read the polyface meshes, MESH entities and 3DFACEs of a DXF file as one mesh."""
+    # ezdxf takes ~0.2 s to import and only DXF files need it
     import ezdxf
-    from ezdxf.render import MeshBuilder
+    from ezdxf.render import MeshBuilder  # (the same)
 
     doc = ezdxf.readfile(str(path))
     verts: list = []
