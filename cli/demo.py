@@ -18,6 +18,7 @@ from pathlib import Path
 
 from gielis.shapes.io import export_mesh
 from gielis.shapes.presets import PRESETS, preset
+from gielis.shapes.printsize import PRINT_SIZE_MM
 
 OUT = Path("out/demo")
 #: The demo run: small enough for a minute or two on 2 cores.
@@ -29,7 +30,7 @@ def write_presets(out: Path) -> Path:
     folder = out / "presets"
     names = [n for n in PRESETS if n.startswith("range")]
     for i, name in enumerate(names, 1):
-        export_mesh(preset(name).mesh(128), folder / f"{name}.stl", size_mm=60)
+        export_mesh(preset(name).mesh(128), folder / f"{name}.stl", size_mm=PRINT_SIZE_MM)
         print(f"\r  presets: {i}/{len(names)} STL files", end="", flush=True)
     print()
     return folder

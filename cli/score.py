@@ -17,7 +17,9 @@ _EXAMPLES = """examples:
   gielis score a.stl b.obj c.ply --measures view_complexity,axis_symmetry
   gielis score big-folder/ --workers 2 --json scores.json --resume
   gielis score prints/ --json scores.json --gallery prints-gallery/ --sort mirror_symmetry
-  gielis score scan.stl --max-triangles 50000 --wall-rays 128
+  gielis score scan.stl --max-triangles 50000
+  gielis score part.stl --units in          # a file drawn in inches
+  gielis score shape.stl --size-mm 60       # checked for printing at 60 mm
 
 A folder gives its files with a mesh extension (stl, obj, ply, off, 3mf, glb, gltf, dae,
 dxf, ...); --recursive also searches its subfolders. Broken files (empty, truncated, not a
@@ -60,9 +62,14 @@ def add_parser(sub) -> None:
                    help="skip files already scored in the existing --json/--csv output")
     p.add_argument("--max-triangles", type=int, metavar="N", default=None,
                    help="simplify meshes with more triangles to N (default 200000; 0: never)")
-    p.add_argument("--wall-rays", type=int, default=0, metavar="N",
-                   help="samples for the printability thinnest-wall estimate (default 0: "
-                   "skip; 64 costs about 0.3 s per 20k-triangle file)")
+    p.add_argument("--units", choices=("mm", "cm", "m", "in"), default="mm",
+                   help="the unit of the files' coordinates: each file is checked for "
+                   "printing at its own size (default mm)")
+    p.add_argument("--size-mm", type=float, default=None, metavar="MM",
+                   help="check printing with each file's longest side at MM millimetres "
+                   "instead of its own size")
+    # Kept so older command lines still run: the wall is now measured at every face.
+    p.add_argument("--wall-rays", type=int, default=0, help=argparse.SUPPRESS)
     p.add_argument("--save-every", type=int, default=20, metavar="N",
                    help="save partial JSON/CSV every N files (and every 30 s; default 20)")
     p.add_argument("-q", "--quiet", action="store_true",
@@ -98,8 +105,8 @@ def _check_args(args):
         raise ParameterError(f"--workers {args.workers} must be at least 1")
     if args.save_every < 1:
         raise ParameterError(f"--save-every {args.save_every} must be at least 1")
-    if args.wall_rays < 0:
-        raise ParameterError(f"--wall-rays {args.wall_rays} must be >= 0")
+    if args.size_mm is not None and not (args.size_mm > 0 and args.size_mm < float("inf")):
+        raise ParameterError(f"--size-mm {args.size_mm} must be a positive length in mm")
     limit = MAX_TRIANGLES if args.max_triangles is None else args.max_triangles
     if limit != 0 and limit < 4:
         raise ParameterError(f"--max-triangles {limit} is too small: give at least 4, or 0 "
@@ -181,7 +188,8 @@ def run(args) -> int:
     bar = _progress(len(todo), quiet=args.quiet, resumed=len(paths) - len(todo))
     try:
         results = score_files([paths[i] for i in todo], measures, workers=args.workers,
-                              max_triangles=limit, wall_rays=args.wall_rays)
+                              max_triangles=limit, units=args.units,
+                              size_mm=args.size_mm)
         for i, rec in zip(todo, results, strict=True):
             slots[i] = rec
             bar.update(1)

@@ -7,6 +7,7 @@ import json
 
 import numpy as np
 from gielis.shapes.errors import ParameterError
+from gielis.shapes.printsize import PRINT_SIZE_MM
 
 __all__ = ["add_parser", "parse_params", "shape_from_args"]
 
@@ -19,6 +20,7 @@ _SHAPE_EXAMPLES = """examples:
 
 
 def add_parser(sub) -> None:
+    """Add the ``shape`` and ``presets`` subcommands to ``sub`` (argparse subparsers)."""
     p = sub.add_parser("shape", help="make one superformula shape and export it",
                        description="Make one shape from a preset, given genes or a seeded "
                        "random genome; print its size and export it for printing.",
@@ -38,8 +40,10 @@ def add_parser(sub) -> None:
                    help="write the mesh: .stl (binary), .3mf, .obj, .ply or .dxf")
     p.add_argument("--resolution", type=int, default=64,
                    help="grid size U = V for supershapes (default 64: 8064 triangles)")
-    p.add_argument("--size-mm", type=float, default=None,
-                   help="scale the longest side to this many mm for printing")
+    p.add_argument("--size-mm", type=float, default=PRINT_SIZE_MM,
+                   help=f"scale the longest side to this many mm for printing and check it "
+                   f"for printing at that size (default {PRINT_SIZE_MM:g}, as the gallery's "
+                   "downloads)")
     p.add_argument("--json", action="store_true", help="print the summary as JSON")
     p.set_defaults(func=run_shape)
 
@@ -68,7 +72,7 @@ def parse_params(text: str) -> dict[str, float]:
 
 
 def shape_from_args(args):
-    """The shape object an argument namespace names (preset, params or random)."""
+    """Build the shape an argument namespace names (preset, params or random)."""
     from gielis.shapes.donut import Donut
     from gielis.shapes.presets import preset
     from gielis.shapes.spaces import space
@@ -84,13 +88,17 @@ def shape_from_args(args):
 
 
 def run_shape(args) -> int:
+    """Make the shape, check it for printing at its size, print the summary, export it."""
+    # Heavy (trimesh, scipy, the ray engine): loaded only when the command runs.
+    from gielis.aesthetics.printability import printability
     from gielis.shapes.io import export_mesh, scale_for_print
 
     if args.resolution < 3:
         raise ParameterError(f"--resolution {args.resolution} is out of range: must be >= 3")
     shape = shape_from_args(args)
     mesh = shape.mesh(args.resolution)
-    shown = scale_for_print(mesh, args.size_mm) if args.size_mm else mesh
+    shown = scale_for_print(mesh, args.size_mm)
+    report = printability(shown, size_mm=None)
     info = {
         "shape": type(shape).__name__,
         "params": shape.genome,
@@ -98,7 +106,12 @@ def run_shape(args) -> int:
         "watertight": bool(mesh.is_watertight),
         "volume": float(shown.volume),
         "bounding_box": [float(x) for x in shown.extents],
-        "units": "mm" if args.size_mm else "model units",
+        "units": "mm",
+        "printable": bool(report["ok"]),
+        "print_verdict": report["verdict"],
+        "print_checks": {k: report[k] for k in (
+            "checked_at", "badges", "reasons", "orientation", "wall_mm", "support_share",
+            "stable", "parts", "fits_build_volume", "nozzle_mm", "overhang_deg")},
     }
     if args.output:
         info["output"] = str(export_mesh(mesh, args.output, size_mm=args.size_mm))
@@ -111,6 +124,9 @@ def run_shape(args) -> int:
     print(f"  volume        {info['volume']:.6g} ({info['units']}^3)")
     bb = " x ".join(f"{x:.4g}" for x in info["bounding_box"])
     print(f"  bounding box  {bb} ({info['units']})")
+    print(f"  printing      {info['print_verdict']}")
+    for r in report["reasons"]:
+        print(f"                {r}")
     if args.output:
         print(f"  wrote         {info['output']}")
     return 0

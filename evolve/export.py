@@ -8,11 +8,9 @@ from pathlib import Path
 
 from gielis.shapes.atomic import atomic_write
 from gielis.shapes.io import export_mesh
+from gielis.shapes.printsize import PRINT_SIZE_MM
 
 __all__ = ["export_front", "PRINT_SIZE_MM"]
-
-#: Longest side of the exported STL files.
-PRINT_SIZE_MM = 60.0
 
 
 def export_front(run_dir: Path, space, front: list[dict], *, resolution: int = 96,

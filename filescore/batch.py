@@ -9,6 +9,7 @@ its own renderer (DESIGN.md: one per process, results returned as numbers only).
 from __future__ import annotations
 
 import functools
+import math
 import time
 import warnings
 from collections.abc import Callable, Iterable, Iterator
@@ -67,7 +68,8 @@ def find_mesh_files(paths: Iterable[str | Path], *, recursive: bool = False) -> 
 def score_file(path: str | Path, measures: Iterable[str] | None = None, *,
                max_triangles: int | None = MAX_TRIANGLES, wall_rays: int = 0,
                size: int = RENDER_SIZE, views: str = RENDER_VIEWS,
-               scorer: Scorer | None = None) -> FileResult:
+               scorer: Scorer | None = None, units: str = "mm",
+               size_mm: float | None = None) -> FileResult:
     """Load and score one mesh file; a bad file gives a result with ``error`` set.
 
     Parameters
@@ -79,13 +81,18 @@ def score_file(path: str | Path, measures: Iterable[str] | None = None, *,
     max_triangles : int or None
         Meshes with more triangles are simplified to this many (None: never).
     wall_rays : int
-        Surface samples for the printability report's thinnest-wall estimate; 0 skips it
-        (it costs about 0.3 s per 20k-triangle file at 64 rays).
+        Unused: the printability report measures the wall at every face (kept so older
+        callers still work).
     size, views : int, str
         Render settings for the view-based measures.
     scorer : callable, optional
         Stand-in for the registry scorer, ``scorer(mesh, names, size=, views=)`` ->
         ``(scores, reasons)``; must be picklable when used with workers.
+    units : str
+        The unit of the file's coordinates (``mm``, ``cm``, ``m``, ``in``): the file is
+        checked for printing at its own size.
+    size_mm : float, optional
+        Check printing with the longest side at this many mm instead.
 
     Returns
     -------
@@ -101,13 +108,19 @@ def score_file(path: str | Path, measures: Iterable[str] | None = None, *,
     names = file_measures(None if measures is None else tuple(measures))
     return _score_one(Path(path), names=names, max_triangles=max_triangles,
                       wall_rays=wall_rays, size=size, views=views,
-                      scorer=scorer or registry_scorer)
+                      scorer=scorer or registry_scorer, print_size=(size_mm, units))
 
 
 def _score_one(path: Path, *, names: tuple[str, ...], max_triangles: int | None,
-               wall_rays: int, size: int, views: str, scorer: Scorer) -> FileResult:
-    from gielis.aesthetics.printability import printability
+               wall_rays: int, size: int, views: str, scorer: Scorer,
+               print_size: tuple[float | None, str] = (None, "mm")) -> FileResult:
+    # Heavy (the measures and the ray engine): imported in the worker that scores.
+    from gielis.aesthetics.printability import printability, report_scores
     from gielis.shapes import MeshError
+
+    # The print checks run once, at the file's own size (the scorer would use the size
+    # generated shapes are exported at); their scores come from that report.
+    measured = tuple(n for n in names if n != "print_checks")
 
     t0 = time.perf_counter()
     resolved, nbytes, mtime = file_key(path)
@@ -119,8 +132,11 @@ def _score_one(path: Path, *, names: tuple[str, ...], max_triangles: int | None,
             mesh, rec.notes, rec.simplified_from = prepare_mesh(path,
                                                                 max_triangles=max_triangles)
             rec.triangles = int(len(mesh.faces))
-            rec.scores, rec.reasons = scorer(mesh, names, size=size, views=views)
-            rec.printability = _plain(printability(mesh, n_rays=wall_rays))
+            rec.scores, rec.reasons = scorer(mesh, measured, size=size, views=views)
+            report = printability(mesh, size_mm=print_size[0], units=print_size[1])
+            rec.printability = _plain(report)
+            if measured != names:
+                rec.scores.update(report_scores(report))
     except MeshError as e:
         rec.error = e.fault
     except MemoryError:
@@ -138,10 +154,14 @@ def _plain(report: dict) -> dict:
     for k, v in report.items():
         if isinstance(v, bool | str) or v is None:
             out[k] = v
+        elif isinstance(v, dict):
+            out[k] = _plain(v)
         elif isinstance(v, list | tuple):
             out[k] = [x if isinstance(x, str) else float(x) for x in v]
         else:
             out[k] = bool(v) if type(v).__name__ == "bool_" else float(v)
+            if isinstance(out[k], float) and not math.isfinite(out[k]):
+                out[k] = None  # JSON has no NaN; an open mesh has no wall
     return out
 
 
@@ -154,7 +174,8 @@ def score_files(paths: Iterable[str | Path], measures: Iterable[str] | None = No
                 workers: int = 1, progress: Callable[[FileResult], None] | None = None,
                 max_triangles: int | None = MAX_TRIANGLES, wall_rays: int = 0,
                 size: int = RENDER_SIZE, views: str = RENDER_VIEWS,
-                scorer: Scorer | None = None) -> Iterator[FileResult]:
+                scorer: Scorer | None = None, units: str = "mm",
+                size_mm: float | None = None) -> Iterator[FileResult]:
     """Score many files; yields one :class:`FileResult` per path, in input order.
 
     ``workers=1`` scores in this process (its renderer is reused across files); more
@@ -174,7 +195,7 @@ def score_files(paths: Iterable[str | Path], measures: Iterable[str] | None = No
     paths = [Path(p) for p in paths]
     job = functools.partial(_score_one, names=names, max_triangles=max_triangles,
                             wall_rays=wall_rays, size=size, views=views,
-                            scorer=scorer or registry_scorer)
+                            scorer=scorer or registry_scorer, print_size=(size_mm, units))
     if int(workers) == 1 or len(paths) <= 1:
         results: Iterator[FileResult] = (job(p) for p in paths)
     else:

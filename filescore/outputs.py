@@ -24,7 +24,7 @@ __all__ = ["write_json", "write_csv", "read_results", "atomic_write_text", "FORM
 FORMAT_VERSION = 1
 
 _CSV_HEAD = ("file", "error", "triangles", "simplified_from", "printable",
-             "printability_reasons")
+             "print_verdict", "print_checked_at", "printability_reasons")
 _CSV_TAIL = ("notes", "seconds", "path", "size", "mtime_ns")
 
 
@@ -52,6 +52,7 @@ def write_csv(path: str | Path, results: Iterable[FileResult], *,
         pr = r.printability or {}
         row = [r.file, r.error or "", _cell(r.triangles), _cell(r.simplified_from),
                "" if not pr else ("yes" if pr.get("ok") else "no"),
+               pr.get("verdict", ""), pr.get("checked_at", ""),
                "; ".join(pr.get("reasons", []))]
         row += [_cell(r.scores.get(n)) for n in names]
         row += ["; ".join(r.notes), f"{r.seconds:.3f}", r.path, r.size, r.mtime_ns]
@@ -101,6 +102,9 @@ def _read_csv(text: str, path: Path) -> list[FileResult]:
         if row["printable"]:
             reasons = [s for s in row["printability_reasons"].split("; ") if s]
             pr = {"ok": row["printable"] == "yes", "reasons": reasons}
+            for k in ("verdict", "checked_at"):
+                if row.get(f"print_{k}"):
+                    pr[k] = row[f"print_{k}"]
         out.append(FileResult(
             file=row["file"], path=row["path"], size=int(row["size"]),
             mtime_ns=int(row["mtime_ns"]), scores=scores, printability=pr,

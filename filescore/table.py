@@ -13,26 +13,17 @@ _FILE_WIDTH = 40
 
 
 def printability_label(rec: FileResult) -> str:
-    """A few words for the printability column: ``ok``, or what is wrong, or ``-``."""
+    """Give the printability verdict with the size checked, or ``-``.
+
+    ``passes at 20 × 20 × 20 mm``, or the failing checks with their numbers
+    (``0.1 mm wall at 60 × 22 × 0.1 mm``).
+    """
     pr = rec.printability
     if not pr:
         return "-"
-    if pr.get("ok"):
-        return "ok"
-    if "watertight" not in pr:  # read back from a CSV: only the reasons are left
-        return "no"
-    words = []
-    if not pr.get("watertight"):
-        words.append("open")
-    if pr.get("watertight") is not False and not pr.get("volume_positive", True):
-        words.append("inside-out")
-    if not pr.get("winding_consistent", True):
-        words.append("bad winding")
-    if not pr.get("fits_build_volume", True):
-        words.append("too big")
-    if any("thinnest wall" in r for r in pr.get("reasons", [])):
-        words.append("thin wall")
-    return ", ".join(words) or "no"
+    if "verdict" in pr:
+        return pr["verdict"]
+    return "passes" if pr.get("ok") else "no"  # an older output without a verdict
 
 
 def sort_results(results: Sequence[FileResult], key: str, direction: str,

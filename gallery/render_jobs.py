@@ -27,7 +27,8 @@ THUMB_SIZE = 160
 STRIP_SIZE = 160
 TURNTABLE_SIZE = 144
 TURNTABLE_FRAMES = 18
-PRINT_SIZE_MM = 60.0
+#: Longest side of the downloads and of the printability check (one constant for the project).
+PRINT_SIZE_MM = shapes.PRINT_SIZE_MM
 #: The strip's views: (azimuth, elevation) in degrees: front, side, top, from below.
 STRIP_VIEWS = ((0.0, 15.0), (90.0, 15.0), (30.0, 80.0), (45.0, -35.0))
 
@@ -123,9 +124,8 @@ def _make(mesh, todo: list[str], paths: dict, want_report: bool) -> dict:
     if want_report:
         from gielis.aesthetics.printability import printability
 
-        report = printability(mesh, size_mm=PRINT_SIZE_MM, n_rays=0)
-        res["printability"] = {k: (v if isinstance(v, bool | str | list) or v is None
-                                   else float(v)) for k, v in report.items()}
+        # The report holds plain Python values only (bools, floats, text, lists, dicts).
+        res["printability"] = printability(mesh, size_mm=PRINT_SIZE_MM)
     return res
 
 

@@ -18,7 +18,11 @@ __all__ = ["environment", "write_site", "fmt"]
 _CHECKS = (("watertight (no holes)", "watertight"),
            ("consistent winding", "winding_consistent"),
            ("positive volume", "volume_positive"),
-           ("fits the build volume", "fits_build_volume"))
+           ("fits the build volume", "fits_build_volume"),
+           ("walls at least the nozzle's width", "wall_ok"),
+           ("overhangs within the support limit", "supports_ok"),
+           ("stands on its own", "stable"),
+           ("one part", "one_part"))
 
 
 def fmt(v) -> str:

@@ -11,6 +11,7 @@ from .donut import DONUT_GENES, Donut
 from .errors import GielisError, InvalidShape, MeshError, ParameterError
 from .io import EXPORTERS, export_mesh, load_mesh, scale_for_print
 from .presets import PRESETS, preset, presets
+from .printsize import PRINT_SIZE_MM, UNITS, format_size, print_scale
 from .spaces import (
     RANGE_PRESETS,
     Gene,
@@ -30,4 +31,5 @@ __all__ = [
     "donut_space",
     "PRESETS", "preset", "presets",
     "load_mesh", "export_mesh", "scale_for_print", "EXPORTERS", "atomic_write", "atomic_path",
+    "PRINT_SIZE_MM", "UNITS", "print_scale", "format_size",
 ]

@@ -1,66 +1,232 @@
+"""Print checks at the real size: shapes with known faults get the right verdict and number."""
+
+import math
+
 import numpy as np
 import pytest
 import trimesh
-from aesthetics_testshapes import RANGE20_RUN5, STAR, supershape
 from gielis.aesthetics import print_checks, printability, thinnest_wall
-from gielis.aesthetics.printability import wall_thickness
+from gielis.aesthetics.printability import ORIENTATIONS, wall_thickness
+from gielis.shapes import PRINT_SIZE_MM, ParameterError, preset, presets
+from gielis.shapes import space as shapes_space
+from skimage.measure import marching_cubes
+from trimesh.creation import box, cylinder, icosphere, revolve
 
 
-def test_closed_box_prints():
-    r = printability(trimesh.creation.box())
-    assert r["ok"] and r["reasons"] == []
-    assert r["thinnest_wall_mm"] == pytest.approx(100, rel=0.02)
+def _solid(sdf, lo, hi, step=0.5):
+    """A closed mesh of the zero level of a signed distance (negative inside), in mm."""
+    axes = [np.arange(a, b + step, step) for a, b in zip(lo, hi, strict=True)]
+    grid = np.stack(np.meshgrid(*axes, indexing="ij"), axis=-1)
+    verts, faces, _, _ = marching_cubes(sdf(grid), 0.0, spacing=(step,) * 3)
+    m = trimesh.Trimesh(verts + np.asarray(lo), faces)
+    m.update_faces(m.nondegenerate_faces())
+    m.remove_unreferenced_vertices()
+    if m.volume < 0:
+        m.invert()
+    return m
 
 
-def test_open_mesh_flagged():
-    box = trimesh.creation.box()
-    r = printability(trimesh.Trimesh(box.vertices, box.faces[:-1]))
-    assert not r["ok"] and not r["watertight"]
-    assert any("watertight" in s for s in r["reasons"])
+def _support_share(mesh, up, deg=45.0, layer=0.2):
+    """Share of the area facing down steeper than ``deg`` and off the plate (recomputed)."""
+    up = np.asarray(up, float)
+    h = mesh.vertices @ up
+    top = h[mesh.faces].max(axis=1)
+    over = (-(mesh.face_normals @ up) > math.sin(math.radians(deg))) & (top > h.min() + layer)
+    return mesh.area_faces[over].sum() / mesh.area
 
 
-def test_inverted_mesh_flagged():
-    box = trimesh.creation.box()
-    box.invert()
-    r = printability(box)
-    assert not r["ok"] and not r["volume_positive"]
+def mushroom():
+    dome = [(25 * np.cos(a), 30 + 10 * np.sin(a)) for a in np.linspace(0, np.pi / 2, 12)]
+    return revolve(np.array([(0, 0), (4, 0), (4, 30), *dome[:-1], (0, 40)]), sections=64)
 
 
-def test_inconsistent_winding_flagged():
-    box = trimesh.creation.box()
-    f = box.faces.copy()
-    f[0] = f[0][::-1]
-    c = print_checks(trimesh.Trimesh(box.vertices, f, process=False))
-    assert c["winding_consistent"] == 0 and c["printable_basic"] == 0
+def top_heavy():
+    """A wide flat cap on a thin post 15 mm off its axis: one body, as modelled it tips."""
+    def sdf(p):
+        cap = (np.linalg.norm(p / [25, 25, 6] - [0, 0, 36 / 6], axis=-1) - 1) * 6
+        q = p - [15, 0, 0]
+        post = np.maximum(np.hypot(q[..., 0], q[..., 1]) - 3, np.maximum(-p[..., 2],
+                                                                         p[..., 2] - 36))
+        return np.minimum(cap, post)
+    return _solid(sdf, (-27, -27, -1), (27, 27, 43))
 
 
-def test_build_volume():
-    r = printability(trimesh.creation.box(), size_mm=250)
-    assert not r["fits_build_volume"] and any("build volume" in s for s in r["reasons"])
-    assert printability(trimesh.creation.box(), size_mm=250,
-                        build_volume=(300, 300, 300))["fits_build_volume"]
+def egg():
+    """An ellipsoid tilted off every axis: it rolls in each of the six orientations."""
+    m = icosphere(4, radius=1)
+    m.apply_scale([20, 8, 8])
+    m.apply_transform(trimesh.transformations.rotation_matrix(0.6, [0, 1, 0]))
+    m.apply_transform(trimesh.transformations.rotation_matrix(0.5, [1, 0, 0]))
+    return m
 
 
-def test_paper001_table1_run5_is_flagged_too_thin():
-    r = printability(supershape(RANGE20_RUN5))
-    assert not r["ok"]
-    assert r["thinnest_wall_mm"] < 1.0
-    assert any("wall" in s for s in r["reasons"])
+def two_cubes():
+    b = box(extents=(10, 10, 10))
+    b.apply_translation([30, 0, 0])
+    return trimesh.util.concatenate([box(extents=(10, 10, 10)), b])
 
 
-def test_star_preset_prints():
-    assert printability(supershape(STAR))["ok"]
+@pytest.mark.parametrize("mesh", [box(extents=(20, 20, 20)), icosphere(4, radius=30),
+                                  cylinder(radius=10, height=40, sections=64)],
+                         ids=["cube", "sphere", "cylinder"])
+def test_a_cube_a_sphere_and_a_cylinder_pass_as_modelled(mesh):
+    r = printability(mesh, size_mm=None)
+    assert r["ok"] and r["badges"] == [] and r["reasons"] == []
+    assert r["orientation"] == ORIENTATIONS[0][1] and r["verdict"].startswith("passes at ")
+    assert r["parts"] == 1 and r["stable"] and r["wall_mm"] > 19
+
+
+def test_the_sphere_needs_supports_under_its_45_degree_cap():
+    # The cap within 45° of straight down is (1 - cos 45°) / 2 of a sphere's surface.
+    r = printability(icosphere(5, radius=30), size_mm=None)
+    assert r["support_share"] == pytest.approx((1 - math.cos(math.pi / 4)) / 2, abs=0.005)
+
+
+def test_a_tenth_of_a_millimetre_sheet_fails_on_its_wall():
+    r = printability(box(extents=(60, 22, 0.1)), size_mm=None)
+    assert not r["ok"] and r["badges"] == ["0.1 mm wall"]
+    assert r["wall_mm"] == pytest.approx(0.1, rel=1e-3)
+    assert r["reasons"][0].startswith("0.1 mm wall, below the 0.4 mm nozzle")
+    assert r["checked_at"] == "60 × 22 × 0.1 mm"
+    assert r["verdict"] == "0.1 mm wall at 60 × 22 × 0.1 mm"
+
+
+def test_a_needle_fails_on_its_diameter():
+    needle = cylinder(radius=0.15, height=20, sections=32).subdivide_to_size(0.5)
+    r = printability(needle, size_mm=None)
+    # The ray from a side face's centroid crosses the 32-gon at 2 r cos(pi/32).
+    assert r["wall_mm"] == pytest.approx(0.3 * math.cos(math.pi / 32), rel=1e-3)
+    assert r["badges"] == ["0.3 mm wall"]
+
+
+def test_a_sharp_tip_is_not_a_wall():
+    # A 45° cone: the part thinner than the nozzle is a tip shorter than a millimetre.
+    side = [(10 - t, t) for t in np.linspace(0, 10, 201)]
+    cone = revolve(np.array([(0, 0), *side[:-1], (0, 10)]), sections=64)
+    assert printability(cone, size_mm=None)["ok"]
+    assert thinnest_wall(cone, size_mm=None) < printability(cone, size_mm=None)["wall_mm"]
+
+
+def test_a_mushroom_needs_supports_in_every_orientation():
+    m = mushroom()
+    r = printability(m, size_mm=None)
+    shares = {name: _support_share(m, up) for up, name in ORIENTATIONS}
+    assert min(shares.values()) < 0.2  # on its side it barely overhangs ...
+    stable = [n for n in shares if n.startswith(("+z", "-z"))]  # ... but rolls there
+    assert not r["ok"] and r["orientation"] in stable
+    assert r["support_share"] == pytest.approx(min(shares[n] for n in stable), abs=1e-9)
+    assert r["support_share"] > 0.3
+    assert r["badges"] == [f"needs supports on {r['support_share'] * 100:.0f} %"]
+    assert r["stable"] and not any(b == "falls over" for b in r["badges"])
+
+
+def test_a_top_heavy_shape_falls_over_as_modelled():
+    m = top_heavy()
+    assert m.is_watertight and len(m.split()) == 1
+    r = printability(m, size_mm=None)
+    assert r["parts"] == 1
+    com = m.center_mass
+    # As modelled it stands on the post's 3 mm foot at x = 15, its mass near x = 0.
+    assert not r["as_modelled"]["stable"]
+    assert r["as_modelled"]["stability_mm"] == pytest.approx(-(15 - 3 - com[0]), abs=1.0)
+    assert not r["ok"] and r["orientation"] != ORIENTATIONS[0][1]
+
+
+def test_a_tilted_egg_falls_over_in_every_orientation():
+    r = printability(egg(), size_mm=None)
+    assert not r["ok"] and "falls over" in r["badges"] and r["stability_mm"] < -1
+    assert r["reasons"][-1].startswith(f"printed {r['orientation']} its centre of mass")
+
+
+def test_two_loose_parts():
+    r = printability(two_cubes(), size_mm=None)
+    assert r["parts"] == 2 and r["badges"] == ["2 loose parts"]
+
+
+def test_a_300_mm_part_does_not_fit_a_common_printer():
+    r = printability(box(extents=(300, 50, 50)), size_mm=None)
+    assert r["badges"] == ["too big"] and "220 × 220 × 250 mm" in r["reasons"][0]
+    assert printability(box(extents=(300, 50, 50)), size_mm=None,
+                        build_volume=(350, 350, 350))["ok"]
+
+
+def test_a_20_mm_part_in_millimetres_and_in_metres():
+    mm = printability(box(extents=(20, 20, 20)), size_mm=None, units="mm")
+    m = printability(box(extents=(0.02, 0.02, 0.02)), size_mm=None, units="m")
+    assert mm["ok"] and m["ok"] and mm["checked_at"] == m["checked_at"] == "20 × 20 × 20 mm"
+    assert m["wall_mm"] == pytest.approx(mm["wall_mm"]) == pytest.approx(20)
+    # The same file read as millimetres is a speck below the nozzle.
+    speck = printability(box(extents=(0.02, 0.02, 0.02)), size_mm=None)
+    assert not speck["ok"] and "part below nozzle" in speck["badges"]
+    assert speck["checked_at"] == "0.02 × 0.02 × 0.02 mm"
+
+
+def test_the_print_size_scales_every_length():
+    m = preset("star").mesh(64)
+    a, b = printability(m), printability(m, size_mm=2 * PRINT_SIZE_MM)
+    assert max(a["size_mm"]) == pytest.approx(PRINT_SIZE_MM)
+    assert b["wall_mm"] == pytest.approx(2 * a["wall_mm"])
+    assert b["support_share"] == pytest.approx(a["support_share"])
+
+
+def test_thresholds_are_options():
+    sheet = box(extents=(60, 22, 0.1))
+    assert printability(sheet, size_mm=None, nozzle_mm=0.05)["ok"]
+    m = mushroom()
+    assert printability(m, size_mm=None, max_support_share=0.5)["ok"]
+    assert printability(m, size_mm=None, overhang_deg=80)["ok"]
+
+
+def test_the_checks_discriminate_on_the_paper_presets():
+    verdicts = {n: printability(preset(n).mesh(64)) for n in presets()}
+    passed = [n for n, r in verdicts.items() if r["ok"]]
+    assert 0 < len(passed) < len(verdicts)
+    # The spiky range-240 shapes have walls far below the nozzle at the export size.
+    assert any(b.endswith("mm wall") for b in verdicts["range240-run3"]["badges"])
+
+
+def test_print_checks_numbers_match_the_report():
+    m = box(extents=(60, 22, 0.1))
+    r, s = printability(m), print_checks(m)
+    assert s["print_ok"] == 0 and s["wall_mm"] == pytest.approx(r["wall_mm"])
+    assert s["support_share"] == r["support_share"] and s["parts"] == 1
+    assert print_checks(box())["print_ok"] == 1
+
+
+def test_open_and_badly_wound_meshes_fail_the_closed_checks():
+    b = box()
+    opened = printability(trimesh.Trimesh(b.vertices, b.faces[:-1]))
+    assert "open mesh" in opened["badges"] and math.isnan(opened["wall_mm"])
+    f = b.faces.copy()
+    f[0] = f[0, ::-1]
+    assert "bad winding" in printability(trimesh.Trimesh(b.vertices, f, process=False))["badges"]
 
 
 def test_wall_thickness_of_a_slab():
-    slab = trimesh.creation.box(extents=(10, 10, 0.5))
-    th = wall_thickness(slab, n_rays=200)
-    assert np.nanmin(th) == pytest.approx(0.5, rel=1e-3)
-    assert thinnest_wall(slab, size_mm=100, n_rays=200) == pytest.approx(5.0, rel=1e-3)
+    t = wall_thickness(box(extents=(10, 10, 0.5)))
+    assert np.isfinite(t).all() and t.min() == pytest.approx(0.5, rel=1e-4)
 
 
-@pytest.mark.parametrize("kw", [dict(size_mm=0), dict(build_volume=(1, 2)),
-                                dict(min_wall_mm=-1)])
-def test_bad_options(kw):
+@pytest.mark.parametrize("kw", [dict(size_mm=0), dict(size_mm=None, units="furlong")])
+def test_bad_sizes_raise_parameter_errors(kw):
+    with pytest.raises(ParameterError):
+        printability(box(), **kw)
+
+
+@pytest.mark.parametrize("kw", [dict(build_volume=(1, 2)), dict(nozzle_mm=-1),
+                                dict(overhang_deg=90), dict(max_support_share=2)])
+def test_bad_options_raise(kw):
     with pytest.raises(ValueError):
-        printability(trimesh.creation.box(), **kw)
+        printability(box(), **kw)
+
+
+def test_a_run_with_print_ok_as_its_objective_ends_with_a_set_that_passes(tmp_path):
+    from gielis.evolve import RunConfig, run_evolution
+
+    cfg = RunConfig(algorithm="nsga2", objectives=("print_ok",), pop=8, generations=2,
+                    seed=3, workers=1, resolution=24, range="0-60")
+    res = run_evolution(cfg, tmp_path / "run", export=False, progress=lambda s: None)
+    assert res.front and all(m["measures"]["print_ok"] == 1 for m in res.front)
+    space = shapes_space("0-60")
+    for m in res.front:
+        assert printability(space.shape(m["genome"]).mesh(24))["ok"]

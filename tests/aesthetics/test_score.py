@@ -50,9 +50,9 @@ def test_views_rendered_lazily_once(renderer, monkeypatch):
 def test_options_reach_the_measure():
     box = trimesh.creation.box()
     a = aesthetics.score(box, measures=["thinnest_wall"],
-                         options={"thinnest_wall": {"size_mm": 50, "n_rays": 32}})
+                         options={"thinnest_wall": {"size_mm": 50}})
     b = aesthetics.score(box, measures=["thinnest_wall"],
-                         options={"thinnest_wall": {"size_mm": 100, "n_rays": 32}})
+                         options={"thinnest_wall": {"size_mm": 100}})
     assert a["thinnest_wall_mm"] == pytest.approx(b["thinnest_wall_mm"] / 2)
     with pytest.raises(ValueError, match="not requested"):
         aesthetics.score(box, measures=["axis_symmetry"], options={"faces": {}})

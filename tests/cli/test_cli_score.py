@@ -46,7 +46,7 @@ def test_mixed_folder_reports_every_broken_file_and_scores_the_rest(mixed, tmp_p
         assert "FAILED" in lines[name] and phrase in lines[name], lines[name]
     for name in GOOD:
         assert "FAILED" not in lines[name]
-    assert "open" in lines["open.ply"] and " ok" in lines["star.stl"]
+    assert "open mesh" in lines["open.ply"] and " passes at " in lines["star.stl"]
     assert f"scored {len(GOOD)} of {len(GOOD) + len(BROKEN)} files" in err
 
     doc = json.loads(js.read_text())

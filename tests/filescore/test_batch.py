@@ -159,11 +159,15 @@ def test_scores_do_not_depend_on_format_or_placement(placed):
     # thousands of flat edges and equal-area neighbours whose values sit at 0 and flip sign
     # between float32 (binary STL) and float64 files: this also checks the histograms keep
     # 0 inside a bin, not on an edge.
-    names = list(placed[0].scores)
+    # The print checks are not scale-invariant: a file is checked at its own size.
+    at_size = {"wall_mm", "print_ok", "support_share", "stable", "parts"}
+    names = [n for n in placed[0].scores if n not in at_size]
     assert {"view_complexity", "mirror_symmetry", "normal_hist_dfn", "area_hist_dfn",
             "axis_symmetry", "watertight"} <= set(names)
     _assert_same(placed, names)
-    assert len({r.printability["ok"] for r in placed}) == 1
+    same_size = [r for r in placed if "moved" not in r.file]
+    _assert_same(same_size, list(at_size))
+    assert len({r.printability["verdict"] for r in same_size}) == 1
 
 
 def test_records_round_trip_json_and_csv(folder, tmp_path):
