@@ -247,8 +247,9 @@ def printability(mesh: trimesh.Trimesh, *, size_mm: float | None = PRINT_SIZE_MM
     else:
         r["wall_mm"], r["thin_share"] = math.nan, math.nan
     shares = _orientations(v, f, mf, overhang_deg, layer_mm)
-    com = (np.asarray(mesh.center_mass) * s if r["volume_positive"]
-           else v.mean(axis=0))
+    com = r.pop("_com")
+    if not r["volume_positive"]:
+        com = v.mean(axis=0)
     r.update(_best_orientation(v, com, shares, layer_mm, max_support_share))
     r["badges"], r["reasons"] = _judge(r, closed, layer_mm, tip_mm)
     r["wall_ok"] = bool(closed and r["wall_mm"] >= nozzle_mm)
@@ -266,7 +267,13 @@ def _bodies(r: dict, mesh, mf: MeshFacts, v: np.ndarray, nozzle: float) -> None:
     ext = _extent_per_label(v[f.reshape(-1)], np.repeat(lab, 3), k)
     # Signed volume per shell: an inner shell wound inward is a cavity, not a part.
     a, b, c = v[f[:, 0]], v[f[:, 1]], v[f[:, 2]]
-    vol = np.bincount(lab, np.einsum("ij,ij->i", a, np.cross(b, c)) / 6.0, minlength=k)
+    tet = np.einsum("ij,ij->i", a, np.cross(b, c)) / 6.0
+    vol = np.bincount(lab, tet, minlength=k)
+    # Centre of mass of a closed surface: the volume-weighted centroids of the tetrahedra
+    # each face makes with the origin (trimesh's mass_properties also computes inertia).
+    total = tet.sum()
+    r["_com"] = ((a + b + c) * (tet / (4.0 * total))[:, None]).sum(axis=0) if total > 0 \
+        else v.mean(axis=0)
     solid = vol >= 0 if not np.any(vol > 0) else vol > 0
     r["parts"] = int(np.count_nonzero(solid))
     r["smallest_part_mm"] = float(ext[solid].min()) if solid.any() else math.nan

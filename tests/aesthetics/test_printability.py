@@ -230,3 +230,38 @@ def test_a_run_with_print_ok_as_its_objective_ends_with_a_set_that_passes(tmp_pa
     space = shapes_space("0-60")
     for m in res.front:
         assert printability(space.shape(m["genome"]).mesh(24))["ok"]
+
+
+def test_gielis_score_checks_a_file_at_its_own_size_in_its_units(tmp_path, capsys):
+    import csv
+    import json
+
+    from gielis.cli import main
+    from gielis.shapes import export_mesh
+
+    f = export_mesh(box(extents=(0.02, 0.02, 0.02)), tmp_path / "cube-in-metres.stl")
+    out = {}
+    for flags in ([], ["--units", "m"], ["--size-mm", "100"]):
+        js, cs = tmp_path / "s.json", tmp_path / "s.csv"
+        assert main(["score", str(f), "--measures", "print_checks", "--json", str(js),
+                     "--csv", str(cs), *flags]) == 0
+        table = capsys.readouterr().out
+        pr = json.loads(js.read_text())["files"][0]["printability"]
+        row = next(csv.DictReader(cs.open()))
+        assert pr["verdict"] in table and row["print_verdict"] == pr["verdict"]
+        assert row["print_checked_at"] == pr["checked_at"]
+        out[" ".join(flags)] = pr
+    assert out[""]["checked_at"] == "0.02 × 0.02 × 0.02 mm" and not out[""]["ok"]
+    assert out["--units m"]["verdict"] == "passes at 20 × 20 × 20 mm"
+    assert out["--size-mm 100"]["verdict"] == "passes at 100 × 100 × 100 mm"
+
+
+def test_gielis_shape_prints_the_verdict_at_the_export_size(tmp_path, capsys):
+    from gielis.cli import main
+    from gielis.shapes import load_mesh
+
+    assert main(["shape", "--preset", "range240-run3", "-o", str(tmp_path / "s.stl")]) == 0
+    text = capsys.readouterr().out
+    line = next(x for x in text.splitlines() if x.strip().startswith("printing"))
+    assert "mm wall" in line and line.endswith(" mm") and " at " in line
+    assert max(load_mesh(tmp_path / "s.stl").extents) == pytest.approx(PRINT_SIZE_MM)
