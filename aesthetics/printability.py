@@ -323,7 +323,7 @@ def _judge(r: dict, closed: bool, layer: float, tip: float) -> tuple[list[str], 
     if closed and r["wall_mm"] < noz:
         w = r["wall_mm"]
         fail(f"{w:.2g} mm wall", f"{w:.2g} mm wall, below the {noz:g} mm nozzle "
-             f"({r['thin_share'] * 100:.0f} % of the surface is thinner than the nozzle over more "
+             f"({_pct(r['thin_share'])} of the surface is thinner than the nozzle over more "
              f"than {tip:g} mm)")
     if r["parts"] > 1:
         fail(f"{r['parts']} loose parts", f"{r['parts']} separate bodies: the print comes "
@@ -333,14 +333,25 @@ def _judge(r: dict, closed: bool, layer: float, tip: float) -> tuple[list[str], 
              f"than the {noz:g} mm nozzle")
     share = r["support_share"]
     if share > r["max_support_share"]:
-        fail(f"needs supports on {share * 100:.0f} %",
-             f"{share * 100:.0f} % of the surface overhangs more than {r['overhang_deg']:g}° "
+        pct = _pct(share, r["max_support_share"])
+        fail(f"needs supports on {pct}",
+             f"{pct} of the surface overhangs more than {r['overhang_deg']:g}° "
              f"and needs supports even in the best orientation ({r['orientation']}); at most "
-             f"{r['max_support_share'] * 100:.0f} % passes")
+             f"{_pct(r['max_support_share'])} passes")
     if not r["stable"]:
         fail("falls over", f"printed {r['orientation']} its centre of mass is not over the "
              f"area it stands on (within {layer:g} mm of the plate): it falls over")
     return badges, reasons
+
+
+def _pct(x: float, limit: float | None = None) -> str:
+    """``"38 %"``; one decimal where rounding would read as the limit, ``"<1 %"`` near 0."""
+    if 0 < x < 0.005:
+        return "<1 %"
+    text = f"{x * 100:.0f} %"
+    if limit is not None and text == f"{limit * 100:.0f} %":
+        text = f"{x * 100:.1f} %"
+    return text
 
 
 def verdict(report: dict) -> str:

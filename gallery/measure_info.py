@@ -17,6 +17,14 @@ _OUTPUT_NOTES = {
     "normal_hist_entropy": "How evenly the folds' angles spread over all bins.",
     "area_hist_dfn": "How far the neighbouring-face size histogram is from a bell curve.",
     "area_hist_entropy": "How evenly neighbouring-face size differences spread.",
+    "print_ok": "1 when the shape passes every print check at its print size (see "
+                "Printability).",
+    "wall_mm": "The thinnest wall at the print size, in mm; under the 0.4 mm nozzle it "
+               "cannot be printed.",
+    "support_share": "The share of the surface that needs supports (overhangs past 45°) "
+                     "in the best orientation on the plate.",
+    "stable": "1 when the part stands on the plate in that orientation.",
+    "parts": "The number of separate bodies; more than 1 comes apart.",
     "printable_basic": "1 when the surface is closed, consistently wound and encloses "
                        "positive volume.",
     "watertight": "1 when the surface has no holes or open edges.",

@@ -116,7 +116,7 @@ def test_a_mushroom_needs_supports_in_every_orientation():
     assert not r["ok"] and r["orientation"] in stable
     assert r["support_share"] == pytest.approx(min(shares[n] for n in stable), abs=1e-9)
     assert r["support_share"] > 0.3
-    assert r["badges"] == [f"needs supports on {r['support_share'] * 100:.0f} %"]
+    assert r["badges"] == [f"needs supports on {r['support_share'] * 100:.0f} %"]  # not 20 %
     assert r["stable"] and not any(b == "falls over" for b in r["badges"])
 
 
@@ -265,3 +265,10 @@ def test_gielis_shape_prints_the_verdict_at_the_export_size(tmp_path, capsys):
     line = next(x for x in text.splitlines() if x.strip().startswith("printing"))
     assert "mm wall" in line and line.endswith(" mm") and " at " in line
     assert max(load_mesh(tmp_path / "s.stl").extents) == pytest.approx(PRINT_SIZE_MM)
+
+
+def test_a_share_just_over_the_limit_does_not_read_as_the_limit():
+    m = mushroom()
+    share = printability(m, size_mm=None)["support_share"]
+    r = printability(m, size_mm=None, max_support_share=share - 0.001)
+    assert r["badges"] == [f"needs supports on {share * 100:.1f} %"]
