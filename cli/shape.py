@@ -6,8 +6,13 @@ import argparse
 import json
 
 import numpy as np
+from gielis.shapes.donut import Donut
 from gielis.shapes.errors import ParameterError
+from gielis.shapes.io import export_mesh, scale_for_print
+from gielis.shapes.presets import preset, presets
 from gielis.shapes.printsize import PRINT_SIZE_MM
+from gielis.shapes.spaces import space
+from gielis.shapes.supershape import Supershape
 
 __all__ = ["add_parser", "parse_params", "shape_from_args"]
 
@@ -73,11 +78,6 @@ def parse_params(text: str) -> dict[str, float]:
 
 def shape_from_args(args):
     """Build the shape an argument namespace names (preset, params or random)."""
-    from gielis.shapes.donut import Donut
-    from gielis.shapes.presets import preset
-    from gielis.shapes.spaces import space
-    from gielis.shapes.supershape import Supershape
-
     if args.preset:
         return preset(args.preset)
     if args.params:
@@ -91,7 +91,6 @@ def run_shape(args) -> int:
     """Make the shape, check it for printing at its size, print the summary, export it."""
     # Heavy (trimesh, scipy, the ray engine): loaded only when the command runs.
     from gielis.aesthetics.printability import printability
-    from gielis.shapes.io import export_mesh, scale_for_print
 
     if args.resolution < 3:
         raise ParameterError(f"--resolution {args.resolution} is out of range: must be >= 3")
@@ -133,7 +132,6 @@ def run_shape(args) -> int:
 
 
 def run_presets(args) -> int:
-    from gielis.shapes.presets import presets
 
     items = presets()
     width = max(map(len, items))

@@ -122,6 +122,7 @@ def _make(mesh, todo: list[str], paths: dict, want_report: bool) -> dict:
         if fmt in todo:
             export_mesh(mesh, paths[fmt], size_mm=PRINT_SIZE_MM)
     if want_report:
+        # Only jobs that want the report pay for the measures (scipy, the ray engine).
         from gielis.aesthetics.printability import printability
 
         # The report holds plain Python values only (bools, floats, text, lists, dicts).
