@@ -4,25 +4,33 @@ The shapes (:class:`Supershape`, :class:`Donut`), their parameter spaces and the
 presets, loading and validating user meshes, and printable export. It imports only numpy,
 trimesh and small format libraries; every other gielis package may import it, it imports
 none of them.
+
+The names below load on first use (PEP 562), so ``from gielis.shapes.errors import ...``
+(which the ``gielis`` command does to start) does not pay for numpy and trimesh.
 """
 
-from .atomic import atomic_path, atomic_write
-from .donut import DONUT_GENES, Donut
-from .errors import GielisError, InvalidShape, MeshError, ParameterError
-from .io import EXPORTERS, export_mesh, load_mesh, scale_for_print
-from .presets import PRESETS, preset, presets
-from .printsize import PRINT_SIZE_MM, UNITS, format_size, print_scale
-from .spaces import (
-    RANGE_PRESETS,
-    Gene,
-    ParameterSpace,
-    donut_space,
-    genome_key,
-    space,
-    supershape_space,
-)
-from .superformula import superformula
-from .supershape import GENES, Supershape
+from __future__ import annotations
+
+import importlib
+import sys
+import types
+
+#: Public name -> the submodule that defines it.
+_EXPORTS = {
+    "atomic_path": "atomic", "atomic_write": "atomic",
+    "DONUT_GENES": "donut", "Donut": "donut",
+    "GielisError": "errors", "InvalidShape": "errors", "MeshError": "errors",
+    "ParameterError": "errors",
+    "EXPORTERS": "io", "export_mesh": "io", "load_mesh": "io", "scale_for_print": "io",
+    "PRESETS": "presets", "preset": "presets", "presets": "presets",
+    "PRINT_SIZE_MM": "printsize", "UNITS": "printsize", "format_size": "printsize",
+    "print_scale": "printsize",
+    "RANGE_PRESETS": "spaces", "Gene": "spaces", "ParameterSpace": "spaces",
+    "donut_space": "spaces", "genome_key": "spaces", "space": "spaces",
+    "supershape_space": "spaces",
+    "superformula": "superformula",
+    "GENES": "supershape", "Supershape": "supershape",
+}
 
 __all__ = [
     "GielisError", "InvalidShape", "MeshError", "ParameterError",
@@ -33,3 +41,39 @@ __all__ = [
     "load_mesh", "export_mesh", "scale_for_print", "EXPORTERS", "atomic_write", "atomic_path",
     "PRINT_SIZE_MM", "UNITS", "print_scale", "format_size",
 ]
+
+
+def __getattr__(name: str):
+    # A public name, or a submodule used as an attribute (``shapes.io``) before its import.
+    # "presets" and "superformula" are modules and functions: the function wins, as before.
+    if name in _EXPORTS:
+        value = getattr(importlib.import_module(f"{__name__}.{_EXPORTS[name]}"), name)
+        globals()[name] = value
+        return value
+    try:
+        return importlib.import_module(f"{__name__}.{name}")
+    except ModuleNotFoundError:
+        raise AttributeError(f"module {__name__!r} has no attribute {name!r}") from None
+
+
+def __dir__():
+    return sorted(set(globals()) | set(_EXPORTS))
+
+
+#: Functions named like the submodule that defines them (``presets``, ``superformula``).
+_SHADOWED = frozenset(n for n, m in _EXPORTS.items() if n == m)
+
+
+class _Package(types.ModuleType):
+    """The package module: a function named like its submodule stays the function.
+
+    The import system would otherwise set the attribute to the submodule.
+    """
+
+    def __setattr__(self, name, value):
+        if name in _SHADOWED and isinstance(value, types.ModuleType):
+            return
+        super().__setattr__(name, value)
+
+
+sys.modules[__name__].__class__ = _Package
