@@ -1,4 +1,4 @@
-"""``gielis evolve``, ``gielis runs`` and ``gielis show``: the main job and its results."""
+"""``gielis evolve``: the main job (``gielis runs`` and ``gielis show`` are in cli/runs.py)."""
 
 from __future__ import annotations
 
@@ -9,6 +9,8 @@ import time
 from pathlib import Path
 
 from gielis.shapes.errors import ParameterError
+
+from .runs import print_front
 
 __all__ = ["add_parser"]
 
@@ -27,16 +29,18 @@ its registry direction, or as NAME:max / NAME:min. Exit codes: 0 done, 1 failed,
 """
 
 
-def add_parser(sub) -> None:
-    from gielis.evolve.algorithms import ALGORITHMS
+#: The algorithms --help names; the registry (gielis.evolve.algorithms, which imports pymoo)
+#: is checked when the command runs, so that building the parser stays instant.
+_ALGORITHM_HELP = "nsga2 (default), ep (paper 001), paper-moea (paper 000, exp. 2)"
 
+
+def add_parser(sub) -> None:
     p = sub.add_parser("evolve", help="evolve shapes (NSGA-II, paper EP, paper MOEA)",
                        description="Evolve superformula shapes with any mix of the measures "
                        "as objectives; every evaluation is stored in RUN/run.sqlite and a "
                        "checkpoint is written each generation.",
                        epilog=_EXAMPLES, formatter_class=argparse.RawTextHelpFormatter)
-    p.add_argument("--algorithm", default="nsga2", choices=sorted(ALGORITHMS),
-                   help="nsga2 (default), ep (paper 001), paper-moea (paper 000, exp. 2)")
+    p.add_argument("--algorithm", default="nsga2", metavar="NAME", help=_ALGORITHM_HELP)
     p.add_argument("--objectives", metavar="A,B,C",
                    help="measures to optimize (default per algorithm: nsga2 "
                    "view_complexity,mirror_symmetry,paper_fitness; ep paper_fitness; "
@@ -64,26 +68,19 @@ def add_parser(sub) -> None:
                    help="list the measures usable as objectives and exit")
     p.set_defaults(func=run_evolve)
 
-    r = sub.add_parser("runs", help="list runs", description="List the runs under a folder.")
-    r.add_argument("folder", nargs="?", default="runs")
-    r.set_defaults(func=run_runs)
-
-    s = sub.add_parser("show", help="print a run's summary and best shapes",
-                       description="Print a run's configuration, progress and final set.")
-    s.add_argument("run_dir", metavar="RUN")
-    s.set_defaults(func=run_show)
-
 
 def run_evolve(args) -> int:
-    from gielis.evolve.algorithms import ALGORITHM_DEFAULTS
+    from gielis.evolve.algorithms import ALGORITHM_DEFAULTS, ALGORITHMS
     from gielis.evolve.config import RunConfig
     from gielis.evolve.objectives import known_objectives, resolve_objectives
     from gielis.evolve.runner import run_evolution
 
     if args.list_objectives:
-        for name, o in known_objectives().items():
-            print(f"{name:<28} {o.direction}")
+        _list_objectives(known_objectives())
         return 0
+    if args.algorithm not in ALGORITHMS:
+        raise ParameterError(f"--algorithm {args.algorithm!r} is not one of "
+                             f"{', '.join(sorted(ALGORITHMS))}")
     if args.workers < 1:
         raise ParameterError(f"--workers {args.workers} is out of range: >= 1")
     if args.resume:
@@ -125,81 +122,22 @@ def run_evolve(args) -> int:
     return 0
 
 
+def _list_objectives(objectives: dict) -> None:
+    # The descriptions come from the measures' docstrings (gallery.measure_info, light).
+    from gielis.gallery.measure_info import describe, direction_word
+
+    info = describe()
+    width = max(map(len, objectives))
+    for name, o in objectives.items():
+        d = info.get(name, {})
+        word = direction_word(o.direction, o.target)
+        text = d.get("explanation") or ""
+        print(f"{name:<{width}}  {word:<22} {text}")
+
+
 def _print_result(run_dir: Path) -> None:
     summary = json.loads((run_dir / "summary.json").read_text())
     print(f"Done: {summary['generations']} generations, {summary['evaluations']} evaluations, "
           f"{summary['invalid']} infeasible.")
-    _print_front(run_dir, summary["front"])
+    print_front(run_dir, summary["front"])
 
-
-def _print_front(run_dir: Path, front: list[dict], limit: int = 10) -> None:
-    if not front:
-        print("No feasible shape in the final set.")
-        return
-    names = list(front[0]["objectives"])
-    print(f"Final set ({len(front)} shapes), best by {names[0]} first:")
-    print("  #  " + "  ".join(f"{n:>18}" for n in names) + "  genome")
-    for i, m in enumerate(front[:limit]):
-        vals = "  ".join(f"{m['objectives'][n]:>18.5g}" for n in names)
-        genes = ",".join(f"{k}={v:g}" for k, v in m["genome"].items())
-        print(f"{i:>3}  {vals}  {genes}")
-    if len(front) > limit:
-        print(f"  ... {len(front) - limit} more in {run_dir / 'best' / 'front.csv'}")
-    best = run_dir / "best"
-    if best.exists():
-        print(f"STL, 3MF and PNG of each: {best.resolve()}")
-
-
-def _run_info(run_dir: Path) -> dict:
-    from gielis.evolve.store import STORE_NAME, RunStore
-
-    cfg = json.loads((run_dir / "config.json").read_text())["config"]
-    with RunStore(run_dir / STORE_NAME) as st:
-        sums = st.summaries()
-        status = st.get_meta("status", "unknown")
-        n = st.count()
-    done = sums[-1]["generation"] if sums else 0
-    return {"cfg": cfg, "done": done, "status": status, "evaluations": n,
-            "last": sums[-1] if sums else None}
-
-
-def run_runs(args) -> int:
-    folder = Path(args.folder)
-    runs = sorted(p.parent for p in folder.glob("*/config.json")) if folder.exists() else []
-    if not runs:
-        print(f"No runs under {folder}/ (start one with 'gielis evolve').")
-        return 0
-    print(f"{'run':<40} {'algorithm':<11} {'gens':>9} {'evals':>7}  status      objectives")
-    for r in runs:
-        try:
-            info = _run_info(r)
-        except Exception as e:  # a damaged run folder is listed, not fatal
-            print(f"{r.name:<40} (unreadable: {type(e).__name__})")
-            continue
-        c = info["cfg"]
-        status = "complete" if info["status"] == "complete" else "incomplete"
-        print(f"{r.name:<40} {c['algorithm']:<11} {info['done']:>4}/{c['generations']:<4} "
-              f"{info['evaluations']:>7}  {status:<10}  {','.join(c['objectives'])}")
-    return 0
-
-
-def run_show(args) -> int:
-    run_dir = Path(args.run_dir)
-    if not (run_dir / "config.json").exists():
-        raise ParameterError(f"{run_dir} is not a run folder (no config.json)")
-    info = _run_info(run_dir)
-    c = info["cfg"]
-    print(f"Run {run_dir}")
-    print(f"  algorithm   {c['algorithm']}  (pop {c['pop']}, seed {c['seed']})")
-    print(f"  objectives  {', '.join(c['objectives'])}")
-    print(f"  space       {c['genome']} {c['range'] if c['genome'] == 'supershape' else ''}")
-    print(f"  progress    {info['done']}/{c['generations']} generations, "
-          f"{info['evaluations']} evaluations, {info['status']}")
-    if info["last"] and info["last"].get("best"):
-        best = "  ".join(f"{k}={v:.4g}" for k, v in info["last"]["best"].items())
-        print(f"  best        {best}")
-    if (run_dir / "summary.json").exists():
-        _print_front(run_dir, json.loads((run_dir / "summary.json").read_text())["front"])
-    else:
-        print(f"Not finished: continue with gielis evolve --resume {run_dir}")
-    return 0

@@ -5,14 +5,7 @@ from __future__ import annotations
 import argparse
 import json
 
-import numpy as np
-from gielis.shapes.donut import Donut
 from gielis.shapes.errors import ParameterError
-from gielis.shapes.io import export_mesh, scale_for_print
-from gielis.shapes.presets import preset, presets
-from gielis.shapes.printsize import PRINT_SIZE_MM
-from gielis.shapes.spaces import space
-from gielis.shapes.supershape import Supershape
 
 __all__ = ["add_parser", "parse_params", "shape_from_args"]
 
@@ -21,6 +14,15 @@ _SHAPE_EXAMPLES = """examples:
   gielis shape --params "m1=5,n11=7.1,n12=8.3,n13=6.1,m2=11,n21=12.8,n22=4.9,n23=17.5" -o a.3mf
   gielis shape --random --range 0-60 --seed 3 -o random.stl
   gielis shape --genome donut --random --seed 1 -o donut.stl
+"""
+
+_PRESETS_EXAMPLES = """examples:
+  gielis presets                                  # every name, with what it is
+  gielis shape --preset range20-run3 -o r20-3.stl --size-mm 60
+  gielis render --preset star -o star.png
+
+The range* presets are paper 001's evolved shapes (Tables I-V), named by number range
+and run.
 """
 
 
@@ -45,15 +47,17 @@ def add_parser(sub) -> None:
                    help="write the mesh: .stl (binary), .3mf, .obj, .ply or .dxf")
     p.add_argument("--resolution", type=int, default=64,
                    help="grid size U = V for supershapes (default 64: 8064 triangles)")
-    p.add_argument("--size-mm", type=float, default=PRINT_SIZE_MM,
-                   help=f"scale the longest side to this many mm for printing and check it "
-                   f"for printing at that size (default {PRINT_SIZE_MM:g}, as the gallery's "
-                   "downloads)")
+    # The default is gielis.shapes.PRINT_SIZE_MM, filled in when the command runs: importing
+    # it here would load numpy and trimesh for every `gielis --help`.
+    p.add_argument("--size-mm", type=float, default=None,
+                   help="scale the longest side to this many mm for printing and check it "
+                   "for printing at that size (default 60, as the gallery's downloads)")
     p.add_argument("--json", action="store_true", help="print the summary as JSON")
     p.set_defaults(func=run_shape)
 
     q = sub.add_parser("presets", help="list the named shapes",
-                       description="List the named shapes with a one-line description.")
+                       description="List the named shapes with a one-line description.",
+                       epilog=_PRESETS_EXAMPLES, formatter_class=argparse.RawTextHelpFormatter)
     q.set_defaults(func=run_presets)
 
 
@@ -78,6 +82,10 @@ def parse_params(text: str) -> dict[str, float]:
 
 def shape_from_args(args):
     """Build the shape an argument namespace names (preset, params or random)."""
+    # numpy and the shapes are imported only to make a shape: `gielis --help` stays instant.
+    import numpy as np
+    from gielis.shapes import Donut, Supershape, preset, space  # numpy, as above
+
     if args.preset:
         return preset(args.preset)
     if args.params:
@@ -91,9 +99,12 @@ def run_shape(args) -> int:
     """Make the shape, check it for printing at its size, print the summary, export it."""
     # Heavy (trimesh, scipy, the ray engine): loaded only when the command runs.
     from gielis.aesthetics.printability import printability
+    from gielis.shapes import PRINT_SIZE_MM, export_mesh, scale_for_print  # trimesh, as above
 
     if args.resolution < 3:
         raise ParameterError(f"--resolution {args.resolution} is out of range: must be >= 3")
+    if args.size_mm is None:
+        args.size_mm = PRINT_SIZE_MM
     shape = shape_from_args(args)
     mesh = shape.mesh(args.resolution)
     shown = scale_for_print(mesh, args.size_mm)
@@ -132,6 +143,8 @@ def run_shape(args) -> int:
 
 
 def run_presets(args) -> int:
+    """List the named shapes; returns the exit status."""
+    from gielis.shapes.presets import presets  # numpy: not needed to build the parser
 
     items = presets()
     width = max(map(len, items))

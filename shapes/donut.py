@@ -3,15 +3,18 @@
 from __future__ import annotations
 
 from dataclasses import asdict, dataclass, fields
+from typing import TYPE_CHECKING
 
 import numpy as np
-import trimesh
 
 from ._params import check_genes, number
 from .errors import InvalidShape, ParameterError
 from .superformula import log_superformula
 from .supershape import MAX_LOG_RADIUS
 from .topology import grid_faces
+
+if TYPE_CHECKING:  # for annotations only; mesh() imports it when it runs
+    import trimesh
 
 __all__ = ["Donut", "DONUT_GENES"]
 
@@ -133,6 +136,8 @@ class Donut:
         """
         verts = self.vertices()
         faces = grid_faces(self.U, self.V, self.u_wrap, self.v_wrap)
+        # trimesh costs ~0.7 s to import: only meshing pays for it (not `gielis presets`).
+        import trimesh
         mesh = trimesh.Trimesh(verts, faces, process=False, validate=False)
         if self.u_wrap and self.v_wrap:
             # Orientation follows the sign of (t + r2 cos φ2); flip so the torus faces out.

@@ -3,14 +3,17 @@
 from __future__ import annotations
 
 from dataclasses import asdict, dataclass, fields
+from typing import TYPE_CHECKING
 
 import numpy as np
-import trimesh
 
 from ._params import check_genes, number
 from .errors import InvalidShape, ParameterError
 from .superformula import log_superformula
 from .topology import sphere_faces
+
+if TYPE_CHECKING:  # for annotations only; mesh() imports it when it runs
+    import trimesh
 
 __all__ = ["Supershape", "GENES", "MAX_LOG_RANGE"]
 
@@ -147,6 +150,8 @@ class Supershape:
         vol = float(np.einsum("ij,ij->", a, np.cross(b, c))) / 6.0
         if not np.isfinite(vol) or vol <= 0:
             raise InvalidShape(f"enclosed volume is {vol:.3g}, not positive", self.genome)
+        # trimesh costs ~0.7 s to import: only meshing pays for it (not `gielis presets`).
+        import trimesh
         return trimesh.Trimesh(verts, faces, process=False, validate=False)
 
     def describe(self) -> str:
