@@ -2,6 +2,11 @@
 
 from __future__ import annotations
 
+import hashlib
+import io
+import re
+import uuid
+import zipfile
 from collections.abc import Callable
 from pathlib import Path
 
@@ -34,9 +39,35 @@ def _trimesh_exporter(file_type: str) -> Exporter:
     return export
 
 
+def _content_uuids(model: bytes) -> bytes:
+    parts = re.split(rb'UUID="[^"]*"', model)
+    seed = hashlib.sha256(b'UUID=""'.join(parts)).hexdigest()
+    ids = [str(uuid.uuid5(uuid.NAMESPACE_OID, f"{seed}-{i}")).encode()
+           for i in range(len(parts) - 1)]
+    return parts[0] + b"".join(b'UUID="' + u + b'"' + p for u, p in zip(ids, parts[1:], strict=True))
+
+
+def _export_3mf(mesh: trimesh.Trimesh, path: Path) -> None:
+    # Bytes that depend on the mesh only, so one shape always gives one file (a gallery's
+    # download equals what its "make it yourself" command writes): trimesh stamps each zip
+    # entry with the time and each object with a random UUID; both are replaced here, the
+    # UUIDs by ones derived from the model's content (uuid5).
+    src = zipfile.ZipFile(io.BytesIO(mesh.export(file_type="3mf")))
+    buf = io.BytesIO()
+    with zipfile.ZipFile(buf, "w") as out:
+        for info in src.infolist():
+            data = src.read(info.filename)
+            if info.filename.endswith(".model"):
+                data = _content_uuids(data)
+            fixed = zipfile.ZipInfo(info.filename, date_time=(1980, 1, 1, 0, 0, 0))
+            fixed.compress_type, fixed.external_attr = info.compress_type, info.external_attr
+            out.writestr(fixed, data)
+    path.write_bytes(buf.getvalue())
+
+
 EXPORTERS.update({
     "stl": _trimesh_exporter("stl"),  # binary STL
-    "3mf": _trimesh_exporter("3mf"),
+    "3mf": _export_3mf,
     "obj": _trimesh_exporter("obj"),
     "ply": _trimesh_exporter("ply"),
 })
