@@ -19,20 +19,25 @@ SOURCE is a run folder (written by 'gielis evolve') or a JSON file written by
 'gielis score ... --json FILE'. The gallery opens from disk (file://) with no server:
 open DIR/index.html. For a run, pages are made for the final set, the best
 --per-objective shapes of each objective, then the newest shapes, up to --max-shapes;
-the first --turntables of those also get a multi-view strip and a draggable turntable.
-Pictures already in the run's best/ folder are reused.
+the first --turntables of those also get a four-view strip. Every page has a 3D view
+(drag to turn) that works offline. The final set's pictures and 3MF files are reused from
+the run's best/ folder (nothing is drawn twice); other shapes are made by the command on
+their page. An existing gallery folder is replaced only with --force.
 """
 
 
 def add_parser(sub) -> None:
     p = sub.add_parser(
         "gallery", help="write a static HTML gallery of a run or of scored files",
-        description="Write a static HTML gallery (index, a page per shape, pictures, STL "
-        "and 3MF) of a run folder or a 'gielis score --json' file.",
+        description="Write a static HTML gallery (cards and table, charts, a page per "
+        "shape with a 3D view, 3MF downloads) of a run folder or a 'gielis score --json' "
+        "file.",
         epilog=_EXAMPLES, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("source", metavar="SOURCE", help="a run folder or a scores JSON file")
     p.add_argument("-o", "--output", metavar="DIR", required=True,
                    help="the gallery folder to write (created if missing)")
+    p.add_argument("--force", action="store_true",
+                   help="replace the gallery already in DIR (else a non-empty DIR is refused)")
     p.add_argument("-j", "--workers", type=int, default=2, metavar="N",
                    help="worker processes rendering pictures (default 2; 1: in-process)")
     p.add_argument("--max-shapes", type=int, default=500, metavar="N",
@@ -40,17 +45,18 @@ def add_parser(sub) -> None:
     p.add_argument("--per-objective", type=int, default=10, metavar="N",
                    help="runs: best shapes per objective always included (default 10)")
     p.add_argument("--turntables", type=int, default=30, metavar="N",
-                   help="shapes that get a strip and a turntable, best first (default 30)")
+                   help="shapes that get the four-view strip, best first (default 30)")
     p.add_argument("--sort", metavar="SCORE",
                    help="scored files: the score that ranks them (default: the first)")
     p.add_argument("--no-downloads", action="store_true",
-                   help="skip writing STL and 3MF files for shapes that lack them")
+                   help="no 3MF downloads (the pages still give the command)")
     p.add_argument("-q", "--quiet", action="store_true", help="no progress line")
     p.set_defaults(func=run)
 
 
 def run(args) -> int:
     """Build the gallery; print the path of its index. Returns the exit status."""
+    # The gallery pulls in rendering and the measures: only when the command runs.
     from gielis.gallery import build_run_gallery, build_scores_gallery
 
     for name in ("workers", "max_shapes", "turntables"):
@@ -61,7 +67,8 @@ def run(args) -> int:
         raise ParameterError(f"--per-objective {args.per_objective} must be >= 0")
     src = Path(args.source)
     common = {"workers": args.workers, "turntables": args.turntables,
-              "downloads": not args.no_downloads, "progress": not args.quiet}
+              "downloads": not args.no_downloads, "progress": not args.quiet,
+              "force": args.force}
     if src.is_dir():
         if args.sort:
             raise ParameterError("--sort is for scored files; a run's table sorts in the page")

@@ -10,11 +10,21 @@ from gielis.shapes.atomic import atomic_write
 from gielis.shapes.io import export_mesh
 from gielis.shapes.printsize import PRINT_SIZE_MM
 
-__all__ = ["export_front", "PRINT_SIZE_MM"]
+__all__ = ["export_front", "PRINT_SIZE_MM", "PRINT_RESOLUTION", "PICTURE_SIZE",
+           "PICTURE_ELEVATION"]
+
+#: Grid of the exported meshes (the run's own resolution where finer).
+PRINT_RESOLUTION = 96
+#: The lit view of each shape (best/NN.png, and every gallery thumbnail): pixels, and the
+#: camera's height above the equator in degrees. The gallery reuses these pictures, so
+#: both must draw them alike.
+PICTURE_SIZE = 256
+PICTURE_ELEVATION = 25.0
 
 
-def export_front(run_dir: Path, space, front: list[dict], *, resolution: int = 96,
-                 picture_size: int = 256, turntable_frames: int = 24,
+def export_front(run_dir: Path, space, front: list[dict], *,
+                 resolution: int = PRINT_RESOLUTION, picture_size: int = PICTURE_SIZE,
+                 turntable_frames: int = 24,
                  turntable_size: int = 160) -> Path:
     """Write ``best/NN.stl`` (60 mm), ``best/NN.png`` (a lit view), ``best/NN-turntable.png``
     (a sprite of frames around the vertical axis) and ``best/front.csv``.
@@ -30,7 +40,7 @@ def export_front(run_dir: Path, space, front: list[dict], *, resolution: int = 9
         stem = f"{i:02d}"
         export_mesh(mesh, out / f"{stem}.stl", size_mm=PRINT_SIZE_MM)
         export_mesh(mesh, out / f"{stem}.3mf", size_mm=PRINT_SIZE_MM)
-        hero, _ = turntable(mesh, frames=1, size=picture_size, elevation=25.0)
+        hero, _ = turntable(mesh, frames=1, size=picture_size, elevation=PICTURE_ELEVATION)
         save_png(out / f"{stem}.png", hero)
         sprite, fw = turntable(mesh, frames=turntable_frames, size=turntable_size)
         save_png(out / f"{stem}-turntable.png", sprite, {"frame_width": fw,

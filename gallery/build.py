@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import shutil
 import sys
 import time
 from collections.abc import Callable, Iterable
@@ -34,7 +35,7 @@ def _render(entries: list[Entry], out: Path, *, workers: int, downloads: bool,
             progress: Callable[[int, int], None] | None) -> list[str]:
     jobs = [{"slug": e.slug, "source": e.source, "out": str(out), "featured": e.featured,
              "reuse": e.reuse, "printability": e.printability is None,
-             "downloads": downloads} for e in entries]
+             "downloads": downloads and e.download} for e in entries]
     by_slug = {e.slug: e for e in entries}
     problems = []
     for res in run_jobs(jobs, workers=workers, progress=progress):
@@ -44,15 +45,42 @@ def _render(entries: list[Entry], out: Path, *, workers: int, downloads: bool,
             e.featured = False
         if res["printability"] is not None:
             e.printability = res["printability"]
-        e.frame_width, e.frames = res["frame_width"], res["frames"]
+        e.fingerprint = res["fingerprint"]
+        if not downloads:
+            e.download = False
+    _mark_duplicates(entries)
     return problems
 
 
-def _prepare_out(out_dir) -> Path:
+def _mark_duplicates(entries: list[Entry]) -> None:
+    """Point each entry whose surface an earlier one already drew at that one (``same_as``).
+
+    Genomes differing only in genes that change nothing (n11-n13 when m1 = 0, ...) draw
+    the same surface: the gallery shows the first and marks the others.
+    """
+    first: dict[str, str] = {}
+    for e in entries:
+        if e.fingerprint is None:
+            continue
+        e.same_as = first.setdefault(e.fingerprint, e.slug)
+        if e.same_as == e.slug:
+            e.same_as = None
+
+
+def _prepare_out(out_dir, force: bool) -> Path:
     out = Path(out_dir)
     if out.exists() and not out.is_dir():
         raise GielisError(f"{out} exists and is not a folder; give a folder for the gallery")
-    for sub in ("img", "files", "shapes", "static"):
+    if out.is_dir() and any(out.iterdir()):
+        if not force:
+            raise GielisError(f"{out} already exists and is not empty: choose another "
+                              "folder, or pass --force to replace the gallery in it")
+        if not (out / "index.html").is_file():
+            raise GielisError(f"{out} is not a gallery (no index.html): --force replaces "
+                              "only galleries; choose another folder")
+        for sub in ("img", "files", "shapes", "static", "meshes"):
+            shutil.rmtree(out / sub, ignore_errors=True)
+    for sub in ("img", "files", "shapes", "static", "meshes"):
         (out / sub).mkdir(parents=True, exist_ok=True)
     return out
 
@@ -63,7 +91,7 @@ def _stderr_progress() -> Callable[[int, int], None]:
 
 def build_run_gallery(run_dir: str | Path, out_dir: str | Path, *, workers: int = 2,
                       max_shapes: int = 500, per_objective: int = 10, turntables: int = 30,
-                      downloads: bool = True,
+                      downloads: bool = True, force: bool = False,
                       progress: Callable[[int, int], None] | None | bool = True
                       ) -> BuildReport:
     """Write a static gallery of a ``gielis evolve`` run folder into ``out_dir``.
@@ -79,7 +107,9 @@ def build_run_gallery(run_dir: str | Path, out_dir: str | Path, *, workers: int 
     max_shapes, per_objective, turntables : int
         Which shapes get pages, and which get turntables: see :mod:`gallery.run_source`.
     downloads : bool
-        Write STL and 3MF files for every shape (the final set's are copied from ``best/``).
+        Give the final set 3MF downloads (copied from ``best/``).
+    force : bool
+        Replace the gallery already in ``out_dir`` (else a non-empty folder is refused).
     progress : callable or bool
         ``progress(done, total)``; True prints a line on stderr, False nothing.
 
@@ -90,7 +120,7 @@ def build_run_gallery(run_dir: str | Path, out_dir: str | Path, *, workers: int 
     t0 = time.perf_counter()
     entries, info = load_run(run_dir, max_shapes=max_shapes, per_objective=per_objective,
                              turntables=turntables)
-    out = _prepare_out(out_dir)
+    out = _prepare_out(out_dir, force)
     t1 = time.perf_counter()
     problems = _render(entries, out, workers=workers, downloads=downloads,
                        progress=_stderr_progress() if progress is True else progress or None)
@@ -106,14 +136,15 @@ def build_run_gallery(run_dir: str | Path, out_dir: str | Path, *, workers: int 
              ("evaluations", info["evaluations"]), ("infeasible", info["infeasible"]),
              ("final set", info["final"]), ("shown", info["shown"]), ("seed", cfg.get("seed"))]
     lede = (f"Shapes evolved with {cfg.get('algorithm', '?')} towards "
-            f"{', '.join(objectives) or 'its objectives'}. The final set is marked; the "
-            f"first {info['featured']} shapes have a turntable. Click a column to sort, a "
-            "shape to open its page.")
+            f"{', '.join(objectives) or 'its objectives'}. The final set (the best "
+            "trade-offs found) comes first; open a shape to turn it in 3D, download it or "
+            "make it yourself.")
     gens = sorted({e.generation for e in entries if e.generation is not None})
     index = write_site(out, entries, title=f"Run {info['name']}", lede=lede, facts=facts,
                        columns=measure_names, plots=plots, generations=gens,
                        table_title="Shapes of the run", featured=info["featured"],
-                       space_label=None if info["kind"] == "donut" else cfg.get("range"))
+                       space_label=None if info["kind"] == "donut" else cfg.get("range"),
+                       objectives=objectives, history=info["history"])
     t4 = time.perf_counter()
     return BuildReport(index=index, shapes=len(entries), failed=problems,
                        seconds={"read": t1 - t0, "render": t2 - t1, "plots": t3 - t2,
@@ -122,7 +153,7 @@ def build_run_gallery(run_dir: str | Path, out_dir: str | Path, *, workers: int 
 
 def build_scores_gallery(source: str | Path | Iterable, out_dir: str | Path, *,
                          workers: int = 2, sort: str | None = None, turntables: int = 30,
-                         downloads: bool = True,
+                         downloads: bool = True, force: bool = False,
                          progress: Callable[[int, int], None] | None | bool = True
                          ) -> BuildReport:
     """Write a static gallery of scored files: the ranking, each file's page, the failures.
@@ -139,15 +170,19 @@ def build_scores_gallery(source: str | Path | Iterable, out_dir: str | Path, *,
     sort : str, optional
         The score that ranks the files (default: the batch's first score).
     turntables : int
-        How many of the top-ranked files get the strip and the turntable.
+        How many of the top-ranked files get the four-view strip.
     downloads : bool
-        Write STL and 3MF files (60 mm) for every scored file.
+        Write a 3MF file (60 mm) for every scored file.
+    force : bool
+        Replace the gallery already in ``out_dir`` (else a non-empty folder is refused).
     progress : callable or bool
         ``progress(done, total)``; True prints a line on stderr, False nothing.
     """
     t0 = time.perf_counter()
     entries, failed, info = load_scores(source, sort=sort, turntables=turntables)
-    out = _prepare_out(out_dir)
+    for e in entries:
+        e.download = True
+    out = _prepare_out(out_dir, force)
     t1 = time.perf_counter()
     problems = _render(entries, out, workers=workers, downloads=downloads,
                        progress=_stderr_progress() if progress is True else progress or None)
@@ -160,7 +195,7 @@ def build_scores_gallery(source: str | Path | Iterable, out_dir: str | Path, *,
     facts = [("files", info["files"]), ("scored", info["scored"]), ("failed", info["failed"]),
              ("ranked by", sort_name or "—")]
     lede = (f"{info['scored']} scored files, ranked by {sort_name or 'their first score'} "
-            "(best first). Click a column to sort, a shape to open its page."
+            "(best first). Open a file to turn it in 3D and read its scores."
             + (f" {info['failed']} files could not be scored; they are listed below."
                if info["failed"] else ""))
     index = write_site(out, entries, title="Scored files", lede=lede, facts=facts,

@@ -40,10 +40,17 @@ class Entry:
         The :func:`aesthetics.printability` report, filled in by the render worker when
         not known already.
     reuse : dict
-        Pictures and downloads already made (``thumb``, ``turntable``, ``stl``, ``3mf``:
-        source paths) to copy instead of rendering again.
-    frame_width, frames : int
-        The turntable sprite's frame width and frame count, once made.
+        Pictures and downloads already made (``thumb``, ``3mf``: source paths) to copy
+        instead of making them again.
+    download : bool
+        Gets a 3MF download in the gallery (a run's final set, scored files).
+    fingerprint : str or None
+        A hash of the drawn surface, once meshed (see :func:`gallery.viewmesh.fingerprint`).
+    same_as : str or None
+        The slug of an earlier entry with the same surface (a near-duplicate genome).
+    parents, children : list of str
+        Slugs of the shapes this one was bred from, and of those bred from it (runs that
+        recorded lineage).
     notes : list of str
         Repairs made when scoring a file, shown on its page.
     """
@@ -61,6 +68,14 @@ class Entry:
     rank: int | None = None
     printability: dict | None = None
     reuse: dict = field(default_factory=dict)
-    frame_width: int = 0
-    frames: int = 0
+    download: bool = False
+    fingerprint: str | None = None
+    same_as: str | None = None
+    parents: list = field(default_factory=list)
+    children: list = field(default_factory=list)
     notes: list = field(default_factory=list)
+
+    @property
+    def resolution(self) -> int | None:
+        """The mesh grid a genome is drawn at (None for files)."""
+        return self.source[3] if self.source[0] == "genome" else None

@@ -1,10 +1,12 @@
-"""Making a shape's pictures and downloads, in spawned worker processes.
+"""Making a shape's pictures, its 3D view and its download, in spawned worker processes.
 
-Each job builds one mesh and writes what its page lacks: the lit thumbnail, the
-multi-view strip and the turntable sprite (featured shapes only), STL and 3MF files at
-print size, and the printability report. Workers are started with the ``spawn`` context
-(a process that used OSMesa must never fork) and each keeps one renderer per picture
-size through :func:`render.get_renderer`; only short dicts travel back.
+Each job builds one mesh and writes what its page lacks: the lit picture (the same
+size and camera as the run's ``best/NN.png``, which final-set shapes reuse instead), the
+four-view strip (featured shapes), the 3D view's compact mesh (``meshes/SLUG.js``), the
+3MF download (final set only; copied from ``best/``) and the printability report.
+Workers are started with the ``spawn`` context (a process that used OSMesa must never
+fork) and each keeps one renderer per picture size through :func:`render.get_renderer`;
+only short dicts travel back.
 """
 
 from __future__ import annotations
@@ -18,19 +20,24 @@ from pathlib import Path
 
 import gielis.shapes as shapes
 import numpy as np
+from gielis.evolve.export import PICTURE_ELEVATION, PICTURE_SIZE
 from gielis.filescore import prepare_mesh
+from gielis.shapes.atomic import atomic_write
 
-__all__ = ["make_assets", "run_jobs", "THUMB_SIZE", "STRIP_SIZE", "TURNTABLE_SIZE",
-           "TURNTABLE_FRAMES", "PRINT_SIZE_MM"]
+from .viewmesh import encode, fingerprint, view_script
 
-THUMB_SIZE = 160
-STRIP_SIZE = 160
-TURNTABLE_SIZE = 144
-TURNTABLE_FRAMES = 18
+__all__ = ["make_assets", "run_jobs", "progress_line", "THUMB_SIZE", "STRIP_SIZE",
+           "PRINT_SIZE_MM", "STRIP_VIEWS"]
+
 #: Longest side of the downloads and of the printability check (one constant for the project).
 PRINT_SIZE_MM = shapes.PRINT_SIZE_MM
-#: The strip's views: (azimuth, elevation) in degrees: front, side, top, from below.
-STRIP_VIEWS = ((0.0, 15.0), (90.0, 15.0), (30.0, 80.0), (45.0, -35.0))
+#: The lit picture: the run's own size (gielis.evolve.export), so it is never made twice.
+THUMB_SIZE = PICTURE_SIZE
+STRIP_SIZE = 160
+#: The strip's views, (azimuth, elevation) in degrees, with their captions: four
+#: different sides (no mirrored pairs).
+STRIP_VIEWS = (((0.0, 15.0), "front"), ((90.0, 15.0), "side"), ((30.0, 80.0), "from above"),
+               ((45.0, -35.0), "from below"))
 
 
 def _mesh(source: tuple):
@@ -52,6 +59,7 @@ def _directions(views) -> tuple[np.ndarray, np.ndarray]:
 
 
 def _renderer(size: int):
+    # OpenGL is loaded in the workers only, when a picture is made.
     from gielis.render import PICTURE_MARGIN, get_renderer
 
     return get_renderer(size, "dodecahedron-20", margin=PICTURE_MARGIN)
@@ -64,36 +72,37 @@ def make_assets(job: dict) -> dict:
     ----------
     job : dict
         ``slug``, ``source`` (see :class:`gallery.entries.Entry`), ``out`` (the gallery
-        folder), ``featured`` (bool), ``reuse`` (name -> existing file to copy),
-        ``printability`` (bool: compute the report), ``downloads`` (bool).
+        folder), ``featured`` (bool: make the strip), ``reuse`` (name -> existing file to
+        copy: ``thumb``, ``3mf``), ``printability`` (bool: compute the report),
+        ``downloads`` (bool: write the 3MF when not reused).
 
     Returns
     -------
     dict
         ``slug``, ``error`` (None or one line), ``printability`` (dict or None),
-        ``frame_width`` and ``frames`` of the turntable (0 when none), ``seconds``.
+        ``fingerprint`` (see :func:`gallery.viewmesh.fingerprint`), ``seconds``.
     """
     t0 = time.perf_counter()
     out = Path(job["out"])
     stem = job["slug"]
-    res = {"slug": stem, "error": None, "printability": None, "frame_width": 0, "frames": 0}
-    paths = {"thumb": out / "img" / f"{stem}-thumb.png",
-             "strip": out / "img" / f"{stem}-strip.png",
-             "turntable": out / "img" / f"{stem}-turntable.png",
-             "stl": out / "files" / f"{stem}.stl", "3mf": out / "files" / f"{stem}.3mf"}
+    res = {"slug": stem, "error": None, "printability": None, "fingerprint": None}
+    paths = {"thumb": out / "img" / f"{stem}.png",
+             "strip": out / "img" / f"{stem}-views.png",
+             "view": out / "meshes" / f"{stem}.js",
+             "3mf": out / "files" / f"{stem}.3mf"}
     try:
         for name, src in job.get("reuse", {}).items():
-            paths[name].parent.mkdir(parents=True, exist_ok=True)
-            shutil.copyfile(src, paths[name])
-        wanted = ["thumb"] + (["strip", "turntable"] if job["featured"] else [])
-        if job.get("downloads", True):
-            wanted += ["stl", "3mf"]
+            if name in paths:
+                paths[name].parent.mkdir(parents=True, exist_ok=True)
+                shutil.copyfile(src, paths[name])
+        wanted = ["thumb", "view"] + (["strip"] if job["featured"] else [])
+        if job.get("downloads"):
+            wanted.append("3mf")
         todo = [n for n in wanted if not paths[n].is_file()]
-        if todo or job.get("printability"):
-            res.update(_make(_mesh(job["source"]), todo, paths, job.get("printability")))
-        if job["featured"] and not res["frame_width"]:
-            res["frame_width"], res["frames"] = _sprite_info(paths["turntable"])
-    except Exception as e:  # one odd shape must not stop a gallery of hundreds
+        mesh = _mesh(job["source"])
+        res["fingerprint"] = fingerprint(mesh.vertices)
+        res.update(_make(mesh, todo, paths, job.get("printability")))
+    except Exception as e:  # noqa: BLE001 one odd shape must not stop a gallery of hundreds
         text = str(e).strip().splitlines()[0][:200] if str(e).strip() else type(e).__name__
         res["error"] = text
     res["seconds"] = time.perf_counter() - t0
@@ -101,26 +110,23 @@ def make_assets(job: dict) -> dict:
 
 
 def _make(mesh, todo: list[str], paths: dict, want_report: bool) -> dict:
+    # The renderer and the exporters are loaded in the workers only.
     from gielis.render import save_png, turntable
     from gielis.shapes import export_mesh
 
     res = {}
-    if "thumb" in todo:
-        hero, _ = turntable(mesh, frames=1, size=THUMB_SIZE, elevation=25.0,
-                            renderer=_renderer(THUMB_SIZE))
+    if "thumb" in todo:  # drawn exactly as gielis.evolve.export draws best/NN.png
+        hero, _ = turntable(mesh, frames=1, size=THUMB_SIZE, elevation=PICTURE_ELEVATION)
         save_png(paths["thumb"], hero)
     if "strip" in todo:
-        d, up = _directions(STRIP_VIEWS)
+        d, up = _directions([v for v, _ in STRIP_VIEWS])
         vs = _renderer(STRIP_SIZE).render(mesh, ("color",), directions=d, up=up)
         save_png(paths["strip"], np.concatenate(list(vs.color), axis=1))
-    if "turntable" in todo:
-        sprite, fw = turntable(mesh, frames=TURNTABLE_FRAMES, size=TURNTABLE_SIZE,
-                               renderer=_renderer(TURNTABLE_SIZE))
-        save_png(paths["turntable"], sprite, {"frame_width": fw, "frames": TURNTABLE_FRAMES})
-        res["frame_width"], res["frames"] = fw, TURNTABLE_FRAMES
-    for fmt in ("stl", "3mf"):
-        if fmt in todo:
-            export_mesh(mesh, paths[fmt], size_mm=PRINT_SIZE_MM)
+    if "view" in todo:
+        paths["view"].parent.mkdir(parents=True, exist_ok=True)
+        atomic_write(paths["view"], view_script(encode(mesh.vertices, mesh.faces)))
+    if "3mf" in todo:
+        export_mesh(mesh, paths["3mf"], size_mm=PRINT_SIZE_MM)
     if want_report:
         # Only jobs that want the report pay for the measures (scipy, the ray engine).
         from gielis.aesthetics.printability import printability
@@ -128,16 +134,6 @@ def _make(mesh, todo: list[str], paths: dict, want_report: bool) -> dict:
         # The report holds plain Python values only (bools, floats, text, lists, dicts).
         res["printability"] = printability(mesh, size_mm=PRINT_SIZE_MM)
     return res
-
-
-def _sprite_info(path: Path) -> tuple[int, int]:
-    """Frame width and count of a sprite, from its PNG text (or its square frames)."""
-    from PIL import Image
-
-    with Image.open(path) as im:
-        w, h = im.size
-        fw = int(im.info.get("frame_width", h) or h)
-    return fw, max(1, w // fw)
 
 
 def run_jobs(jobs: Iterable[dict], *, workers: int = 2,
@@ -166,15 +162,26 @@ def run_jobs(jobs: Iterable[dict], *, workers: int = 2,
 
 
 def progress_line(stream=sys.stderr) -> Callable[[int, int], None]:
-    """A progress callback that rewrites one line: ``gallery: rendered 12/500``."""
+    """Return a progress callback that rewrites one line: ``gallery: 12/500 shapes, ETA 1m05s``.
+
+    Parameters
+    ----------
+    stream : text stream
+        Where to write (a terminal gets one rewritten line, a file a line per 50).
+    """
     live = stream.isatty() if hasattr(stream, "isatty") else False
+    t0 = time.perf_counter()
 
     def show(done: int, total: int) -> None:
+        spent = time.perf_counter() - t0
+        left = spent / done * (total - done) if done else 0.0
+        eta = f", about {int(left // 60)}m{int(left % 60):02d}s left" if done < total else ""
+        line = f"gallery: {done}/{total} shapes drawn{eta}"
         if live:
-            stream.write(f"\rgallery: rendered {done}/{total}")
+            stream.write(f"\r{line}\033[K")
             if done == total:
                 stream.write("\n")
         elif done == total or done % 50 == 0:
-            stream.write(f"gallery: rendered {done}/{total}\n")
+            stream.write(line + "\n")
         stream.flush()
     return show

@@ -7,11 +7,12 @@ of priority, up to ``max_shapes``:
 2. the best ``per_objective`` shapes of each objective;
 3. the rest, newest generation first (the last generations hold the refined shapes).
 
-Each gets a page with its measures, parameters, printability and STL/3MF downloads. The
-first ``turntables`` of them in that order (so the final set and the per-objective bests
-first) also get the multi-view strip and the draggable turntable, which cost about 1 s
-of rendering each; the others show their lit view. Infeasible genomes are counted, not
-shown.
+Each gets a page with its picture, a 3D view, its measures, parameters, printability and
+the command that makes it; the final set also gets a 3MF download (copied from the run's
+``best/``, with its picture, so nothing is drawn twice). The first ``turntables`` of them
+in that order (the final set and the per-objective bests first) also get the four-view
+strip. Infeasible genomes are counted, not shown. Where the run store recorded each
+child's parents, pages link parents and children.
 """
 
 from __future__ import annotations
@@ -20,6 +21,8 @@ import json
 import math
 from pathlib import Path
 
+from gielis.evolve.export import PRINT_RESOLUTION
+from gielis.evolve.store import STORE_NAME, RunStore
 from gielis.shapes.errors import ParameterError
 from gielis.shapes.spaces import genome_key
 
@@ -46,8 +49,6 @@ def load_run(run_dir: str | Path, *, max_shapes: int = 500, per_objective: int =
     ParameterError
         When the folder is not a run folder (no ``config.json`` or ``run.sqlite``).
     """
-    from gielis.evolve.store import STORE_NAME, RunStore
-
     run_dir = Path(run_dir)
     cfg_path, db_path = run_dir / "config.json", run_dir / STORE_NAME
     if not cfg_path.is_file() or not db_path.is_file():
@@ -69,6 +70,7 @@ def load_run(run_dir: str | Path, *, max_shapes: int = 500, per_objective: int =
     store = RunStore(db_path)
     try:
         rows = store.evaluations()
+        history = store.summaries()
     finally:
         store.db.close()
     by_key: dict[str, dict] = {}
@@ -94,29 +96,51 @@ def load_run(run_dir: str | Path, *, max_shapes: int = 500, per_objective: int =
 
     entries = []
     best = run_dir / "best"
+    print_res = max(resolution, PRINT_RESOLUTION)  # as the runner exports best/
+    slug_of: dict[str, str] = {}
     for n, k in enumerate(order):
         r = by_key[k]
+        res = print_res if k in final_keys else max(resolution, 64)
         e = Entry(slug=slug(f"g{r['generation']}-{r['idx']}", k),
                   title=f"generation {r['generation']} · #{r['idx']}",
-                  source=("genome", space_name, r["genome"], max(resolution, 64)),
+                  source=("genome", space_name, r["genome"], res),
                   measures={m: (math.nan if v is None else float(v))
                             for m, v in r["measures"].items()},
                   reasons=dict(r["reasons"] or {}), genome=dict(r["genome"]),
                   genome_kind=kind, generation=r["generation"], featured=n < turntables)
         if k in final_keys:
-            i = final_keys[k]
-            e.final = True
-            e.title = f"final set #{i} · generation {r['generation']}"
-            stem = f"{i:02d}"
-            for name, path in (("thumb", best / f"{stem}.png"),
-                               ("turntable", best / f"{stem}-turntable.png"),
-                               ("stl", best / f"{stem}.stl"), ("3mf", best / f"{stem}.3mf")):
-                if path.is_file():
-                    e.reuse[name] = str(path)
+            _mark_final(e, final_keys[k], best)
         entries.append(e)
+        slug_of[k] = e.slug
+    _link_lineage(entries, rows, slug_of)
     info = RunInfo(name=run_dir.resolve().name, config=cfg, objectives=objectives,
                    evaluations=len(rows), distinct=len(by_key) + infeasible,
                    infeasible=infeasible, generations=summary.get("generations"),
                    final=len(final_keys), shown=len(entries),
-                   featured=sum(e.featured for e in entries), kind=kind)
+                   featured=sum(e.featured for e in entries), kind=kind,
+                   history=[{"generation": h["generation"], "hv": h.get("hv"),
+                             "best": h.get("best") or {}} for h in history])
     return entries, info
+
+
+def _mark_final(e: Entry, i: int, best: Path) -> None:
+    """Title a final-set entry and reuse its ``best/`` picture and 3MF."""
+    e.final = e.download = True
+    e.title = f"final set #{i} · generation {e.generation}"
+    for name, path in (("thumb", best / f"{i:02d}.png"), ("3mf", best / f"{i:02d}.3mf")):
+        if path.is_file():
+            e.reuse[name] = str(path)
+
+
+def _link_lineage(entries: list[Entry], rows: list[dict], slug_of: dict) -> None:
+    """Fill ``parents``/``children`` from the store's ``parents`` (genome keys), if any."""
+    entry_of = {e.slug: e for e in entries}
+    for r in rows:
+        child = slug_of.get(r["key"])
+        for pk in r.get("parents") or []:
+            parent = slug_of.get(pk)
+            if child and parent and parent != child:
+                if parent not in entry_of[child].parents:
+                    entry_of[child].parents.append(parent)
+                if child not in entry_of[parent].children:
+                    entry_of[parent].children.append(child)
