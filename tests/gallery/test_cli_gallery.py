@@ -37,3 +37,37 @@ def test_score_gallery_option_builds_a_gallery(tmp_path, capsys):
                  "--gallery", str(site), "-q"]) == 0
     assert (site / "index.html").is_file()
     assert len(list((site / "shapes").glob("*.html"))) == 1
+
+
+def test_make_it_yourself_command_writes_the_download(run_gallery, tmp_path):
+    import html
+    import re
+    import shlex
+    import subprocess
+    import sys
+
+    pages = [p for p in sorted((run_gallery / "shapes").glob("*.html"))
+             if (run_gallery / "files" / f"{p.stem}.3mf").is_file()]
+    assert pages, "no page with a download"
+    text = pages[0].read_text()
+    cmd = html.unescape(re.search(r'<code id="command">(.*?)</code>', text).group(1))
+    assert "--size-mm 60" in cmd and "--resolution" in cmd
+    argv = shlex.split(cmd)
+    assert argv[:2] == ["gielis", "shape"]
+    subprocess.run([sys.executable, "-m", "gielis.cli.main", *argv[1:]], cwd=tmp_path,
+                   check=True, capture_output=True)
+    made = tmp_path / argv[-1]
+    assert made.read_bytes() == (run_gallery / "files" / f"{pages[0].stem}.3mf").read_bytes()
+
+
+def test_gallery_refuses_to_overwrite_without_force(run_dir, tmp_path):
+    import subprocess
+    import sys
+
+    out = tmp_path / "site"
+    out.mkdir()
+    (out / "notes.txt").write_text("mine")
+    r = subprocess.run([sys.executable, "-m", "gielis.cli.main", "gallery", str(run_dir),
+                        "-o", str(out), "-q"], capture_output=True, text=True)
+    assert r.returncode == 1 and "--force" in r.stderr
+    assert (out / "notes.txt").read_text() == "mine"

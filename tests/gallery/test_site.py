@@ -74,6 +74,8 @@ def test_hostile_file_name_is_text_and_asset_names_are_safe(scores_gallery, xss_
     assert xss_name not in index                      # never raw HTML
     assert "&lt;img src=x onerror=alert(1)&gt;.stl" in index
     for p in scores_gallery.rglob("*"):
+        if "vendor" in p.parts:  # the vendored viewer keeps its own names
+            continue
         assert re.fullmatch(r"[a-z0-9.-]+", p.name), p.name
 
 
@@ -89,19 +91,34 @@ def test_run_gallery_has_a_page_per_shape_with_downloads(run_gallery, run_dir):
     assert len(pages) >= len(summary["front"])
     index = (run_gallery / "index.html").read_text()
     assert index.count('class="final"') == len(summary["front"])
+    downloads = 0
     for page in pages:
         html = page.read_text()
         slug = page.stem
-        assert (run_gallery / "files" / f"{slug}.stl").is_file()
-        assert (run_gallery / "files" / f"{slug}.3mf").is_file()
-        assert "gielis shape --params &#34;m1=" in html
+        final = "final set #" in html
+        # Downloads for the final set only (a light folder); every page has the command.
+        assert (run_gallery / "files" / f"{slug}.3mf").is_file() == final
+        assert not (run_gallery / "files" / f"{slug}.stl").exists()
+        assert (run_gallery / "meshes" / f"{slug}.js").is_file()
+        downloads += final
+        assert "gielis shape --resolution" in html and "--size-mm 60" in html
         assert "higher is better" in html
+    assert downloads == len(summary["front"])
 
 
 def test_final_set_renders_are_reused_from_the_run(run_gallery, run_dir):
-    reused = {p.read_bytes() for p in (run_dir / "best").glob("*-turntable.png")}
-    copied = {p.read_bytes() for p in (run_gallery / "img").glob("*-turntable.png")}
-    assert reused <= copied
+    from PIL import Image
+
+    from gielis.evolve.export import PICTURE_SIZE
+
+    best = [p for p in (run_dir / "best").glob("[0-9][0-9].png")]
+    reused = {p.read_bytes() for p in best}
+    copied = {p.read_bytes() for p in (run_gallery / "img").glob("*.png")}
+    assert reused and reused <= copied
+    # Every picture the gallery drew itself has the run's size: nothing drawn twice, alike.
+    for p in (run_gallery / "img").glob("*.png"):
+        if not p.name.endswith("-views.png"):
+            assert Image.open(p).size == (PICTURE_SIZE, PICTURE_SIZE), p.name
 
 
 def test_run_selection_orders_final_set_first(run_dir):
@@ -138,10 +155,11 @@ def test_shape_command_names_the_genome_kind():
 
     donut = Entry(slug="d", title="d", source=(), genome={"m1": 3.0, "t1": 0.5},
                   genome_kind="donut")
-    assert shape_command(donut) == 'gielis shape --genome donut --params "m1=3,t1=0.5" ' \
-                                   '-o shape.stl'
-    wide = Entry(slug="s", title="s", source=(), genome={"m1": 6.0}, genome_kind="supershape")
-    assert "--range 0-120" in shape_command(wide, "0-120")
+    assert shape_command(donut) == ('gielis shape --genome donut --params "m1=3.0,t1=0.5" '
+                                    '--size-mm 60 -o d.3mf')
+    wide = Entry(slug="s", title="s", source=("genome", "0-120", {"m1": 6.0}, 96),
+                 genome={"m1": 6.0}, genome_kind="supershape")
+    assert "--resolution 96" in shape_command(wide, "0-120")
     assert shape_command(Entry(slug="f", title="f", source=())) is None
 
 
