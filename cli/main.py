@@ -18,6 +18,7 @@ import importlib
 import importlib.util
 import sys
 
+from gielis import __version__
 from gielis.shapes.errors import GielisError, ParameterError
 
 __all__ = ["main", "build_parser"]
@@ -47,8 +48,6 @@ def _commands():
 
 def build_parser() -> argparse.ArgumentParser:
     """Return the ``gielis`` parser with every subcommand of :data:`COMMAND_MODULES`."""
-    from gielis import __version__
-
     parser = argparse.ArgumentParser(
         prog="gielis",
         description="Judge 3D shapes by how they look and evolve better ones.",

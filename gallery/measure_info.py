@@ -51,6 +51,7 @@ def describe(measures: dict | None = None) -> dict[str, dict]:
     The explanation is the measure docstring's first paragraph (its plain summary),
     with a note for outputs that are variants of the measure's main number.
     """
+    # The registry loads every measure (scipy, OpenCV): only when descriptions are wanted.
     import gielis.aesthetics as aesthetics
     out = {}
     for m in (measures or aesthetics.measures()).values():

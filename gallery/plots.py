@@ -23,10 +23,11 @@ def scatter_svg(entries: list[Entry], x: str, y: str, *, href: str = "shapes/{}.
     outside URLs), ready to be placed in a page. Its ids start with ``prefix`` so that
     several plots can share one page.
     """
+    # matplotlib (~0.5 s) only for runs with two or more objectives to plot.
     import matplotlib
 
     matplotlib.use("Agg")
-    from matplotlib.figure import Figure
+    from matplotlib.figure import Figure  # after choosing the Agg backend
 
     pts = [e for e in entries if math.isfinite(e.measures.get(x, math.nan))
            and math.isfinite(e.measures.get(y, math.nan))]

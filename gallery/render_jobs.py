@@ -112,7 +112,7 @@ def make_assets(job: dict) -> dict:
 def _make(mesh, todo: list[str], paths: dict, want_report: bool) -> dict:
     # The renderer and the exporters are loaded in the workers only.
     from gielis.render import save_png, turntable
-    from gielis.shapes import export_mesh
+    from gielis.shapes import export_mesh  # trimesh's exporters, in the workers only
 
     res = {}
     if "thumb" in todo:  # drawn exactly as gielis.evolve.export draws best/NN.png
