@@ -79,8 +79,8 @@ def run_evolve(args) -> int:
         _list_objectives(known_objectives())
         return 0
     if args.algorithm not in ALGORITHMS:
-        raise ParameterError(f"--algorithm {args.algorithm!r} is not one of "
-                             f"{', '.join(sorted(ALGORITHMS))}")
+        raise ParameterError(f"argument --algorithm: invalid choice: {args.algorithm!r} "
+                             f"(choose from {', '.join(sorted(ALGORITHMS))})")
     if args.workers < 1:
         raise ParameterError(f"--workers {args.workers} is out of range: >= 1")
     if args.resume:

@@ -20,6 +20,7 @@ from pymoo.problems.static import StaticProblem
 from .algorithms import ALGORITHM_DEFAULTS, build_algorithm
 from .config import RunConfig
 from .evaluate import Evaluation, Evaluator, genome_key
+from .lineage import parent_keys, record_lineage
 from .objectives import DEFAULT_OBJECTIVES, resolve_objectives
 from .problem import ShapeProblem, objective_matrix
 from .store import STORE_NAME, RunStore
@@ -119,7 +120,7 @@ def run_evolution(config: RunConfig | None = None, run_dir: str | Path = "runs/r
         config.write(run_dir / "config.json", {"space": space.to_dict()})
         store.set_meta("status", "running")
 
-    algorithm = build_algorithm(config.algorithm, space, config.to_dict())
+    algorithm = record_lineage(build_algorithm(config.algorithm, space, config.to_dict()))
     # pymoo counts the initial population as a generation; the papers count the rounds of
     # children after it ("10 generations" of a (1 + 100) EP is 10 x 100 children). The
     # initial population is stored as generation 0 and ``generations`` rounds follow.
@@ -144,10 +145,12 @@ def run_evolution(config: RunConfig | None = None, run_dir: str | Path = "runs/r
             t0 = time.perf_counter()
             pop = algorithm.ask()
             genomes = [space.to_genome(x) for x in pop.get("X")]
+            parents = parent_keys(pop, space)
             computed_before = evaluator.n_computed
 
-            def keep(i, ev, reused, _g=generation, _genomes=genomes):
-                store.add_evaluation(_g, i, genome_key(_genomes[i]), ev, None, reused)
+            def keep(i, ev, reused, _g=generation, _genomes=genomes, _parents=parents):
+                store.add_evaluation(_g, i, genome_key(_genomes[i]), ev, None, reused,
+                                     parents=_parents[i])
                 if not reused:
                     store.commit()  # each new evaluation is durable at once
 

@@ -44,6 +44,9 @@ CREATE TABLE IF NOT EXISTS checkpoints (
 );
 CREATE TABLE IF NOT EXISTS meta (key TEXT PRIMARY KEY, value TEXT NOT NULL);
 """
+#: Added after the first runs: the genome keys of a child's parents (JSON list), NULL for
+#: the initial population and for runs made before it (see evolve/lineage.py).
+_PARENTS_COLUMN = "ALTER TABLE evaluations ADD COLUMN parents TEXT"
 
 
 class RunStore:
@@ -55,16 +58,22 @@ class RunStore:
         self.db.execute("PRAGMA journal_mode=WAL")
         self.db.execute("PRAGMA synchronous=NORMAL")
         self.db.executescript(_SCHEMA)
+        cols = {r[1] for r in self.db.execute("PRAGMA table_info(evaluations)")}
+        if "parents" not in cols:
+            self.db.execute(_PARENTS_COLUMN)
         self.db.commit()
 
     # --- evaluations ------------------------------------------------------------------
     def add_evaluation(self, generation: int, idx: int, key: str, ev, objectives,
-                       reused: bool) -> None:
+                       reused: bool, parents: list[str] | None = None) -> None:
         self.db.execute(
-            "INSERT OR REPLACE INTO evaluations VALUES (?,?,?,?,?,?,?,?,?,?,?,?)",
+            "INSERT OR REPLACE INTO evaluations (generation, idx, key, genome, measures, "
+            "reasons, objectives, valid, reason, seconds, reused, created, parents) "
+            "VALUES (?,?,?,?,?,?,?,?,?,?,?,?,?)",
             (generation, idx, key, json.dumps(ev.genome), json.dumps(ev.measures),
              json.dumps(ev.reasons), None if objectives is None else json.dumps(objectives),
-             int(ev.valid), ev.reason, float(ev.seconds), int(reused), time.time()))
+             int(ev.valid), ev.reason, float(ev.seconds), int(reused), time.time(),
+             None if parents is None else json.dumps(parents)))
 
     def set_objectives(self, generation: int, idx: int, objectives, reason) -> None:
         """Record an evaluation's objective values (None when infeasible, with why)."""
@@ -78,7 +87,7 @@ class RunStore:
 
     def evaluations(self, generation: int | None = None) -> list[dict]:
         q = ("SELECT generation, idx, key, genome, measures, reasons, objectives, valid, reason,"
-             " seconds, reused FROM evaluations")
+             " seconds, reused, parents FROM evaluations")
         args: tuple = ()
         if generation is not None:
             q += " WHERE generation = ?"
@@ -87,7 +96,8 @@ class RunStore:
         return [{"generation": r[0], "idx": r[1], "key": r[2], "genome": json.loads(r[3]),
                  "measures": json.loads(r[4]), "reasons": json.loads(r[5]),
                  "objectives": None if r[6] is None else json.loads(r[6]), "valid": bool(r[7]),
-                 "reason": r[8], "seconds": r[9], "reused": bool(r[10])} for r in rows]
+                 "reason": r[8], "seconds": r[9], "reused": bool(r[10]),
+                 "parents": None if r[11] is None else json.loads(r[11])} for r in rows]
 
     def computed(self) -> list[dict]:
         """One row per distinct genome actually evaluated (not reused), oldest first."""

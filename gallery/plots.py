@@ -7,9 +7,11 @@ import math
 import re
 from itertools import combinations
 
+import numpy as np
+
 from .entries import Entry
 
-__all__ = ["pair_plots", "scatter_svg"]
+__all__ = ["pair_plots", "scatter_svg", "robust_limits"]
 
 _FINAL = "#c2410c"
 _OTHER = "#94a3b8"
@@ -28,22 +30,40 @@ def scatter_svg(entries: list[Entry], x: str, y: str, *, href: str = "shapes/{}.
 
     matplotlib.use("Agg")
     from matplotlib.figure import Figure  # after choosing the Agg backend
+    from matplotlib.ticker import FuncFormatter, MaxNLocator  # with the figure
 
     pts = [e for e in entries if math.isfinite(e.measures.get(x, math.nan))
            and math.isfinite(e.measures.get(y, math.nan))]
+    xlim = robust_limits([e.measures[x] for e in pts])
+    ylim = robust_limits([e.measures[y] for e in pts])
     fig = Figure(figsize=(4.2, 3.4))
     ax = fig.add_subplot()
+    clipped = False
     for final, colour, size, label in ((False, _OTHER, 22, "other shapes"),
                                        (True, _FINAL, 46, "final set")):
         group = [e for e in pts if e.final == final]
         if not group:
             continue
-        sc = ax.scatter([e.measures[x] for e in group], [e.measures[y] for e in group],
-                        s=size, c=colour, edgecolors="white", linewidths=0.6,
-                        label=label, zorder=3 if final else 2)
+        xs = np.array([e.measures[x] for e in group])
+        ys = np.array([e.measures[y] for e in group])
+        off = (xs < xlim[0]) | (xs > xlim[1]) | (ys < ylim[0]) | (ys > ylim[1])
+        clipped |= bool(off.any())
+        # Off-scale points sit on the frame's edge, drawn hollow: still there, still links.
+        sc = ax.scatter(np.clip(xs, *xlim), np.clip(ys, *ylim), s=size,
+                        c=[("white" if o else colour) for o in off],
+                        edgecolors=[(colour if o else "white") for o in off],
+                        linewidths=[1.4 if o else 0.6 for o in off],
+                        label=label, zorder=3 if final else 2, clip_on=False)
         sc.set_urls([href.format(e.slug) for e in group])
-    _scale(ax.set_xscale, [e.measures[x] for e in pts])
-    _scale(ax.set_yscale, [e.measures[y] for e in pts])
+    ax.set_xlim(*xlim)
+    ax.set_ylim(*ylim)
+    ax.xaxis.set_major_locator(MaxNLocator(5))
+    ax.yaxis.set_major_locator(MaxNLocator(6))
+    ax.xaxis.set_major_formatter(FuncFormatter(_tick))
+    ax.yaxis.set_major_formatter(FuncFormatter(_tick))
+    if clipped:
+        ax.text(1.0, 1.02, "hollow: off the scale, drawn at the edge", transform=ax.transAxes,
+                ha="right", va="bottom", fontsize=7, color="#64748b")
     ax.set_xlabel(x, fontsize=9)
     ax.set_ylabel(y, fontsize=9)
     ax.tick_params(labelsize=8, colors="#475569")
@@ -67,14 +87,43 @@ def scatter_svg(entries: list[Entry], x: str, y: str, *, href: str = "shapes/{}.
     return re.sub(r'(id="|href="#|url\(#)', rf"\1{prefix}-", svg)
 
 
-def _scale(set_scale, values: list[float]) -> None:
-    """A symmetric-log axis when values span many orders of magnitude (paper_fitness
-    reaches -1e14 for huge shapes beside +1e4 for most): on a linear axis all but the
-    outliers would sit in one pixel.
+def robust_limits(values: list[float], *, fence: float = 3.0) -> tuple[float, float]:
+    """Return axis limits that one outlier cannot squash: the data, or the fences.
+
+    The limits are the data's min and max unless points lie more than ``fence``
+    interquartile ranges beyond the quartiles (paper_fitness reaches -1e14 for huge shapes
+    beside +1e4 for most); then the axis ends at the farthest point inside the fences and
+    the others are drawn on the edge. A small margin is added either way.
+
+    Parameters
+    ----------
+    values : list of float
+        The finite values on this axis.
+    fence : float
+        How many interquartile ranges beyond the quartiles still count as in range.
     """
-    mags = sorted(abs(v) for v in values if v != 0)
-    if len(mags) >= 2 and mags[-1] / max(mags[len(mags) // 2], 1e-300) > 1e3:
-        set_scale("symlog", linthresh=max(mags[len(mags) // 2], 1e-12))
+    v = np.asarray(values, dtype=float)
+    if v.size == 0:
+        return (0.0, 1.0)
+    lo, hi = float(v.min()), float(v.max())
+    if v.size >= 8:
+        q1, q3 = np.percentile(v, [25, 75])
+        iqr = q3 - q1
+        if iqr > 0:
+            inside = v[(v >= q1 - fence * iqr) & (v <= q3 + fence * iqr)]
+            lo, hi = float(inside.min()), float(inside.max())
+    if hi <= lo:
+        pad = abs(lo) * 0.05 or 0.5
+        return (lo - pad, hi + pad)
+    pad = (hi - lo) * 0.06
+    return (lo - pad, hi + pad)
+
+
+def _tick(v: float, _pos=None) -> str:
+    a = abs(v)
+    if a and (a >= 1e5 or a < 1e-3):
+        return f"{v:.0e}".replace("e+0", "e").replace("e-0", "e-")
+    return f"{v:.3g}"
 
 
 def pair_plots(entries: list[Entry], names: list[str], *, limit: int = 6,

@@ -161,11 +161,12 @@
     var box = document.getElementById("parallel");
     if (!box || !DATA || DATA.measures.length < 2) return;
     var ms = DATA.measures, n = ms.length;
-    var W = Math.max(box.clientWidth, 300), colW = Math.max(110, Math.min(170, (W - 40) / n));
-    var width = Math.max(W, colW * (n - 1) + 80), H = 300, top = 44, bottom = 30, h = H - top - bottom;
+    var W = Math.max(box.clientWidth, 300), colW = Math.max(110, Math.min(320, (W - 100) / (n - 1)));
+    var width = Math.max(W, colW * (n - 1) + 100), H = 300, top = 44, bottom = 30, h = H - top - bottom;
     var svg = el("svg", { viewBox: "0 0 " + width + " " + H, width: width, height: H, class: "pc" }, null);
     var ranges = ms.map(function (m, i) { return robustRange(DATA.shapes.map(function (s) { return s.values[i]; })); });
-    function x(i) { return 40 + i * colW; }
+    var left = (width - colW * (n - 1)) / 2;
+    function x(i) { return left + i * colW; }
     function y(i, v) {
       var r = ranges[i]; if (!r || v === null) return null;
       var t = (v - r[0]) / (r[1] - r[0]); t = Math.max(0, Math.min(1, t));

@@ -8,6 +8,7 @@ from html.parser import HTMLParser
 from pathlib import Path
 from urllib.parse import unquote, urlsplit
 
+import numpy as np
 import pytest
 
 _URL_ATTRS = {"src", "href", "xlink:href", "action", "poster", "data"}
@@ -95,7 +96,7 @@ def test_run_gallery_has_a_page_per_shape_with_downloads(run_gallery, run_dir):
     for page in pages:
         html = page.read_text()
         slug = page.stem
-        final = "final set #" in html
+        final = "<h1>final set #" in html
         # Downloads for the final set only (a light folder); every page has the command.
         assert (run_gallery / "files" / f"{slug}.3mf").is_file() == final
         assert not (run_gallery / "files" / f"{slug}.stl").exists()
@@ -178,3 +179,15 @@ def test_build_report_is_the_index_path(scores_json, tmp_path):
                                downloads=False, progress=False)
     assert Path(rep) == tmp_path / "g" / "index.html" == rep["index"]
     assert rep["shapes"] == 3 and rep["failed"] == []
+
+
+def test_one_outlier_does_not_squash_a_plot_axis():
+    from gielis.gallery.plots import robust_limits
+
+    rng = np.random.default_rng(0)
+    values = list(rng.uniform(1e3, 2e4, 40)) + [-1e14]   # paper_fitness of a huge shape
+    lo, hi = robust_limits(values)
+    assert lo > -1e4 and hi < 3e4                        # the 40 spread over the axis
+    assert (hi - lo) < 2 * (max(values) - 1e3)
+    tight = [0.99, 0.995, 0.999, 1.0] * 3
+    assert robust_limits(tight)[0] > 0.9                 # no outlier: the data's own range
