@@ -1,11 +1,16 @@
-"""Gallery build time for a 500-shape run: total, per phase, 2 spawned workers vs serial.
+"""Gallery build time, size and file count for a 500-shape run; 2 workers vs serial.
 
 A synthetic run folder is written first (``config.json``, ``run.sqlite`` with 500 feasible
 evaluations over 10 generations, ``summary.json`` with a 10-shape final set, no ``best/``
 pictures), so every picture and download is made by the gallery itself. Its measures are
 random numbers: this measures the gallery (meshing, rendering, exports, plots, pages),
-not scoring. Each shape gets a page, a thumbnail, STL and 3MF; the default 30 get the
-multi-view strip and the 18-frame turntable.
+not scoring. Each shape gets a page, a 256 px picture and a 3D-view mesh; the final set
+gets a 3MF download; the default 30 get the four-view strip.
+
+Size and file count are the folder's (the issue's target: about 25 MB for a gallery of a
+200-evaluation run). The figures of the gallery before issue 14 (an STL and a 3MF for
+every shape, turntables), measured on the same demo run, are printed beside them as
+``BEFORE``: they cannot be re-measured once that code is gone.
 
 Run ``python benchmarks/bench_gallery.py`` (about 3 minutes on 2 cores: the serial
 baseline is the slow half) or ``--quick`` (100 shapes, no baseline). Record the output
@@ -25,6 +30,10 @@ import time
 from pathlib import Path
 
 import numpy as np
+
+#: The gallery of the demo-sized run (216 evaluations, 209 shapes) before issue 14, measured
+#: with the old code on 2026-12-15: build seconds, megabytes, files.
+BEFORE = {"shapes": 209, "seconds": 30.4, "mb": 133.0, "files": 899}
 
 
 class _Ev:
@@ -87,7 +96,10 @@ def build(run_dir: Path, out: Path, workers: int, turntables: int) -> dict:
     cpu = _cpu_seconds() - cpu0
     assert not rep["failed"], rep["failed"][:3]
     n_pages = len(list((out / "shapes").glob("*.html")))
-    return {"wall": wall, "n_pages": n_pages, "cpu": cpu, "load": load, **rep["seconds"]}
+    files = [f for f in out.rglob("*") if f.is_file()]
+    mb = sum(f.stat().st_size for f in files) / 1e6
+    return {"wall": wall, "n_pages": n_pages, "cpu": cpu, "load": load, "mb": mb,
+            "files": len(files), **rep["seconds"]}
 
 
 def _cpu_seconds() -> float:
@@ -116,11 +128,17 @@ def main() -> None:
             rows.append(("serial (1 process)", build(tmp / "run", tmp / "g1", 1,
                                                       args.turntables)))
         print(f"{'build':<20}{'total s':>9}{'read':>7}{'render':>8}{'plots':>7}"
-              f"{'pages':>7}{'shape pages':>13}{'CPU s':>8}{'load before':>13}")
+              f"{'pages':>7}{'shape pages':>13}{'CPU s':>8}{'MB':>7}{'files':>7}"
+              f"{'load before':>13}")
         for name, r in rows:
             print(f"{name:<20}{r['wall']:>9.1f}{r['read']:>7.2f}{r['render']:>8.1f}"
                   f"{r['plots']:>7.2f}{r['pages']:>7.2f}{r['n_pages']:>13}{r['cpu']:>8.1f}"
-                  f"{r['load']:>13.2f}")
+                  f"{r['mb']:>7.1f}{r['files']:>7}{r['load']:>13.2f}")
+        r = rows[0][1]
+        per = 200 / r["n_pages"]
+        print(f"per 200 shapes: {r['mb'] * per:.1f} MB, {r['files'] * per:.0f} files "
+              f"(target about 25 MB); BEFORE issue 14, demo run of {BEFORE['shapes']} shapes: "
+              f"{BEFORE['mb']:.0f} MB, {BEFORE['files']} files, {BEFORE['seconds']:.0f} s")
         if len(rows) == 2:
             print(f"serial / 2 workers = {rows[1][1]['wall'] / rows[0][1]['wall']:.2f}x")
         verdict = "under" if rows[0][1]["wall"] < 60 else "OVER"

@@ -27,6 +27,13 @@ their page. An existing gallery folder is replaced only with --force.
 
 
 def add_parser(sub) -> None:
+    """Add ``gallery`` to the ``gielis`` subcommands.
+
+    Parameters
+    ----------
+    sub : argparse._SubParsersAction
+        The ``gielis`` command's subparsers.
+    """
     p = sub.add_parser(
         "gallery", help="write a static HTML gallery of a run or of scored files",
         description="Write a static HTML gallery (cards and table, charts, a page per "

@@ -18,8 +18,9 @@ import importlib
 import importlib.util
 import sys
 
-from gielis import __version__
 from gielis.shapes.errors import GielisError, ParameterError
+
+from gielis import __version__
 
 __all__ = ["main", "build_parser"]
 

@@ -11,7 +11,7 @@ _UNSAFE = re.compile(r"[^a-z0-9]+")
 
 
 def slug(label: str, key: str | None = None, *, length: int = 32) -> str:
-    """A lowercase ``[a-z0-9-]`` name for ``label``, made unique by a hash of ``key``.
+    """Return a lowercase ``[a-z0-9-]`` name for ``label``, unique by a hash of ``key``.
 
     The hash keeps two labels that slugify alike (``a b.stl``, ``a_b.stl``) apart, and a
     label made only of odd characters (``<img src=x onerror=alert(1)>``) still gets a name.

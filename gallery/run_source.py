@@ -113,7 +113,10 @@ def load_run(run_dir: str | Path, *, max_shapes: int = 500, per_objective: int =
         entries.append(e)
         slug_of[k] = e.slug
     _link_lineage(entries, rows, slug_of)
-    info = RunInfo(name=run_dir.resolve().name, config=cfg, objectives=objectives,
+    here = run_dir.resolve()
+    # A folder called just "run" (make demo's out/demo/run) reads better with its parent.
+    name = f"{here.parent.name}/{here.name}" if here.name in ("run", "runs") else here.name
+    info = RunInfo(name=name, config=cfg, objectives=objectives,
                    evaluations=len(rows), distinct=len(by_key) + infeasible,
                    infeasible=infeasible, generations=summary.get("generations"),
                    final=len(final_keys), shown=len(entries),

@@ -14,7 +14,7 @@ from .entries import Entry
 from .measure_info import ARROWS, describe, direction_word
 from .render_jobs import PRINT_SIZE_MM, STRIP_VIEWS
 
-__all__ = ["environment", "write_site", "fmt"]
+__all__ = ["environment", "write_site", "fmt", "fmt_short"]
 
 _CHECKS = (("watertight (no holes)", "watertight"),
            ("consistent winding", "winding_consistent"),
@@ -41,6 +41,23 @@ def fmt(v) -> str:
     return str(v)
 
 
+def fmt_short(v) -> str:
+    """Format a score for a card: 3 significant digits, a compact exponent (``-7.3e6``).
+
+    Parameters
+    ----------
+    v : float or None
+        The score (NaN and None read as —).
+    """
+    if not isinstance(v, int | float) or isinstance(v, bool) or not math.isfinite(v):
+        return fmt(v)
+    a = abs(v)
+    if a and (a >= 1e5 or a < 1e-3):
+        mant, exp = f"{v:.1e}".split("e")
+        return f"{mant}e{int(exp)}"
+    return f"{v:.0f}" if a >= 100 else f"{v:.3g}"
+
+
 def _fmt_raw(v) -> str:
     return repr(float(v)) if isinstance(v, int | float) and math.isfinite(v) else ""
 
@@ -52,7 +69,7 @@ def environment():
 
     env = Environment(loader=PackageLoader("gielis.gallery", "templates"), autoescape=True,
                       undefined=StrictUndefined, trim_blocks=True, lstrip_blocks=True)
-    env.globals.update(fmt=fmt, fmt_raw=_fmt_raw)
+    env.globals.update(fmt=fmt, fmt_raw=_fmt_raw, fmt_short=fmt_short)
     return env
 
 

@@ -159,7 +159,8 @@ def test_shape_page_3d_view_orbits_offline(wpage, run_gallery, shot):
         const g = document.createElement('canvas'); g.width = 64; g.height = 64;
         const x = g.getContext('2d'); x.drawImage(c, 0, 0, 64, 64);
         const d = x.getImageData(0, 0, 64, 64).data; const s = new Set();
-        for (let i = 0; i < d.length; i += 4) s.add(d[i] >> 4 << 8 | d[i+1] >> 4 << 4 | d[i+2] >> 4);
+        for (let i = 0; i < d.length; i += 4)
+          s.add(d[i] >> 4 << 8 | d[i+1] >> 4 << 4 | d[i+2] >> 4);
         return s.size; }""")
     assert distinct > 8
     assert _all_images_loaded(page) == []
@@ -172,7 +173,7 @@ def test_shape_page_3d_view_orbits_offline(wpage, run_gallery, shot):
 def test_page_without_webgl_keeps_its_still(browser, run_gallery):
     ctx = browser.new_context(viewport={"width": 800, "height": 800})
     page = ctx.new_page()
-    page.add_init_script("HTMLCanvasElement.prototype.getContext = function () { return null; };")
+    page.add_init_script("HTMLCanvasElement.prototype.getContext = () => null;")
     errors = []
     page.on("pageerror", lambda e: errors.append(str(e)))
     slug = sorted((run_gallery / "meshes").glob("*.js"))[0].stem

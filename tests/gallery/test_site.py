@@ -108,9 +108,8 @@ def test_run_gallery_has_a_page_per_shape_with_downloads(run_gallery, run_dir):
 
 
 def test_final_set_renders_are_reused_from_the_run(run_gallery, run_dir):
-    from PIL import Image
-
     from gielis.evolve.export import PICTURE_SIZE
+    from PIL import Image
 
     best = [p for p in (run_dir / "best").glob("[0-9][0-9].png")]
     reused = {p.read_bytes() for p in best}
