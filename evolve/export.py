@@ -25,9 +25,10 @@ PICTURE_ELEVATION = 25.0
 def export_front(run_dir: Path, space, front: list[dict], *,
                  resolution: int = PRINT_RESOLUTION, picture_size: int = PICTURE_SIZE,
                  turntable_frames: int = 24,
-                 turntable_size: int = 160) -> Path:
+                 turntable_size: int = 160, progress=None) -> Path:
     """Write ``best/NN.stl`` (60 mm), ``best/NN.png`` (a lit view), ``best/NN-turntable.png``
-    (a sprite of frames around the vertical axis) and ``best/front.csv``.
+    (a sprite of frames around the vertical axis) and ``best/front.csv``;
+    ``progress(done, total)`` is called after each shape.
     """
     from gielis.render import save_png, turntable
 
@@ -45,6 +46,8 @@ def export_front(run_dir: Path, space, front: list[dict], *,
         sprite, fw = turntable(mesh, frames=turntable_frames, size=turntable_size)
         save_png(out / f"{stem}-turntable.png", sprite, {"frame_width": fw,
                                                          "frames": turntable_frames})
+        if progress:
+            progress(i + 1, len(front))
         rows.append({"rank": i, **member["genome"],
                      **{f"objective:{k}": v for k, v in member["objectives"].items()},
                      **member["measures"]})

@@ -139,6 +139,8 @@ def run_evolution(config: RunConfig | None = None, run_dir: str | Path = "runs/r
                                                  row["measures"], row["reasons"],
                                                  row["seconds"])
     done_here = 0
+    say(f"starting {config.workers} evaluation worker(s); the first generation's line "
+        f"follows once its {config.pop} shapes are scored")
     try:
         while algorithm.has_next():
             generation += 1
@@ -200,7 +202,11 @@ def run_evolution(config: RunConfig | None = None, run_dir: str | Path = "runs/r
     if export:
         from .export import export_front
 
-        export_front(run_dir, space, front, resolution=max(config.resolution, 96))
+        say(f"exporting the final set to {run_dir / 'best'}: STL, 3MF and pictures of "
+            f"{len(front)} shapes")
+        export_front(run_dir, space, front, resolution=max(config.resolution, 96),
+                     progress=lambda i, n: say(f"  exported {i}/{n}") if i % 5 == 0 or i == n
+                     else None)
     atomic_write(run_dir / "summary.json", json.dumps(
         {"generations": generation, "evaluations": n_evals, "invalid": n_invalid,
          "front": front}, indent=2))
