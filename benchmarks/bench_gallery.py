@@ -111,11 +111,11 @@ def _cpu_seconds() -> float:
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--shapes", type=int, default=500)
+    ap.add_argument("--shapes", type=int, default=None, help="shapes (default 500; quick 100)")
     ap.add_argument("--turntables", type=int, default=30)
     ap.add_argument("--quick", action="store_true", help="100 shapes, no serial baseline")
     args = ap.parse_args()
-    n = 100 if args.quick else args.shapes
+    n = args.shapes or (100 if args.quick else 500)
     tmp = Path(tempfile.mkdtemp(prefix="bench-gallery-"))
     try:
         t0 = time.perf_counter()
