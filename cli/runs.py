@@ -125,10 +125,15 @@ def print_front(run_dir: Path, front: list[dict], limit: int = 10) -> None:
     names = list(front[0]["objectives"])
     print(f"Final set ({len(front)} shapes), best by {names[0]} first:")
     print("  #  " + "  ".join(f"{n:>18}" for n in names) + "  genome")
+    first: dict[str, int] = {}
     for i, m in enumerate(front[:limit]):
         vals = "  ".join(f"{m['objectives'][n]:>18.5g}" for n in names)
         genes = ",".join(f"{k}={v:g}" for k, v in m["genome"].items())
-        print(f"{i:>3}  {vals}  {genes}")
+        # Every measure equal (renders are deterministic): the genes differ only where they
+        # change nothing (n11-n13 when m1 = 0, ...), so it is the same shape.
+        same = first.setdefault(json.dumps(m.get("measures") or genes, sort_keys=True), i)
+        mark = f"  (same shape as #{same})" if same != i else ""
+        print(f"{i:>3}  {vals}  {genes}{mark}")
     if len(front) > limit:
         print(f"  ... {len(front) - limit} more in {run_dir / 'best' / 'front.csv'}")
     best = run_dir / "best"

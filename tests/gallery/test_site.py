@@ -190,3 +190,34 @@ def test_one_outlier_does_not_squash_a_plot_axis():
     assert (hi - lo) < 2 * (max(values) - 1e3)
     tight = [0.99, 0.995, 0.999, 1.0] * 3
     assert robust_limits(tight)[0] > 0.9                 # no outlier: the data's own range
+
+
+def test_genes_that_change_nothing_give_one_fingerprint():
+    from gielis.gallery.viewmesh import fingerprint
+    from gielis.shapes import Supershape
+
+    base = {"m1": 0.0, "n11": 2.0, "n12": 3.0, "n13": 4.0, "m2": 5.0, "n21": 1.5,
+            "n22": 6.0, "n23": 7.0}
+    # m1 = 0: r1(theta) = (|cos 0|^n12 + |sin 0|^n13)^(-1/n11) = 1 whatever n11-n13 are.
+    other = dict(base, n11=9.0, n12=0.5, n13=30.0)
+    fp = [fingerprint(Supershape.from_dict(g).mesh(32).vertices) for g in (base, other)]
+    assert fp[0] == fp[1]
+    # With m1 = 5 those genes shape the surface, and the fingerprints differ.
+    live = [dict(g, m1=5.0) for g in (base, other)]
+    fp = [fingerprint(Supershape.from_dict(g).mesh(32).vertices) for g in live]
+    assert fp[0] != fp[1]
+
+
+def test_view_mesh_round_trips_within_quantisation():
+    from gielis.gallery.viewmesh import decode, encode
+
+    import gielis
+
+    mesh = gielis.preset("star").mesh(32)            # 1984 triangles: not decimated
+    v, f = decode(encode(mesh.vertices, mesh.faces))
+    span = mesh.extents.max()
+    assert np.abs(v - mesh.vertices).max() <= span / 65535
+    assert (f == mesh.faces).all()
+    big = gielis.preset("star").mesh(96)             # 18240 triangles: decimated
+    v, f = decode(encode(big.vertices, big.faces, max_triangles=2500))
+    assert len(f) <= 2600 and np.allclose(v.min(0), big.vertices.min(0), atol=span * 0.05)
