@@ -30,6 +30,7 @@ def export_front(run_dir: Path, space, front: list[dict], *,
     (a sprite of frames around the vertical axis) and ``best/front.csv``;
     ``progress(done, total)`` is called after each shape.
     """
+    # OpenGL is loaded only when the final set is exported (not to read a run).
     from gielis.render import save_png, turntable
 
     out = Path(run_dir) / "best"
