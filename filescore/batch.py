@@ -57,8 +57,12 @@ def find_mesh_files(paths: Iterable[str | Path], *, recursive: bool = False) -> 
         if not p.is_dir():
             add(p)
             continue
-        found = p.rglob("*") if recursive else p.iterdir()
-        for f in sorted(found, key=lambda q: str(q)):
+        try:
+            found = sorted(p.rglob("*") if recursive else p.iterdir(), key=str)
+        except OSError:  # an unreadable folder is reported as an entry, not a crash
+            add(p)
+            continue
+        for f in found:
             if f.suffix.lower().lstrip(".") in MESH_EXTENSIONS and not f.is_dir() \
                     and not f.name.startswith("."):
                 add(f)

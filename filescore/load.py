@@ -55,10 +55,13 @@ def prepare_mesh(path: str | Path, *, max_triangles: int | None = MAX_TRIANGLES
     except MeshError as e:
         raise MeshError(path, _plainer(e.fault)) from None
     notes: list[str] = []
-    diag2 = float(np.sum(mesh.extents ** 2))
-    if not diag2 > 0:
+    ext = float(mesh.extents.max())
+    if not ext > 0:
         raise MeshError(path, "has all its vertices at one point (zero size)")
-    area = mesh.area_faces
+    # Areas on coordinates scaled to the bounding box: 1e-9 and 1e30 files compare alike.
+    tri = (np.asarray(mesh.vertices) / ext)[np.asarray(mesh.faces)]
+    area = 0.5 * np.linalg.norm(np.cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0]), axis=1)
+    diag2 = float(np.sum((mesh.extents / ext) ** 2))
     degenerate = ~(area > _AREA_EPS * diag2)
     if degenerate.all():
         raise MeshError(path, f"all {len(area)} faces have zero area (degenerate triangles)")
@@ -100,7 +103,7 @@ def simplify_to(mesh: trimesh.Trimesh, max_triangles: int, path: str | Path = "m
     gielis.MeshError
         When the library fails or returns a mesh that is empty or still over the limit.
     """
-    import fast_simplification
+    import fast_simplification  # optional heavy C++ extension, only for big meshes
 
     if max_triangles < 4:
         raise MeshError(path, f"cannot simplify to {max_triangles} triangles (need >= 4)")
@@ -112,7 +115,7 @@ def simplify_to(mesh: trimesh.Trimesh, max_triangles: int, path: str | Path = "m
     reduction = 1.0 - 0.98 * max_triangles / n
     try:
         pts, faces = fast_simplification.simplify(v, f, target_reduction=reduction)
-    except Exception as e:  # a C++ extension; report whatever it raised as the reason
+    except Exception as e:  # noqa: BLE001  (a C++ extension: its error is the reason)
         raise MeshError(path, f"has {n} triangles, over the limit {max_triangles}, and "
                         f"simplifying it failed ({type(e).__name__}: {e})") from None
     if len(faces) == 0 or len(faces) > max_triangles:

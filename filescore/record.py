@@ -22,10 +22,8 @@ def file_key(path: str | Path) -> tuple[str, int, int]:
     file is scored again. A path that cannot be stat'ed gets size and mtime -1.
     """
     p = Path(path)
-    try:
-        resolved = str(p.resolve())
-    except OSError:  # e.g. a symlink loop
-        resolved = str(p.absolute())
+    # os.path.realpath never raises: a symlink loop or a missing file keeps the path it has.
+    resolved = os.path.realpath(p)
     try:
         st = os.stat(p)
         return resolved, int(st.st_size), int(st.st_mtime_ns)

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import math
 
+import gielis.aesthetics as aesthetics
 import trimesh
 from gielis.aesthetics.meshfacts import facts
 from gielis.aesthetics.registry import default_names, measures
@@ -68,13 +69,12 @@ def registry_scorer(mesh: trimesh.Trimesh, names: tuple[str, ...], *,
     the reason; one that fails on this mesh does too (it is re-run alone to find which), so
     one odd file never loses the other scores.
     """
-    import aesthetics  # the package's public score(), whichever module holds it
-
     score = aesthetics.score
     reg = measures()
     viewset = None
     if any("views" in reg[n].needs for n in names):
-        import render  # imported here: it picks the OpenGL platform, workers only need it now
+        # imported here: it picks the OpenGL platform, workers only need it now
+        import gielis.render as render
 
         # Back-face culling is exact only for a closed, consistently wound mesh; on an open
         # or badly wound file it would drop faces seen through the holes.

@@ -2,9 +2,12 @@
 
 from __future__ import annotations
 
+import errno
 import hashlib
 import io
+import os
 import re
+import stat
 import uuid
 import zipfile
 from collections.abc import Callable
@@ -16,6 +19,7 @@ import trimesh
 from .atomic import atomic_path
 from .dxf import export_dxf, load_dxf
 from .errors import MeshError, ParameterError
+from .readers import check_declared_sizes, read_stl, weld
 
 __all__ = ["load_mesh", "export_mesh", "scale_for_print", "EXPORTERS", "register_exporter"]
 
@@ -25,6 +29,13 @@ EXPORTERS: dict[str, Exporter] = {}
 
 
 def register_exporter(*exts: str):
+    """Register the decorated ``fn(mesh, path)`` as the exporter for ``exts``.
+
+    Parameters
+    ----------
+    *exts : str
+        File extensions, with or without the dot.
+    """
     def deco(fn: Exporter) -> Exporter:
         for e in exts:
             EXPORTERS[e.lower().lstrip(".")] = fn
@@ -75,8 +86,15 @@ register_exporter("dxf")(lambda mesh, path: export_dxf(mesh, path))
 
 
 def scale_for_print(mesh: trimesh.Trimesh, size_mm: float) -> trimesh.Trimesh:
-    """A copy scaled so its longest bounding-box side is ``size_mm``, centred in x and y
-    and standing on z = 0 (the build plate).
+    """Return a copy scaled so its longest bounding-box side is ``size_mm``.
+
+    The copy is centred in x and y and stands on z = 0 (the build plate).
+
+    Parameters
+    ----------
+    mesh : trimesh.Trimesh
+    size_mm : float
+        Length of the longest side, millimetres.
     """
     if not (np.isfinite(size_mm) and size_mm > 0):
         raise ParameterError(f"--size-mm {size_mm} is out of range: give a positive length in mm")
@@ -126,71 +144,87 @@ def _flatten(obj, path) -> trimesh.Trimesh:
 def load_mesh(path: str | Path) -> trimesh.Trimesh:
     """Load any mesh file trimesh reads (and DXF) as one ``trimesh.Trimesh``.
 
-    Scenes are flattened into one mesh. Faults raise :class:`gielis.MeshError` whose
-    message names the file and the fault: missing or unreadable, empty, truncated,
-    garbage, no faces, or non-finite coordinates.
+    Scenes are flattened into one mesh, and corners at one position are welded into one
+    vertex (:func:`gielis.shapes.readers.weld`: UV and normal seams do not split it, and the
+    tolerance is relative to the mesh's size). Faults raise :class:`gielis.MeshError` whose
+    message names the file and the fault in plain words: missing, a symlink loop,
+    unreadable, empty, truncated, garbage, over a resource limit (zip bombs, headers that
+    declare more than the file holds), no faces, face indices past the vertex count, or
+    non-finite coordinates.
+
+    Parameters
+    ----------
+    path : str or Path
+        The mesh file; its extension names the format.
     """
     path = Path(path)
-    if not path.exists():
-        raise MeshError(path, "no such file")
-    if path.is_dir():
-        raise MeshError(path, "is a folder, not a mesh file")
-    if not path.is_file():  # a pipe or device would block the reader forever
-        raise MeshError(path, "is not a regular file (a pipe, socket or device)")
-    try:
-        size = path.stat().st_size
-        with open(path, "rb"):
-            pass
-    except OSError as e:
-        raise MeshError(path, f"cannot be read ({e.strerror})") from None
-    if size == 0:
-        raise MeshError(path, "is empty (0 bytes)")
+    size = _check_path(path)
     ext = path.suffix.lower().lstrip(".")
-    if ext == "stl":
-        _check_stl(path, size)
-    try:
-        if ext == "dxf":
-            obj = load_dxf(path)
-        else:
-            obj = trimesh.load(str(path), force=None, process=False)
-    except MeshError:
-        raise
-    except Exception as e:  # trimesh raises many kinds for garbage input
-        msg = str(e).strip().splitlines()[0] if str(e).strip() else type(e).__name__
-        raise MeshError(path, f"could not be parsed as {ext.upper() or 'a mesh'} ({msg[:120]})") \
-            from None
+    check_declared_sizes(path, ext, size)
+    obj = _parse(path, ext)
     mesh = _flatten(obj, path)
     if len(mesh.faces) == 0:
         raise MeshError(path, "has no faces")
+    faces = np.asarray(mesh.faces)
+    if faces.min() < 0 or faces.max() >= len(mesh.vertices):
+        bad = int(faces.max()) if faces.max() >= len(mesh.vertices) else int(faces.min())
+        raise MeshError(path, f"has a face that refers to vertex index {bad}, but the file "
+                        f"holds only {len(mesh.vertices)} vertices (a corrupt face list)")
     if not np.all(np.isfinite(mesh.vertices)):
         bad = int((~np.isfinite(mesh.vertices)).any(axis=1).sum())
         raise MeshError(path, f"has {bad} vertices with NaN or infinite coordinates")
-    # STL stores each triangle's corners separately: weld them so the mesh is connected.
-    mesh.merge_vertices()
+    mesh = weld(mesh)
     mesh.remove_unreferenced_vertices()
     return mesh
 
 
-def _check_stl(path: Path, size: int) -> None:
-    """Catch truncated binary STLs, which trimesh may otherwise read partly."""
-    with open(path, "rb") as f:
-        head = f.read(84)
-    if head[:5].lower() == b"solid":
-        # Could be ASCII; binary files sometimes start with "solid" too: check the count.
-        if len(head) == 84:
-            n = int.from_bytes(head[80:84], "little")
-            if 84 + 50 * n == size:
-                return
-        return
-    if size < 84:
-        raise MeshError(path, f"is truncated: {size} bytes, a binary STL header alone is 84")
-    n = int.from_bytes(head[80:84], "little")
-    if n == 0:
-        raise MeshError(path, "has no faces (binary STL with a triangle count of 0)")
-    expected = 84 + 50 * n
-    if 50 * n > 100 * size:  # not a cut-off file: the count itself is garbage
-        raise MeshError(path, f"is not a valid STL: its header claims {n} triangles "
-                        f"({expected} bytes) but the file has {size} bytes")
-    if size < expected:
-        raise MeshError(path, f"is truncated: header says {n} triangles ({expected} bytes), "
-                        f"file has {size} bytes")
+def _check_path(path: Path) -> int:
+    """Return the file's size; raise every path problem as a MeshError."""
+    try:
+        st = os.stat(path)
+    except OSError as e:
+        if e.errno == errno.ELOOP:
+            raise MeshError(path, "is a symlink loop (a link that leads back to itself)") \
+                from None
+        if e.errno in (errno.ENOENT, errno.ENOTDIR):
+            raise MeshError(path, "no such file") from None
+        raise MeshError(path, f"cannot be read ({e.strerror})") from None
+    if stat.S_ISDIR(st.st_mode):
+        if not os.access(path, os.R_OK | os.X_OK):
+            raise MeshError(path, "is a folder that cannot be read (permission denied)")
+        raise MeshError(path, "is a folder, not a mesh file")
+    if not stat.S_ISREG(st.st_mode):  # a pipe or device would block the reader forever
+        raise MeshError(path, "is not a regular file (a pipe, socket or device)")
+    try:
+        with open(path, "rb"):
+            pass
+    except OSError as e:
+        raise MeshError(path, f"cannot be read ({e.strerror})") from None
+    if st.st_size == 0:
+        raise MeshError(path, "is empty (0 bytes)")
+    return int(st.st_size)
+
+
+def _parse(path: Path, ext: str):
+    try:
+        if ext == "dxf":
+            return load_dxf(path)
+        if ext == "stl":
+            return read_stl(path, path.read_bytes())
+        return trimesh.load(str(path), force=None, process=False)
+    except MeshError:
+        raise
+    except MemoryError:
+        raise MeshError(path, "needs more memory than is free to read") from None
+    except Exception as e:  # noqa: BLE001  (trimesh raises many kinds for garbage input)
+        raise MeshError(path, f"could not be parsed as {ext.upper() or 'a mesh'} "
+                        f"({_parser_message(e)})") from None
+
+
+def _parser_message(e: BaseException) -> str:
+    text = str(e).strip()
+    if isinstance(e, ModuleNotFoundError):
+        return f"reading it needs the Python package {e.name!r}, which is not installed"
+    if isinstance(e, IndexError) or "outside the range" in text:
+        return "a face refers to a vertex index past the vertex count"
+    return (text.splitlines()[0] if text else type(e).__name__)[:120]

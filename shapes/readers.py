@@ -1,0 +1,258 @@
+"""What :func:`gielis.shapes.load_mesh` checks before and after a parser runs.
+
+- STL is read here, not by trimesh: binary or ASCII is decided by size arithmetic
+  (``84 + 50 * n == size`` means binary whatever the header says, as slicers do); an ASCII
+  file may have a UTF-8 BOM or blank lines before ``solid``; a binary file may have trailing
+  bytes or a count field of 0 over a body of whole triangles.
+- Resource caps: a zip container (3MF, ZAE) may not unpack to more than
+  :data:`MAX_UNPACKED_BYTES`, nor any large member inflate more than
+  :data:`MAX_ZIP_RATIO` times; PLY, OFF and GLB headers may not declare more data than the
+  file can hold. A bomb is refused before anything is allocated.
+- Welding by position (:func:`weld`): corners at one place become one vertex whatever
+  their UV or normal seams, with a tolerance relative to the mesh's size, so 1e30 and
+  1e-9 coordinates weld as 1 does.
+"""
+
+from __future__ import annotations
+
+import json
+import re
+import struct
+import zipfile
+from pathlib import Path
+
+import numpy as np
+import trimesh
+
+from .errors import MeshError
+
+__all__ = ["MAX_UNPACKED_BYTES", "MAX_ZIP_RATIO", "WELD_TOLERANCE", "check_declared_sizes",
+           "read_stl", "weld"]
+
+#: The most a zip-packed mesh (3MF, ZAE) may unpack to, bytes: a 3MF of 1.5 million
+#: triangles is about 150 MB of XML.
+MAX_UNPACKED_BYTES = 256 * 2**20
+
+#: The largest inflation a zip member over 1 MiB may have. Mesh XML compresses about 5-20
+#: times; zeros (what bombs hold) about 1000 times.
+MAX_ZIP_RATIO = 200
+
+#: Weld tolerance as a fraction of the mesh's longest bounding-box side.
+WELD_TOLERANCE = 1e-7
+
+_STL_RECORD = np.dtype([("normal", "<f4", 3), ("corners", "<f4", (3, 3)), ("attr", "<u2")])
+_BOM = b"\xef\xbb\xbf"
+
+
+def read_stl(path: Path, data: bytes) -> trimesh.Trimesh:
+    """Parse a binary or ASCII STL (see the module text for how it is told apart).
+
+    Raises
+    ------
+    MeshError
+        Truncated, garbage, or holding no triangle, in plain words.
+    """
+    size = len(data)
+    if size >= 84:
+        n = int.from_bytes(data[80:84], "little")
+        if 84 + 50 * n == size and n > 0:
+            return _binary(data, n)
+    text = data[len(_BOM):] if data.startswith(_BOM) else data
+    if text.lstrip()[:5].lower() == b"solid" and b"facet" in text[:4096].lower():
+        return _ascii(path, text)
+    if text.lstrip()[:5].lower() == b"solid" and size < 134:
+        raise MeshError(path, "has no faces (an ASCII STL with no facet)")
+    return _binary_loose(path, data)
+
+
+def _binary(data: bytes, n: int) -> trimesh.Trimesh:
+    rec = np.frombuffer(data, dtype=_STL_RECORD, count=n, offset=84)
+    corners = rec["corners"].astype(np.float64).reshape(-1, 3)
+    return trimesh.Trimesh(corners, np.arange(3 * n).reshape(-1, 3), process=False)
+
+
+def _binary_loose(path: Path, data: bytes) -> trimesh.Trimesh:
+    size = len(data)
+    if size < 84:
+        raise MeshError(path, f"is truncated: {size} bytes, a binary STL header alone is 84")
+    n = int.from_bytes(data[80:84], "little")
+    whole = (size - 84) // 50
+    if n == 0:
+        if whole == 0:
+            raise MeshError(path, "has no faces (binary STL with a triangle count of 0)")
+        # Some exporters never fill the count in: the body itself says how many there are.
+        return _binary(data, whole)
+    if 50 * n > 100 * size:  # not a cut-off file: the count itself is garbage
+        raise MeshError(path, f"is not a valid STL: its header claims {n} triangles "
+                        f"({84 + 50 * n} bytes) but the file has {size} bytes")
+    if n > whole:
+        raise MeshError(path, f"is truncated: header says {n} triangles ({84 + 50 * n} "
+                        f"bytes), file has {size} bytes")
+    return _binary(data, n)  # trailing bytes after the last triangle are ignored
+
+
+_FLOAT = rb"([-+0-9.eEinfINFaA]+)"
+_VERTEX = re.compile(rb"vertex\s+" + _FLOAT + rb"\s+" + _FLOAT + rb"\s+" + _FLOAT,
+                     re.IGNORECASE)
+
+
+def _ascii(path: Path, text: bytes) -> trimesh.Trimesh:
+    low = text.lower()
+    facets = low.count(b"endfacet")
+    found = _VERTEX.findall(text)
+    if facets == 0 or len(found) < 3:
+        raise MeshError(path, "has no faces (an ASCII STL with no complete facet)")
+    if b"endsolid" not in low or len(found) != 3 * facets:
+        raise MeshError(path, f"is truncated: an ASCII STL cut off after {facets} complete "
+                        "facets (no 'endsolid' line)" if b"endsolid" not in low else
+                        f"is not a valid ASCII STL: {len(found)} vertex lines for "
+                        f"{facets} facets (each facet needs 3)")
+    try:
+        corners = np.array(found, dtype=np.float64).reshape(-1, 3)
+    except ValueError:
+        raise MeshError(path, "is not a valid ASCII STL: a vertex line holds something "
+                        "that is not a number") from None
+    return trimesh.Trimesh(corners, np.arange(len(corners)).reshape(-1, 3), process=False)
+
+
+def check_declared_sizes(path: Path, ext: str, size: int) -> None:
+    """Refuse files whose headers declare more than the file can hold (or unpack to).
+
+    Raises
+    ------
+    MeshError
+        Naming what was declared and what the file holds.
+    """
+    if ext in ("3mf", "zae", "zip"):
+        _check_zip(path)
+    elif ext == "ply":
+        _check_ply(path, size)
+    elif ext == "off":
+        _check_off(path, size)
+    elif ext == "glb":
+        _check_glb(path, size)
+
+
+def _check_zip(path: Path) -> None:
+    try:
+        with zipfile.ZipFile(path) as z:
+            members = z.infolist()
+    except (zipfile.BadZipFile, OSError, ValueError, EOFError):
+        raise MeshError(path, "is not a valid zip container (3MF and ZAE files are zip "
+                        "archives); it may be truncated or not a mesh") from None
+    total = sum(m.file_size for m in members)
+    if total > MAX_UNPACKED_BYTES:
+        raise MeshError(path, f"would unpack to {total / 2**20:.0f} MiB, over the "
+                        f"{MAX_UNPACKED_BYTES // 2**20} MiB limit for a zip-packed mesh "
+                        "(refused as a possible zip bomb)")
+    for m in members:
+        if m.file_size > 2**20 and m.file_size > MAX_ZIP_RATIO * max(m.compress_size, 1):
+            raise MeshError(path, f"member {m.filename!r} inflates "
+                            f"{m.file_size / max(m.compress_size, 1):.0f} times "
+                            f"(limit {MAX_ZIP_RATIO}): refused as a possible zip bomb")
+
+
+def _header_lines(path: Path, limit: int = 65536) -> list[bytes]:
+    with open(path, "rb") as f:
+        return f.read(limit).splitlines()
+
+
+_PLY_SIZES = {"char": 1, "uchar": 1, "int8": 1, "uint8": 1, "short": 2, "ushort": 2,
+              "int16": 2, "uint16": 2, "int": 4, "uint": 4, "int32": 4, "uint32": 4,
+              "float": 4, "float32": 4, "double": 8, "float64": 8}
+
+
+def _check_ply(path: Path, size: int) -> None:
+    lines = _header_lines(path)
+    if not lines or lines[0].strip() != b"ply":
+        return  # the parser reports it
+    binary, elements, need = False, [], 0
+    for raw in lines[1:]:
+        words = raw.decode("latin-1").split()
+        if not words:
+            continue
+        if words[0] == "format":
+            binary = len(words) > 1 and words[1].startswith("binary")
+        elif words[0] == "element" and len(words) >= 3:
+            count = int(words[2]) if words[2].isdigit() else 0
+            elements.append([words[1], count, 0])
+        elif words[0] == "property" and elements:
+            # Minimal bytes per row: a scalar's size (binary) or "0 " (ASCII); a list needs
+            # at least its count.
+            width = _PLY_SIZES.get(words[2 if words[1] == "list" else 1], 1) if \
+                len(words) > 2 else 1
+            elements[-1][2] += width if binary else 2
+        elif words[0] == "end_header":
+            break
+    names = [e[0] for e in elements]
+    if any(n in ("tristrips", "tristrip") for n in names) and "face" not in names:
+        raise MeshError(path, "holds triangle strips (a 'tristrips' element), which gielis "
+                        "does not read; export it with plain triangle faces")
+    for name, count, row in elements:
+        need += count * max(row, 1)
+        if need > size:
+            raise MeshError(path, f"declares {count} {name} records in its header, more "
+                            f"than its {size} bytes can hold (a corrupt or hostile header)")
+
+
+def _check_off(path: Path, size: int) -> None:
+    lines = [x for x in _header_lines(path, 4096) if x.strip() and not x.startswith(b"#")]
+    if not lines or not lines[0].strip().upper().endswith(b"OFF"):
+        return
+    words = lines[0].split()[1:] or (lines[1].split() if len(lines) > 1 else [])
+    try:
+        nv, nf = int(words[0]), int(words[1])
+    except (IndexError, ValueError):
+        return
+    # A vertex line is at least "0 0 0\n", a triangle line at least "3 0 1 2\n".
+    if nv < 0 or nf < 0 or 6 * nv + 8 * nf > size:
+        raise MeshError(path, f"declares {nv} vertices and {nf} faces in its header, more "
+                        f"than its {size} bytes can hold (a corrupt or hostile header)")
+
+
+def _check_glb(path: Path, size: int) -> None:
+    with open(path, "rb") as f:
+        head = f.read(20)
+    if len(head) < 20 or head[:4] != b"glTF":
+        raise MeshError(path, "is not a GLB file (no 'glTF' header); it may be truncated")
+    _, _, length, json_len = struct.unpack("<4sIII", head[:16])
+    if length > size or json_len > size - 20:
+        raise MeshError(path, f"is truncated or corrupt: its header declares {length} bytes "
+                        f"but the file has {size}")
+    with open(path, "rb") as f:
+        f.seek(20)
+        try:
+            doc = json.loads(f.read(json_len))
+        except (ValueError, UnicodeDecodeError):
+            raise MeshError(path, "is corrupt: its JSON chunk does not parse") from None
+    if not isinstance(doc, dict):
+        raise MeshError(path, "is corrupt: its JSON chunk is not an object")
+    for acc in doc.get("accessors") or []:
+        count = acc.get("count", 0) if isinstance(acc, dict) else 0
+        if not isinstance(count, int) or count < 0 or count > size:
+            raise MeshError(path, f"declares an accessor of {count} items, more than its "
+                            f"{size} bytes can hold (a corrupt or hostile file)")
+
+
+def weld(mesh: trimesh.Trimesh, tolerance: float = WELD_TOLERANCE) -> trimesh.Trimesh:
+    """Merge vertices that lie within ``tolerance`` × the mesh's size of one another.
+
+    Positions alone decide (UV and normal seams are ignored), on coordinates normalised to
+    the bounding box, so the result does not depend on the file's units. The kept vertex
+    keeps its original coordinates. Faces are kept as they are.
+
+    Parameters
+    ----------
+    mesh : trimesh.Trimesh
+    tolerance : float
+        Fraction of the longest bounding-box side.
+    """
+    v = np.asarray(mesh.vertices, dtype=np.float64)
+    lo, hi = v.min(axis=0), v.max(axis=0)
+    ext = float((hi - lo).max())
+    if not ext > 0:
+        return mesh
+    grid = np.round((v - lo) / (ext * tolerance)).astype(np.int64)
+    _, first, inverse = np.unique(grid, axis=0, return_index=True, return_inverse=True)
+    faces = inverse.reshape(-1)[np.asarray(mesh.faces)]
+    return trimesh.Trimesh(v[first], faces, process=False)
