@@ -5,6 +5,9 @@ from __future__ import annotations
 import argparse
 import sys
 
+from gielis.shapes import load_mesh, preset
+from gielis.shapes.errors import GielisError, ParameterError
+
 __all__ = ["add_parser", "run"]
 
 _VIEW_SETS = {"20": "dodecahedron-20", "42": "icosphere-42", "162": "icosphere-162"}
@@ -13,6 +16,10 @@ _EXAMPLES = """examples:
   gielis render --preset star -o star.png
   gielis render shape.stl -o sheet.png --channel depth --views 162 --size 128
   gielis render --preset heart -o heart-spin.png --turntable 24 --size 256
+
+exit status: 0 written; 1 failed, or written but nearly blank (the shape covers too few
+pixels to be seen: a needle, a sliver, or parts far apart; a warning says so); 2 bad
+arguments.
 """
 
 
@@ -52,8 +59,6 @@ def _fail(message: str, code: int) -> int:
 
 
 def _load(args):
-    from gielis.shapes import load_mesh, preset
-
     if args.preset:
         return preset(args.preset).mesh(args.resolution), args.preset
     return load_mesh(args.file), args.file
@@ -61,8 +66,6 @@ def _load(args):
 
 def run(args: argparse.Namespace) -> int:
     """Render as the arguments say; returns the exit code (0 ok, 1 failure, 2 bad arguments)."""
-    from gielis.shapes.errors import GielisError, ParameterError
-
     try:
         return _run(args)
     except (ParameterError, ValueError) as e:
@@ -93,7 +96,7 @@ def _run(args) -> int:
         raise _ArgError(f"--turntable must be between 1 and 360 frames, got {args.turntable}")
     if not str(args.output).lower().endswith(".png"):
         raise _ArgError(f"-o/--output must name a .png file, got {args.output!r}")
-    import gielis.render as render
+    import gielis.render as render  # lazy: it picks the OpenGL platform on import
     try:
         render.viewpoints(views)
     except ValueError as e:
@@ -109,7 +112,7 @@ def _run(args) -> int:
                     "source": source}
             render.save_png(args.output, sprite, text)
             print(f"wrote {args.output}: {args.turntable} frames of {frame}x{frame} px")
-            return 0
+            return _blank_check(args, renderer.render(mesh, ("silhouette",)))
         channels = ("silhouette", "depth") + ((args.channel,) if args.channel in
                                                ("color", "normals") else ())
         vs = renderer.render(mesh, channels)
@@ -117,4 +120,16 @@ def _run(args) -> int:
         render.save_png(args.output, sheet, {"views": views, "channel": args.channel,
                                              "tile": args.size, "source": source})
     print(f"wrote {args.output}: {vs.n_views} {args.channel} views of {args.size} px")
-    return 0
+    return _blank_check(args, vs)
+
+
+def _blank_check(args, vs) -> int:
+    """Exit 1 with a warning when the shape covers too few pixels to be seen."""
+    # lazy: gielis.filescore pulls in the measures, which `gielis --help` must not wait for
+    from gielis.filescore.scorer import blank_views_reason, view_coverage
+
+    reason = blank_views_reason(view_coverage(vs.silhouette), vs.n_views)
+    if reason is None:
+        return 0
+    print(f"gielis render: warning: {args.output}: {reason}", file=sys.stderr)
+    return 1

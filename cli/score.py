@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import argparse
+import json
+import os
 import sys
 import time
 from pathlib import Path
@@ -79,11 +81,12 @@ def add_parser(sub) -> None:
 
 def _check_args(args):
     """Validate everything that can be checked before reading any file."""
+    # lazy: the measures' heavy imports (see _resumable)
     from gielis.filescore.batch import MAX_TRIANGLES, file_measures, output_names
 
     if args.gallery:
         try:
-            from gielis.gallery import build_scores_gallery  # noqa: F401
+            from gielis.gallery import build_scores_gallery  # noqa: F401  (lazy: optional)
         except ImportError:
             raise ParameterError("--gallery is not available yet (the gallery package has "
                                  "no scores gallery); use --json or --csv") from None
@@ -113,33 +116,77 @@ def _check_args(args):
                              "for no limit")
     if args.resume and not (args.json or args.csv):
         raise ParameterError("--resume needs --json or --csv: the output to resume from")
-    for out in (args.json, args.csv):
-        if out and Path(out).is_dir():
-            raise ParameterError(f"{out} is a folder; give a file name for the output")
     return measures, scores, (limit or None)
 
 
-def _resumable(args, paths, scores):
-    """Earlier records still valid for these paths: same file, size, mtime and scores."""
-    from gielis.filescore.outputs import read_results
-    from gielis.filescore.record import file_key
+def _check_outputs(args, paths) -> None:
+    """Refuse an output that is an input, or two outputs that are one file (exit 2)."""
+    outs = [(flag, out) for flag, out in (("--json", args.json), ("--csv", args.csv)) if out]
+    seen: dict[object, str] = {}
+    for flag, out in outs:
+        if Path(out).is_dir():
+            raise ParameterError(f"{flag} {out} is a folder; give a file name for the output")
+        key = _same_file_key(out)
+        if key in seen:
+            raise ParameterError(f"{flag} {out} and {seen[key]} are the same file; give "
+                                 "each output its own name")
+        seen[key] = f"{flag} {out}"
+    if not seen:
+        return
+    for p in paths:
+        key = _same_file_key(p)
+        if key in seen:
+            raise ParameterError(f"{seen[key]} is also an input mesh ({p}); writing it would "
+                                 "overwrite the mesh: give the output another name")
 
-    old = []
+
+def _same_file_key(path) -> object:
+    """Return what makes two paths one file: (device, inode) if it exists, else the real path."""
+    try:
+        st = os.stat(path)
+        return (st.st_dev, st.st_ino)
+    except OSError:
+        return os.path.realpath(path)
+
+
+def _resumable(args, paths, scores):
+    """Earlier records still valid for these paths, and the score names they hold.
+
+    A record is kept when its file's path, size and mtime are unchanged, it was scored (a
+    failed file is tried again) and it holds every score asked for now. The names are
+    those of the earlier output, so a smaller ``--measures`` keeps its other columns.
+    """
+    # Lazy, as every filescore import here: gielis.filescore pulls in the measures
+    # (OpenCV, scikit-image), and `gielis --help` must not wait for them.
+    from gielis.filescore.outputs import read_results
+    from gielis.filescore.record import file_key  # lazy, as above
+
+    old, old_names = [], []
     for out in (args.json, args.csv):  # the JSON first: it keeps the reasons and notes
         if out and Path(out).exists():
             try:
                 old = read_results(out)
-            except (ValueError, OSError) as e:
-                raise GielisError(f"--resume: {e}") from None
+                old_names = _score_names(out, old)
+            except (ValueError, OSError, UnicodeDecodeError) as e:
+                raise ParameterError(f"--resume: {e}; move it away or drop --resume") \
+                    from None
             break
     by_key = {r.key: r for r in old}
     kept = {}
     for i, p in enumerate(paths):
         r = by_key.get(file_key(p))
-        if r is not None and (not r.ok or all(s in r.scores for s in scores)):
+        if r is not None and r.ok and all(s in r.scores for s in scores):
             r.file = str(p)
             kept[i] = r
-    return kept
+    return kept, old_names
+
+
+def _score_names(out, records) -> list[str]:
+    """Score columns of an earlier output: the JSON's list, else those the records hold."""
+    if str(out).lower().endswith(".json"):
+        names = json.loads(Path(out).read_text(encoding="utf-8")).get("scores") or []
+        return [str(n) for n in names]
+    return list(dict.fromkeys(k for r in records for k in r.scores))
 
 
 class _Saver:
@@ -150,6 +197,7 @@ class _Saver:
         self.since, self.last = 0, time.monotonic()
 
     def write(self, records, *, complete: bool) -> None:
+        # lazy: the measures' heavy imports (see _resumable)
         from gielis.filescore.outputs import write_csv, write_json
 
         if self.args.json:
@@ -168,20 +216,25 @@ class _Saver:
 
 def run(args) -> int:
     """Score the files; print the table; write the outputs. Returns the exit status."""
+    # lazy: the measures' heavy imports (see _resumable)
     from gielis.aesthetics.registry import measures as registry
-    from gielis.filescore.batch import find_mesh_files, score_files
-    from gielis.filescore.pool import WorkersFailing
-    from gielis.filescore.table import format_table, sort_results
+    from gielis.filescore.batch import find_mesh_files, score_files  # lazy, as above
+    from gielis.filescore.pool import WorkersFailing  # lazy, as above
+    from gielis.filescore.table import format_table, sort_results  # lazy, as above
 
     measures, scores, limit = _check_args(args)
     paths = find_mesh_files(args.paths, recursive=args.recursive)
     if not paths:
         raise ParameterError(f"no mesh files found in {', '.join(args.paths)}"
                              + ("" if args.recursive else " (try --recursive)"))
+    _check_outputs(args, paths)
     slots = [None] * len(paths)
     if args.resume:
-        for i, r in _resumable(args, paths, scores).items():
+        kept, old_names = _resumable(args, paths, scores)
+        for i, r in kept.items():
             slots[i] = r
+        # Columns of the earlier output stay, after the ones asked for now.
+        scores = (*scores, *(n for n in old_names if n not in scores))
     todo = [i for i, r in enumerate(slots) if r is None]
     saver = _Saver(args, scores)
     t0 = time.perf_counter()
@@ -213,7 +266,7 @@ def run(args) -> int:
     if args.json or args.csv:
         saver.write(records, complete=True)
     if args.gallery:
-        from gielis.gallery import build_scores_gallery
+        from gielis.gallery import build_scores_gallery  # lazy: Jinja2 and the renderer
 
         # The pictures render in their own spawned workers; only the records are passed.
         build_scores_gallery(records, args.gallery, workers=args.workers, sort=args.sort,
@@ -231,7 +284,7 @@ def run(args) -> int:
 
 
 def _progress(total: int, *, quiet: bool, resumed: int):
-    from tqdm import tqdm
+    from tqdm import tqdm  # lazy: only a batch shows progress
 
     # disable=None: tqdm draws only on a terminal, so piped or captured stderr stays clean.
     return tqdm(total=total, unit="file", file=sys.stderr, desc="scoring",

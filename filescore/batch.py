@@ -20,7 +20,14 @@ import numpy as np
 from .load import MAX_TRIANGLES, prepare_mesh
 from .pool import ordered_map
 from .record import FileResult, file_key
-from .scorer import RENDER_SIZE, RENDER_VIEWS, file_measures, output_names, registry_scorer
+from .scorer import (
+    BLANK_VIEWS,
+    RENDER_SIZE,
+    RENDER_VIEWS,
+    file_measures,
+    output_names,
+    registry_scorer,
+)
 
 __all__ = ["score_file", "score_files", "find_mesh_files", "FileResult", "MESH_EXTENSIONS",
            "MAX_TRIANGLES", "file_measures", "output_names"]
@@ -137,6 +144,7 @@ def _score_one(path: Path, *, names: tuple[str, ...], max_triangles: int | None,
                                                                 max_triangles=max_triangles)
             rec.triangles = int(len(mesh.faces))
             rec.scores, rec.reasons = scorer(mesh, measured, size=size, views=views)
+            rec.notes += _blank_note(rec.reasons)
             report = printability(mesh, size_mm=print_size[0], units=print_size[1])
             rec.printability = _plain(report)
             if measured != names:
@@ -150,6 +158,12 @@ def _score_one(path: Path, *, names: tuple[str, ...], max_triangles: int | None,
         rec.error = f"scoring failed ({type(e).__name__}{': ' + text if text else ''})"
     rec.seconds = time.perf_counter() - t0
     return rec
+
+
+def _blank_note(reasons: dict[str, str]) -> list[str]:
+    # Nearly blank views make view scores NaN: say so where people look (table, gallery).
+    blank = next((r for r in reasons.values() if r.startswith(BLANK_VIEWS)), None)
+    return [] if blank is None else [blank.split(" - ")[0]]
 
 
 def _plain(report: dict) -> dict:

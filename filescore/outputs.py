@@ -16,7 +16,7 @@ from pathlib import Path
 
 from gielis.shapes.atomic import atomic_write
 
-from .record import FileResult
+from .record import FileResult, escape_controls
 
 __all__ = ["write_json", "write_csv", "read_results", "atomic_write_text", "FORMAT_VERSION"]
 
@@ -56,7 +56,9 @@ def write_csv(path: str | Path, results: Iterable[FileResult], *,
                "; ".join(pr.get("reasons", []))]
         row += [_cell(r.scores.get(n)) for n in names]
         row += ["; ".join(r.notes), f"{r.seconds:.3f}", r.path, r.size, r.mtime_ns]
-        w.writerow(row)
+        # One line per file, whatever a file name or parser message holds (the JSON keeps
+        # the exact text).
+        w.writerow([escape_controls(c) if isinstance(c, str) else c for c in row])
     atomic_write_text(path, buf.getvalue())
 
 

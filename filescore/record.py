@@ -12,7 +12,34 @@ import stat
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
 
-__all__ = ["FileResult", "file_key", "is_regular_file"]
+__all__ = ["FileResult", "file_key", "is_regular_file", "escape_controls"]
+
+_NAMED = {"\n": "\\n", "\r": "\\r", "\t": "\\t"}
+
+
+def escape_controls(text: str) -> str:
+    """Return ``text`` with control and bidi-format characters written as escapes.
+
+    File names and parser messages may hold newlines, terminal escape sequences or
+    right-to-left overrides; printed raw they break a table row or a CSV line, or repaint
+    the terminal. ``\\n``, ``\\r``, ``\\t`` and ``\\xNN``/``\\uNNNN`` stand in for them.
+
+    Parameters
+    ----------
+    text : str
+    """
+    if text.isprintable():
+        return text
+    out = []
+    for ch in text:
+        if ch.isprintable() or ch == " ":
+            out.append(ch)
+        elif ch in _NAMED:
+            out.append(_NAMED[ch])
+        else:
+            code = ord(ch)
+            out.append(f"\\x{code:02x}" if code < 0x100 else f"\\u{code:04x}")
+    return "".join(out)
 
 
 def file_key(path: str | Path) -> tuple[str, int, int]:

@@ -11,11 +11,13 @@ from __future__ import annotations
 import math
 
 import gielis.aesthetics as aesthetics
+import numpy as np
 import trimesh
 from gielis.aesthetics.meshfacts import facts
 from gielis.aesthetics.registry import default_names, measures
 
-__all__ = ["file_measures", "output_names", "registry_scorer", "RENDER_SIZE", "RENDER_VIEWS"]
+__all__ = ["file_measures", "output_names", "registry_scorer", "RENDER_SIZE", "RENDER_VIEWS",
+           "MIN_COVERAGE", "BLANK_VIEWS", "view_coverage", "blank_views_reason"]
 
 #: Rendering settings for view-based measures: the ones DESIGN.md measured (42 views, 128 px).
 from gielis.aesthetics.scoring import VIEW_SET as RENDER_VIEWS  # noqa: E402
@@ -59,6 +61,48 @@ def output_names(names: tuple[str, ...]) -> tuple[str, ...]:
     return tuple(o for n in names for o in reg[n].outputs)
 
 
+#: A mesh whose views cover less than this fraction of their pixels (median over the views)
+#: is "nearly blank": a needle, a flat sliver seen edge-on, or small parts far apart, all
+#: framed to fit the unit sphere. Image measures read such views as featureless (view
+#: complexity 0, mirror symmetry 1, as a perfect sphere would score), so they get NaN with
+#: :data:`BLANK_VIEWS` as the reason. At 128 px and 42 views a sphere covers 77 %, a 100:1 rod 1.4 %,
+#: a 300:1 rod 0 % (thinner than a pixel).
+MIN_COVERAGE = 0.005
+
+#: The start of the reason given to view-based scores of nearly blank views.
+BLANK_VIEWS = "views are nearly blank"
+
+
+def view_coverage(silhouette) -> float:
+    """Median fraction of each view's pixels the shape covers, in [0, 1].
+
+    Parameters
+    ----------
+    silhouette : (N, H, W) bool array
+        The views' coverage masks (``ViewSet.silhouette``).
+    """
+    sil = silhouette.reshape(len(silhouette), -1)
+    return float(np.median(sil.mean(axis=1))) if len(sil) else 0.0
+
+
+def blank_views_reason(coverage: float, n_views: int) -> str | None:
+    """The reason views are too blank to measure, or None when they are fine.
+
+    Parameters
+    ----------
+    coverage : float
+        :func:`view_coverage` of the views.
+    n_views : int
+        How many views there are (for the message).
+    """
+    if coverage >= MIN_COVERAGE:
+        return None
+    return (f"{BLANK_VIEWS}: the shape covers {100 * coverage:.3g} % of a view's pixels "
+            f"(median of {n_views} views; needs {100 * MIN_COVERAGE:.1f} %) - a needle, a "
+            "flat sliver or parts far apart; view-based scores would read nothing as "
+            "perfection")
+
+
 def registry_scorer(mesh: trimesh.Trimesh, names: tuple[str, ...], *,
                     size: int = RENDER_SIZE, views: str = RENDER_VIEWS
                     ) -> tuple[dict[str, float], dict[str, str]]:
@@ -67,39 +111,69 @@ def registry_scorer(mesh: trimesh.Trimesh, names: tuple[str, ...], *,
     Views are rendered once, only if some measure needs them, with the process's cached
     renderer (:func:`render.get_renderer`). A measure that does not apply gives NaN with
     the reason; one that fails on this mesh does too (it is re-run alone to find which), so
-    one odd file never loses the other scores.
+    one odd file never loses the other scores. View-based measures give NaN with a
+    :data:`BLANK_VIEWS` reason when the shape covers too few pixels (:data:`MIN_COVERAGE`).
+
+    Parameters
+    ----------
+    mesh : trimesh.Trimesh
+    names : tuple of str
+        Registry measure names (checked by :func:`file_measures`).
+    size, views : int, str
+        Render settings for the view-based measures.
     """
-    score = aesthetics.score
     reg = measures()
     viewset = None
-    if any("views" in reg[n].needs for n in names):
-        # imported here: it picks the OpenGL platform, workers only need it now
-        import gielis.render as render
-
-        # Back-face culling is exact only for a closed, consistently wound mesh; on an open
-        # or badly wound file it would drop faces seen through the holes.
-        # The edge facts the measures share answer it (trimesh's own checks cost 8 ms more).
-        mf = facts(mesh)
-        cull = bool(mf.watertight and mf.winding_consistent)
-        viewset = render.get_renderer(size, views).render(mesh, channels=("silhouette", "depth"),
-                                                          cull=cull)
-    try:
-        s = score(mesh, views=viewset, measures=list(names), explain=True)
-        return dict(s), dict(s.reasons)
-    except Exception:  # noqa: BLE001  (isolate the failing measure below)
-        pass
     scores: dict[str, float] = {}
     reasons: dict[str, str] = {}
+    if any("views" in reg[n].needs for n in names):
+        viewset = _render(mesh, size, views)
+        blank = blank_views_reason(view_coverage(viewset.silhouette), viewset.n_views)
+        if blank is not None:
+            for n in names:
+                if "views" in reg[n].needs:
+                    scores.update({o: math.nan for o in reg[n].outputs})
+                    reasons.update({o: blank for o in reg[n].outputs})
+            names = tuple(n for n in names if "views" not in reg[n].needs)
+            viewset = None
+    if not names:
+        return scores, reasons
+    try:
+        s = aesthetics.score(mesh, views=viewset, measures=list(names), explain=True)
+        return {**scores, **s}, {**reasons, **s.reasons}
+    except Exception:  # noqa: BLE001  (isolate the failing measure below)
+        pass
     for n in names:
         try:
-            s = score(mesh, views=viewset, measures=[n], explain=True)
+            s = aesthetics.score(mesh, views=viewset, measures=[n], explain=True)
             scores.update(s)
             reasons.update(s.reasons)
-        except Exception as e:  # a measure failing on one file must not stop the batch
+        except Exception as e:  # noqa: BLE001  (one measure failing must not stop a batch)
             for o in reg[n].outputs:
                 scores[o] = math.nan
-                reasons[o] = f"{n} failed: {type(e).__name__}: {_one_line(e)}"
+                reasons[o] = f"{n} failed: {_plain_failure(e, mesh)}"
     return scores, reasons
+
+
+def _render(mesh: trimesh.Trimesh, size: int, views: str):
+    # lazy: it picks the OpenGL platform on import, and only view measures need it
+    import gielis.render as render
+
+    # Back-face culling is exact only for a closed, consistently wound mesh; on an open
+    # or badly wound file it would drop faces seen through the holes.
+    # The edge facts the measures share answer it (trimesh's own checks cost 8 ms more).
+    mf = facts(mesh)
+    cull = bool(mf.watertight and mf.winding_consistent)
+    return render.get_renderer(size, views).render(mesh, channels=("silhouette", "depth"),
+                                                   cull=cull)
+
+
+def _plain_failure(e: BaseException, mesh: trimesh.Trimesh) -> str:
+    text = _one_line(e)
+    if "histogram is empty" in text or "empty" in text and len(mesh.faces) < 4:
+        return (f"too little surface to measure ({len(mesh.faces)} faces give no "
+                "histogram)")
+    return f"{type(e).__name__}: {text}"
 
 
 def _one_line(e: BaseException) -> str:

@@ -5,7 +5,7 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 
-from .record import FileResult
+from .record import FileResult, escape_controls
 
 __all__ = ["format_table", "sort_results", "printability_label"]
 
@@ -66,7 +66,9 @@ def format_table(results: Sequence[FileResult], score_names: Sequence[str]) -> s
         else:
             note = f"FAILED: {r.error}"
             cells = ["-"] * len(score_names)
-        rows.append([_short(r.file), *cells, printability_label(r), note])
+        # Names and parser messages may hold newlines or terminal escapes: never raw.
+        rows.append([_short(escape_controls(r.file)), *cells, printability_label(r),
+                     escape_controls(note)])
     widths = [max(len(h), *(len(row[i]) for row in rows)) if rows else len(h)
               for i, h in enumerate(head)]
     widths[-1] = len(head[-1])  # the note is last: never pad it

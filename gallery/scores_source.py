@@ -8,9 +8,13 @@ on the index with why, and get no page.
 from __future__ import annotations
 
 import math
+import os
 from collections.abc import Iterable
 from pathlib import Path
 
+import gielis.aesthetics as aesthetics
+from gielis.filescore.outputs import read_results
+from gielis.filescore.record import FileResult, escape_controls
 from gielis.shapes.errors import ParameterError
 
 from .entries import Entry
@@ -20,19 +24,36 @@ __all__ = ["load_scores"]
 
 
 def _records(source) -> list:
-    from gielis.filescore.outputs import read_results
-    from gielis.filescore.record import FileResult
-
     if isinstance(source, str | Path):
         path = Path(source)
         if not path.is_file():
             raise ParameterError(f"{path}: no such scores file (write one with "
                                  "'gielis score PATH... --json FILE')")
+        if path.suffix.lower() != ".json":
+            # The CSV drops the reasons and the printability details pages show.
+            raise ParameterError(f"{path}: a gallery is built from the JSON output of "
+                                 "'gielis score' (--json FILE), not from "
+                                 f"{path.suffix or 'this file'}")
         try:
             return read_results(path)
-        except (ValueError, OSError, KeyError) as e:
+        except (ValueError, OSError, KeyError, UnicodeDecodeError) as e:
             raise ParameterError(f"{path}: not a 'gielis score --json' file ({e})") from None
     return [r if isinstance(r, FileResult) else FileResult.from_dict(r) for r in source]
+
+
+def _titles(records) -> dict[int, str]:
+    """Each record's title: its path relative to the folder all the batch's files share.
+
+    Two files named ``part.stl`` in different folders then read ``a/part.stl`` and
+    ``b/part.stl``; a batch from one folder shows plain file names.
+    """
+    paths = [os.path.abspath(r.path or r.file) for r in records]
+    try:
+        root = os.path.commonpath([os.path.dirname(p) for p in paths]) if paths else ""
+    except ValueError:  # different drives (Windows)
+        root = ""
+    return {id(r): escape_controls(os.path.relpath(p, root) if root else p)
+            for r, p in zip(records, paths, strict=True)}
 
 
 def _sort_key(direction: str, target: float | None):
@@ -62,15 +83,21 @@ def load_scores(source: str | Path | Iterable, *, sort: str | None = None,
     turntables : int
         How many of the top-ranked files get the strip and the turntable.
     """
-    import gielis.aesthetics as aesthetics
     records = _records(source)
+    titles = _titles(records)
     entries, failed = [], []
     for r in records:
-        if not r.ok:
-            failed.append({"title": Path(r.file).name or r.file, "file": r.file,
-                           "error": r.error})
+        title = titles[id(r)]
+        if r.ok and not os.path.isfile(r.path or r.file):
+            # Nothing to render from: list it with why rather than show broken pictures.
+            failed.append({"title": title, "file": r.file,
+                           "error": "source file is gone (deleted or moved since it was "
+                           "scored), so it has no pictures"})
             continue
-        e = Entry(slug=slug(Path(r.file).stem, r.path or r.file), title=Path(r.file).name,
+        if not r.ok:
+            failed.append({"title": title, "file": r.file, "error": r.error})
+            continue
+        e = Entry(slug=slug(Path(r.file).stem, r.path or r.file), title=title,
                   source=("file", r.path or r.file),
                   measures={k: float(v) for k, v in r.scores.items()},
                   reasons=dict(r.reasons), printability=r.printability,

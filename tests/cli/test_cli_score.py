@@ -187,6 +187,7 @@ def test_killed_process_leaves_valid_json_and_resume_completes(tmp_path):
     doc = json.loads(js.read_text())
     assert doc["complete"] and len(doc["files"]) == 13
     assert len({f["path"] for f in doc["files"]}) == 13
-    assert f", {done} from the earlier output" in out.stderr
+    kept = sum(f["error"] is None for f in partial["files"])  # failed files are retried
+    assert f", {kept} from the earlier output" in out.stderr
     assert all(not math.isnan(f["scores"]["axis_symmetry"] or math.nan)
                for f in doc["files"] if f["error"] is None)
