@@ -172,9 +172,11 @@ def hostile(folder: Path) -> dict[Path, str]:
     """Files over a resource limit or lying in their headers -> a phrase of the reason."""
     folder.mkdir(parents=True, exist_ok=True)
     out = {}
-    zip_bomb_3mf(folder / "bomb.3mf", 1 << 29)
+    # Small bombs (32 MiB of spaces, ~1000:1) are caught by their ratio; one over the size
+    # cap itself is built where a test needs it (it takes seconds to deflate).
+    zip_bomb_3mf(folder / "bomb.3mf", 1 << 25)
     out[folder / "bomb.3mf"] = "zip bomb"
-    zip_bomb_zae(folder / "bomb.zae", 1 << 29)
+    zip_bomb_zae(folder / "bomb.zae", 1 << 25)
     out[folder / "bomb.zae"] = "zip bomb"
     ply = b"ply\nformat binary_little_endian 1.0\nelement vertex 4000000000\n" \
           b"property float x\nproperty float y\nproperty float z\nelement face 1\n" \
