@@ -191,3 +191,106 @@ def test_killed_process_leaves_valid_json_and_resume_completes(tmp_path):
     assert f", {kept} from the earlier output" in out.stderr
     assert all(not math.isnan(f["scores"]["axis_symmetry"] or math.nan)
                for f in doc["files"] if f["error"] is None)
+
+
+# --- never lose or overwrite a user's data (issue 12) ----------------------------------
+
+@pytest.mark.parametrize("which", ["json", "csv", "both-same", "hardlink", "symlink"])
+def test_an_output_that_is_an_input_or_another_output_is_refused(tmp_path, capsys, which):
+    d = _folder_of(tmp_path, 2)
+    mesh = d / "m00.stl"
+    before = mesh.read_bytes()
+    if which == "json":
+        argv = ["--json", mesh]
+    elif which == "csv":
+        argv = ["--csv", d / "." / "m01.stl"]  # the same file by another spelling
+    elif which == "both-same":
+        argv = ["--json", tmp_path / "out.x", "--csv", tmp_path / "sub" / ".." / "out.x"]
+        (tmp_path / "sub").mkdir()
+    elif which == "hardlink":
+        os.link(mesh, tmp_path / "alias.json")
+        argv = ["--json", tmp_path / "alias.json"]
+    else:
+        (tmp_path / "link.csv").symlink_to(mesh)
+        argv = ["--csv", tmp_path / "link.csv"]
+    rc, out, err = _score(capsys, d, "--measures", "axis_symmetry", *argv)
+    assert rc == 2 and len(err.strip().splitlines()) == 1 and not out, err
+    assert "same file" in err or "also an input" in err
+    assert mesh.read_bytes() == before
+    assert not (tmp_path / "out.x").exists()
+
+
+def test_outputs_are_readable_by_others_under_umask_022(tmp_path, capsys):
+    old = os.umask(0o022)
+    try:
+        js, cs = tmp_path / "s.json", tmp_path / "s.csv"
+        gielis.export_mesh(gielis.preset("sphere").mesh(8), tmp_path / "m.stl")
+        gielis.export_mesh(gielis.preset("sphere").mesh(8), tmp_path / "m.3mf")
+        rc, _, _ = _score(capsys, tmp_path / "m.stl", "--measures", "axis_symmetry",
+                          "--json", js, "--csv", cs)
+        assert rc == 0
+        for p in (js, cs, tmp_path / "m.stl", tmp_path / "m.3mf"):
+            assert (p.stat().st_mode & 0o777) == 0o644, (p, oct(p.stat().st_mode))
+    finally:
+        os.umask(old)
+
+
+def _stand_in(monkeypatch, fail: set[str] | None = None):
+    """Score with a stand-in (the triangle count); names in ``fail`` fail to score."""
+    import gielis.filescore.batch as files
+
+    calls: list[int] = []
+
+    def scorer(mesh, names, **_):
+        calls.append(len(mesh.faces))
+        return {o: float(len(mesh.faces)) for o in files.output_names(names)}, {}
+
+    monkeypatch.setattr(files, "registry_scorer", scorer)
+    return calls
+
+
+def test_resume_retries_failed_files(tmp_path, capsys, monkeypatch):
+    d = _folder_of(tmp_path, 3)
+    js = tmp_path / "s.json"
+    calls = _stand_in(monkeypatch)
+    argv = [d, "--measures", "axis_symmetry", "--json", js]
+    assert _score(capsys, *argv)[0] == 1  # bad.stl is empty
+    assert len(calls) == 3
+    gielis.export_mesh(gielis.preset("sphere").mesh(20), d / "bad.stl")  # the user fixes it
+    calls.clear()
+    rc, _, err = _score(capsys, *argv, "--resume")
+    assert rc == 0 and calls == [len(gielis.load_mesh(d / "bad.stl").faces)]
+    assert "3 from the earlier output" in err
+    doc = json.loads(js.read_text())
+    assert all(f["error"] is None for f in doc["files"]) and len(doc["files"]) == 4
+
+
+@pytest.mark.parametrize("out", ["s.json", "s.csv"])
+def test_resume_with_fewer_measures_keeps_the_other_columns(tmp_path, capsys, monkeypatch,
+                                                           out):
+    d = _folder_of(tmp_path, 3)
+    o = tmp_path / out
+    _stand_in(monkeypatch)
+    _score(capsys, d, "--measures", "axis_symmetry,normal_hist", f"--{o.suffix[1:]}", o)
+    gielis.export_mesh(gielis.preset("sphere").mesh(30), d / "new.stl")
+    _score(capsys, d, "--measures", "normal_hist", f"--{o.suffix[1:]}", o, "--resume")
+    if o.suffix == ".json":
+        doc = json.loads(o.read_text())
+        assert {"axis_symmetry", "normal_hist_dfn"} <= set(doc["scores"])
+        old = [f for f in doc["files"] if Path(f["file"]).name == "m00.stl"][0]
+        assert old["scores"]["axis_symmetry"] is not None
+    else:
+        rows = {Path(r["file"]).name: r for r in csv.DictReader(o.open())}
+        assert "axis_symmetry" in rows["m00.stl"] and rows["m00.stl"]["axis_symmetry"]
+        assert rows["new.stl"]["axis_symmetry"] == ""  # not asked for this time
+        assert rows["new.stl"]["normal_hist_dfn"]
+
+
+@pytest.mark.parametrize("content", ["{not json", '{"files": 3}', "\xff\xfe"])
+def test_resume_from_a_corrupt_output_exits_2_and_keeps_it(tmp_path, capsys, content):
+    d = _folder_of(tmp_path, 1)
+    js = tmp_path / "s.json"
+    js.write_bytes(content.encode("latin-1"))
+    rc, out, err = _score(capsys, d, "--measures", "axis_symmetry", "--json", js, "--resume")
+    assert rc == 2 and "--resume" in err and len(err.strip().splitlines()) == 1
+    assert js.read_bytes() == content.encode("latin-1")  # not overwritten
