@@ -42,6 +42,13 @@ _SAVE_SECONDS = 30.0
 
 
 def add_parser(sub) -> None:
+    """Add the ``score`` sub-parser.
+
+    Parameters
+    ----------
+    sub : argparse subparsers
+        From ``ArgumentParser.add_subparsers``.
+    """
     p = sub.add_parser(
         "score", help="score mesh files (STL, OBJ, PLY, ...) with the aesthetic measures",
         description="Score mesh files, or folders of them, with the aesthetic measures; "

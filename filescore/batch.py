@@ -43,7 +43,7 @@ Scorer = Callable[..., tuple[dict[str, float], dict[str, str]]]
 
 
 def find_mesh_files(paths: Iterable[str | Path], *, recursive: bool = False) -> list[Path]:
-    """The files to score for the paths a user gave, in a stable order.
+    """Return the files to score for the paths a user gave, in a stable order.
 
     A file is kept whatever its extension (the user named it; a bad one is reported when
     scored); a path that does not exist is kept too, so it is reported rather than lost. A
@@ -153,7 +153,7 @@ def _score_one(path: Path, *, names: tuple[str, ...], max_triangles: int | None,
         rec.error = e.fault
     except MemoryError:
         rec.error = "ran out of memory while scoring (try a lower --max-triangles)"
-    except Exception as e:  # one odd file must not stop a batch of thousands
+    except Exception as e:  # noqa: BLE001  (one odd file must not stop a batch of thousands)
         text = str(e).strip().splitlines()[0][:200] if str(e).strip() else ""
         rec.error = f"scoring failed ({type(e).__name__}{': ' + text if text else ''})"
     rec.seconds = time.perf_counter() - t0
@@ -167,7 +167,7 @@ def _blank_note(reasons: dict[str, str]) -> list[str]:
 
 
 def _plain(report: dict) -> dict:
-    """The printability report with numpy scalars made plain Python (for JSON, pickling)."""
+    """Return the printability report with plain Python values (for JSON, pickling)."""
     out = {}
     for k, v in report.items():
         if isinstance(v, bool | str) or v is None:

@@ -69,7 +69,7 @@ def _cell(v) -> str:
 
 
 def read_results(path: str | Path) -> list[FileResult]:
-    """The records in an earlier JSON or CSV output (by extension), for ``--resume``.
+    """Read the records of an earlier JSON or CSV output (by extension), for ``--resume``.
 
     A missing file gives an empty list (nothing to resume yet).
 

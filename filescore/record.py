@@ -18,7 +18,7 @@ _NAMED = {"\n": "\\n", "\r": "\\r", "\t": "\\t"}
 
 
 def escape_controls(text: str) -> str:
-    """Return ``text`` with control and bidi-format characters written as escapes.
+    r"""Return ``text`` with control and bidi-format characters written as escapes.
 
     File names and parser messages may hold newlines, terminal escape sequences or
     right-to-left overrides; printed raw they break a table row or a CSV line, or repaint
@@ -43,7 +43,7 @@ def escape_controls(text: str) -> str:
 
 
 def file_key(path: str | Path) -> tuple[str, int, int]:
-    """``(resolved path, size, mtime_ns)`` identifying one version of a file.
+    """Return ``(resolved path, size, mtime_ns)``, identifying one version of a file.
 
     ``--resume`` keeps a record only when all three still match, so an edited or replaced
     file is scored again. A path that cannot be stat'ed gets size and mtime -1.
@@ -59,8 +59,14 @@ def file_key(path: str | Path) -> tuple[str, int, int]:
 
 
 def is_regular_file(path: Path) -> bool:
-    """True for a regular file (not a folder, FIFO, socket or device, which would block
-    or make no sense to read as a mesh).
+    """Tell whether ``path`` is a regular file.
+
+    Not a folder, FIFO, socket or device, which would block or make no sense to read as a
+    mesh.
+
+    Parameters
+    ----------
+    path : Path
     """
     try:
         return stat.S_ISREG(os.stat(path).st_mode)
@@ -119,10 +125,11 @@ class FileResult:
 
     @property
     def key(self) -> tuple[str, int, int]:
+        """The resume key ``(path, size, mtime_ns)`` (see :func:`file_key`)."""
         return self.path, self.size, self.mtime_ns
 
     def as_dict(self) -> dict:
-        """A JSON-ready dict; NaN scores become None (JSON has no NaN)."""
+        """Return a JSON-ready dict; NaN scores become None (JSON has no NaN)."""
         d = asdict(self)
         d["scores"] = {k: (None if _isnan(v) else v) for k, v in self.scores.items()}
         if self.printability is not None:

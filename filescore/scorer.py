@@ -25,7 +25,7 @@ from gielis.aesthetics.scoring import VIEW_SIZE as RENDER_SIZE  # noqa: E402
 
 
 def file_measures(names: list[str] | tuple[str, ...] | None = None) -> tuple[str, ...]:
-    """The measure names to score files with, checked.
+    """Return the measure names to score files with, checked.
 
     ``None`` gives the default set less the measures that need a genome: a file has none,
     so they could only ever be NaN.
@@ -56,17 +56,23 @@ def file_measures(names: list[str] | tuple[str, ...] | None = None) -> tuple[str
 
 
 def output_names(names: tuple[str, ...]) -> tuple[str, ...]:
-    """The flat score names the measures ``names`` yield, in order."""
+    """Return the flat score names the measures ``names`` yield, in order.
+
+    Parameters
+    ----------
+    names : tuple of str
+        Registry measure names.
+    """
     reg = measures()
     return tuple(o for n in names for o in reg[n].outputs)
 
 
-#: A mesh whose views cover less than this fraction of their pixels (median over the views)
+#: A mesh whose views cover less than this fraction of their pixels (median of the views)
 #: is "nearly blank": a needle, a flat sliver seen edge-on, or small parts far apart, all
 #: framed to fit the unit sphere. Image measures read such views as featureless (view
 #: complexity 0, mirror symmetry 1, as a perfect sphere would score), so they get NaN with
-#: :data:`BLANK_VIEWS` as the reason. At 128 px and 42 views a sphere covers 77 %, a 100:1 rod 1.4 %,
-#: a 300:1 rod 0 % (thinner than a pixel).
+#: :data:`BLANK_VIEWS` as the reason. At 128 px and 42 views a sphere covers 77 %, a 100:1
+#: rod 1.4 %, a 300:1 rod 0 % (thinner than a pixel).
 MIN_COVERAGE = 0.005
 
 #: The start of the reason given to view-based scores of nearly blank views.
@@ -86,7 +92,7 @@ def view_coverage(silhouette) -> float:
 
 
 def blank_views_reason(coverage: float, n_views: int) -> str | None:
-    """The reason views are too blank to measure, or None when they are fine.
+    """Say why views are too blank to measure, or return None when they are fine.
 
     Parameters
     ----------
