@@ -7,6 +7,7 @@ must make of each file (an independent expectation, not what gielis produced).
 from __future__ import annotations
 
 import io
+import itertools
 import json
 import struct
 import zipfile
@@ -256,3 +257,93 @@ def zipped_collada(path: Path, mesh: trimesh.Trimesh) -> None:
     with zipfile.ZipFile(buf, "w") as z:
         z.writestr("model.dae", data)
     path.write_bytes(buf.getvalue())
+
+
+_STEP_HEAD = """ISO-10303-21;
+HEADER;
+FILE_DESCRIPTION((''),'2;1');
+FILE_NAME('box.step','2026-01-01T00:00:00',(''),(''),'','','');
+FILE_SCHEMA(('AUTOMOTIVE_DESIGN { 1 0 10303 214 1 1 1 1 }'));
+ENDSEC;
+DATA;
+"""
+
+_STEP_CONTEXT = [
+    "( LENGTH_UNIT() NAMED_UNIT(*) SI_UNIT(.MILLI.,.METRE.) )",
+    "( NAMED_UNIT(*) PLANE_ANGLE_UNIT() SI_UNIT($,.RADIAN.) )",
+    "( NAMED_UNIT(*) SI_UNIT($,.STERADIAN.) SOLID_ANGLE_UNIT() )",
+    "UNCERTAINTY_MEASURE_WITH_UNIT(LENGTH_MEASURE(1.E-07),#{u},'distance_accuracy_value','')",
+    "( GEOMETRIC_REPRESENTATION_CONTEXT(3) GLOBAL_UNCERTAINTY_ASSIGNED_CONTEXT((#{unc})) "
+    "GLOBAL_UNIT_ASSIGNED_CONTEXT((#{u},#{a},#{s})) REPRESENTATION_CONTEXT('ctx','3D') )",
+]
+
+
+def step_box(sx: float = 1.0, sy: float = 2.0, sz: float = 3.0) -> str:
+    """A STEP (AP214) box as CAD exports it: planes bounded by lines, a closed shell."""
+    ents: list[str] = []
+
+    def add(text: str) -> str:
+        ents.append(text)
+        return f"#{len(ents)}"
+
+    def direction(d) -> str:
+        x, y, z = (float(v) for v in d)
+        return add(f"DIRECTION('',({x!r},{y!r},{z!r}))")
+
+    pts = {}
+    for c in itertools.product((0, 1), repeat=3):
+        cp = add(f"CARTESIAN_POINT('',({c[0] * sx!r},{c[1] * sy!r},{c[2] * sz!r}))")
+        pts[c] = (cp, add(f"VERTEX_POINT('',{cp})"))
+    edges: dict = {}
+
+    def oriented(a, b) -> str:
+        key = tuple(sorted((a, b)))
+        if key not in edges:
+            vec = add(f"VECTOR('',{direction(np.subtract(key[1], key[0]))},1.)")
+            line = add(f"LINE('',{pts[key[0]][0]},{vec})")
+            edges[key] = add(f"EDGE_CURVE('',{pts[key[0]][1]},{pts[key[1]][1]},{line},.T.)")
+        sense = ".T." if (a, b) == key else ".F."
+        return add(f"ORIENTED_EDGE('',*,*,{edges[key]},{sense})")
+
+    around = {(0, 0): 0, (1, 0): 1, (1, 1): 2, (0, 1): 3}
+    faces = []
+    for axis, side in itertools.product(range(3), (0, 1)):
+        o = [a for a in range(3) if a != axis]
+        ring = sorted((c for c in pts if c[axis] == side),
+                      key=lambda c, o=o: around[(c[o[0]], c[o[1]])])
+        n = np.zeros(3)
+        n[axis] = 1.0 if side else -1.0
+        q = np.array(ring, float)
+        if np.dot(np.cross(q[1] - q[0], q[2] - q[0]), n) < 0:
+            ring = ring[::-1]  # counter-clockwise seen from outside
+        oes = ",".join(oriented(ring[i], ring[(i + 1) % 4]) for i in range(4))
+        loop = add(f"EDGE_LOOP('',({oes}))")
+        bound = add(f"FACE_OUTER_BOUND('',{loop},.T.)")
+        x = np.zeros(3)
+        x[o[0]] = 1.0
+        place = add(f"AXIS2_PLACEMENT_3D('',{pts[ring[0]][0]},{direction(n)},{direction(x)})")
+        plane = add(f"PLANE('',{place})")
+        faces.append(add(f"ADVANCED_FACE('',({bound}),{plane},.T.)"))
+    shell = add(f"CLOSED_SHELL('',({','.join(faces)}))")
+    solid = add(f"MANIFOLD_SOLID_BREP('box',{shell})")
+    u = add("( LENGTH_UNIT() NAMED_UNIT(*) SI_UNIT(.MILLI.,.METRE.) )")
+    a = add("( NAMED_UNIT(*) PLANE_ANGLE_UNIT() SI_UNIT($,.RADIAN.) )")
+    s_ = add("( NAMED_UNIT(*) SI_UNIT($,.STERADIAN.) SOLID_ANGLE_UNIT() )")
+    unc = add(f"UNCERTAINTY_MEASURE_WITH_UNIT(LENGTH_MEASURE(1.E-07),{u},"
+              "'distance_accuracy_value','')")
+    ctx = add(f"( GEOMETRIC_REPRESENTATION_CONTEXT(3) GLOBAL_UNCERTAINTY_ASSIGNED_CONTEXT("
+              f"({unc})) GLOBAL_UNIT_ASSIGNED_CONTEXT(({u},{a},{s_})) "
+              "REPRESENTATION_CONTEXT('ctx','3D') )")
+    origin = add("CARTESIAN_POINT('',(0.,0.,0.))")
+    ax = add(f"AXIS2_PLACEMENT_3D('',{origin},{direction((0, 0, 1))},{direction((1, 0, 0))})")
+    rep = add(f"ADVANCED_BREP_SHAPE_REPRESENTATION('',({solid},{ax}),{ctx})")
+    app = add("APPLICATION_CONTEXT('automotive design')")
+    pc = add(f"PRODUCT_CONTEXT('',{app},'mechanical')")
+    prod = add(f"PRODUCT('box','box','',({pc}))")
+    pdf = add(f"PRODUCT_DEFINITION_FORMATION('','',{prod})")
+    pdc = add(f"PRODUCT_DEFINITION_CONTEXT('part definition',{app},'design')")
+    pd = add(f"PRODUCT_DEFINITION('design','',{pdf},{pdc})")
+    pds = add(f"PRODUCT_DEFINITION_SHAPE('','',{pd})")
+    add(f"SHAPE_DEFINITION_REPRESENTATION({pds},{rep})")
+    body = "".join(f"#{i + 1}={e};\n" for i, e in enumerate(ents))
+    return _STEP_HEAD + body + "ENDSEC;\nEND-ISO-10303-21;\n"

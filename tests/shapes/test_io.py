@@ -263,3 +263,14 @@ def test_loaders_over_fuzzed_files_raise_only_mesh_errors(tmp_path):
             assert len(m.faces) and np.isfinite(m.vertices).all()
             assert m.faces.max() < len(m.vertices)
     assert loaded and refused  # the fuzz reaches both outcomes
+
+
+@pytest.mark.parametrize("ext", ["step", "stp"])
+def test_step_files_the_readme_lists_load(tmp_path, ext):
+    # A CAD-style B-rep box (planes bounded by lines), meshed through cascadio.
+    p = tmp_path / f"box.{ext}"
+    p.write_text(_corpus.step_box(1.0, 2.0, 3.0))
+    m = load_mesh(p)
+    assert m.is_watertight and len(m.faces) == 12
+    ext_sorted = np.sort(m.extents)
+    assert np.allclose(ext_sorted / ext_sorted[0], [1, 2, 3])  # trimesh reads mm as metres
