@@ -24,17 +24,20 @@ _EXAMPLES = """examples:
   gielis score shape.stl --size-mm 60       # checked for printing at 60 mm
 
 A folder gives its files with a mesh extension (stl, obj, ply, off, 3mf, glb, gltf, dae,
-dxf, ...); --recursive also searches its subfolders. Broken files (empty, truncated, not a
-mesh, NaN coordinates, no faces, zero-area faces, unreadable) are reported with a one-line
-reason and the rest are scored. Meshes over --max-triangles are simplified to the limit.
-JSON and CSV are written atomically and saved every --save-every files, so an interrupted
-batch keeps what it scored; --resume then skips files already in the JSON (or CSV) whose
-path, size and modification time are unchanged.
+zae, step, stp, dxf, ...); --recursive also searches its subfolders. Broken or hostile
+files (empty, truncated, not a mesh, NaN coordinates, no faces, zero-area faces, symlink
+loops, zip bombs, headers declaring more than the file holds) are reported with a
+one-line reason and the rest are scored. Meshes over --max-triangles are simplified.
+--json/--csv may not name an input or each other. JSON and CSV are written atomically
+and saved every --save-every files, so an interrupted batch keeps what it scored;
+--resume then keeps files already scored whose path, size and modification time are
+unchanged, tries failed files again, and keeps the earlier output's score columns.
 
 exit status:
   0  every file was scored
   1  some files could not be scored (see the note column / the "error" field)
-  2  bad arguments: no paths, unknown measure, bad --sort, no mesh files found, ...
+  2  bad arguments: no paths, unknown measure, bad --sort, no mesh files found, an
+     output that is an input, an earlier output --resume cannot read, ...
 """
 
 #: Save partial outputs at least this often during a batch, seconds.

@@ -273,4 +273,4 @@ def test_step_files_the_readme_lists_load(tmp_path, ext):
     m = load_mesh(p)
     assert m.is_watertight and len(m.faces) == 12
     ext_sorted = np.sort(m.extents)
-    assert np.allclose(ext_sorted / ext_sorted[0], [1, 2, 3])  # trimesh reads mm as metres
+    assert np.allclose(ext_sorted / ext_sorted[0], [1, 2, 3])  # trimesh converts mm to m
