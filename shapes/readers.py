@@ -26,7 +26,8 @@ import trimesh
 
 from .errors import MeshError
 
-__all__ = ["MAX_UNPACKED_BYTES", "MAX_ZIP_RATIO", "WELD_TOLERANCE", "check_declared_sizes",
+__all__ = ["MAX_UNPACKED_BYTES", "MAX_ZIP_RATIO", "WELD_CELLS", "WELD_TOLERANCE",
+           "check_declared_sizes",
            "read_stl", "weld"]
 
 #: The most a zip-packed mesh (3MF, ZAE) may unpack to, bytes: a 3MF of 1.5 million
@@ -37,8 +38,13 @@ MAX_UNPACKED_BYTES = 256 * 2**20
 #: times; zeros (what bombs hold) about 1000 times.
 MAX_ZIP_RATIO = 200
 
+#: Grid cells per axis of the weld, across the longest bounding-box side: 2**21 - 1, so the
+#: three cell indices pack into one int64 (sorting one int64 key is ~6x faster than rows).
+#: A cell is 4.8e-7 of the size: 0.05 um on a 100 mm part, far below any printer.
+WELD_CELLS = 2**21 - 1
+
 #: Weld tolerance as a fraction of the mesh's longest bounding-box side.
-WELD_TOLERANCE = 1e-7
+WELD_TOLERANCE = 1.0 / WELD_CELLS
 
 _STL_RECORD = np.dtype([("normal", "<f4", 3), ("corners", "<f4", (3, 3)), ("attr", "<u2")])
 _BOM = b"\xef\xbb\xbf"
@@ -58,7 +64,10 @@ def read_stl(path: Path, data: bytes) -> trimesh.Trimesh:
         if 84 + 50 * n == size and n > 0:
             return _binary(data, n)
     text = data[len(_BOM):] if data.startswith(_BOM) else data
-    if text.lstrip()[:5].lower() == b"solid" and b"facet" in text[:4096].lower():
+    head = text[:4096]
+    # ASCII never holds a NUL byte; binary records nearly always do (the attribute bytes).
+    if head.lstrip()[:5].lower() == b"solid" and b"facet" in head.lower() \
+            and b"\0" not in head:
         return _ascii(path, text)
     if text.lstrip()[:5].lower() == b"solid" and size < 134:
         raise MeshError(path, "has no faces (an ASCII STL with no facet)")
@@ -234,25 +243,27 @@ def _check_glb(path: Path, size: int) -> None:
                             f"{size} bytes can hold (a corrupt or hostile file)")
 
 
-def weld(mesh: trimesh.Trimesh, tolerance: float = WELD_TOLERANCE) -> trimesh.Trimesh:
-    """Merge vertices that lie within ``tolerance`` × the mesh's size of one another.
+def weld(mesh: trimesh.Trimesh) -> trimesh.Trimesh:
+    """Merge vertices in one cell of a grid of :data:`WELD_CELLS` across the mesh's size.
 
     Positions alone decide (UV and normal seams are ignored), on coordinates normalised to
-    the bounding box, so the result does not depend on the file's units. The kept vertex
-    keeps its original coordinates. Faces are kept as they are.
+    the bounding box, so the result does not depend on the file's units: corners closer
+    than :data:`WELD_TOLERANCE` × the longest side become one (as with any grid, two
+    corners that close may rarely straddle a cell boundary). The kept vertex keeps its
+    original coordinates. Faces are kept as they are.
 
     Parameters
     ----------
     mesh : trimesh.Trimesh
-    tolerance : float
-        Fraction of the longest bounding-box side.
     """
     v = np.asarray(mesh.vertices, dtype=np.float64)
     lo, hi = v.min(axis=0), v.max(axis=0)
     ext = float((hi - lo).max())
     if not ext > 0:
         return mesh
-    grid = np.round((v - lo) / (ext * tolerance)).astype(np.int64)
-    _, first, inverse = np.unique(grid, axis=0, return_index=True, return_inverse=True)
+    grid = np.rint((v - lo) * (WELD_CELLS / ext)).astype(np.int64)
+    np.clip(grid, 0, WELD_CELLS, out=grid)
+    key = (grid[:, 0] << 42) | (grid[:, 1] << 21) | grid[:, 2]
+    _, first, inverse = np.unique(key, return_index=True, return_inverse=True)
     faces = inverse.reshape(-1)[np.asarray(mesh.faces)]
     return trimesh.Trimesh(v[first], faces, process=False)

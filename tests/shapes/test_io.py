@@ -180,6 +180,12 @@ def test_binary_stl_is_decided_by_size_not_header(tmp_path):
     assert len(load_mesh(tmp_path / "b.stl").faces) == 12
 
 
+def test_binary_stl_with_a_solid_facet_header_and_trailing_bytes(tmp_path):
+    m = trimesh.creation.box()
+    (tmp_path / "b.stl").write_bytes(_corpus.binary_stl(m, b"solid facet normal", trailing=b"x"))
+    assert len(load_mesh(tmp_path / "b.stl").faces) == 12
+
+
 def test_truncated_stls_say_truncated(tmp_path):
     m = trimesh.creation.icosphere(1)
     full = _corpus.binary_stl(m)
