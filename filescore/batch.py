@@ -3,7 +3,7 @@
 :func:`score_file` loads, checks and scores one file and never raises for a bad file: the
 returned :class:`FileResult` carries a one-line ``error`` instead. :func:`score_files` runs
 it over many files, in-process for ``workers=1`` or in spawned worker processes, each with
-its own renderer (DESIGN.md: one per process, results returned as numbers only).
+its own renderer (one GL context per process; only numbers come back).
 """
 
 from __future__ import annotations

@@ -1,12 +1,13 @@
 """Loading a user's mesh file for scoring: the faults ``gielis.load_mesh`` leaves, and size.
 
-``gielis.load_mesh`` already rejects missing, empty, truncated, garbage, face-less and
-non-finite files. Two more kinds reach scoring otherwise: meshes whose triangles have no
-area (nothing to render, every histogram empty; a mesh with only some is scored as it is,
-with a note) and non-regular paths (a FIFO would block
-the reader forever). Meshes over the triangle limit are simplified, because render and
-measure time grow with the triangle count while the scores barely move (DESIGN.md: an 8k
-grid differs from a 64k one in 0.6 % of silhouette pixels).
+``gielis.load_mesh`` already rejects missing, empty, truncated, garbage, hostile
+(over a resource limit), face-less and non-finite files, and welds corners by position.
+Two more kinds reach scoring otherwise: meshes whose triangles have no area (nothing to
+render, every histogram empty; a mesh with only some is scored as it is, with a note) and
+non-regular paths (a FIFO would block the reader forever). Meshes over the triangle limit
+are simplified, because render and measure time grow with the triangle count while the
+scores barely move (an 8k-triangle supershape differs from a 64k one in 0.6 % of
+silhouette pixels, as measured when the renderer was chosen).
 """
 
 from __future__ import annotations
