@@ -22,7 +22,6 @@ from pathlib import Path
 
 import numpy as np
 import trimesh
-
 from gielis.shapes import load_mesh
 
 

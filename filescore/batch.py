@@ -16,6 +16,7 @@ from collections.abc import Callable, Iterable, Iterator
 from pathlib import Path
 
 import numpy as np
+from gielis.shapes import MeshError
 
 from .load import MAX_TRIANGLES, prepare_mesh
 from .pool import ordered_map
@@ -127,7 +128,6 @@ def _score_one(path: Path, *, names: tuple[str, ...], max_triangles: int | None,
                print_size: tuple[float | None, str] = (None, "mm")) -> FileResult:
     # Heavy (the measures and the ray engine): imported in the worker that scores.
     from gielis.aesthetics.printability import printability, report_scores
-    from gielis.shapes import MeshError
 
     # The print checks run once, at the file's own size (the scorer would use the size
     # generated shapes are exported at); their scores come from that report.

@@ -77,10 +77,15 @@ def test_scores_do_not_depend_on_the_files_units(tmp_path):
                                    "axis_symmetry", "print_checks"], size=64))
     ref = recs[1]
     assert ref.ok and ref.printability["watertight"]
+    # Print checks at the file's own size (a 1e-9 mm ball needs no support and prints as
+    # nothing) depend on its units by design; the shape's measures and its topology not.
+    by_size = {"print_ok", "printable_basic", "wall_mm", "support_share", "stable"}
+    compared = [k for k in ref.scores if k not in by_size]
+    assert {"view_complexity", "watertight", "axis_symmetry"} <= set(compared)
     for r in recs:
         assert r.ok and r.printability["watertight"], r.file
-        for k, v in ref.scores.items():
-            assert r.scores[k] == pytest.approx(v, rel=1e-4, abs=1e-6), (r.file, k)
+        for k in compared:
+            assert r.scores[k] == pytest.approx(ref.scores[k], rel=1e-4, abs=1e-6), (r.file, k)
 
 
 def test_nearly_blank_views_give_a_reason_not_perfection(tmp_path):
