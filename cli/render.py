@@ -5,7 +5,6 @@ from __future__ import annotations
 import argparse
 import sys
 
-from gielis.shapes import load_mesh, preset
 from gielis.shapes.errors import GielisError, ParameterError
 
 __all__ = ["add_parser", "run"]
@@ -59,6 +58,9 @@ def _fail(message: str, code: int) -> int:
 
 
 def _load(args):
+    # the shapes pull in numpy and trimesh: loaded when a command runs, not for --help
+    from gielis.shapes import load_mesh, preset
+
     if args.preset:
         return preset(args.preset).mesh(args.resolution), args.preset
     return load_mesh(args.file), args.file

@@ -55,7 +55,8 @@ def _content_uuids(model: bytes) -> bytes:
     seed = hashlib.sha256(b'UUID=""'.join(parts)).hexdigest()
     ids = [str(uuid.uuid5(uuid.NAMESPACE_OID, f"{seed}-{i}")).encode()
            for i in range(len(parts) - 1)]
-    return parts[0] + b"".join(b'UUID="' + u + b'"' + p for u, p in zip(ids, parts[1:], strict=True))
+    return parts[0] + b"".join(b'UUID="' + u + b'"' + p
+                               for u, p in zip(ids, parts[1:], strict=True))
 
 
 def _export_3mf(mesh: trimesh.Trimesh, path: Path) -> None:
