@@ -1,4 +1,12 @@
-"""Saleem et al.'s view-based shape complexity: a shape is complex when its views differ."""
+"""View-based shape complexity after Saleem et al.: a shape is complex when its views differ.
+
+The idea (a shape is complex when its views are unlike each other; the sphere, with
+identical views, is the simplest) is Saleem et al.'s (2011); they, and Wang et al.
+(MPI-I-2008-4-002), compare silhouettes/contours of the views by view similarity and lay
+the views out by similarity structure analysis / multidimensional scaling. The per-view
+descriptor here (angular Fourier spectra of a tilt map) and the mean pairwise distance
+are ours; the silhouette-based reading is kept as ``descriptor="silhouette"``.
+"""
 
 from __future__ import annotations
 
@@ -12,7 +20,7 @@ from .registry import register
 __all__ = ["view_complexity", "view_descriptors", "pairwise_distances", "mds_spread"]
 
 
-def view_descriptors(views) -> np.ndarray:
+def view_descriptors(views, descriptor: str = "tilt") -> np.ndarray:
     """Roll-invariant descriptor of each view: angular spectra of its tilt map.
 
     The tilt map (:func:`aesthetics.features.tilt_map`: 0 facing the camera, → 1 at the
@@ -23,11 +31,22 @@ def view_descriptors(views) -> np.ndarray:
     shifts the profiles circularly and leaves the magnitudes unchanged; so does the mirror
     image.
 
+    Parameters
+    ----------
+    views : render.ViewSet
+        The views (``depth`` needed for the tilt map).
+    descriptor : {"tilt", "silhouette"}
+        ``"silhouette"`` takes the same spectra of the bare silhouettes instead.
+
     Returns
     -------
     (N, 208) float32
     """
     views = check_views(views)
+    if descriptor == "silhouette":
+        return angular_spectrum(polar_stack(np.asarray(views.silhouette)))
+    if descriptor != "tilt":
+        raise ValueError(f"descriptor must be 'tilt' or 'silhouette', got {descriptor!r}")
     h = np.shape(views.silhouette)[1]
     # polar_stack averages 2 x 2 blocks first above 64 px; tilt_map does it while in cache
     half = 2 if h > _BINNING_SIZE and h % 2 == 0 else 1
@@ -35,7 +54,17 @@ def view_descriptors(views) -> np.ndarray:
 
 
 def pairwise_distances(desc: np.ndarray) -> np.ndarray:
-    """All-pairs L2 distances between the rows of ``desc``, as one matrix product."""
+    """All-pairs L2 distances between the rows of ``desc``, as one matrix product.
+
+    Parameters
+    ----------
+    desc : (N, K) array_like
+        One descriptor per row.
+
+    Returns
+    -------
+    (N, N) float64
+    """
     d = np.asarray(desc, dtype=np.float64)
     g = d @ d.T
     sq = np.diag(g)
@@ -47,6 +76,17 @@ def mds_spread(dist: np.ndarray, n_components: int = 3) -> float:
 
     The RMS distance of the embedded points from their centroid, from the ``n_components``
     largest eigenvalues of the double-centred squared-distance matrix.
+
+    Parameters
+    ----------
+    dist : (N, N) array
+        Symmetric distances.
+    n_components : int
+        Dimensions of the embedding.
+
+    Returns
+    -------
+    float
     """
     n = dist.shape[0]
     j = np.eye(n) - 1.0 / n
@@ -56,53 +96,66 @@ def mds_spread(dist: np.ndarray, n_components: int = 3) -> float:
 
 
 @register("view_complexity", direction="maximize", range=(0.0, np.inf), needs=("views",),
-          outputs=("view_complexity", "view_complexity_mds"), default=True)
-def view_complexity(views) -> dict[str, float]:
-    """View-based complexity after Saleem et al. (2011): how unlike each other the views are.
+          default=True)
+def view_complexity(views, *, descriptor: str = "tilt") -> float:
+    """View-based complexity: how unlike each other the shape's views are.
 
-    Each view is reduced to :func:`view_descriptors` (angular Fourier spectra of its tilt
-    map, invariant to the camera's roll) and ``view_complexity`` is the mean L2 distance
-    over all pairs of views; ``view_complexity_mds`` the RMS spread of the views in a 3-D
-    classical MDS embedding of the same distances. The views are framed to the unit
-    bounding sphere, so both are invariant to translation and uniform scale (0.00 % change
-    from 1e-3 to 1e4 x), and to rotation up to the sampling of view directions. Measured
-    over 10 poses (the original and 9 random rotations) at 128 px with :func:`score`'s
-    default fibonacci-42 views, the largest deviation from the mean is 0.7 % (ellipsoid),
-    3.9 % (star) and 4.2 % (cube, box). With icosphere-42 it is 2-8 %: that set is
-    antipodal and an orthographic view from -d mirrors the one from d, so it shows only
-    21 distinct views; with icosphere-162 every shape stays within 3 %.
+    The idea is Saleem et al.'s (2011): a shape is complex when its views are dissimilar,
+    and the sphere, whose views are identical, is the simplest. They, and Wang et al.
+    (MPI-I-2008-4-002), compare the views' silhouettes/contours by view similarity and
+    analyse the similarities by similarity structure analysis / multidimensional scaling.
+    What is ours: each view is reduced to :func:`view_descriptors` (angular Fourier
+    spectra of its tilt map, invariant to the camera's roll) and the complexity is the
+    mean L2 distance over all pairs of views. The views are framed to the unit bounding
+    sphere, so it is invariant to translation and uniform scale, and to rotation up to the
+    sampling of view directions.
 
-    Why this descriptor: pixel overlap (1 - IoU) depends on the camera's roll (8 % spread
-    under rotation) and log-Hu moments are noisy for near-circular views (a sphere scores
-    22); the angular spectra are roll-invariant by construction and a sphere's views give
-    identical spectra. The tilt map, rather than the bare silhouette, tells a cube's
-    face-on view (flat) from its corner-on one (three slanted faces), which silhouettes
-    alone hardly do once the roll is factored out; it ranks an ellipsoid 1:1:2 below a cube
-    (icosphere-42: sphere 0.002, ellipsoid 0.31, cube preset 0.34, box 0.38, star 0.40;
-    means over 10 random rotations 0.32, 0.37, 0.39, 0.37).
+    Why the tilt map and not the silhouette (means over 8 poses, fibonacci-42, 128 px):
+    the silhouette spectra give sphere 0.003, ellipsoid 1:1:2 0.349, cube preset 0.341,
+    box 0.371, star 0.360, failing ellipsoid < cube (a cube's face-on and corner-on
+    outlines hardly differ once the roll is factored out); the tilt map, which also sees
+    how the surface turns inside the outline, gives 0.003, 0.319, 0.376, 0.394, 0.380.
+    The silhouette reading stays available as ``descriptor="silhouette"``. An MDS spread
+    of the same distances (an earlier second output) put the star below the cube in every
+    pose tested and was dropped.
+
+    Rotation: over 8 poses (the original and 7 random rotations) the largest deviation
+    from the mean is 0.5 % (ellipsoid), 3.8 % (star), 4.3 % (cube preset, box) with
+    :func:`score`'s fibonacci-42 views; the cube preset and the star differ by only
+    1-2 %, so cube < star holds in 5 of 8 poses there. With fibonacci-100 views the
+    deviations drop to 0.4-1.8 % and sphere < ellipsoid < cube < star holds in all 8
+    poses, at 2.4 x the rendering cost (benchmarks/RESULTS.md). Stated tolerances
+    (tests/aesthetics/test_invariance.py, absolute): translation, scale, vertex and face
+    order 0.004; rotation and resolution 32 / 64 / 96 of a supershape 0.03.
+
+    Parameters
+    ----------
+    views : render.ViewSet
+        The views, with ``depth`` for the tilt map.
+    descriptor : {"tilt", "silhouette"}
+        The per-view descriptor (keyword); ``"silhouette"`` is the silhouette reading.
 
     Returns
     -------
-    dict
-        ``view_complexity`` and ``view_complexity_mds``, ``>= 0`` (in practice below 1);
-        ≈ 0 for a sphere; higher is more complex.
+    float
+        ``>= 0`` (in practice below 1); ≈ 0 for a sphere; higher is more complex.
 
     References
     ----------
     Saleem, W., Belyaev, A., Wang, D., Seidel, H.-P. (2011). On visual complexity of 3D
     shapes. Computers & Graphics 35(3), 580-585.
+    Wang, D., Belyaev, A., Saleem, W., Seidel, H.-P. (2008). Shape complexity from image
+    similarity. Research report MPI-I-2008-4-002, Max-Planck-Institut für Informatik.
 
     Examples
     --------
-    >>> import trimesh, render
+    >>> import trimesh
+    >>> import gielis.render as render
     >>> r = render.get_renderer(64)
     >>> ball, box = trimesh.creation.icosphere(3), trimesh.creation.box()
-    >>> c = lambda m: view_complexity(r.render(m))["view_complexity"]
-    >>> c(ball) < c(box)
+    >>> view_complexity(r.render(ball)) < view_complexity(r.render(box))
     True
     """
-    dist = pairwise_distances(view_descriptors(views))
-    n = dist.shape[0]
-    iu = np.triu_indices(n, 1)
-    return {"view_complexity": float(dist[iu].mean()),
-            "view_complexity_mds": mds_spread(dist)}
+    dist = pairwise_distances(view_descriptors(views, descriptor))
+    iu = np.triu_indices(dist.shape[0], 1)
+    return float(dist[iu].mean())

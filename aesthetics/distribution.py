@@ -15,18 +15,23 @@ from scipy.special import ndtr
 
 from ._checks import check_probabilities
 
-__all__ = ["dfn", "normalized_entropy"]
+__all__ = ["dfn", "normalized_entropy", "rank_slope"]
 
 
-def dfn(counts: np.ndarray, edges: np.ndarray) -> float:
+def dfn(counts: np.ndarray, edges: np.ndarray, *, mean: float | None = None,
+        sd: float | None = None) -> float:
     """Deviation from normality: KL divergence of a histogram from its fitted normal.
 
-    The normal has the histogram's own mean and standard deviation (bin centres weighted by
-    the counts); its probability in each bin comes from the normal CDF at the bin edges,
-    renormalised over the histogram's range. DFN = Σ p_i log(p_i / q_i) in nats, summed over
-    the non-empty bins [1]_ (Ross et al. scale it by 1000; we do not). The standard deviation
-    is floored at a bin width / √12 (a uniform spread within one bin), so a histogram that
-    sits in one bin gives a finite value.
+    The normal has the given ``mean`` and ``sd`` (those of the raw values, when the caller
+    has them), else the histogram's own (bin centres weighted by the counts); its
+    probability in each bin comes from the normal CDF at the bin edges, renormalised over
+    the histogram's range. DFN = Σ p_i log(p_i / q_i) in nats, summed over the non-empty
+    bins [1]_ (Ross et al. scale it by 1000; we do not). A histogram's own standard
+    deviation is floored at a bin width / √12 (a uniform spread within one bin), so a
+    histogram that sits in one bin gives a finite value; that value is small only when the
+    bins are wide against the spread, so a caller whose values may all be equal should
+    scale the bins to the data and pass ``sd`` (as :mod:`gielis.aesthetics.histograms`
+    does: a point mass then scores 2.55).
 
     Parameters
     ----------
@@ -34,6 +39,8 @@ def dfn(counts: np.ndarray, edges: np.ndarray) -> float:
         Bin counts or weights, non-negative.
     edges : (B + 1,) array_like
         Increasing bin edges.
+    mean, sd : float, optional
+        The fitted normal's parameters (keyword); ``sd > 0``.
 
     Returns
     -------
@@ -56,9 +63,12 @@ def dfn(counts: np.ndarray, edges: np.ndarray) -> float:
         raise ValueError(f"edges must be {p.size + 1} increasing values, got shape "
                          f"{edges.shape}")
     centres = 0.5 * (edges[1:] + edges[:-1])
-    mu = float(p @ centres)
-    sd = float(np.sqrt(p @ (centres - mu) ** 2))
-    sd = max(sd, float(np.min(np.diff(edges))) / np.sqrt(12.0))
+    mu = float(p @ centres) if mean is None else float(mean)
+    if sd is None:
+        sd = float(np.sqrt(p @ (centres - mu) ** 2))
+        sd = max(sd, float(np.min(np.diff(edges))) / np.sqrt(12.0))
+    elif not sd > 0:
+        raise ValueError(f"sd must be > 0, got {sd}")
     q = np.diff(ndtr((edges - mu) / sd))
     q = q / q.sum()
     nz = p > 0
@@ -68,6 +78,11 @@ def dfn(counts: np.ndarray, edges: np.ndarray) -> float:
 
 def normalized_entropy(counts: np.ndarray) -> float:
     """Shannon entropy of a histogram divided by its maximum, log(B).
+
+    Parameters
+    ----------
+    counts : (B,) array_like
+        Bin counts or weights, non-negative, B >= 2.
 
     Returns
     -------
@@ -85,3 +100,36 @@ def normalized_entropy(counts: np.ndarray) -> float:
         raise ValueError(f"entropy needs at least 2 bins, got {p.size}")
     nz = p[p > 0]
     return float(min(1.0, max(0.0, -np.sum(nz * np.log(nz)) / np.log(p.size))))
+
+
+def rank_slope(counts: np.ndarray) -> float:
+    """Least-squares slope of log count against log rank over a histogram's non-empty bins.
+
+    The bins sorted by count, largest first (a rank-frequency plot); -1 for counts that
+    fall off as 1/rank (1/f, Zipf), 0 for a flat histogram. Fewer than 3 non-empty bins
+    give 0 (no slope to fit).
+
+    Parameters
+    ----------
+    counts : (B,) array_like
+        Bin counts or weights, non-negative.
+
+    Returns
+    -------
+    float
+        ``<= 0``.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> round(rank_slope(1.0 / np.arange(1, 30)), 6)
+    -1.0
+    """
+    p = check_probabilities(counts)
+    nz = np.sort(p[p > 0])[::-1]
+    if nz.size < 3:
+        return 0.0
+    x = np.log(np.arange(1, nz.size + 1))
+    y = np.log(nz)
+    x = x - x.mean()
+    return float(min(0.0, (x @ (y - y.mean())) / (x @ x)))

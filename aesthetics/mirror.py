@@ -63,7 +63,8 @@ def mirror_symmetry(views) -> float:
 
     Examples
     --------
-    >>> import trimesh, render
+    >>> import trimesh
+    >>> import gielis.render as render
     >>> r = render.get_renderer(64)
     >>> chiral = trimesh.util.concatenate([  # three bars along x, y, z of different lengths
     ...     trimesh.creation.box(extents=e).apply_translation(t) for e, t in [

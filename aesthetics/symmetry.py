@@ -15,21 +15,40 @@ from ._checks import check_mesh, gene
 from .meshfacts import facts
 from .registry import NotApplicable, register
 
-__all__ = ["axis_symmetry", "formula_symmetry", "mirror_distance", "AXIS_BINS"]
+__all__ = ["axis_symmetry", "formula_symmetry", "mirror_distance", "surface_cdf", "AXIS_BINS"]
 
 
 #: Bins of the cumulative distributions axis_symmetry compares (symmetric about 0).
 AXIS_BINS = 1024
+#: Eigenvalues of the surface covariance closer than this (relative to the largest) are
+#: equal: their principal axes are arbitrary, so the whole eigenspace is searched.
+_EQUAL_EIGEN = 1e-6
+#: Directions tried in a degenerate eigenspace: a half circle (plane) or a hemisphere.
+_PLANE_DIRECTIONS = 8
+_SPACE_DIRECTIONS = 16
 
 
 def mirror_distance(t: np.ndarray, w: np.ndarray, bins: int | None = None) -> float:
     """1-Wasserstein distance between a weighted 1-D distribution and its mirror (t -> -t).
 
-    ``∫|F(u) - G(u)| du`` with F the weighted CDF of ``t`` and G(u) = 1 - F(-u) the CDF of
-    ``-t``: exact over the merged sorted support when ``bins`` is None, else on ``bins``
-    equal bins symmetric about 0 (one weighted bincount; a mirror-symmetric sample set
-    still gives exactly 0, and the error is at most one bin width).
+    Parameters
+    ----------
+    t : (K,) array_like
+        Sample positions.
+    w : (K,) array_like
+        Non-negative weights (not all 0).
+    bins : int, optional
+        None: exact over the merged sorted support; else ``bins`` equal bins symmetric
+        about 0 (one weighted bincount; a mirror-symmetric sample set still gives exactly
+        0, and the error is at most one bin width).
+
+    Returns
+    -------
+    float
+        ``∫|F(u) - G(u)| du`` with F the weighted CDF of ``t`` and G(u) = 1 - F(-u) the CDF
+        of ``-t``; 0 for a distribution symmetric about 0.
     """
+    t, w = np.asarray(t, dtype=np.float64), np.asarray(w, dtype=np.float64)
     if bins is not None:
         top = float(np.abs(t).max())
         if top == 0:
@@ -48,21 +67,131 @@ def mirror_distance(t: np.ndarray, w: np.ndarray, bins: int | None = None) -> fl
     return float(np.sum(np.abs(f - g)[:-1] * np.diff(u)))
 
 
+def surface_cdf(tv: np.ndarray, faces: np.ndarray, area: np.ndarray, top: float,
+                bins: int = AXIS_BINS) -> np.ndarray:
+    """Exact CDFs of the surface's area measure projected on some directions, on a grid.
+
+    A uniform measure on a triangle projects on a line to the triangular distribution
+    between its vertices' projections a <= b <= c (mode at b), whose CDF is the sum of
+    three squared ramps ``α_j (u - t_j)²₊`` with α_a = 1/(L(b - a)), α_c = 1/(L(c - b)),
+    α_b = -(α_a + α_c), L = c - a. Summed over the faces with their areas, the CDF at
+    each grid edge u_k is ``u_k² S0 - 2 u_k S1 + S2`` with S_p the running sums of
+    ``α t^p`` below u_k: three weighted bincounts and cumulative sums per direction.
+
+    Parameters
+    ----------
+    tv : (D, V) array
+        The vertices' projections on D directions.
+    faces : (F, 3) int array
+        The triangles.
+    area : (F,) array
+        Face areas (weights).
+    top : float
+        Half-width of the grid, at least the largest ``|t|``.
+    bins : int
+        Grid cells over [-top, top].
+
+    Returns
+    -------
+    (D, bins + 1) float64
+        The CDF at the edges ``linspace(-top, top, bins + 1)``.
+    """
+    t0, t1, t2 = (np.take(tv, faces[:, i], axis=1) for i in range(3))
+    a = np.minimum(np.minimum(t0, t1), t2)
+    c = np.maximum(np.maximum(t0, t1), t2)
+    b = t0 + t1 + t2 - a - c
+    # an edge-on triangle: widen its gaps to a tenth of a cell about the mode, so the ramps'
+    # coefficients (~ 1 / gap²) stay small enough for u² S0 - 2u S1 + S2 not to cancel
+    # away the CDF; widening both sides keeps a mirror-symmetric surface symmetric
+    step = 2.0 * top / bins
+    eps = 0.1 * step
+    np.minimum(a, b - eps, out=a)
+    np.maximum(c, b + eps, out=c)
+    w = area / (area.sum() * (c - a))
+    alpha_a = w / (b - a)
+    alpha_c = w / (c - b)
+    d = tv.shape[0]
+    pts = np.concatenate([a, b, c], axis=1)  # (D, 3F)
+    alpha = np.concatenate([alpha_a, -(alpha_a + alpha_c), alpha_c], axis=1)
+    # a ramp starting at t inside cell floor((t + top) / step) counts from the next edge
+    idx = np.clip(((pts + top) * (1.0 / step)).astype(np.int64), 0, bins - 1)
+    idx += 1 + (bins + 1) * np.arange(d)[:, None]
+    key = idx.ravel()
+    n = d * (bins + 1)
+    at = alpha * pts
+    s0 = np.bincount(key, weights=alpha.ravel(), minlength=n)
+    s1 = np.bincount(key, weights=at.ravel(), minlength=n)
+    s2 = np.bincount(key, weights=(at * pts).ravel(), minlength=n)
+    s0, s1, s2 = (np.cumsum(x.reshape(d, bins + 1), axis=1) for x in (s0, s1, s2))
+    u = np.linspace(-top, top, bins + 1)[None, :]
+    return np.clip(u * u * s0 - 2.0 * u * s1 + s2, 0.0, 1.0)
+
+
+def _directions(evals: np.ndarray, evecs: np.ndarray) -> list[tuple[int, np.ndarray]]:
+    """Axes to score as (eigenspace dimension, directions) pairs.
+
+    One eigenvector per distinct eigenvalue; for equal eigenvalues (arbitrary axes),
+    evenly spread directions of their eigenspace.
+    """
+    groups, k = [], 0
+    tol = _EQUAL_EIGEN * max(float(evals.max()), 1e-300)
+    while k < 3:
+        j = k + 1
+        while j < 3 and evals[j] - evals[k] <= tol:
+            j += 1
+        basis = evecs[:, k:j]
+        if j - k == 1:
+            groups.append((1, basis.T))
+        elif j - k == 2:
+            phi = np.pi * np.arange(_PLANE_DIRECTIONS) / _PLANE_DIRECTIONS
+            groups.append((2, (basis @ np.stack([np.cos(phi), np.sin(phi)])).T))
+        else:
+            groups.append((3, _hemisphere(_SPACE_DIRECTIONS)))
+        k = j
+    return groups
+
+
+def _hemisphere(n: int) -> np.ndarray:
+    """``n`` Fibonacci directions on the upper hemisphere (mirror directions are redundant)."""
+    i = np.arange(n) + 0.5
+    z = 1.0 - i / n
+    r = np.sqrt(1.0 - z * z)
+    phi = np.pi * (1.0 + 5.0**0.5) * i
+    return np.stack([r * np.cos(phi), r * np.sin(phi), z], axis=1)
+
+
 @register("axis_symmetry", direction="maximize", range=(0.0, 1.0), needs=("mesh",),
           outputs=("axis_symmetry", "axis_symmetry_mean"), default=True)
 def axis_symmetry(mesh: trimesh.Trimesh) -> dict[str, float]:
-    """Symmetry of the surface's distribution along its principal axes (Bergen & Ross 2013).
+    """Symmetry of the surface's distribution along its principal axes.
 
-    The surface is sampled by its face centroids weighted by face area (the limit of
-    area-weighted random samples, without the noise), centred on the area-weighted mean and
-    projected on each principal axis of the area-weighted covariance. Along each axis the
-    cumulative distribution is compared with its mirror image by the 1-Wasserstein distance
-    W (on 1024 bins), which is at most 2·E|t|; the axis scores ``1 - W / (2 E|t|)``.
-    ``axis_symmetry`` is the best of the three axes (a shape with one mirror plane, like
-    the heart, is symmetric along that plane's normal only, which is a principal axis), and
-    ``axis_symmetry_mean`` the mean over the three. A symmetric projection is necessary for
+    After Bergen & Ross (2013), who score symmetry from "the cumulative distribution of
+    vertices across a chosen axis". Ours differs in three ways, so that the number belongs
+    to the surface rather than to its tessellation: the whole surface is measured (its
+    area measure, exactly: each triangle projects on a line to a triangular distribution,
+    see :func:`surface_cdf`), not its vertices, whose density follows the mesher; the axes
+    are the principal axes of the surface's covariance (exact second moments), not one
+    chosen axis; and where eigenvalues are equal (a cube, a sphere, any shape with a 3- or
+    more-fold axis) the principal axes are arbitrary, so evenly spread directions of that
+    eigenspace (8 in a plane, 16 in space) are scored instead. Along each direction the
+    CDF is compared with its mirror image (about the surface's centroid) by the
+    1-Wasserstein distance W, which is at most 2·E|t|; the direction scores
+    ``1 - W / (2 E|t|)``. ``axis_symmetry`` is the best direction (a shape with one mirror
+    plane, like the heart, is symmetric along that plane's normal only, which is a
+    principal axis), ``axis_symmetry_mean`` the mean over the three axes (each degenerate
+    eigenspace contributing its directions' mean). A symmetric projection is necessary for
     a mirror plane, not sufficient (a centrally symmetric shape scores 1 on every axis).
-    Invariant to rotation, translation and scale.
+
+    Invariance (tests/aesthetics/test_invariance.py): translation and scale exact (1e-9);
+    rotation and a permutation of faces or vertices 1e-6 where the eigenvalues are
+    distinct, 0.01 in a degenerate eigenspace (the sampled directions turn with the pose);
+    tessellation (resolution 32, 64, 96 of a supershape; a mesh before and after
+    subdivision) 0.01. A 12-triangle box scores 1 in every pose.
+
+    Parameters
+    ----------
+    mesh : trimesh.Trimesh
+        The surface; its faces' areas weigh it (open or closed).
 
     Returns
     -------
@@ -86,23 +215,53 @@ def axis_symmetry(mesh: trimesh.Trimesh) -> dict[str, float]:
     """
     mesh = check_mesh(mesh)
     mf = facts(mesh)
-    w = mf.area
-    if not w.sum() > 0:
+    area = mf.area
+    total = float(area.sum())
+    if not total > 0:
         raise NotApplicable("the mesh has zero surface area")
-    c = mf.centers
-    p = c - (w @ c) / w.sum()
-    cov = (p * w[:, None]).T @ p / w.sum()
-    _, axes = np.linalg.eigh(cov)
-    t = p @ axes
-    scores = []
-    for k in range(3):
-        spread = 2.0 * float(w @ np.abs(t[:, k])) / w.sum()
-        if spread <= 1e-12 * max(1.0, float(np.abs(p).max())):
-            scores.append(1.0)  # flat along this axis: trivially symmetric
-            continue
-        scores.append(1.0 - mirror_distance(t[:, k], w, AXIS_BINS) / spread)
-    scores = np.clip(scores, 0.0, 1.0)
-    return {"axis_symmetry": float(scores.max()), "axis_symmetry_mean": float(scores.mean())}
+    faces = np.asarray(mesh.faces, dtype=np.int64)
+    centre = (area @ mf.centers) / total
+    p = np.asarray(mesh.vertices, dtype=np.float64) - centre
+    evals, evecs = np.linalg.eigh(_second_moment(p, faces, area) / total)
+    used = np.zeros(len(p), dtype=bool)
+    used[faces] = True
+    top = float(np.sqrt(np.einsum("ij,ij->i", p[used], p[used]).max()))
+    if top == 0:
+        raise NotApplicable("the mesh's faces all sit at one point")
+    groups = _directions(evals, evecs)
+    dirs = np.concatenate([d for _, d in groups])
+    scores = _direction_scores(np.ascontiguousarray(dirs @ p.T), faces, area, top)
+    mean, k = 0.0, 0
+    for dim, d in groups:  # a degenerate eigenspace counts as `dim` axes
+        mean += dim * float(scores[k:k + len(d)].mean())
+        k += len(d)
+    return {"axis_symmetry": float(scores.max()), "axis_symmetry_mean": mean / 3.0}
+
+
+def _second_moment(p: np.ndarray, faces: np.ndarray, area: np.ndarray) -> np.ndarray:
+    """∫ x xᵀ dA over the surface: a uniform triangle's is A/12 (Σ v_i v_iᵀ + s sᵀ)."""
+    v0, v1, v2 = p[faces[:, 0]], p[faces[:, 1]], p[faces[:, 2]]
+    s = v0 + v1 + v2
+    m = sum((x * area[:, None]).T @ x for x in (v0, v1, v2, s))
+    return m / 12.0
+
+
+def _direction_scores(tv: np.ndarray, faces: np.ndarray, area: np.ndarray,
+                      top: float) -> np.ndarray:
+    """``1 - W / (2 E|t|)`` of the surface projected on each direction (rows of ``tv``)."""
+    f = surface_cdf(tv, faces, area, top)
+    bins = f.shape[1] - 1
+    du = 2.0 * top / bins
+    gap = np.abs(f + f[:, ::-1] - 1.0)  # |F(u) - (1 - F(-u))|
+    w = du * (gap.sum(axis=1) - 0.5 * (gap[:, 0] + gap[:, -1]))
+    half = bins // 2
+    below = f[:, : half + 1]
+    above = 1.0 - f[:, half:]
+    e_abs = du * (below.sum(axis=1) - 0.5 * (below[:, 0] + below[:, -1])
+                  + above.sum(axis=1) - 0.5 * (above[:, 0] + above[:, -1]))
+    with np.errstate(invalid="ignore", divide="ignore"):
+        out = np.where(e_abs > 1e-12 * top, 1.0 - w / (2.0 * e_abs), 1.0)
+    return np.clip(out, 0.0, 1.0)
 
 
 def _factor_symmetry(m: float, n1: float, n2: float, n3: float, a: float, b: float) -> float:

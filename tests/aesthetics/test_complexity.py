@@ -5,8 +5,8 @@ from gielis.aesthetics import view_complexity
 from gielis.aesthetics.complexity import mds_spread, pairwise_distances
 
 
-def vc(vs):
-    return view_complexity(vs)["view_complexity"]
+def vc(vs, **kw):
+    return view_complexity(vs, **kw)
 
 
 def test_sphere_is_zero_and_simplest(views):
@@ -20,9 +20,12 @@ def test_ellipsoid_below_cube(views):
     assert vc(views["ellipsoid"]) < vc(views["box"])
 
 
-def test_mds_variant_orders_the_same(views):
-    mds = {k: view_complexity(v)["view_complexity_mds"] for k, v in views.items()}
-    assert mds["sphere"] < 0.01 < mds["ellipsoid"] < mds["cube"]
+def test_silhouette_reading_is_an_option(views):
+    sil = {k: vc(v, descriptor="silhouette") for k, v in views.items()}
+    assert sil["sphere"] < 0.01 < sil["ellipsoid"]
+    assert sil != {k: vc(v) for k, v in views.items()}
+    with pytest.raises(ValueError, match="descriptor"):
+        vc(views["box"], descriptor="hu")
 
 
 def test_invariant_to_camera_roll(shapes, renderer):

@@ -66,7 +66,7 @@ def test_bad_mesh_type_raises():
 def test_output_names_select_their_measure():
     s = aesthetics.score(trimesh.creation.box(), measures=["normal_hist_dfn", "normal_hist"])
     assert list(s) == ["normal_hist_dfn", "normal_hist_entropy"]
-    assert aesthetics.get("normal_hist_entropy").direction_of("normal_hist_entropy") == "maximize"
+    assert aesthetics.get("normal_hist_entropy").direction_of("normal_hist_entropy") == "minimize"
 
 
 def test_views_without_depth_give_nan_with_reason(views):
