@@ -8,7 +8,7 @@ where a measure does not apply.
 ``DEFAULT`` — the measures cheap enough to run on every candidate of an evolution (a few
 ms given the views): view_complexity, mirror_symmetry, normal_hist, area_hist,
 axis_symmetry, formula_symmetry, paper_fitness, radius_differential, print_checks.
-Opt-in (costlier or narrower): paper_fitness_power, faces, thinnest_wall.
+Opt-in (costlier or narrower): paper_fitness_power, faces, thinnest_wall, hist_noise.
 """
 
 from . import _load  # noqa: F401  (registers the measures)

@@ -98,7 +98,7 @@ def mds_spread(dist: np.ndarray, n_components: int = 3) -> float:
 @register("view_complexity", direction="maximize", range=(0.0, np.inf), needs=("views",),
           default=True)
 def view_complexity(views, *, descriptor: str = "tilt") -> float:
-    """View-based complexity: how unlike each other the shape's views are.
+    """How unlike each other the views are: Saleem et al.'s idea, our tilt-map descriptor.
 
     The idea is Saleem et al.'s (2011): a shape is complex when its views are dissimilar,
     and the sphere, whose views are identical, is the simplest. They, and Wang et al.
@@ -121,12 +121,14 @@ def view_complexity(views, *, descriptor: str = "tilt") -> float:
 
     Rotation: over 8 poses (the original and 7 random rotations) the largest deviation
     from the mean is 0.5 % (ellipsoid), 3.8 % (star), 4.3 % (cube preset, box) with
-    :func:`score`'s fibonacci-42 views; the cube preset and the star differ by only
-    1-2 %, so cube < star holds in 5 of 8 poses there. With fibonacci-100 views the
-    deviations drop to 0.4-1.8 % and sphere < ellipsoid < cube < star holds in all 8
-    poses, at 2.4 x the rendering cost (benchmarks/RESULTS.md). Stated tolerances
-    (tests/aesthetics/test_invariance.py, absolute): translation, scale, vertex and face
-    order 0.004; rotation and resolution 32 / 64 / 96 of a supershape 0.03.
+    :func:`score`'s fibonacci-42 views. sphere < ellipsoid < cube preset and box holds in
+    every pose; the cube preset and the star differ by only 1-2 %, so cube < star holds
+    in 5 of 8 poses. With fibonacci-64 views (1.5 x the rendering cost,
+    benchmarks/RESULTS.md) the deviations drop to 0.4-2.0 % and sphere < ellipsoid <
+    cube < star holds in all 8 poses (fibonacci-100: 0.4-1.8 %, 2.4 x the cost). Stated
+    tolerances (tests/aesthetics/test_invariance.py, absolute): translation, scale,
+    vertex and face order 0.004; rotation and resolution 32 / 64 / 96 of a supershape
+    0.03.
 
     Parameters
     ----------

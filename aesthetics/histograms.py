@@ -149,7 +149,7 @@ def _tests(values: np.ndarray, prefix: str, zero: float, floor: float,
           outputs=("normal_hist_dfn", "normal_hist_entropy"), default=True,
           output_directions={"normal_hist_entropy": "minimize"})
 def normal_hist(mesh: trimesh.Trimesh, *, bins: int = HIST_BINS) -> dict[str, float]:
-    """Distribution tests on the histogram of signed dihedral angles (Bergen & Ross 2013).
+    """Bergen & Ross's tests on the dihedral-angle histogram; ours: bins follow the data.
 
     ``normal_hist_dfn``: deviation from normality of the histogram of
     :func:`dihedral_angles` (flat edges left out, 41 bins over the mean ± 4 sd), ``>= 0``,
@@ -200,7 +200,7 @@ def normal_hist(mesh: trimesh.Trimesh, *, bins: int = HIST_BINS) -> dict[str, fl
           outputs=("area_hist_dfn", "area_hist_entropy"), default=True,
           output_directions={"area_hist_entropy": "minimize"})
 def area_hist(mesh: trimesh.Trimesh, *, bins: int = HIST_BINS) -> dict[str, float]:
-    """Distribution tests on the histogram of adjacent-face area differences (Bergen & Ross).
+    """Bergen & Ross's tests on adjacent-face area differences; ours: bins follow the data.
 
     ``area_hist_dfn`` (``>= 0``, lower is closer to normal) and ``area_hist_entropy``
     ([0, 1], minimized as for :func:`normal_hist`) of the histogram of
@@ -246,7 +246,7 @@ def area_hist(mesh: trimesh.Trimesh, *, bins: int = HIST_BINS) -> dict[str, floa
 @register("hist_noise", direction="minimize", range=(0.0, np.inf), needs=("mesh",),
           outputs=("normal_hist_1f", "area_hist_1f"))
 def hist_noise(mesh: trimesh.Trimesh, *, bins: int = HIST_BINS) -> dict[str, float]:
-    """1/f noise of the two surface histograms: how far their rank-frequency slope is from -1.
+    """Bergen & Ross's 1/f noise of the histograms, our reading: rank-frequency slope vs -1.
 
     Bergen & Ross (2013) list 1/f noise among their distribution tests (with entropy,
     complexity, deviation from normality and symmetry); the texts available to us (their

@@ -1,4 +1,8 @@
-"""Mirror symmetry of the rendered silhouettes: each view against its own reflection."""
+"""Mirror symmetry of the rendered silhouettes: each view against its own reflection.
+
+Ours: paper 000 (§3.2) asks for symmetry as an aesthetic objective and Bergen & Ross
+(2013) measure it on the model; neither gives this image-based reading.
+"""
 
 from __future__ import annotations
 
@@ -22,6 +26,11 @@ def view_mirror_symmetry(views) -> np.ndarray:
     rings and divided by the view's own energy: 1 for a silhouette with a mirror axis
     through the centre. Independent of the camera's roll.
 
+    Parameters
+    ----------
+    views : render.ViewSet
+        The views (silhouettes).
+
     Returns
     -------
     (N,) float64
@@ -43,13 +52,27 @@ def view_mirror_symmetry(views) -> np.ndarray:
 @register("mirror_symmetry", direction="maximize", range=(0.0, 1.0), needs=("views",),
           default=True)
 def mirror_symmetry(views) -> float:
-    """Mirror symmetry of the shape's silhouettes: the mean over views of each view's best
-    reflection overlap (:func:`view_mirror_symmetry`).
+    """Ours: each silhouette against its best mirror image, averaged over the views.
+
+    Our own measure. What it takes from where: symmetry as an aesthetic objective from
+    paper 000 §3.2 (which scores it from the superformula, see ``formula_symmetry``) and
+    from Bergen & Ross (2013) (who score it from the model's vertices along an axis, see
+    ``axis_symmetry``); the reading — the overlap of each rendered silhouette with its
+    mirror image about the best axis through the framing centre
+    (:func:`view_mirror_symmetry`), averaged over the views — is ours, as is the polar
+    FFT that finds the best axis for all views at once.
 
     A shape with a mirror plane shows a symmetric outline from every direction in that
     plane; shapes symmetric about several planes (spheres, ellipsoids, boxes) come close to
     1 from most directions, lopsided ones score clearly less. The image centre is the
-    shape's framing centre, which lies on any mirror plane of the shape.
+    shape's framing centre, which lies on any mirror plane of the shape. Stated tolerances
+    (tests/aesthetics/test_invariance.py, absolute): translation, scale, vertex and face
+    order 0.003; rotation and resolution 32 / 64 / 96 of a supershape 0.01.
+
+    Parameters
+    ----------
+    views : render.ViewSet
+        The views (silhouettes).
 
     Returns
     -------
@@ -58,8 +81,8 @@ def mirror_symmetry(views) -> float:
 
     References
     ----------
-    Paper 000 §3.2 (symmetry as an aesthetic objective); Bergen, S., Ross, B. J. (2013),
-    Aesthetic 3D model evolution, GPEM 14(3) (symmetry measures of 3D models).
+    Paper 000 §3.2 (symmetry as an aesthetic objective). Bergen, S., Ross, B. J. (2013),
+    Aesthetic 3D model evolution, GPEM 14(3), 339-367 (symmetry measures of 3D models).
 
     Examples
     --------

@@ -59,7 +59,7 @@ def polar_matrix(size: int, n_radii: int = N_RADII, n_angles: int = N_ANGLES) ->
 
 @lru_cache(maxsize=8)
 def _bins_by_pixels(size: int, n_radii: int, n_angles: int) -> sp.csr_matrix:
-    """The transpose of :func:`polar_matrix`, (bins, pixels), row-compressed."""
+    """Return the transpose of :func:`polar_matrix`, (bins, pixels), row-compressed."""
     return polar_matrix(size, n_radii, n_angles).T.tocsr()
 
 

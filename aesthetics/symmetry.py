@@ -25,7 +25,7 @@ AXIS_BINS = 1024
 _EQUAL_EIGEN = 1e-6
 #: Directions tried in a degenerate eigenspace: a half circle (plane) or a hemisphere.
 _PLANE_DIRECTIONS = 8
-_SPACE_DIRECTIONS = 16
+_SPACE_DIRECTIONS = 48
 
 
 def mirror_distance(t: np.ndarray, w: np.ndarray, bins: int | None = None) -> float:
@@ -163,7 +163,7 @@ def _hemisphere(n: int) -> np.ndarray:
 @register("axis_symmetry", direction="maximize", range=(0.0, 1.0), needs=("mesh",),
           outputs=("axis_symmetry", "axis_symmetry_mean"), default=True)
 def axis_symmetry(mesh: trimesh.Trimesh) -> dict[str, float]:
-    """Symmetry of the surface's distribution along its principal axes.
+    """Surface symmetry along the principal axes: after Bergen & Ross, on the exact surface.
 
     After Bergen & Ross (2013), who score symmetry from "the cumulative distribution of
     vertices across a chosen axis". Ours differs in three ways, so that the number belongs
@@ -173,7 +173,7 @@ def axis_symmetry(mesh: trimesh.Trimesh) -> dict[str, float]:
     are the principal axes of the surface's covariance (exact second moments), not one
     chosen axis; and where eigenvalues are equal (a cube, a sphere, any shape with a 3- or
     more-fold axis) the principal axes are arbitrary, so evenly spread directions of that
-    eigenspace (8 in a plane, 16 in space) are scored instead. Along each direction the
+    eigenspace (8 in a plane, 48 in space) are scored instead. Along each direction the
     CDF is compared with its mirror image (about the surface's centroid) by the
     1-Wasserstein distance W, which is at most 2·E|t|; the direction scores
     ``1 - W / (2 E|t|)``. ``axis_symmetry`` is the best direction (a shape with one mirror

@@ -11,12 +11,17 @@ ARROWS = {"maximize": "↑", "minimize": "↓", "target": "◎"}
 
 #: Plain words for the outputs whose measure docstring speaks for a group.
 _OUTPUT_NOTES = {
-    "view_complexity_mds": "The same idea, measured as the spread of the views once "
-                           "laid out by their differences.",
-    "normal_hist_dfn": "How far the folds' angle histogram is from a bell curve.",
-    "normal_hist_entropy": "How evenly the folds' angles spread over all bins.",
-    "area_hist_dfn": "How far the neighbouring-face size histogram is from a bell curve.",
-    "area_hist_entropy": "How evenly neighbouring-face size differences spread.",
+    "normal_hist_dfn": "How far the folds' angle histogram is from a bell curve (Bergen & "
+                       "Ross; bins scaled to the data are ours).",
+    "normal_hist_entropy": "How evenly the folds' angles spread over the bins (Bergen & "
+                           "Ross; lower, more ordered, is better here: ours).",
+    "area_hist_dfn": "How far the neighbouring-face size histogram is from a bell curve "
+                     "(Bergen & Ross; bins scaled to the data are ours).",
+    "area_hist_entropy": "How evenly neighbouring-face size differences spread (Bergen & "
+                         "Ross; lower is better here: ours).",
+    "normal_hist_1f": "How close the folds' angle histogram falls off as 1/rank (Bergen & "
+                      "Ross's 1/f noise, in our reading).",
+    "area_hist_1f": "The same 1/f reading for the neighbouring-face size differences.",
     "print_ok": "1 when the shape passes every print check at its print size (see "
                 "Printability).",
     "wall_mm": "The thinnest wall at the print size, in mm; under the 0.4 mm nozzle it "

@@ -81,3 +81,25 @@ def test_distance_helpers():
     d = pairwise_distances(x)
     assert np.allclose(d, np.linalg.norm(x[:, None] - x[None], axis=-1), atol=1e-6)
     assert mds_spread(d) > 0 and mds_spread(np.zeros((5, 5))) == 0
+
+
+def _orders(renderer, shapes, names, seeds):
+    out = []
+    for seed in seeds:
+        c = [vc(renderer.render(rotated(shapes[n], seed) if seed else shapes[n]))
+             for n in names]
+        out.append(all(a < b for a, b in zip(c, c[1:], strict=False)))
+    return out
+
+
+def test_documented_order_holds_in_every_pose_at_42_views(shapes, renderer):
+    # score()'s views: sphere < ellipsoid 1:1:2 < cube preset in every pose tested (the
+    # cube and the star differ by 1-2 %, under the 42-view rotation noise)
+    assert all(_orders(renderer, shapes, ["sphere", "ellipsoid", "cube"], range(6)))
+
+
+@pytest.mark.slow
+def test_documented_order_with_star_holds_in_every_pose_at_64_views(shapes):
+    import gielis.render as render  # OSMesa: only for the tests that render
+    r = render.get_renderer(128, "fibonacci-64")
+    assert all(_orders(r, shapes, ["sphere", "ellipsoid", "cube", "star"], range(8)))

@@ -9,12 +9,12 @@ fails the test: a new measure must state its tolerances.
 
 import math
 
+import gielis.aesthetics as aesthetics
 import numpy as np
 import pytest
 import trimesh
 from aesthetics_testshapes import HEART, STAR, lopsided, rotated
 
-import gielis.aesthetics as aesthetics
 from gielis import Supershape
 
 EXACT = 1e-6
@@ -68,7 +68,7 @@ def _permuted(mesh: trimesh.Trimesh, seed: int) -> trimesh.Trimesh:
     inv[perm] = np.arange(len(v))
     f = inv[f][rng.permutation(len(f))]
     roll = rng.integers(0, 3, len(f))
-    f = np.stack([np.roll(row, k) for row, k in zip(f, roll)])  # keeps each winding
+    f = np.stack([np.roll(row, k) for row, k in zip(f, roll, strict=True)])  # keeps each winding
     return trimesh.Trimesh(v[perm], f, process=False)
 
 

@@ -60,3 +60,36 @@ def test_formula_symmetry_needs_genome():
         formula_symmetry(None)
     with pytest.raises(NotApplicable, match="n21"):
         formula_symmetry({k: v for k, v in STAR.items() if k != "n21"})
+
+
+def test_twelve_triangle_box_scores_one_in_every_pose():
+    # its covariance is isotropic (a cube) and its triangle centroids are not centrally
+    # symmetric: both once made it drop to 0.89-0.95 under rotation
+    box = trimesh.creation.box()
+    for seed in range(12):
+        s = axis_symmetry(rotated(box, seed) if seed else box)
+        assert s["axis_symmetry"] == pytest.approx(1, abs=1e-9)
+        assert s["axis_symmetry_mean"] == pytest.approx(1, abs=1e-9)
+
+
+def test_surface_cdf_matches_sampled_surface():
+    from gielis.aesthetics.symmetry import surface_cdf
+    for m in (lopsided(), supershape(HEART)):
+        d = np.array([0.3, -0.5, 0.81]) / np.linalg.norm([0.3, -0.5, 0.81])
+        tv = (np.asarray(m.vertices) @ d)[None, :]
+        top = float(np.abs(tv).max())
+        f = surface_cdf(tv, np.asarray(m.faces), m.area_faces, top)[0]
+        pts = trimesh.sample.sample_surface(m, 200_000, seed=3)[0] @ d
+        u = np.linspace(-top, top, f.size)
+        empirical = np.searchsorted(np.sort(pts), u) / pts.size
+        assert np.abs(f - empirical).max() < 0.006  # Kolmogorov-Smirnov, ~3/sqrt(n)
+
+
+def test_isotropic_shape_scores_alike_in_every_pose():
+    # a regular tetrahedron: isotropic covariance, mirror planes but no centre of symmetry
+    tet = trimesh.Trimesh([[1, 1, 1], [1, -1, -1], [-1, 1, -1], [-1, -1, 1]],
+                          [[0, 1, 2], [0, 3, 1], [0, 2, 3], [1, 3, 2]])
+    vals = np.array([list(axis_symmetry(rotated(tet, s) if s else tet).values())
+                     for s in range(6)])
+    assert np.ptp(vals, axis=0).max() < 0.01, vals
+    assert vals[:, 0].min() > 0.99  # its mirror planes' normals: symmetric projections
