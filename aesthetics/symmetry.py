@@ -5,6 +5,7 @@ The view-based ``mirror_symmetry`` lives in :mod:`aesthetics.mirror`.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Mapping
 
 import numpy as np
@@ -99,7 +100,10 @@ def surface_cdf(tv: np.ndarray, faces: np.ndarray, area: np.ndarray, top: float,
     t0, t1, t2 = (np.take(tv, faces[:, i], axis=1) for i in range(3))
     a = np.minimum(np.minimum(t0, t1), t2)
     c = np.maximum(np.maximum(t0, t1), t2)
-    b = t0 + t1 + t2 - a - c
+    b = t0 + t1
+    b += t2
+    b -= a
+    b -= c
     # an edge-on triangle: widen its gaps to a tenth of a cell about the mode, so the ramps'
     # coefficients (~ 1 / gap²) stay small enough for u² S0 - 2u S1 + S2 not to cancel
     # away the CDF; widening both sides keeps a mirror-symmetric surface symmetric
@@ -107,31 +111,36 @@ def surface_cdf(tv: np.ndarray, faces: np.ndarray, area: np.ndarray, top: float,
     eps = 0.1 * step
     np.minimum(a, b - eps, out=a)
     np.maximum(c, b + eps, out=c)
-    w = area / (area.sum() * (c - a))
+    w = area / area.sum()
+    w = w / (c - a)
     alpha_a = w / (b - a)
     alpha_c = w / (c - b)
     d = tv.shape[0]
-    pts = np.concatenate([a, b, c], axis=1)  # (D, 3F)
-    alpha = np.concatenate([alpha_a, -(alpha_a + alpha_c), alpha_c], axis=1)
-    # a ramp starting at t inside cell floor((t + top) / step) counts from the next edge
-    idx = np.clip(((pts + top) * (1.0 / step)).astype(np.int64), 0, bins - 1)
-    idx += 1 + (bins + 1) * np.arange(d)[:, None]
-    key = idx.ravel()
     n = d * (bins + 1)
-    at = alpha * pts
-    s0 = np.bincount(key, weights=alpha.ravel(), minlength=n)
-    s1 = np.bincount(key, weights=at.ravel(), minlength=n)
-    s2 = np.bincount(key, weights=(at * pts).ravel(), minlength=n)
+    offset = 1 + (bins + 1) * np.arange(d)[:, None]
+    s0, s1, s2 = np.zeros(n), np.zeros(n), np.zeros(n)
+    for t, al in ((a, alpha_a), (b, -(alpha_a + alpha_c)), (c, alpha_c)):
+        # a ramp starting at t inside cell floor((t + top) / step) counts from the next edge
+        idx = ((t + top) * (1.0 / step)).astype(np.int64)
+        np.clip(idx, 0, bins - 1, out=idx)
+        key = (idx + offset).ravel()
+        at = al * t
+        s0 += np.bincount(key, weights=al.ravel(), minlength=n)
+        s1 += np.bincount(key, weights=at.ravel(), minlength=n)
+        s2 += np.bincount(key, weights=(at * t).ravel(), minlength=n)
     s0, s1, s2 = (np.cumsum(x.reshape(d, bins + 1), axis=1) for x in (s0, s1, s2))
     u = np.linspace(-top, top, bins + 1)[None, :]
     return np.clip(u * u * s0 - 2.0 * u * s1 + s2, 0.0, 1.0)
 
 
-def _directions(evals: np.ndarray, evecs: np.ndarray) -> list[tuple[int, np.ndarray]]:
+def _directions(evals: np.ndarray, evecs: np.ndarray, p: np.ndarray, faces: np.ndarray,
+                area: np.ndarray) -> list[tuple[int, np.ndarray]]:
     """Axes to score as (eigenspace dimension, directions) pairs.
 
-    One eigenvector per distinct eigenvalue; for equal eigenvalues (arbitrary axes),
-    evenly spread directions of their eigenspace.
+    One eigenvector per distinct eigenvalue. Two equal eigenvalues (a shape with a 3- or
+    more-fold axis) leave the axes in their plane arbitrary: the plane's lowest non-zero
+    surface harmonic fixes them instead (:func:`_plane_directions`). Three equal ones:
+    evenly spread directions of space.
     """
     groups, k = [], 0
     tol = _EQUAL_EIGEN * max(float(evals.max()), 1e-300)
@@ -143,12 +152,49 @@ def _directions(evals: np.ndarray, evecs: np.ndarray) -> list[tuple[int, np.ndar
         if j - k == 1:
             groups.append((1, basis.T))
         elif j - k == 2:
-            phi = np.pi * np.arange(_PLANE_DIRECTIONS) / _PLANE_DIRECTIONS
-            groups.append((2, (basis @ np.stack([np.cos(phi), np.sin(phi)])).T))
+            groups.append((2, _plane_directions(p, faces, area, basis)))
         else:
             groups.append((3, _hemisphere(_SPACE_DIRECTIONS)))
         k = j
     return groups
+
+
+def _plane_directions(p: np.ndarray, faces: np.ndarray, area: np.ndarray,
+                      basis: np.ndarray) -> np.ndarray:
+    """Directions in a degenerate eigenplane that turn with the shape.
+
+    With z the surface point's coordinate in the plane as a complex number, the moments
+    M_k = ∫ z^k dA (exact per triangle: 2A k!/(k + 2)! times the complete homogeneous
+    polynomial of its corners) vanish for k = 1, 2 here; the first k <= 8 with M_k not 0
+    gives a phase ψ0 = arg(M_k)/k that rotates with the shape. A k-fold mirror-symmetric
+    shape has its mirror normals at ψ0 + jπ/k (k even) or ψ0 + π/2 + jπ/k (k odd),
+    j < k, and those k directions are scored. A plane with no such harmonic (a body of
+    revolution, up to 8-fold) gets _PLANE_DIRECTIONS evenly spread ones.
+    """
+    xy = p @ basis
+    z = xy[:, 0] + 1j * xy[:, 1]
+    z0, z1, z2 = z[faces[:, 0]], z[faces[:, 1]], z[faces[:, 2]]
+    scale = float(area @ np.abs(z0 + z1 + z2)) / (3.0 * float(area.sum()))
+    # complete homogeneous polynomials by their recurrences: h_k(z1, z2) = z1 h_{k-1}(z1, z2)
+    # + z2^k, and h_k(z0, z1, z2) = h_k(z1, z2) + z0 h_{k-1}(z0, z1, z2)
+    h2, h3, z2k = np.ones_like(z0), np.ones_like(z0), np.ones_like(z0)
+    total = float(area.sum())
+    psi, k = None, 0
+    for k in range(1, 9):
+        z2k = z2k * z2
+        h2 = h2 * z1 + z2k
+        h3 = h2 + z0 * h3
+        if k < 3:
+            continue
+        m = complex(area @ h3) * 2.0 * math.factorial(k) / math.factorial(k + 2)
+        if abs(m) > 1e-6 * total * scale ** k:
+            psi = np.angle(m) / k + (0.0 if k % 2 == 0 else 0.5 * np.pi)
+            break
+    if psi is None:
+        phi = np.pi * np.arange(_PLANE_DIRECTIONS) / _PLANE_DIRECTIONS
+    else:
+        phi = psi + np.pi * np.arange(k) / k
+    return (basis @ np.stack([np.cos(phi), np.sin(phi)])).T
 
 
 def _hemisphere(n: int) -> np.ndarray:
@@ -171,9 +217,12 @@ def axis_symmetry(mesh: trimesh.Trimesh) -> dict[str, float]:
     area measure, exactly: each triangle projects on a line to a triangular distribution,
     see :func:`surface_cdf`), not its vertices, whose density follows the mesher; the axes
     are the principal axes of the surface's covariance (exact second moments), not one
-    chosen axis; and where eigenvalues are equal (a cube, a sphere, any shape with a 3- or
-    more-fold axis) the principal axes are arbitrary, so evenly spread directions of that
-    eigenspace (8 in a plane, 48 in space) are scored instead. Along each direction the
+    chosen axis; and where eigenvalues are equal the principal axes are arbitrary, so
+    other directions are scored: in a plane of two equal eigenvalues (any shape with a 3-
+    or more-fold axis) the k directions fixed by its lowest surface harmonic, which are
+    the mirror normals of a k-fold mirror-symmetric shape (:func:`_plane_directions`), and
+    for three equal eigenvalues (a cube, a sphere, a regular tetrahedron) 48 directions
+    spread over a hemisphere. Along each direction the
     CDF is compared with its mirror image (about the surface's centroid) by the
     1-Wasserstein distance W, which is at most 2·E|t|; the direction scores
     ``1 - W / (2 E|t|)``. ``axis_symmetry`` is the best direction (a shape with one mirror
@@ -182,10 +231,10 @@ def axis_symmetry(mesh: trimesh.Trimesh) -> dict[str, float]:
     eigenspace contributing its directions' mean). A symmetric projection is necessary for
     a mirror plane, not sufficient (a centrally symmetric shape scores 1 on every axis).
 
-    Invariance (tests/aesthetics/test_invariance.py): translation and scale exact (1e-9);
-    rotation and a permutation of faces or vertices 1e-6 where the eigenvalues are
-    distinct, 0.01 in a degenerate eigenspace (the sampled directions turn with the pose);
-    tessellation (resolution 32, 64, 96 of a supershape; a mesh before and after
+    Invariance (tests/aesthetics/test_invariance.py), absolute: translation and scale
+    1e-6; rotation and a permutation of faces or vertices 1e-6 except with three equal
+    eigenvalues, 0.01 (the spread directions do not turn with the shape); tessellation
+    (resolution 32, 64, 96 of a supershape; a mesh before and after a midpoint
     subdivision) 0.01. A 12-triangle box scores 1 in every pose.
 
     Parameters
@@ -228,7 +277,7 @@ def axis_symmetry(mesh: trimesh.Trimesh) -> dict[str, float]:
     top = float(np.sqrt(np.einsum("ij,ij->i", p[used], p[used]).max()))
     if top == 0:
         raise NotApplicable("the mesh's faces all sit at one point")
-    groups = _directions(evals, evecs)
+    groups = _directions(evals, evecs, p, faces, area)
     dirs = np.concatenate([d for _, d in groups])
     scores = _direction_scores(np.ascontiguousarray(dirs @ p.T), faces, area, top)
     mean, k = 0.0, 0

@@ -93,3 +93,28 @@ def test_isotropic_shape_scores_alike_in_every_pose():
                      for s in range(6)])
     assert np.ptp(vals, axis=0).max() < 0.01, vals
     assert vals[:, 0].min() > 0.99  # its mirror planes' normals: symmetric projections
+
+
+def _twisted(mesh, turn):
+    """Each vertex turned about z by ``turn`` radians per unit of height: chiral."""
+    m = mesh.copy()
+    v = np.asarray(m.vertices)
+    a = turn * v[:, 2]
+    c, s = np.cos(a), np.sin(a)
+    m.vertices = np.stack([c * v[:, 0] - s * v[:, 1], s * v[:, 0] + c * v[:, 1], v[:, 2]], 1)
+    return m
+
+
+def test_threefold_axis_plane_directions_turn_with_the_shape():
+    # a triangular prism: two equal eigenvalues; its in-plane mirror normals score 1 each
+    prism = trimesh.creation.cylinder(radius=1.0, height=1.0, sections=3)
+    for seed in range(5):
+        s = axis_symmetry(rotated(prism, seed) if seed else prism)
+        assert s["axis_symmetry_mean"] == pytest.approx(1, abs=1e-6)
+    # twisted, it has no mirror plane but the same degenerate eigenplane: every pose alike
+    # (its 2-fold axes across z still make some projections symmetric)
+    chiral = _twisted(trimesh.creation.cylinder(radius=1.0, height=2.0, sections=3).subdivide(),
+                      0.6)
+    vals = np.array([list(axis_symmetry(rotated(chiral, s) if s else chiral).values())
+                     for s in range(5)])
+    assert np.ptp(vals, axis=0).max() < 1e-6, vals
