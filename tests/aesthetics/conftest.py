@@ -33,7 +33,7 @@ def renderer():
         from gielis.aesthetics.scoring import VIEW_SET, VIEW_SIZE
 
         return render.get_renderer(VIEW_SIZE, VIEW_SET)  # what score() renders with
-    except Exception as exc:  # no OSMesa on this machine
+    except Exception as exc:  # noqa: BLE001  (no OSMesa here: any failure to start skips)
         pytest.skip(f"no offscreen renderer: {exc}")
 
 
