@@ -78,6 +78,20 @@ def _loop_complexity(views) -> float:
     return total / (n * (n - 1) / 2)
 
 
+def _centroid_axis_symmetry(mesh) -> float:
+    """The axis symmetry before issue 18: face centroids, eigenvectors taken as they come."""
+    from gielis.aesthetics.meshfacts import facts
+    from gielis.aesthetics.symmetry import mirror_distance
+
+    mf = facts(mesh)
+    w, c = mf.area, mf.centers
+    p = c - (w @ c) / w.sum()
+    _, axes = np.linalg.eigh((p * w[:, None]).T @ p / w.sum())
+    t = p @ axes
+    return max(1.0 - mirror_distance(t[:, k], w, 1024) / (2.0 * float(w @ np.abs(t[:, k]))
+                                                          / w.sum()) for k in range(3))
+
+
 def _ssim_all_pairs(views) -> float:
     from skimage.metrics import structural_similarity
 
@@ -126,6 +140,15 @@ def main(argv=None) -> None:
         med, _ = _best(lambda mm=m: aesthetics.score(_fresh(mesh), views=vs, genome=g,
                                                      measures=[mm]), max(3, args.repeat // 10))
         print(f"  {m:20s} {med:7.2f} ms  (opt-in)")
+
+    print("\naxis_symmetry, exact surface (now) against face centroids (before), same process:")
+    for name, mesh, _, _ in cases:
+        now, _, now_cpu = _timed(lambda m=mesh: aesthetics.axis_symmetry(_fresh(m)),
+                                 args.repeat)
+        old, _, old_cpu = _timed(lambda m=mesh: _centroid_axis_symmetry(_fresh(m)),
+                                 args.repeat)
+        print(f"  {name:13s} {now:6.2f} ms against {old:6.2f} ms wall ({now / old:.1f}x); "
+              f"CPU {now_cpu:.2f} against {old_cpu:.2f} ms ({now_cpu / old_cpu:.1f}x)")
 
     print("\nbaselines, same process:")
     med, _ = _best(lambda: aesthetics.view_complexity(vs), args.repeat)
