@@ -11,11 +11,12 @@ tessellation (the star preset's DFN was 1.55 / 1.32 / 6.97 at resolution 32 / 64
 on the bin width (8.2 / 7.0 / 0.84 with 1° / 5° / 10° bins). Here the 41 bins span the
 values' mean ± 4 standard deviations, so each number describes the *shape* of the
 distribution, which a finer tessellation of the same smooth surface keeps. Values that are
-exactly 0 (a flat edge inside a plane, two equal faces of one split triangle) are
-triangulation, not shape, and are left out, which makes every number unchanged by a
-midpoint subdivision. A user may compare these numbers across meshes of different
-resolution and across translations, rotations, scales and reorderings of one mesh; not the
-spread itself (which these numbers deliberately ignore).
+0 up to the rounding of a float32 file (a flat edge inside a plane, |angle| <= 0.05°; two
+equal faces of one split triangle, |difference| <= 1e-5) are triangulation, not shape, and
+are left out, which makes every number unchanged by a midpoint subdivision. A user may
+compare these numbers across meshes of different resolution and across translations,
+rotations, scales and reorderings of one mesh (tolerances in each measure's docstring);
+not the spread itself, which these numbers deliberately ignore.
 
 References
 ----------
@@ -39,10 +40,11 @@ __all__ = ["dihedral_angles", "area_differences", "scaled_histogram", "HIST_BINS
 #: Bins of every surface histogram, over the values' mean ± HIST_SPAN standard deviations.
 HIST_BINS = 41
 HIST_SPAN = 4.0
-#: |angle| (degrees) and |area difference| at or below which a value is exactly 0 up to
-#: rounding (arccos near 1 resolves ~1e-6°): a flat edge or two equal faces.
-_ANGLE_ZERO = 1e-4
-_AREA_ZERO = 1e-9
+#: |angle| (degrees) and |area difference| at or below which a value counts as 0: a flat
+#: edge or two equal faces. Above rounding for float32 files (binary STL): their flat edges
+#: read as up to ~0.03° (arccos near 1) and equal faces differ by ~1e-6.
+_ANGLE_ZERO = 0.05
+_AREA_ZERO = 1e-5
 #: Smallest spread the bins scale to, so that a single value (a box's edges are all 90°)
 #: gives one full bin and a point-mass DFN, not a division by zero.
 _ANGLE_FLOOR = 0.01
@@ -146,8 +148,7 @@ def _tests(values: np.ndarray, prefix: str, zero: float, floor: float,
 
 
 @register("normal_hist", direction="minimize", range=(0.0, np.inf), needs=("mesh",),
-          outputs=("normal_hist_dfn", "normal_hist_entropy"), default=True,
-          output_directions={"normal_hist_entropy": "minimize"})
+          outputs=("normal_hist_dfn", "normal_hist_entropy"), default=True)
 def normal_hist(mesh: trimesh.Trimesh, *, bins: int = HIST_BINS) -> dict[str, float]:
     """Bergen & Ross's tests on the dihedral-angle histogram; ours: bins follow the data.
 
@@ -164,9 +165,9 @@ def normal_hist(mesh: trimesh.Trimesh, *, bins: int = HIST_BINS) -> dict[str, fl
     Invariance (tests/aesthetics/test_invariance.py), absolute: translation, scale,
     rotation and a permutation of faces or vertices 1e-6; a midpoint subdivision 1e-9
     (flat edges are left out, every other edge splits into two of the same angle); the
-    star, cube and heart presets at resolution 32, 64 and 96: DFN within 0.3, entropy
-    within 0.07. The bin count is part of the measure (star: DFN 0.68 / 0.99 / 1.23 with
-    21 / 41 / 81 bins): compare values at one ``bins``.
+    star, cube and heart presets at resolution 32, 64 and 96: DFN within 0.35 (cube
+    1.17 / 1.09 / 0.82), entropy within 0.1. The bin count is part of the measure (star:
+    DFN 0.59 / 0.79 / 0.92 with 21 / 41 / 81 bins): compare values at one ``bins``.
 
     Parameters
     ----------
@@ -197,8 +198,7 @@ def normal_hist(mesh: trimesh.Trimesh, *, bins: int = HIST_BINS) -> dict[str, fl
 
 
 @register("area_hist", direction="minimize", range=(0.0, np.inf), needs=("mesh",),
-          outputs=("area_hist_dfn", "area_hist_entropy"), default=True,
-          output_directions={"area_hist_entropy": "minimize"})
+          outputs=("area_hist_dfn", "area_hist_entropy"), default=True)
 def area_hist(mesh: trimesh.Trimesh, *, bins: int = HIST_BINS) -> dict[str, float]:
     """Bergen & Ross's tests on adjacent-face area differences; ours: bins follow the data.
 
@@ -213,8 +213,8 @@ def area_hist(mesh: trimesh.Trimesh, *, bins: int = HIST_BINS) -> dict[str, floa
     Invariance (tests/aesthetics/test_invariance.py), absolute: translation, scale,
     rotation and a permutation of faces or vertices 1e-6; a midpoint subdivision 1e-9
     (the split triangles' equal pairs are left out, every other pair keeps its ratio);
-    the star, cube and heart presets at resolution 32, 64 and 96: DFN within 0.2, entropy
-    within 0.1.
+    the star, cube and heart presets at resolution 32, 64 and 96: DFN within 0.15,
+    entropy within 0.07.
 
     Parameters
     ----------

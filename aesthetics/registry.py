@@ -63,7 +63,7 @@ class Measure:
     output_directions: dict = field(default_factory=dict)
 
     def direction_of(self, output: str) -> str:
-        """The direction of one output (``normal_hist_entropy`` is maximized, its DFN not)."""
+        """The direction of one output (``output_directions`` where it differs)."""
         if output not in self.outputs:
             raise ValueError(f"{self.name} has no output {output!r}; it has {self.outputs}")
         return self.output_directions.get(output, self.direction)

@@ -271,15 +271,14 @@ def axis_symmetry(mesh: trimesh.Trimesh) -> dict[str, float]:
     faces = np.asarray(mesh.faces, dtype=np.int64)
     centre = (area @ mf.centers) / total
     p = np.asarray(mesh.vertices, dtype=np.float64) - centre
-    evals, evecs = np.linalg.eigh(_second_moment(p, faces, area) / total)
-    used = np.zeros(len(p), dtype=bool)
-    used[faces] = True
-    top = float(np.sqrt(np.einsum("ij,ij->i", p[used], p[used]).max()))
-    if top == 0:
-        raise NotApplicable("the mesh's faces all sit at one point")
+    evals, evecs = np.linalg.eigh(_second_moment(p, faces, area, mf.centers - centre) / total)
     groups = _directions(evals, evecs, p, faces, area)
     dirs = np.concatenate([d for _, d in groups])
-    scores = _direction_scores(np.ascontiguousarray(dirs @ p.T), faces, area, top)
+    tv = np.ascontiguousarray(dirs @ p.T)
+    top = float(np.abs(tv).max())  # every vertex: an unused one only coarsens the grid
+    if top == 0:
+        raise NotApplicable("the mesh's faces all sit at one point")
+    scores = _direction_scores(tv, faces, area, top)
     mean, k = 0.0, 0
     for dim, d in groups:  # a degenerate eigenspace counts as `dim` axes
         mean += dim * float(scores[k:k + len(d)].mean())
@@ -287,12 +286,15 @@ def axis_symmetry(mesh: trimesh.Trimesh) -> dict[str, float]:
     return {"axis_symmetry": float(scores.max()), "axis_symmetry_mean": mean / 3.0}
 
 
-def _second_moment(p: np.ndarray, faces: np.ndarray, area: np.ndarray) -> np.ndarray:
-    """∫ x xᵀ dA over the surface: a uniform triangle's is A/12 (Σ v_i v_iᵀ + s sᵀ)."""
-    v0, v1, v2 = p[faces[:, 0]], p[faces[:, 1]], p[faces[:, 2]]
-    s = v0 + v1 + v2
-    m = sum((x * area[:, None]).T @ x for x in (v0, v1, v2, s))
-    return m / 12.0
+def _second_moment(p: np.ndarray, faces: np.ndarray, area: np.ndarray,
+                   centers: np.ndarray) -> np.ndarray:
+    """∫ x xᵀ dA over the surface, exactly.
+
+    A uniform triangle's is A/12 (Σ v_i v_iᵀ + s sᵀ) with s = Σ v_i = 3 × its centroid: the
+    first sum gathers per vertex (its faces' areas), the second is 9 A c cᵀ.
+    """
+    wv = np.bincount(faces.ravel(), weights=np.repeat(area, 3), minlength=len(p))
+    return ((p * wv[:, None]).T @ p + 9.0 * (centers * area[:, None]).T @ centers) / 12.0
 
 
 def _direction_scores(tv: np.ndarray, faces: np.ndarray, area: np.ndarray,

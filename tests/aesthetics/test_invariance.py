@@ -13,7 +13,7 @@ import gielis.aesthetics as aesthetics
 import numpy as np
 import pytest
 import trimesh
-from aesthetics_testshapes import HEART, STAR, lopsided, rotated
+from aesthetics_testshapes import CUBE, HEART, STAR, lopsided, rotated
 
 from gielis import Supershape
 
@@ -34,10 +34,10 @@ TOLERANCES = {
     "formula_symmetry": dict(translation=0, scale=0, permutation=0, rotation=0,
                              tessellation=0),
     "normal_hist": dict(translation=EXACT, scale=EXACT, permutation=EXACT, rotation=EXACT,
-                        tessellation={"normal_hist_dfn": 0.3, "normal_hist_entropy": 0.07},
+                        tessellation={"normal_hist_dfn": 0.35, "normal_hist_entropy": 0.1},
                         subdivision=1e-9),
     "area_hist": dict(translation=EXACT, scale=EXACT, permutation=EXACT, rotation=EXACT,
-                      tessellation={"area_hist_dfn": 0.2, "area_hist_entropy": 0.1},
+                      tessellation={"area_hist_dfn": 0.15, "area_hist_entropy": 0.07},
                       subdivision=1e-9),
     "hist_noise": dict(translation=EXACT, scale=EXACT, permutation=EXACT, rotation=EXACT,
                        tessellation=None, subdivision=1e-9),
@@ -132,7 +132,7 @@ def test_mesh_measures_under_pose_scale_and_order(name, kind):
 
 @pytest.mark.parametrize("name", _params(_mesh_measures()))
 def test_mesh_measures_under_tessellation(name):
-    for genes in (STAR, HEART):
+    for genes in (STAR, CUBE, HEART):
         vals = [_score(name, Supershape(**genes).mesh(r), genes) for r in (32, 64, 96)]
         for v in vals[1:]:
             _check(name, "tessellation", vals[0], v, "resolution 32 / 64 / 96")
@@ -159,3 +159,13 @@ def test_view_measures_under_pose_scale_order_and_tessellation(name, renderer):
     res = [_score(name, Supershape(**STAR).mesh(r), None, renderer) for r in (32, 96)]
     for v in res:
         _check(name, "tessellation", base, v, "resolution 32 / 96 against 64")
+
+
+@pytest.mark.parametrize("name", ["normal_hist", "area_hist", "axis_symmetry"])
+def test_a_float32_file_scores_like_its_float64_mesh(name):
+    # binary STL stores float32: flat edges and equal faces must still read as 0
+    for mesh in (Supershape(**STAR).mesh(64), lopsided()):
+        m32 = trimesh.Trimesh(np.asarray(mesh.vertices, dtype=np.float32).astype(np.float64),
+                              mesh.faces, process=False)
+        a, b = _score(name, mesh, None), _score(name, m32, None)
+        assert b == pytest.approx(a, abs=1e-3), name

@@ -118,3 +118,12 @@ def test_threefold_axis_plane_directions_turn_with_the_shape():
     vals = np.array([list(axis_symmetry(rotated(chiral, s) if s else chiral).values())
                      for s in range(5)])
     assert np.ptp(vals, axis=0).max() < 1e-6, vals
+
+
+def test_second_moment_is_the_surface_integral():
+    from gielis.aesthetics.symmetry import _second_moment
+    m = lopsided()
+    f, v, a = np.asarray(m.faces), np.asarray(m.vertices), m.area_faces
+    exact = _second_moment(v, f, a, v[f].mean(axis=1)) / a.sum()
+    pts = trimesh.sample.sample_surface(m, 400_000, seed=7)[0]
+    assert np.allclose(exact, pts.T @ pts / len(pts), atol=5e-3)
