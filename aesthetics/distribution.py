@@ -103,11 +103,12 @@ def normalized_entropy(counts: np.ndarray) -> float:
 
 
 def rank_slope(counts: np.ndarray) -> float:
-    """Least-squares slope of log count against log rank over a histogram's non-empty bins.
+    """Count-weighted least-squares slope of log count against log rank, non-empty bins.
 
     The bins sorted by count, largest first (a rank-frequency plot); -1 for counts that
-    fall off as 1/rank (1/f, Zipf), 0 for a flat histogram. Fewer than 3 non-empty bins
-    give 0 (no slope to fit).
+    fall off as 1/rank (1/f, Zipf), 0 for a flat histogram. Each bin weighs by its count,
+    so the sparsely filled tail (a few stray values) does not set the slope. Fewer than 3
+    non-empty bins give 0 (no slope to fit).
 
     Parameters
     ----------
@@ -131,5 +132,5 @@ def rank_slope(counts: np.ndarray) -> float:
         return 0.0
     x = np.log(np.arange(1, nz.size + 1))
     y = np.log(nz)
-    x = x - x.mean()
-    return float(min(0.0, (x @ (y - y.mean())) / (x @ x)))
+    x = x - (nz @ x)  # nz sums to 1: weighted means
+    return float(min(0.0, (nz * x) @ (y - nz @ y) / ((nz * x) @ x)))

@@ -252,15 +252,15 @@ def hist_noise(mesh: trimesh.Trimesh, *, bins: int = HIST_BINS) -> dict[str, flo
     complexity, deviation from normality and symmetry); the texts available to us (their
     abstract, paper 000's summary) do not give its formula. Our reading is the
     rank-frequency form of a 1/f (Zipf) distribution: the non-empty bins of each histogram
-    of :func:`normal_hist` and :func:`area_hist` sorted by count, the least-squares slope β
-    of log count against log rank, and the score ``|β + 1|``: 0 when the counts fall off as
+    of :func:`normal_hist` and :func:`area_hist` sorted by count, the count-weighted
+    least-squares slope β of log count against log rank, and the score ``|β + 1|``: 0 when the counts fall off as
     1/rank, larger for flatter (β → 0, noise-like) or steeper (a few dominant values)
     histograms. Fewer than 3 non-empty bins (a point mass) give 1, as for a flat one.
     Opt-in: not in the default set.
 
     Invariance: as :func:`normal_hist` for translation, scale, rotation, permutation and
-    midpoint subdivision; across resolutions 32 / 64 / 96 it moves by up to 0.8 (the fit
-    runs over a few sparsely filled bins), so it is not comparable across tessellations.
+    midpoint subdivision; the star, cube and heart presets at resolution 32 / 64 / 96
+    within 0.25 (star 0.17 / 0.07 / 0.01, heart 0.67 / 0.73 / 0.76 for the angles).
 
     Parameters
     ----------

@@ -89,3 +89,9 @@ def test_histogram_tests_ranges():
         s = normal_hist(m) | area_hist(m)
         assert s["normal_hist_dfn"] >= 0 and s["area_hist_dfn"] >= 0
         assert 0 <= s["normal_hist_entropy"] <= 1 and 0 <= s["area_hist_entropy"] <= 1
+
+
+def test_hist_noise_tells_shapes_apart():
+    from aesthetics_testshapes import HEART, STAR
+    star, heart = hist_noise(supershape(STAR)), hist_noise(supershape(HEART))
+    assert star["normal_hist_1f"] < 0.2 < 0.5 < heart["normal_hist_1f"]

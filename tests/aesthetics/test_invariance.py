@@ -40,7 +40,7 @@ TOLERANCES = {
                       tessellation={"area_hist_dfn": 0.15, "area_hist_entropy": 0.07},
                       subdivision=1e-9),
     "hist_noise": dict(translation=EXACT, scale=EXACT, permutation=EXACT, rotation=EXACT,
-                       tessellation=None, subdivision=1e-9),
+                       tessellation=0.25, subdivision=1e-9),
     "axis_symmetry": dict(translation=EXACT, scale=EXACT, permutation=0.01, rotation=0.01,
                           tessellation=0.01, subdivision=0.01),
     "print_checks": dict(translation=0, scale=0, permutation=0, rotation=0, tessellation=0,
