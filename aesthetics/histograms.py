@@ -253,9 +253,10 @@ def hist_noise(mesh: trimesh.Trimesh, *, bins: int = HIST_BINS) -> dict[str, flo
     abstract, paper 000's summary) do not give its formula. Our reading is the
     rank-frequency form of a 1/f (Zipf) distribution: the non-empty bins of each histogram
     of :func:`normal_hist` and :func:`area_hist` sorted by count, the count-weighted
-    least-squares slope β of log count against log rank, and the score ``|β + 1|``: 0 when the counts fall off as
-    1/rank, larger for flatter (β → 0, noise-like) or steeper (a few dominant values)
-    histograms. Fewer than 3 non-empty bins (a point mass) give 1, as for a flat one.
+    least-squares slope β of log count against log rank, and the score ``|β + 1|``: 0
+    when the counts fall off as 1/rank, larger for flatter (β → 0, noise-like) or steeper
+    (a few dominant values) histograms. Fewer than 3 non-empty bins (a point mass) give
+    1, as for a flat one.
     Opt-in: not in the default set.
 
     Invariance: as :func:`normal_hist` for translation, scale, rotation, permutation and
