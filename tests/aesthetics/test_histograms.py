@@ -25,9 +25,10 @@ def test_noise_is_not_rewarded_by_both_outputs():
     noisy = ball.copy()
     noisy.vertices *= (1 + 0.03 * np.random.default_rng(0).normal(size=len(ball.vertices)))[
         :, None]
-    a, b = normal_hist(ball), normal_hist(noisy)
-    better = [b[k] < a[k] for k in a]  # both outputs are minimized
-    assert better.count(True) == 1, (a, b)
+    for measure in (normal_hist, area_hist):
+        a, b = measure(ball), measure(noisy)
+        better = [b[k] < a[k] for k in a]  # both outputs are minimized
+        assert better.count(True) == 1, (a, b)
 
 
 def test_area_hist_independent_of_pair_order():
