@@ -43,8 +43,16 @@ TOLERANCES = {
                        tessellation=0.25, subdivision=1e-9),
     "axis_symmetry": dict(translation=EXACT, scale=EXACT, permutation=0.01, rotation=0.01,
                           tessellation=0.01, subdivision=0.01),
-    "print_checks": dict(translation=0, scale=0, permutation=0, rotation=0, tessellation=0,
-                         subdivision=0),
+    # checks at the print size in the file's own orientation (best of its six axis-aligned
+    # placements): a rotation changes support_share and stable by design; the wall and
+    # overhang estimates follow the tessellation (printability.py states its own figures)
+    "print_checks": dict(translation=EXACT, scale=EXACT, permutation=EXACT, rotation=None,
+                         tessellation={k: 0 for k in ("printable_basic", "watertight",
+                                                      "winding_consistent",
+                                                      "volume_positive", "parts")},
+                         subdivision={k: 0 for k in ("printable_basic", "watertight",
+                                                     "winding_consistent",
+                                                     "volume_positive", "parts")}),
     # a ray-sampled estimate (mm): 12.0 mm on the heart moved by 0.4 (order) and 0.9
     # (pose); a box's 100 mm became 60.7 mm in one pose (printability.py's own, not stated)
     "thinnest_wall": dict(translation=0.05, scale=None, permutation=1.0, rotation=None,
