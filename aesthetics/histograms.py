@@ -32,7 +32,7 @@ import trimesh
 from ._checks import check_mesh
 from .distribution import dfn, normalized_entropy, rank_slope
 from .meshfacts import dihedral, facts
-from .registry import register
+from .registry import NotApplicable, register
 
 __all__ = ["dihedral_angles", "area_differences", "scaled_histogram", "HIST_BINS",
            "HIST_SPAN", "normal_hist", "area_hist", "hist_noise"]
@@ -126,8 +126,16 @@ def scaled_histogram(values: np.ndarray, *, zero: float = 0.0, floor: float = 0.
     counts, edges, mean, sd
         The counts, the ``bins + 1`` edges, and the mean and (floored) standard deviation
         of the kept values; all-zero values give one count in the middle bin about 0.
+
+    Raises
+    ------
+    NotApplicable
+        When there are no values at all (a mesh with no interior edge).
     """
     v = np.asarray(values, dtype=np.float64)
+    if v.size == 0:
+        raise NotApplicable("too little surface to measure: the mesh has no interior edge "
+                            "(no two faces share an edge)")
     v = v[np.abs(v) > zero]
     if v.size == 0:
         v = np.zeros(1)
