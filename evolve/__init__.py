@@ -1,8 +1,15 @@
-"""evolve: pymoo problems and algorithms over superformula genomes, and the run store.
+"""evolve: pymoo algorithms over superformula genomes, the run store and the runner.
 
-Read like pymoo: the problem (:mod:`evolve.problem`), the algorithms
-(:mod:`evolve.algorithms`), the evaluation (:mod:`evolve.evaluate`), the store
-(:mod:`evolve.store`) and the runner that ties them (:func:`run_evolution`).
+Laid out like pymoo's core, one abstraction per file: the problem
+(:mod:`~gielis.evolve.problem`), objectives (:mod:`~gielis.evolve.objectives`), the
+operators (:mod:`~gielis.evolve.sampling`, :mod:`~gielis.evolve.repair`,
+:mod:`~gielis.evolve.crossover`, :mod:`~gielis.evolve.mutation`,
+:mod:`~gielis.evolve.survival`), the registry of algorithms
+(:mod:`~gielis.evolve.algorithms`), the typed configuration holding every default
+(:mod:`~gielis.evolve.config`), the evaluation (:mod:`~gielis.evolve.evaluate`), the store
+(:mod:`~gielis.evolve.store`), the callbacks (:mod:`~gielis.evolve.callback`), the
+invariants every run checks (:mod:`~gielis.evolve.invariants`), lineage
+(:mod:`~gielis.evolve.lineage`) and the runner that ties them (:func:`run_evolution`).
 """
 
 from __future__ import annotations
@@ -12,21 +19,21 @@ import importlib
 #: Public name -> its submodule. Loaded on first use (PEP 562): `gielis runs` and `show`
 #: read the store (sqlite, json) without importing pymoo.
 _EXPORTS = {
-    "ALGORITHM_DEFAULTS": "algorithms", "ALGORITHMS": "algorithms",
-    "build_algorithm": "algorithms", "register_algorithm": "algorithms",
-    "RunConfig": "config",
+    "ALGORITHMS": "algorithms", "build_algorithm": "algorithms",
+    "register_algorithm": "algorithms",
+    "Callback": "callback", "Checkpoint": "callback", "Progress": "callback",
+    "ALGORITHM_DEFAULTS": "config", "ConfigError": "config", "RunConfig": "config",
     "Evaluation": "evaluate", "Evaluator": "evaluate", "evaluate_genome": "evaluate",
     "genome_key": "evaluate",
-    "DEFAULT_OBJECTIVES": "objectives", "Objective": "objectives",
-    "resolve_objectives": "objectives",
-    "ShapeProblem": "problem", "RunResult": "runner", "run_evolution": "runner",
+    "RunInvariantError": "invariants",
+    "Objective": "objectives", "resolve_objectives": "objectives",
+    "ShapeProblem": "problem",
+    "EvolutionRun": "runner", "RunResult": "runner", "read_run_config": "runner",
+    "run_evolution": "runner",
     "RunStore": "store",
 }
 
-__all__ = ["ALGORITHMS", "ALGORITHM_DEFAULTS", "build_algorithm", "register_algorithm",
-           "RunConfig", "Evaluation", "Evaluator", "evaluate_genome", "genome_key",
-           "DEFAULT_OBJECTIVES", "Objective", "resolve_objectives", "ShapeProblem",
-           "RunResult", "run_evolution", "RunStore"]
+__all__ = list(_EXPORTS)
 
 
 def __getattr__(name: str):

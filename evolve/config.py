@@ -1,4 +1,9 @@
-"""A run's configuration: everything needed to repeat it, written to ``config.json``."""
+"""A run's configuration and every default of ``gielis evolve``, written to ``config.json``.
+
+This file is the one place defaults live: the per-algorithm population, generations and
+objectives (:data:`ALGORITHM_DEFAULTS`), and every other option as a field default of
+:class:`RunConfig`. Builders, the runner and the CLI read a filled-in ``RunConfig``.
+"""
 
 from __future__ import annotations
 
@@ -6,62 +11,146 @@ import json
 import os
 import platform
 import sys
-from dataclasses import asdict, dataclass, field, fields
+from dataclasses import asdict, dataclass, fields
+from importlib.metadata import PackageNotFoundError, version
 from pathlib import Path
 
 from gielis.shapes.atomic import atomic_write
 from gielis.shapes.errors import ParameterError
 
-__all__ = ["RunConfig", "package_versions"]
+from .crossover import CROSSOVER_READINGS, DEFAULT_CROSSOVER_READING
+from .mutation import DEFAULT_MUTATION_READING, MUTATION_READINGS
+
+__all__ = ["RunConfig", "ConfigError", "AlgorithmDefaults", "ALGORITHM_DEFAULTS",
+           "EP_OBJECTIVE", "NSGA2_OBJECTIVES", "PAPER_MOEA_OBJECTIVES", "IDENTITY",
+           "package_versions"]
+
+#: EP's default objective: paper 001 eq. 5. Switch this one name when the measure is
+#: renamed by equation (``fitness_eq5_p001``, eq. 5 as printed).
+EP_OBJECTIVE = "paper_fitness"
+#: NSGA-II's default mix: two image-based measures (how varied the views are, and how
+#: mirror-symmetric) and the papers' formula fitness.
+NSGA2_OBJECTIVES = ("view_complexity", "mirror_symmetry", "paper_fitness")
+#: Paper 000 §3.2: "The two fitness functions used in this experiment are the symmetry
+#: evaluation and radius differential."
+PAPER_MOEA_OBJECTIVES = ("formula_symmetry", "radius_differential")
+
+
+class ConfigError(ParameterError):
+    """A run option with a value that is not allowed, named as :class:`RunConfig` names it.
+
+    ``parameter`` is the field name (``pop``), ``problem`` the rest of the sentence
+    (``3 is too small for nsga2 (needs >= 4)``); the CLI swaps the name for its flag.
+    """
+
+    def __init__(self, parameter: str, problem: str):
+        super().__init__(f"{parameter} {problem}")
+        self.parameter = parameter
+        self.problem = problem
+
+
+@dataclass(frozen=True)
+class AlgorithmDefaults:
+    """What an algorithm runs with when a :class:`RunConfig` leaves a value out."""
+
+    pop: int
+    generations: int
+    objectives: tuple[str, ...]
+    min_pop: int = 1
+
+
+#: Per-algorithm defaults, keyed by the algorithm's name.
+ALGORITHM_DEFAULTS: dict[str, AlgorithmDefaults] = {
+    "nsga2": AlgorithmDefaults(40, 25, NSGA2_OBJECTIVES, min_pop=4),
+    # paper 001 §III: mu + lambda with mu = 1, lambda = 100, 10 generations, eq. 5
+    "ep": AlgorithmDefaults(100, 10, (EP_OBJECTIVE,)),
+    # paper 000 §3.2: 200 generations, symmetry and radius differential
+    "paper-moea": AlgorithmDefaults(100, 200, PAPER_MOEA_OBJECTIVES),
+}
+
+#: Fields that make a run what it is; a resumed run must agree on all of them (``workers``
+#: changes speed only, ``generations`` may grow to extend a run).
+IDENTITY = ("algorithm", "objectives", "genome", "range", "pop", "seed", "resolution",
+            "render_size", "views", "crossover_rate", "crossover_reading", "mutation_rate",
+            "mutation_reading", "sigma", "extra_measures")
 
 
 @dataclass
 class RunConfig:
     """Options of ``gielis evolve``; the seed and these give the same run again.
 
-    ``workers`` changes speed only, never results, and is not part of the run's identity.
+    ``pop``, ``generations`` and ``objectives`` left out (None, empty) take the
+    algorithm's :data:`ALGORITHM_DEFAULTS`; ``workers`` left out is every core.
+    ``generations`` counts rounds of children after the initial population (generation 0),
+    as the papers count them. ``workers`` changes speed only, never results.
     """
 
     algorithm: str = "nsga2"
     objectives: tuple[str, ...] = ()
     genome: str = "supershape"
     range: str = "0-60"
-    pop: int = 40
-    generations: int = 25
+    pop: int | None = None
+    generations: int | None = None
     seed: int = 1
-    workers: int = field(default_factory=lambda: os.cpu_count() or 1)
+    workers: int | None = None
     resolution: int = 64
     render_size: int = 128
     views: str = "fibonacci-42"  # aesthetics.scoring.VIEW_SET: see why there
     crossover_rate: float = 0.5
+    crossover_reading: str = DEFAULT_CROSSOVER_READING
     mutation_rate: float = 0.1
+    mutation_reading: str = DEFAULT_MUTATION_READING
     sigma: float = 0.1
     extra_measures: tuple[str, ...] = ()
 
     def __post_init__(self):
-        self.objectives = tuple(self.objectives)
+        if self.algorithm not in ALGORITHM_DEFAULTS:
+            raise ConfigError("algorithm", f"{self.algorithm!r} is unknown; choose from: "
+                              f"{', '.join(ALGORITHM_DEFAULTS)}")
+        d = ALGORITHM_DEFAULTS[self.algorithm]
+        self.objectives = tuple(self.objectives) or d.objectives
         self.extra_measures = tuple(self.extra_measures)
-        for name in ("pop", "generations", "resolution", "render_size"):
+        self.pop = d.pop if self.pop is None else self.pop
+        self.generations = d.generations if self.generations is None else self.generations
+        self.workers = (os.cpu_count() or 1) if self.workers is None else self.workers
+        self._check()
+
+    def _check(self) -> None:
+        for name in ("pop", "generations", "resolution", "render_size", "workers"):
             v = getattr(self, name)
-            if int(v) != v or v < 1:
-                raise ParameterError(f"--{name.replace('_', '-')} {v} is out of range: "
-                                     "a whole number >= 1")
-        if self.algorithm == "nsga2" and self.pop < 4:
-            raise ParameterError(f"--pop {self.pop} is too small for nsga2: use >= 4")
+            if int(v) != v or v < (0 if name == "generations" else 1):
+                low = 0 if name == "generations" else 1
+                raise ConfigError(name, f"{v} is out of range: a whole number >= {low}")
+        need = ALGORITHM_DEFAULTS[self.algorithm].min_pop
+        if self.pop < need:
+            raise ConfigError("pop", f"{self.pop} is too small for {self.algorithm} "
+                              f"(needs >= {need})")
         for name in ("crossover_rate", "mutation_rate"):
             v = getattr(self, name)
             if not 0 <= v <= 1:
-                raise ParameterError(f"--{name.replace('_', '-')} {v} is out of range [0, 1]")
+                raise ConfigError(name, f"{v} is out of range [0, 1]")
         if not 0 < self.sigma <= 1:
-            raise ParameterError(f"--sigma {self.sigma} is out of range (0, 1]")
+            raise ConfigError("sigma", f"{self.sigma} is out of range (0, 1]")
         if self.genome not in ("supershape", "donut"):
-            raise ParameterError(f"--genome {self.genome!r} is unknown: supershape or donut")
+            raise ConfigError("genome", f"{self.genome!r} is unknown: supershape or donut")
+        for name, readings in (("crossover_reading", CROSSOVER_READINGS),
+                               ("mutation_reading", MUTATION_READINGS)):
+            if getattr(self, name) not in readings:
+                raise ConfigError(name, f"{getattr(self, name)!r} is unknown; choose from: "
+                                  f"{', '.join(readings)}")
 
     @property
     def space_name(self) -> str:
+        """The parameter space's name: the range, or ``donut``."""
         return "donut" if self.genome == "donut" else self.range
 
+    def identity(self) -> dict:
+        """The fields that make the run what it is (:data:`IDENTITY`)."""
+        d = self.to_dict()
+        return {k: d[k] for k in IDENTITY}
+
     def to_dict(self) -> dict:
+        """The options as JSON-ready values."""
         d = asdict(self)
         d["objectives"] = list(self.objectives)
         d["extra_measures"] = list(self.extra_measures)
@@ -69,10 +158,27 @@ class RunConfig:
 
     @classmethod
     def from_dict(cls, d: dict) -> RunConfig:
+        """A config from :meth:`to_dict` output; unknown keys are ignored.
+
+        Parameters
+        ----------
+        d : dict
+            Field names and values; a field left out takes its default (a run written
+            before a field existed ran with that default).
+        """
         names = {f.name for f in fields(cls)}
         return cls(**{k: v for k, v in d.items() if k in names})
 
     def write(self, path: Path, extra: dict | None = None) -> None:
+        """Write ``config.json``: the options, package versions, Python and platform.
+
+        Parameters
+        ----------
+        path : Path
+            Where to write.
+        extra : dict, optional
+            More top-level keys (the runner adds the space).
+        """
         data = {"config": self.to_dict(), "versions": package_versions(),
                 "python": sys.version.split()[0], "platform": platform.platform()}
         data.update(extra or {})
@@ -80,12 +186,18 @@ class RunConfig:
 
     @classmethod
     def read(cls, path: Path) -> RunConfig:
-        return cls.from_dict(json.loads(path.read_text())["config"])
+        """The config stored in a ``config.json``.
+
+        Parameters
+        ----------
+        path : Path
+            The file :meth:`write` wrote.
+        """
+        return cls.from_dict(json.loads(Path(path).read_text())["config"])
 
 
 def package_versions() -> dict[str, str]:
-    from importlib.metadata import PackageNotFoundError, version
-
+    """Versions of gielis and the packages a run's results depend on."""
     out = {}
     for pkg in ("gielis", "pymoo", "numpy", "scipy", "trimesh", "pyrender2", "PyOpenGL",
                 "scikit-image", "opencv-contrib-python-headless"):

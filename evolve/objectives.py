@@ -5,13 +5,11 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from gielis.shapes.errors import ParameterError
+import gielis.aesthetics as aesthetics
 
-__all__ = ["Objective", "resolve_objectives", "DEFAULT_OBJECTIVES", "known_objectives"]
+from .config import ConfigError
 
-#: NSGA-II's default mix: two image-based measures (how varied the views are, and how
-#: mirror-symmetric) and the papers' formula fitness (paper 001 eq. 5, linear reading).
-DEFAULT_OBJECTIVES = ("view_complexity", "mirror_symmetry", "paper_fitness")
+__all__ = ["Objective", "resolve_objectives", "known_objectives"]
 
 
 @dataclass(frozen=True)
@@ -28,6 +26,13 @@ class Objective:
     target: float | None = None
 
     def to_minimize(self, value: float) -> float:
+        """The value pymoo minimizes for a measure value (NaN when undefined).
+
+        Parameters
+        ----------
+        value : float
+            The measure output.
+        """
         if value is None or not math.isfinite(value):
             return math.nan
         if self.direction == "maximize":
@@ -37,7 +42,13 @@ class Objective:
         return value
 
     def from_minimized(self, f: float) -> float:
-        """The measure value back from an objective value (targets lose their side)."""
+        """The measure value back from an objective value (targets lose their side).
+
+        Parameters
+        ----------
+        f : float
+            A value :meth:`to_minimize` returned.
+        """
         if self.direction == "maximize":
             return -f
         if self.direction == "target":
@@ -47,7 +58,6 @@ class Objective:
 
 def known_objectives() -> dict[str, Objective]:
     """Every measure output the registry offers, as an objective."""
-    import gielis.aesthetics as aesthetics
     out = {}
     for m in aesthetics.measures().values():
         for o in m.outputs:
@@ -57,26 +67,38 @@ def known_objectives() -> dict[str, Objective]:
 
 
 def resolve_objectives(names) -> tuple[Objective, ...]:
-    """Objectives by output name, each read in its registry direction unless the name
-    ends in ``:max`` or ``:min``; unknown names raise ParameterError listing the choices.
+    """Objectives by output name, each read in its registry direction.
+
+    Parameters
+    ----------
+    names : str or sequence of str
+        Output names (a comma-separated string or a sequence), each optionally ending in
+        ``:max`` or ``:min`` to force the direction.
+
+    Raises
+    ------
+    ConfigError
+        For an empty list, an unknown name (the choices are listed), a bad direction or a
+        name given twice.
     """
     if isinstance(names, str):
         names = [n.strip() for n in names.split(",") if n.strip()]
     if not names:
-        raise ParameterError("--objectives is empty: name at least one measure")
+        raise ConfigError("objectives", "is empty: name at least one measure")
     known = known_objectives()
     out = []
     for item in names:
         n, _, way = item.partition(":")
         if n not in known:
-            raise ParameterError(f"unknown objective {n!r}; choose from: {', '.join(known)}")
+            raise ConfigError("objectives", f"names an unknown objective {n!r}; choose "
+                              f"from: {', '.join(known)}")
         o = known[n]
         if way:
             if way not in ("max", "min"):
-                raise ParameterError(f"objective {item!r}: the direction after ':' must be "
-                                     "max or min")
+                raise ConfigError("objectives", f"{item!r}: the direction after ':' must "
+                                  "be max or min")
             o = Objective(n, o.measure, "maximize" if way == "max" else "minimize")
         out.append(o)
     if len({o.name for o in out}) != len(out):
-        raise ParameterError(f"--objectives names a measure twice: {','.join(names)}")
+        raise ConfigError("objectives", f"names a measure twice: {','.join(names)}")
     return tuple(out)

@@ -1,35 +1,52 @@
-"""Running an evolution: ask, evaluate, store, tell, checkpoint; resume after a kill."""
+"""Running an evolution: ask, evaluate, store, tell; callbacks checkpoint and report.
+
+:func:`run_evolution` is the whole loop::
+
+    run = EvolutionRun.open(config, run_dir, resume=resume)
+    while run.algorithm.has_next():
+        run.step()                      # one generation, its evaluations stored at once
+        for cb in callbacks: cb.notify(run)   # checkpoint, progress, yours
+    run.finish()                        # final set, invariants, summary, best/
+"""
 
 from __future__ import annotations
 
 import json
-import math
-import sys
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
+from functools import partial
 from pathlib import Path
 
 import numpy as np
 from gielis.shapes.atomic import atomic_write
-from gielis.shapes.errors import ParameterError
 from gielis.shapes.spaces import space as make_space
 from pymoo.core.evaluator import Evaluator as PymooEvaluator
 from pymoo.indicators.hv import HV
 from pymoo.problems.static import StaticProblem
+from pymoo.termination.max_gen import MaximumGenerationTermination
+from pymoo.util.nds.non_dominated_sorting import NonDominatedSorting
 
-from .algorithms import ALGORITHM_DEFAULTS, build_algorithm
-from .config import RunConfig
+from .algorithms import build_algorithm
+from .callback import Callback, Checkpoint, Progress
+from .config import IDENTITY, ConfigError, RunConfig
 from .evaluate import Evaluation, Evaluator, genome_key
-from .lineage import parent_keys, record_lineage
-from .objectives import DEFAULT_OBJECTIVES, resolve_objectives
+from .export import export_front
+from .invariants import RunInvariantError, check_population, rescore_sample
+from .objectives import resolve_objectives
 from .problem import ShapeProblem, objective_matrix
 from .store import STORE_NAME, RunStore
 
-__all__ = ["run_evolution", "RunResult", "measures_for"]
+__all__ = ["run_evolution", "RunResult", "EvolutionRun", "GenerationReport", "measures_for",
+           "read_run_config"]
+
+#: How many stored genomes (besides the best) a finished run evaluates again.
+RESCORED = 3
 
 
 @dataclass
 class RunResult:
+    """What a finished run made (also in ``summary.json``)."""
+
     run_dir: Path
     generations: int
     n_evals: int
@@ -39,28 +56,50 @@ class RunResult:
     seconds: float
 
 
+@dataclass
+class GenerationReport:
+    """One generation: counts, time and the summary its checkpoint stores."""
+
+    generation: int
+    evals: int
+    computed: int
+    distinct: int
+    invalid: int
+    seconds: float
+    summary: dict
+
+
 def measures_for(config: RunConfig, objectives) -> tuple[str, ...]:
-    """The measures to compute: those the objectives come from, plus any extras."""
-    names: list[str] = []
-    for o in objectives:
-        if o.measure not in names:
-            names.append(o.measure)
-    for m in config.extra_measures:
-        if m not in names:
-            names.append(m)
-    return tuple(names)
+    """The measures to compute: those the objectives come from, plus any extras.
+
+    Parameters
+    ----------
+    config : RunConfig
+        For ``extra_measures``.
+    objectives : sequence of Objective
+        The run's objectives.
+    """
+    return tuple(dict.fromkeys([o.measure for o in objectives] + list(config.extra_measures)))
 
 
-def _prepare_dir(run_dir: Path, resume: bool) -> None:
-    if resume:
-        if not (run_dir / "config.json").exists() or not (run_dir / STORE_NAME).exists():
-            raise ParameterError(f"{run_dir} is not a run folder (no config.json and "
-                                 f"{STORE_NAME}); start a new run with --run {run_dir}")
-        return
-    if run_dir.exists() and any(run_dir.iterdir()):
-        raise ParameterError(f"run folder {run_dir} already exists: continue it with "
-                             f"--resume {run_dir}, or choose another --run")
-    run_dir.mkdir(parents=True, exist_ok=True)
+def read_run_config(run_dir: str | Path) -> RunConfig:
+    """The configuration of the run in ``run_dir``.
+
+    Parameters
+    ----------
+    run_dir : path
+        A run folder.
+
+    Raises
+    ------
+    ConfigError
+        When the folder holds no run (no ``config.json`` and run store).
+    """
+    run_dir = Path(run_dir)
+    if not (run_dir / "config.json").exists() or not (run_dir / STORE_NAME).exists():
+        raise ConfigError("run_dir", f"{run_dir} is not a run folder (no config.json and "
+                          f"{STORE_NAME}); start a new run there instead")
+    return RunConfig.read(run_dir / "config.json")
 
 
 def _summary(objectives, pop_F, pop_G, hv_norm) -> dict:
@@ -78,160 +117,235 @@ def _summary(objectives, pop_F, pop_G, hv_norm) -> dict:
     return {"best": best, "hv": hv}
 
 
+class EvolutionRun:
+    """One run folder's live state: config, space, store, evaluator and algorithm.
+
+    Made by :meth:`open`; :meth:`step` advances one generation, :meth:`finish` ends the
+    run. ``scored`` maps every stored genome key to its objectives (minimized; None when
+    infeasible), which the invariant checks compare against.
+    """
+
+    def __init__(self, config: RunConfig, run_dir: Path, store: RunStore):
+        self.config = config
+        self.run_dir = run_dir
+        self.store = store
+        self.objectives = resolve_objectives(config.objectives)
+        self.space = make_space(config.space_name)
+        self.problem = ShapeProblem(self.space, self.objectives)
+        self.algorithm = build_algorithm(self.space, config)
+        # pymoo counts the initial population as a generation; the papers count the
+        # rounds of children after it ("10 generations" of a (1 + 100) EP is 10 x 100
+        # children). The initial population is generation 0; ``generations`` rounds follow.
+        self.algorithm.setup(self.problem, termination=("n_gen", config.generations + 1),
+                             seed=config.seed, verbose=False)
+        self.generation, self.hv_norm = -1, None
+        self.report: GenerationReport | None = None
+        self.scored: dict[str, list[float] | None] = {}
+        self.evaluator = Evaluator(self.space, measures_for(config, self.objectives),
+                                   workers=config.workers, resolution=config.resolution,
+                                   render_size=config.render_size, views=config.views)
+        self.t_start = time.perf_counter()
+
+    @classmethod
+    def open(cls, config: RunConfig | None, run_dir: str | Path, *,
+             resume: bool = False) -> EvolutionRun:
+        """Start a run in an empty folder, or continue the one there.
+
+        Parameters
+        ----------
+        config : RunConfig or None
+            A new run's options (None: the defaults). On resume, None keeps the stored
+            ones; a config given must agree with them except in ``workers`` and in
+            ``generations``, which may grow to extend a finished run.
+        run_dir : path
+            The run folder.
+        resume : bool
+            Continue from the last checkpoint; evaluations stored after it are reused.
+
+        Raises
+        ------
+        ConfigError
+            A new run in a folder that holds one, a resume of a folder that holds none,
+            or a resume that changes the run.
+        """
+        run_dir = Path(run_dir)
+        if resume:
+            stored = read_run_config(run_dir)
+            config = _resumed_config(stored, config)
+            run = cls(config, run_dir, RunStore(run_dir / STORE_NAME))
+            run._restore(changed=config.generations != stored.generations)
+            return run
+        if run_dir.exists() and any(run_dir.iterdir()):
+            raise ConfigError("run_dir", f"{run_dir} already exists: resume the run there, "
+                              "or choose another folder")
+        run_dir.mkdir(parents=True, exist_ok=True)
+        run = cls(config or RunConfig(), run_dir, RunStore(run_dir / STORE_NAME))
+        run.config.write(run_dir / "config.json", {"space": run.space.to_dict()})
+        run.store.set_meta("status", "running")
+        return run
+
+    def _restore(self, changed: bool) -> None:
+        """Load the last checkpoint and every stored evaluation (never evaluated twice)."""
+        ck = self.store.last_checkpoint()
+        if ck is not None:
+            self.generation, self.algorithm, summary = ck
+            self.hv_norm = summary.get("hv_norm")
+        if self.config.generations < self.generation:
+            raise ConfigError("generations", f"{self.config.generations} is fewer than the "
+                              f"{self.generation} this run has done")
+        self.algorithm.termination = MaximumGenerationTermination(self.config.generations + 1)
+        if changed:
+            self.config.write(self.run_dir / "config.json", {"space": self.space.to_dict()})
+            self.store.set_meta("status", "running")
+        for row in self.store.computed():
+            self.evaluator.cache[row["key"]] = Evaluation(
+                row["genome"], row["valid"], row["reason"], row["measures"], row["reasons"],
+                row["seconds"])
+        for row in self.store.evaluations():
+            self.scored[row["key"]] = row["objectives"]
+
+    def _keep(self, genomes: list[dict], i: int, ev: Evaluation, reused: bool) -> None:
+        self.store.add_evaluation(self.generation, i, genome_key(genomes[i]), ev, None, reused)
+        if not reused:
+            self.store.commit()  # each new evaluation is durable at once
+
+    def step(self) -> GenerationReport:
+        """Ask the algorithm for a generation, evaluate and store it, tell the results."""
+        self.generation += 1
+        t0 = time.perf_counter()
+        pop = self.algorithm.ask()
+        genomes = [self.space.to_genome(x) for x in pop.get("X")]
+        computed_before = self.evaluator.n_computed
+        evals = self.evaluator.evaluate(genomes, on_result=partial(self._keep, genomes))
+        F, G, why = objective_matrix(self.objectives, evals)
+        for i, g in enumerate(genomes):
+            f = None if G[i, 0] > 0 else [float(v) for v in F[i]]
+            self.store.set_objectives(self.generation, i, f, why[i])
+            self.scored[genome_key(g)] = f
+        PymooEvaluator().eval(StaticProblem(self.problem, F=F, G=G), pop)
+        self.algorithm.tell(infills=pop)
+        check_population(self.algorithm.pop, self.space, self.scored, self.generation)
+        feasible = G[:, 0] <= 0
+        if self.hv_norm is None and feasible.any():
+            self.hv_norm = [F[feasible].min(axis=0).tolist(), F[feasible].max(axis=0).tolist()]
+        opt = self.algorithm.opt if self.algorithm.opt is not None else self.algorithm.pop
+        summary = _summary(self.objectives, opt.get("F"), opt.get("G"), self.hv_norm)
+        computed = self.evaluator.n_computed - computed_before
+        distinct = len({genome_key(g) for g in genomes})
+        seconds = time.perf_counter() - t0
+        summary.update(hv_norm=self.hv_norm, evals=len(evals), computed=computed,
+                       distinct=distinct, seconds=seconds)
+        self.report = GenerationReport(self.generation, len(evals), computed, distinct,
+                                       int((~feasible).sum()), seconds, summary)
+        return self.report
+
+    def final_set(self) -> list[dict]:
+        """The non-dominated set (one objective: the best) of every feasible evaluation
+        stored, one entry per genome, best by the first objective first.
+        """
+        rows = {r["key"]: r for r in self.store.computed() if r["objectives"] is not None}
+        if not rows:
+            return []
+        keys = list(rows)
+        F = np.array([rows[k]["objectives"] for k in keys], dtype=float)
+        if len(self.objectives) == 1:
+            front = np.flatnonzero(F[:, 0] == F[:, 0].min())[:1]
+        else:
+            front = NonDominatedSorting().do(F, only_non_dominated_front=True)
+        out = [{"genome": rows[keys[i]]["genome"], "measures": rows[keys[i]]["measures"],
+                "objectives": {o.name: float(o.from_minimized(f))
+                               for o, f in zip(self.objectives, F[i], strict=True)}}
+               for i in front]
+        first = self.objectives[0]
+        out.sort(key=lambda r: (first.to_minimize(r["objectives"][first.name]),
+                                genome_key(r["genome"])))
+        return out
+
+    def _check_best(self, front: list[dict]) -> None:
+        """An elitist single-objective algorithm holds the best genome ever stored."""
+        if len(self.objectives) != 1 or not front or self.algorithm.opt is None:
+            return
+        best = front[0]["objectives"][self.objectives[0].name]
+        held = _summary(self.objectives, self.algorithm.opt.get("F"),
+                        self.algorithm.opt.get("G"), None)["best"]
+        if held.get(self.objectives[0].name) != best:
+            raise RunInvariantError(f"the algorithm's best {held} is not the best stored "
+                                    f"({self.objectives[0].name}={best})")
+
+    def finish(self, export: bool = True) -> RunResult:
+        """End the run: final set, invariant checks, ``summary.json`` and ``best/``.
+
+        Parameters
+        ----------
+        export : bool
+            Write the final set as STL, 3MF and PNG into ``run_dir/best``.
+        """
+        front = self.final_set()
+        self._check_best(front)
+        rescore_sample(self.store.computed(), self.space, self.objectives,
+                       self.evaluator.measures, self.config, n=RESCORED,
+                       always=tuple(genome_key(m["genome"]) for m in front[:1]))
+        self.store.set_meta("status", "complete")
+        self.store.set_meta("front", front)
+        n_evals, n_invalid = self.store.count(), self.store.count_infeasible()
+        if export:
+            export_front(self.run_dir, self.space, front,
+                         resolution=max(self.config.resolution, 96))
+        atomic_write(self.run_dir / "summary.json", json.dumps(
+            {"generations": self.generation, "evaluations": n_evals, "invalid": n_invalid,
+             "front": front}, indent=2))
+        return RunResult(self.run_dir, self.generation, n_evals, self.evaluator.n_computed,
+                         n_invalid, front, time.perf_counter() - self.t_start)
+
+    def close(self) -> None:
+        """Stop the workers and close the store."""
+        self.evaluator.close()
+        self.store.close()
+
+
+def _resumed_config(stored: RunConfig, given: RunConfig | None) -> RunConfig:
+    if given is None:
+        return stored
+    want, have = given.identity(), stored.identity()
+    for k in IDENTITY:
+        if want[k] != have[k]:
+            raise ConfigError(k, f"{want[k]!r} differs from the resumed run's {have[k]!r}: "
+                              "a resumed run keeps its options")
+    return replace(stored, workers=given.workers, generations=given.generations)
+
+
 def run_evolution(config: RunConfig | None = None, run_dir: str | Path = "runs/run", *,
-                  resume: bool = False, progress=None, stop_after: int | None = None,
+                  resume: bool = False, progress=None, callbacks: tuple[Callback, ...] = (),
                   export: bool = True) -> RunResult:
-    """Run (or resume) an evolution in ``run_dir``.
+    """Run (or resume, or extend) an evolution in ``run_dir``.
 
     Parameters
     ----------
-    config : RunConfig
-        Ignored on resume except for ``workers``: the run folder's ``config.json`` rules.
+    config : RunConfig, optional
+        The run's options. On resume, None keeps the stored ones; a config given must
+        agree with them except in ``workers`` and ``generations`` (a larger
+        ``generations`` extends a finished run).
     run_dir : path
         The run folder: ``config.json``, ``run.sqlite`` and, at the end, ``best/``.
     resume : bool
         Continue from the last checkpoint; evaluations stored after it are reused.
     progress : callable(str), optional
         Receives one line per generation (default: print to stderr).
-    stop_after : int, optional
-        Stop (as if killed) after this many generations in this call; for tests.
+    callbacks : tuple of Callback
+        Notified after each generation, after the checkpoint is written; one that raises
+        stops the run, which resumes from that checkpoint.
     export : bool
         Write the final set as STL and PNG into ``run_dir/best``.
     """
-    t_start = time.perf_counter()
-    run_dir = Path(run_dir)
-    say = progress or (lambda s: print(s, file=sys.stderr, flush=True))
-    _prepare_dir(run_dir, resume)
-    workers = config.workers if config is not None else None
-    if resume:
-        config = RunConfig.read(run_dir / "config.json")
-        if workers:
-            config.workers = workers
-    if config is None:
-        config = RunConfig()
-    if not config.objectives:
-        config.objectives = tuple(ALGORITHM_DEFAULTS.get(config.algorithm, {}).get(
-            "objectives") or DEFAULT_OBJECTIVES)
-    objectives = resolve_objectives(config.objectives)
-    space = make_space(config.space_name)
-    problem = ShapeProblem(space, objectives)
-    store = RunStore(run_dir / STORE_NAME)
-    if not resume:
-        config.write(run_dir / "config.json", {"space": space.to_dict()})
-        store.set_meta("status", "running")
-
-    algorithm = record_lineage(build_algorithm(config.algorithm, space, config.to_dict()))
-    # pymoo counts the initial population as a generation; the papers count the rounds of
-    # children after it ("10 generations" of a (1 + 100) EP is 10 x 100 children). The
-    # initial population is stored as generation 0 and ``generations`` rounds follow.
-    algorithm.setup(problem, termination=("n_gen", config.generations + 1), seed=config.seed,
-                    verbose=False)
-    generation, hv_norm = -1, None
-    ck = store.last_checkpoint() if resume else None
-    if ck is not None:
-        generation, algorithm, summary = ck
-        hv_norm = summary.get("hv_norm")
-    evaluator = Evaluator(space, measures_for(config, objectives), workers=config.workers,
-                          resolution=config.resolution, render_size=config.render_size,
-                          views=config.views)
-    for row in store.computed():  # a resumed run never evaluates a genome twice
-        evaluator.cache[row["key"]] = Evaluation(row["genome"], row["valid"], row["reason"],
-                                                 row["measures"], row["reasons"],
-                                                 row["seconds"])
-    done_here = 0
-    say(f"starting {config.workers} evaluation worker(s); the first generation's line "
-        f"follows once its {config.pop} shapes are scored")
+    run = EvolutionRun.open(config, run_dir, resume=resume)
     try:
-        while algorithm.has_next():
-            generation += 1
-            t0 = time.perf_counter()
-            pop = algorithm.ask()
-            genomes = [space.to_genome(x) for x in pop.get("X")]
-            parents = parent_keys(pop, space)
-            computed_before = evaluator.n_computed
-
-            def keep(i, ev, reused, _g=generation, _genomes=genomes, _parents=parents):
-                store.add_evaluation(_g, i, genome_key(_genomes[i]), ev, None, reused,
-                                     parents=_parents[i])
-                if not reused:
-                    store.commit()  # each new evaluation is durable at once
-
-            evals = evaluator.evaluate(genomes, on_result=keep)
-            F, G, why = objective_matrix(objectives, evals)
-            for i in range(len(evals)):
-                store.set_objectives(generation, i,
-                                     None if G[i, 0] > 0 else [float(v) for v in F[i]], why[i])
-            PymooEvaluator().eval(StaticProblem(problem, F=F, G=G), pop)
-            algorithm.tell(infills=pop)
-            if hv_norm is None and (G[:, 0] <= 0).any():
-                Ff = F[G[:, 0] <= 0]
-                hv_norm = [Ff.min(axis=0).tolist(), Ff.max(axis=0).tolist()]
-            opt = algorithm.opt if algorithm.opt is not None else algorithm.pop
-            summary = _summary(objectives, opt.get("F"), opt.get("G"), hv_norm)
-            summary["hv_norm"] = hv_norm
-            n_new = evaluator.n_computed - computed_before
-            dt = time.perf_counter() - t0
-            distinct = len({genome_key(g) for g in genomes})
-            summary.update(evals=len(evals), computed=n_new, distinct=distinct, seconds=dt)
-            store.save_checkpoint(generation, algorithm, store.count(), summary)
-            best = "  ".join(f"{k}={v:.4g}" for k, v in summary["best"].items())
-            hv = f"  hv={summary['hv']:.4f}" if summary["hv"] is not None else ""
-            rate = n_new / dt if dt > 0 else math.inf
-            say(f"gen {generation:>3}/{config.generations}  evals {len(evals):>4} "
-                f"(distinct {distinct:>4}, new {n_new:>4}, {rate:5.1f}/s)  "
-                f"invalid {int((G[:, 0] > 0).sum()):>3}  "
-                f"best {best or '-'}{hv}")
-            done_here += 1
-            if stop_after is not None and done_here >= stop_after and algorithm.has_next():
-                raise _Stopped()
-    except _Stopped:
-        evaluator.close()
-        n_evals, n_invalid = store.count(), store.count_infeasible()
-        store.close()
-        return RunResult(run_dir, generation, n_evals, evaluator.n_computed, n_invalid, [],
-                         time.perf_counter() - t_start)
+        hooks = (Checkpoint(), Progress(progress), *callbacks)
+        for cb in hooks:
+            cb.initialize(run)
+        while run.algorithm.has_next():
+            run.step()
+            for cb in hooks:
+                cb.notify(run)
+        return run.finish(export)
     finally:
-        evaluator.close()
-
-    front = _final_set(algorithm, space, objectives, evaluator)
-    store.set_meta("status", "complete")
-    store.set_meta("front", front)
-    n_evals = store.count()
-    n_invalid = store.count_infeasible()
-    store.close()
-    if export:
-        from .export import export_front
-
-        say(f"exporting the final set to {run_dir / 'best'}: STL, 3MF and pictures of "
-            f"{len(front)} shapes")
-        export_front(run_dir, space, front, resolution=max(config.resolution, 96),
-                     progress=lambda i, n: say(f"  exported {i}/{n}") if i % 5 == 0 or i == n
-                     else None)
-    atomic_write(run_dir / "summary.json", json.dumps(
-        {"generations": generation, "evaluations": n_evals, "invalid": n_invalid,
-         "front": front}, indent=2))
-    return RunResult(run_dir, generation, n_evals, evaluator.n_computed, n_invalid, front,
-                     time.perf_counter() - t_start)
-
-
-class _Stopped(Exception):
-    pass
-
-
-def _final_set(algorithm, space, objectives, evaluator) -> list[dict]:
-    """The Pareto set (or the best, for one objective), feasible members only."""
-    opt = algorithm.opt
-    out = []
-    if opt is None:
-        return out
-    for ind in opt:
-        if ind.get("CV") is not None and float(np.ravel(ind.get("CV"))[0]) > 0:
-            continue
-        g = space.to_genome(ind.get("X"))
-        ev = evaluator.cache.get(genome_key(g))
-        out.append({"genome": g, "measures": ev.measures if ev else {},
-                    "objectives": {o.name: float(o.from_minimized(f))
-                                   for o, f in zip(objectives, ind.get("F"), strict=True)}})
-    # Stable order: by the first objective, best first.
-    out.sort(key=lambda r: [objectives[0].to_minimize(r["objectives"][objectives[0].name])])
-    return out
+        run.close()

@@ -1,5 +1,5 @@
 import pytest
-from gielis.evolve import RunConfig
+from gielis.evolve import Callback, RunConfig
 
 #: Objectives that need no rendering, so runs are quick.
 FORMULA = ("formula_symmetry", "radius_differential")
@@ -13,6 +13,23 @@ def quick_config():
         base.update(kw)
         return RunConfig(**base)
     return make
+
+
+class StopAfter(Callback):
+    """Interrupts a run (as Ctrl-C would) after ``n`` generations of this call."""
+
+    def __init__(self, n):
+        self.n = n
+
+    def notify(self, run):
+        self.n -= 1
+        if self.n == 0:
+            raise KeyboardInterrupt
+
+
+@pytest.fixture
+def stop_after():
+    return StopAfter
 
 
 @pytest.fixture
