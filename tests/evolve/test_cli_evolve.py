@@ -1,3 +1,4 @@
+import json
 import os
 import signal
 import sqlite3
@@ -19,6 +20,11 @@ CHEAP = ["--objectives", "formula_symmetry,radius_differential", "--resolution",
     (["--range", "0-abc"], "range '0-abc' is malformed"),
     (["--objectives", "formula_symmetry:up"], "must be max or min"),
     (["--pop", "0"], "--pop 0 is out of range"),
+    (["--pop", "3"], "--pop 3 is too small for nsga2 (needs >= 4)"),
+    (["--workers", "0"], "--workers 0 is out of range"),
+    (["--crossover-rate", "2"], "--crossover-rate 2.0 is out of range [0, 1]"),
+    (["--mutation-reading", "times"], "invalid choice"),
+    (["--resume", "nowhere"], "--resume nowhere is not a run folder"),
 ])
 def test_bad_input_is_one_line_exit_2(tmp_path, argv, needle):
     p = subprocess.run([sys.executable, "-m", "gielis.cli", "evolve", "--run",
@@ -39,6 +45,23 @@ def test_existing_run_folder_is_not_overwritten(tmp_path, capsys):
     assert main(["show", str(run)]) == 0
     out = capsys.readouterr().out
     assert "complete" in out and "Final set" in out
+
+
+def test_resume_extends_a_finished_run_and_keeps_its_options(tmp_path, capsys, table):
+    args = ["--algorithm", "paper-moea", "--pop", "8", "--crossover-reading", "gene",
+            "--mutation-reading", "multiplicative", "--seed", "3", *CHEAP]
+    run, full = tmp_path / "r", tmp_path / "full"
+    assert main(["evolve", "--run", str(full), "--generations", "4", *args]) == 0
+    assert main(["evolve", "--run", str(run), "--generations", "2", *args]) == 0
+    assert main(["evolve", "--resume", str(run), "--pop", "9"]) == 2
+    assert "--pop cannot change on --resume" in capsys.readouterr().err
+    assert main(["evolve", "--resume", str(run), "--generations", "1"]) == 2
+    assert "--generations 1 is fewer than the 2" in capsys.readouterr().err
+    assert main(["evolve", "--resume", str(run), "--generations", "4", "--workers", "1"]) == 0
+    assert "to 4 generations" in capsys.readouterr().out
+    assert table(run) == table(full)
+    cfg = json.loads((run / "config.json").read_text())["config"]
+    assert (cfg["crossover_reading"], cfg["mutation_reading"]) == ("gene", "multiplicative")
 
 
 @pytest.mark.slow
