@@ -41,7 +41,7 @@ its registry direction, or as NAME:max / NAME:min. Exit codes: 0 done, 1 failed,
 
 
 def _flag(name: str, resume: bool = False) -> str:
-    """The flag that sets the library's option ``name`` (``crossover_rate``)."""
+    """Return the flag that sets the library's option ``name`` (``crossover_rate``)."""
     if name == "run_dir":
         return "--resume" if resume else "--run"
     return "--" + name.replace("_", "-")
@@ -236,7 +236,7 @@ def run_runs(args) -> int:
     for r in runs:
         try:
             info = _run_info(r)
-        except Exception as e:  # a damaged run folder is listed, not fatal
+        except Exception as e:  # noqa: BLE001 - a damaged run folder is listed, not fatal
             print(f"{r.name:<40} (unreadable: {type(e).__name__})")
             continue
         c = info["cfg"]

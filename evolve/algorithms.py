@@ -46,7 +46,7 @@ def register_algorithm(name: str) -> Callable[[Builder], Builder]:
 
 
 def build_algorithm(space, config: RunConfig) -> Algorithm:
-    """The pymoo algorithm ``config.algorithm`` names, for ``space``.
+    """Build the pymoo algorithm ``config.algorithm`` names, for ``space``.
 
     Parameters
     ----------

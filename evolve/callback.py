@@ -21,7 +21,7 @@ class Callback:
     """Base class: override either method; both do nothing here."""
 
     def initialize(self, run) -> None:
-        """Called once, before the first generation this call runs.
+        """Prepare, once, before the first generation this call runs.
 
         Parameters
         ----------
@@ -30,7 +30,7 @@ class Callback:
         """
 
     def notify(self, run) -> None:
-        """Called after each generation, once its evaluations are stored.
+        """React to a generation, once its evaluations are stored.
 
         Parameters
         ----------

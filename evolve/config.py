@@ -145,12 +145,12 @@ class RunConfig:
         return "donut" if self.genome == "donut" else self.range
 
     def identity(self) -> dict:
-        """The fields that make the run what it is (:data:`IDENTITY`)."""
+        """Return the fields that make the run what it is (:data:`IDENTITY`)."""
         d = self.to_dict()
         return {k: d[k] for k in IDENTITY}
 
     def to_dict(self) -> dict:
-        """The options as JSON-ready values."""
+        """Return the options as JSON-ready values."""
         d = asdict(self)
         d["objectives"] = list(self.objectives)
         d["extra_measures"] = list(self.extra_measures)
@@ -158,7 +158,7 @@ class RunConfig:
 
     @classmethod
     def from_dict(cls, d: dict) -> RunConfig:
-        """A config from :meth:`to_dict` output; unknown keys are ignored.
+        """Make a config from :meth:`to_dict` output; unknown keys are ignored.
 
         Parameters
         ----------
@@ -186,7 +186,7 @@ class RunConfig:
 
     @classmethod
     def read(cls, path: Path) -> RunConfig:
-        """The config stored in a ``config.json``.
+        """Read the config stored in a ``config.json``.
 
         Parameters
         ----------

@@ -76,7 +76,7 @@ DEFAULT_CROSSOVER_READING = "pair"
 
 
 def rate_crossover(reading: str, rate: float) -> Crossover:
-    """The uniform crossover of paper 000 in the named reading.
+    """Build the uniform crossover of paper 000 in the named reading.
 
     Parameters
     ----------

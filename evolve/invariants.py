@@ -15,8 +15,9 @@ from __future__ import annotations
 import math
 
 import numpy as np
+from gielis.shapes.spaces import genome_key
 
-from .evaluate import evaluate_genome, genome_key
+from .evaluate import evaluate_genome
 from .problem import objective_matrix
 
 __all__ = ["RunInvariantError", "check_population", "rescore_sample", "same_objectives"]

@@ -32,8 +32,10 @@ __all__ = ["MUTATION_READINGS", "DEFAULT_MUTATION_READING", "AdditiveGaussianMut
 
 
 class _GaussianMutation(Mutation):
-    """Mutate each gene with probability ``prob_var``; out-of-bounds values are redrawn
-    uniformly between the old value and the bound, from the run's generator.
+    """Mutate each gene with probability ``prob_var``, seeded even at the bounds.
+
+    Out-of-bounds values are redrawn uniformly between the old value and the bound, from
+    the run's generator.
     """
 
     def __init__(self, sigma: float = 0.1, prob_var: float = 0.1, **kwargs):
@@ -96,7 +98,7 @@ DEFAULT_MUTATION_READING = "additive"
 
 
 def gaussian_mutation(reading: str, sigma: float, rate: float) -> Mutation:
-    """The Gaussian mutation in the named reading.
+    """Build the Gaussian mutation in the named reading.
 
     Parameters
     ----------

@@ -26,7 +26,7 @@ class Objective:
     target: float | None = None
 
     def to_minimize(self, value: float) -> float:
-        """The value pymoo minimizes for a measure value (NaN when undefined).
+        """Return the value pymoo minimizes for a measure value (NaN when undefined).
 
         Parameters
         ----------
@@ -42,7 +42,7 @@ class Objective:
         return value
 
     def from_minimized(self, f: float) -> float:
-        """The measure value back from an objective value (targets lose their side).
+        """Return the measure value of an objective value (targets lose their side).
 
         Parameters
         ----------

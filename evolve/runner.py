@@ -19,6 +19,7 @@ from pathlib import Path
 
 import numpy as np
 from gielis.shapes.atomic import atomic_write
+from gielis.shapes.spaces import genome_key
 from gielis.shapes.spaces import space as make_space
 from pymoo.core.evaluator import Evaluator as PymooEvaluator
 from pymoo.indicators.hv import HV
@@ -29,7 +30,7 @@ from pymoo.util.nds.non_dominated_sorting import NonDominatedSorting
 from .algorithms import build_algorithm
 from .callback import Callback, Checkpoint, Progress
 from .config import IDENTITY, ConfigError, RunConfig
-from .evaluate import Evaluation, Evaluator, genome_key
+from .evaluate import Evaluation, Evaluator
 from .export import export_front
 from .invariants import RunInvariantError, check_population, rescore_sample
 from .objectives import resolve_objectives
@@ -70,7 +71,7 @@ class GenerationReport:
 
 
 def measures_for(config: RunConfig, objectives) -> tuple[str, ...]:
-    """The measures to compute: those the objectives come from, plus any extras.
+    """Return the measures to compute: those the objectives come from, plus any extras.
 
     Parameters
     ----------
@@ -83,7 +84,7 @@ def measures_for(config: RunConfig, objectives) -> tuple[str, ...]:
 
 
 def read_run_config(run_dir: str | Path) -> RunConfig:
-    """The configuration of the run in ``run_dir``.
+    """Read the configuration of the run in ``run_dir``.
 
     Parameters
     ----------
@@ -240,8 +241,10 @@ class EvolutionRun:
         return self.report
 
     def final_set(self) -> list[dict]:
-        """The non-dominated set (one objective: the best) of every feasible evaluation
-        stored, one entry per genome, best by the first objective first.
+        """Return the final set: the non-dominated set of every feasible evaluation stored.
+
+        With one objective, the best. One entry per genome, best by the first objective
+        first.
         """
         rows = {r["key"]: r for r in self.store.computed() if r["objectives"] is not None}
         if not rows:
@@ -262,7 +265,7 @@ class EvolutionRun:
         return out
 
     def _check_best(self, front: list[dict]) -> None:
-        """An elitist single-objective algorithm holds the best genome ever stored."""
+        """Check that an elitist single-objective algorithm holds the best stored genome."""
         if len(self.objectives) != 1 or not front or self.algorithm.opt is None:
             return
         best = front[0]["objectives"][self.objectives[0].name]

@@ -66,6 +66,23 @@ class RunStore:
     # --- evaluations ------------------------------------------------------------------
     def add_evaluation(self, generation: int, idx: int, key: str, ev, objectives,
                        reused: bool, parents: list[str] | None = None) -> None:
+        """Record one evaluation (not committed: :meth:`commit` makes it durable).
+
+        Parameters
+        ----------
+        generation, idx : int
+            Where in the run it was asked for.
+        key : str
+            The genome's key.
+        ev : Evaluation
+            What it scored.
+        objectives : list of float or None
+            Its objective values, when already known.
+        reused : bool
+            Whether the evaluation was computed earlier in the run and reused.
+        parents : list of str, optional
+            Genome keys of the parents it was bred from (None for the initial population).
+        """
         self.db.execute(
             "INSERT OR REPLACE INTO evaluations (generation, idx, key, genome, measures, "
             "reasons, objectives, valid, reason, seconds, reused, created, parents) "
@@ -83,9 +100,17 @@ class RunStore:
                          generation, idx))
 
     def commit(self) -> None:
+        """Make the writes so far durable."""
         self.db.commit()
 
     def evaluations(self, generation: int | None = None) -> list[dict]:
+        """Return the stored evaluations, in run order.
+
+        Parameters
+        ----------
+        generation : int, optional
+            Only those of this generation.
+        """
         q = ("SELECT generation, idx, key, genome, measures, reasons, objectives, valid, reason,"
              " seconds, reused, parents FROM evaluations")
         args: tuple = ()
@@ -104,18 +129,31 @@ class RunStore:
         return [r for r in self.evaluations() if not r["reused"]]
 
     def count(self) -> int:
+        """Return the number of stored evaluations."""
         return self.db.execute("SELECT COUNT(*) FROM evaluations").fetchone()[0]
 
     def count_infeasible(self) -> int:
-        """Evaluations that could not be meshed or scored (objectives undefined)."""
+        """Count the evaluations that could not be meshed or scored (no objectives)."""
         return self.db.execute(
             "SELECT COUNT(*) FROM evaluations WHERE objectives IS NULL").fetchone()[0]
 
     # --- checkpoints -------------------------------------------------------------------
     def save_checkpoint(self, generation: int, algorithm, n_evals: int, summary: dict) -> None:
-        """Store the whole algorithm state after ``generation``, in the same transaction
-        as that generation's evaluations; states older than the last few are dropped, the
-        per-generation summaries are kept.
+        """Store the whole algorithm state after ``generation``, and commit.
+
+        In the same transaction as that generation's evaluations; states older than the
+        last few are dropped, the per-generation summaries are kept.
+
+        Parameters
+        ----------
+        generation : int
+            The generation just finished.
+        algorithm : pymoo Algorithm
+            Pickled whole.
+        n_evals : int
+            Evaluations stored so far.
+        summary : dict
+            The generation's summary (JSON).
         """
         self.db.execute("INSERT OR REPLACE INTO checkpoints VALUES (?,?,?,?,?)",
                         (generation, pickle.dumps(algorithm, protocol=pickle.HIGHEST_PROTOCOL),
@@ -126,7 +164,7 @@ class RunStore:
         self.db.commit()
 
     def last_checkpoint(self):
-        """``(generation, algorithm, summary)`` of the newest checkpoint, or None."""
+        """Return ``(generation, algorithm, summary)`` of the newest checkpoint, or None."""
         row = self.db.execute("SELECT generation, state, summary FROM checkpoints WHERE "
                               "length(state) > 0 ORDER BY generation DESC LIMIT 1").fetchone()
         if row is None:
@@ -134,19 +172,39 @@ class RunStore:
         return row[0], pickle.loads(row[1]), json.loads(row[2])
 
     def summaries(self) -> list[dict]:
+        """Return each checkpointed generation's summary, oldest first."""
         rows = self.db.execute("SELECT generation, summary FROM checkpoints ORDER BY generation")
         return [dict(json.loads(s), generation=g) for g, s in rows]
 
     # --- metadata ------------------------------------------------------------------------
     def set_meta(self, key: str, value) -> None:
+        """Store a run fact (status, final set) as JSON, and commit.
+
+        Parameters
+        ----------
+        key : str
+            Its name.
+        value : object
+            Any JSON-ready value.
+        """
         self.db.execute("INSERT OR REPLACE INTO meta VALUES (?, ?)", (key, json.dumps(value)))
         self.db.commit()
 
     def get_meta(self, key: str, default=None):
+        """Return a run fact stored by :meth:`set_meta`, or ``default``.
+
+        Parameters
+        ----------
+        key : str
+            Its name.
+        default : object
+            Returned when the fact is not stored.
+        """
         row = self.db.execute("SELECT value FROM meta WHERE key = ?", (key,)).fetchone()
         return default if row is None else json.loads(row[0])
 
     def close(self) -> None:
+        """Close the database."""
         self.db.close()
 
     def __enter__(self):

@@ -7,7 +7,6 @@ import sys
 import time
 
 import pytest
-
 from gielis.cli import main
 
 CHEAP = ["--objectives", "formula_symmetry,radius_differential", "--resolution", "24",

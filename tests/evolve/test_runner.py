@@ -8,7 +8,10 @@ from gielis.evolve.config import ALGORITHM_DEFAULTS, EP_OBJECTIVE, AlgorithmDefa
 from gielis.evolve.evaluate import evaluate_genome
 from gielis.evolve.invariants import RunInvariantError, rescore_sample
 from gielis.evolve.objectives import resolve_objectives
+from gielis.evolve.repair import QuantizeRepair
+from gielis.evolve.sampling import SpaceSampling
 from gielis.evolve.store import STORE_NAME
+from gielis.evolve.survival import MuPlusLambdaSurvival
 from pymoo.algorithms.soo.nonconvex.ga import GA
 from pymoo.operators.crossover.nox import NoCrossover
 from pymoo.operators.mutation.gauss import GaussianMutation
@@ -190,10 +193,6 @@ def test_the_run_time_check_catches_a_parent_mutated_in_place(tmp_path, quick_co
                                                               monkeypatch):
     """The EP of before the fix (NoCrossover hands the parent itself to the mutation)."""
     def aliased_ep(sp, cfg):
-        from gielis.evolve.repair import QuantizeRepair
-        from gielis.evolve.sampling import SpaceSampling
-        from gielis.evolve.survival import MuPlusLambdaSurvival
-
         return GA(pop_size=1, n_offsprings=cfg.pop, sampling=SpaceSampling(sp, n=cfg.pop),
                   selection=RandomSelection(), crossover=NoCrossover(),
                   mutation=GaussianMutation(sigma=0.1, prob=1.0, prob_var=1.0),
