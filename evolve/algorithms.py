@@ -93,6 +93,9 @@ def _ep(space, cfg: RunConfig) -> Algorithm:
 def _paper_moea(space, cfg: RunConfig) -> Algorithm:
     """Paper 000's Experiment 2: parents are the current Pareto front.
 
+    From the first generation on: the parents of the first children are the Pareto front
+    of the random initial population (pymoo's GA would breed from all of it).
+
     Uniform crossover at ``crossover_rate`` (0.5 or 0.9) in the ``crossover_reading``,
     Gaussian mutation of each gene with probability ``mutation_rate`` (0.01 or 0.1) in the
     ``mutation_reading``; see :mod:`gielis.evolve.crossover` and
@@ -102,5 +105,5 @@ def _paper_moea(space, cfg: RunConfig) -> Algorithm:
               selection=RandomSelection(),
               crossover=rate_crossover(cfg.crossover_reading, cfg.crossover_rate),
               mutation=gaussian_mutation(cfg.mutation_reading, cfg.sigma, cfg.mutation_rate),
-              survival=ParetoFrontSurvival(), repair=QuantizeRepair(space),
-              eliminate_duplicates=True)
+              survival=ParetoFrontSurvival(), advance_after_initial_infill=True,
+              repair=QuantizeRepair(space), eliminate_duplicates=True)

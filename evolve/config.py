@@ -163,8 +163,7 @@ class RunConfig:
         Parameters
         ----------
         d : dict
-            Field names and values; a field left out takes its default (a run written
-            before a field existed ran with that default).
+            Field names and values; a field left out takes its default.
         """
         names = {f.name for f in fields(cls)}
         return cls(**{k: v for k, v in d.items() if k in names})

@@ -187,7 +187,12 @@ class EvolutionRun:
 
     def _restore(self, changed: bool) -> None:
         """Load the last checkpoint and every stored evaluation (never evaluated twice)."""
-        ck = self.store.last_checkpoint()
+        try:
+            ck = self.store.last_checkpoint()
+        except (ModuleNotFoundError, AttributeError) as e:  # a class the pickle names is gone
+            raise ConfigError("run_dir", f"{self.run_dir} was written by an older gielis whose "
+                              f"algorithm state this one cannot read ({e}); start a new run"
+                              ) from None
         if ck is not None:
             self.generation, self.algorithm, summary = ck
             self.hv_norm = summary.get("hv_norm")

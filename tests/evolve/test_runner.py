@@ -274,3 +274,35 @@ def test_image_objectives_with_two_workers(tmp_path, quick_config, table):
         assert (best / f"{i:02d}.stl").stat().st_size > 84
         assert (best / f"{i:02d}.png").exists() and (best / f"{i:02d}-turntable.png").exists()
     assert (best / "front.csv").read_text().count("\n") == len(res.front) + 1
+
+
+class Parents(Callback):
+    """Records the genome keys the algorithm keeps as parents after each generation."""
+
+    def __init__(self):
+        self.keys = []
+
+    def notify(self, run):
+        self.keys.append({",".join(f"{k}={float(v):.12g}"
+                                   for k, v in run.space.to_genome(ind.X).items())
+                          for ind in run.algorithm.pop})
+
+
+def test_paper_moea_parents_are_the_pareto_front_from_the_first_generation(tmp_path,
+                                                                           quick_config):
+    """Paper 000 §3.2: "The number of parents is determined by the number of individual
+    that lie on the Pareto front" (the front of parents and children, pop permitting)."""
+    parents = Parents()
+    run_evolution(quick_config(algorithm="paper-moea", pop=16, generations=3), tmp_path / "r",
+                  callbacks=(parents,), **QUIET)
+    rows = _rows(tmp_path / "r")
+    for g, kept in enumerate(parents.keys):
+        pool = {r["key"]: np.array(r["objectives"]) for r in rows
+                if r["objectives"] is not None and r["generation"] <= g}
+        if g == 0:
+            front = {k for k, f in pool.items() if not any(_dominates(o, f)
+                                                           for o in pool.values())}
+            assert kept == front
+        assert len(kept) <= 16
+        for k in kept:  # no parent is dominated by another parent
+            assert not any(_dominates(pool[o], pool[k]) for o in kept)
