@@ -17,7 +17,7 @@ import math
 import numpy as np
 from gielis.shapes.spaces import genome_key
 
-from .evaluate import evaluate_genome
+from .evaluate import CRASH_REASON, evaluate_genome
 from .problem import objective_matrix
 
 __all__ = ["RunInvariantError", "check_population", "rescore_sample", "same_objectives"]
@@ -87,7 +87,8 @@ def rescore_sample(rows: list[dict], space, objectives, measures, config, *,
     Parameters
     ----------
     rows : list of dict
-        The store's computed rows (``key``, ``genome``, ``objectives``).
+        The store's computed rows (``key``, ``genome``, ``objectives``, ``reason``); those
+        whose evaluation killed its worker are left out.
     space : gielis.ParameterSpace
         The run's space.
     objectives : sequence of Objective
@@ -111,7 +112,8 @@ def rescore_sample(rows: list[dict], space, objectives, measures, config, *,
     RunInvariantError
         When a fresh evaluation does not give the stored objectives.
     """
-    by_key = {r["key"]: r for r in rows}
+    # A genome that killed its worker is not evaluated again here, in the run's own process.
+    by_key = {r["key"]: r for r in rows if r["reason"] != CRASH_REASON}
     keys = [k for k in always if k in by_key]
     pool = sorted(set(by_key) - set(keys))
     rng = np.random.default_rng(config.seed)
