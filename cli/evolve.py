@@ -24,7 +24,7 @@ __all__ = ["add_parser"]
 _EXAMPLES = """examples:
   gielis evolve                                   # NSGA-II, default objectives, all cores
   gielis evolve --objectives view_complexity,mirror_symmetry --pop 60 --generations 40
-  gielis evolve --algorithm ep --range 0-20 --seed 3            # paper 001's EP (eq. 5)
+  gielis evolve --algorithm ep --range 0-20 --seed 3            # paper 001's (1+100) EP
   gielis evolve --algorithm ep --objectives paper_fitness_power_log10   # paper 000 eq. 3
   gielis evolve --algorithm paper-moea --crossover-rate 0.9 --mutation-rate 0.01
   gielis evolve --algorithm paper-moea --crossover-reading gene --mutation-reading multiplicative
@@ -255,6 +255,12 @@ def run_show(args) -> int:
     print(f"Run {run_dir}")
     print(f"  algorithm   {c['algorithm']}  (pop {c['pop']}, seed {c['seed']})")
     print(f"  objectives  {', '.join(c['objectives'])}")
+    if c["algorithm"] in ("ep", "paper-moea"):
+        cross = (f"crossover {c.get('crossover_reading', '?')} {c['crossover_rate']}, "
+                 if c["algorithm"] == "paper-moea" else "")
+        rate = c["mutation_rate"] if c["algorithm"] == "paper-moea" else 1.0
+        print(f"  operators   {cross}mutation {c.get('mutation_reading', '?')} "
+              f"rate {rate} sigma {c['sigma']}")
     print(f"  space       {c['genome']} {c['range'] if c['genome'] == 'supershape' else ''}")
     print(f"  progress    {info['done']}/{c['generations']} generations, "
           f"{info['evaluations']} evaluations, {info['status']}")
