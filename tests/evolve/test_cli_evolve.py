@@ -8,9 +8,10 @@ import time
 
 import pytest
 from gielis.cli import main
+from gielis.evolve import RunConfig, run_evolution
 
-CHEAP = ["--objectives", "formula_symmetry,radius_differential", "--resolution", "24",
-         "--workers", "1"]
+FORMULA = ("formula_symmetry", "radius_differential")
+CHEAP = ["--objectives", ",".join(FORMULA), "--resolution", "24", "--workers", "1"]
 
 
 @pytest.mark.parametrize("argv,needle", [
@@ -47,11 +48,12 @@ def test_existing_run_folder_is_not_overwritten(tmp_path, capsys):
 
 
 def test_resume_extends_a_finished_run_and_keeps_its_options(tmp_path, capsys, table):
-    args = ["--algorithm", "paper-moea", "--pop", "8", "--crossover-reading", "gene",
-            "--mutation-reading", "multiplicative", "--seed", "3", *CHEAP]
+    cfg = dict(algorithm="paper-moea", pop=4, crossover_reading="gene",
+               mutation_reading="multiplicative", seed=3, objectives=FORMULA, resolution=24,
+               workers=1)
     run, full = tmp_path / "r", tmp_path / "full"
-    assert main(["evolve", "--run", str(full), "--generations", "4", *args]) == 0
-    assert main(["evolve", "--run", str(run), "--generations", "2", *args]) == 0
+    run_evolution(RunConfig(generations=4, **cfg), full, export=False, progress=print)
+    run_evolution(RunConfig(generations=2, **cfg), run, export=False, progress=print)
     assert main(["evolve", "--resume", str(run), "--pop", "9"]) == 2
     assert "--pop cannot change on --resume" in capsys.readouterr().err
     assert main(["evolve", "--resume", str(run), "--generations", "1"]) == 2
@@ -61,6 +63,10 @@ def test_resume_extends_a_finished_run_and_keeps_its_options(tmp_path, capsys, t
     assert table(run) == table(full)
     cfg = json.loads((run / "config.json").read_text())["config"]
     assert (cfg["crossover_reading"], cfg["mutation_reading"]) == ("gene", "multiplicative")
+    assert main(["show", str(run)]) == 0
+    out = capsys.readouterr().out
+    assert "crossover gene 0.5, mutation multiplicative rate 0.1" in out
+    assert "4/4 generations" in out
 
 
 @pytest.mark.slow
