@@ -1,4 +1,4 @@
-"""``gielis evolve``, ``gielis runs`` and ``gielis show``: the main job and its results."""
+"""``gielis evolve``: the main job (``gielis runs`` and ``gielis show`` are in cli/runs.py)."""
 
 from __future__ import annotations
 
@@ -6,18 +6,11 @@ import argparse
 import json
 import os
 import time
-from dataclasses import fields, replace
 from pathlib import Path
 
-from gielis.evolve.algorithms import ALGORITHMS
-from gielis.evolve.config import ALGORITHM_DEFAULTS, ConfigError, RunConfig
-from gielis.evolve.crossover import CROSSOVER_READINGS
-from gielis.evolve.mutation import MUTATION_READINGS
-from gielis.evolve.objectives import known_objectives, resolve_objectives
-from gielis.evolve.runner import read_run_config, run_evolution
-from gielis.evolve.store import STORE_NAME, RunStore
 from gielis.shapes.errors import ParameterError
-from gielis.shapes.spaces import space
+
+from .runs import print_front
 
 __all__ = ["add_parser"]
 
@@ -39,25 +32,25 @@ its registry direction, or as NAME:max / NAME:min. Exit codes: 0 done, 1 failed,
 2 bad arguments, 130 interrupted (resume it with --resume RUN).
 """
 
+#: What --help says; the values themselves live in gielis.evolve.config (RunConfig and
+#: ALGORITHM_DEFAULTS, which import pymoo), and a test keeps the two in step. The options
+#: are checked by RunConfig when the command runs, so that building the parser stays instant.
+_ALGORITHM_HELP = "nsga2 (default), ep (paper 001), paper-moea (paper 000, exp. 2)"
+_DEFAULTS_HELP = {
+    "objectives": "nsga2 view_complexity,mirror_symmetry,paper_fitness; ep paper_fitness; "
+                  "paper-moea formula_symmetry,radius_differential",
+    "pop": "nsga2 40; ep 100; paper-moea 100",
+    "generations": "nsga2 25; ep 10; paper-moea 200",
+}
 
-def _flag(name: str, resume: bool = False) -> str:
-    """Return the flag that sets the library's option ``name`` (``crossover_rate``)."""
-    if name == "run_dir":
-        return "--resume" if resume else "--run"
-    return "--" + name.replace("_", "-")
-
-
-def _default(name: str):
-    return next(f.default for f in fields(RunConfig) if f.name == name)
-
-
-def _per_algorithm(attr: str) -> str:
-    return "; ".join(f"{a} {getattr(d, attr) if attr != 'objectives' else ','.join(d.objectives)}"
-                     for a, d in ALGORITHM_DEFAULTS.items())
+#: Options a run is made of: given with --resume they would change the run.
+_RUN_OPTIONS = ("objectives", "genome", "range", "pop", "seed", "resolution",
+                "crossover_rate", "crossover_reading", "mutation_rate", "mutation_reading",
+                "sigma")
 
 
 def add_parser(sub) -> None:
-    """Add ``evolve``, ``runs`` and ``show`` to the ``gielis`` subcommands.
+    """Add ``evolve`` to the ``gielis`` subcommands.
 
     Parameters
     ----------
@@ -69,42 +62,36 @@ def add_parser(sub) -> None:
                        "as objectives; every evaluation is stored in RUN/run.sqlite and a "
                        "checkpoint is written each generation.",
                        epilog=_EXAMPLES, formatter_class=argparse.RawTextHelpFormatter)
-    p.add_argument("--algorithm", default=_default("algorithm"), choices=sorted(ALGORITHMS),
-                   help="nsga2 (default), ep (paper 001), paper-moea (paper 000, exp. 2)")
-    p.add_argument("--objectives", metavar="A,B,C",
-                   help=f"measures to optimize (default per algorithm: "
-                   f"{_per_algorithm('objectives')})")
-    p.add_argument("--genome", choices=("supershape", "donut"), default=None,
-                   help=f"genome kind (default {_default('genome')})")
-    p.add_argument("--range", help=f"number range: 0-20, 0-40, 0-60, 0-120, 0-240 "
-                   f"(default {_default('range')})")
+    p.add_argument("--algorithm", default="nsga2", metavar="NAME", help=_ALGORITHM_HELP)
+    p.add_argument("--objectives", metavar="A,B,C", help="measures to optimize (default "
+                   f"per algorithm: {_DEFAULTS_HELP['objectives']})")
+    p.add_argument("--genome", choices=("supershape", "donut"),
+                   help="genome kind (default supershape)")
+    p.add_argument("--range", help="number range: 0-20, 0-40, 0-60 (default), 0-120, 0-240")
     p.add_argument("--pop", type=int, help="population (ep: lambda; default per algorithm: "
-                   f"{_per_algorithm('pop')})")
+                   f"{_DEFAULTS_HELP['pop']})")
     p.add_argument("--generations", type=int, help="rounds of children after the initial "
-                   f"population (default per algorithm: {_per_algorithm('generations')}); "
+                   f"population (default per algorithm: {_DEFAULTS_HELP['generations']}); "
                    "with --resume, a larger number extends the run")
-    p.add_argument("--seed", type=int, help=f"random seed (default {_default('seed')})")
+    p.add_argument("--seed", type=int, help="random seed (default 1)")
     p.add_argument("--workers", type=int,
                    help=f"evaluation processes (default: all cores, {os.cpu_count()})")
     p.add_argument("--crossover-rate", type=float,
-                   help=f"paper-moea: crossover rate (paper: 0.5 or 0.9; default "
-                   f"{_default('crossover_rate')})")
-    p.add_argument("--crossover-reading", choices=sorted(CROSSOVER_READINGS),
+                   help="paper-moea: crossover rate (paper: 0.5 or 0.9; default 0.5)")
+    p.add_argument("--crossover-reading", metavar="pair|gene",
                    help="paper-moea: pair = the rate is the chance a pair is crossed "
-                   "(uniform exchange); gene = the chance each gene swaps (r and 1 - r "
-                   f"then act alike); default {_default('crossover_reading')}")
+                   "(uniform exchange); gene = the chance each gene swaps (r and 1 - r then "
+                   "act alike); default pair")
     p.add_argument("--mutation-rate", type=float,
-                   help=f"paper-moea: per-gene mutation rate (paper: 0.01 or 0.1; default "
-                   f"{_default('mutation_rate')})")
-    p.add_argument("--mutation-reading", choices=sorted(MUTATION_READINGS),
+                   help="paper-moea: per-gene mutation rate (paper: 0.01 or 0.1; default 0.1)")
+    p.add_argument("--mutation-reading", metavar="additive|multiplicative",
                    help="ep, paper-moea: additive = x + N(0, (sigma*range)^2); "
                    "multiplicative = x * N(1, sigma^2), the paper's 'multiplied by a "
-                   f"mutation value'; default {_default('mutation_reading')}")
+                   "mutation value'; default additive")
     p.add_argument("--sigma", type=float,
                    help="ep, paper-moea: Gaussian mutation step (additive: a fraction of "
-                   f"each gene's range; default {_default('sigma')})")
-    p.add_argument("--resolution", type=int,
-                   help=f"mesh grid (default {_default('resolution')})")
+                   "each gene's range; default 0.1)")
+    p.add_argument("--resolution", type=int, help="mesh grid (default 64)")
     p.add_argument("--run", metavar="DIR", help="run folder (default runs/ALGO-DATE-sSEED)")
     p.add_argument("--resume", metavar="DIR", help="continue the run in DIR (or extend a "
                    "finished one with a larger --generations)")
@@ -112,20 +99,12 @@ def add_parser(sub) -> None:
                    help="list the measures usable as objectives and exit")
     p.set_defaults(func=run_evolve)
 
-    r = sub.add_parser("runs", help="list runs", description="List the runs under a folder.")
-    r.add_argument("folder", nargs="?", default="runs")
-    r.set_defaults(func=run_runs)
 
-    s = sub.add_parser("show", help="print a run's summary and best shapes",
-                       description="Print a run's configuration, progress and final set.")
-    s.add_argument("run_dir", metavar="RUN")
-    s.set_defaults(func=run_show)
-
-
-#: Options a run is made of: given with --resume they would change the run.
-_RUN_OPTIONS = ("objectives", "genome", "range", "pop", "seed", "resolution",
-                "crossover_rate", "crossover_reading", "mutation_rate", "mutation_reading",
-                "sigma")
+def _flag(name: str, resume: bool = False) -> str:
+    """Return the flag that sets the library's option ``name`` (``crossover_rate``)."""
+    if name == "run_dir":
+        return "--resume" if resume else "--run"
+    return "--" + name.replace("_", "-")
 
 
 def _given(args) -> dict:
@@ -140,9 +119,12 @@ def run_evolve(args) -> int:
     args : argparse.Namespace
         The parsed flags.
     """
+    # pymoo and the measures load here, not when the parser is built (gielis --help):
+    from gielis.evolve.config import ConfigError  # (imports pymoo)
+    from gielis.evolve.objectives import known_objectives  # (imports the measures)
+
     if args.list_objectives:
-        for name, o in known_objectives().items():
-            print(f"{name:<28} {o.direction}")
+        _list_objectives(known_objectives())
         return 0
     try:
         return _evolve(args)
@@ -151,6 +133,12 @@ def run_evolve(args) -> int:
 
 
 def _evolve(args) -> int:
+    # Loaded with pymoo when the command runs, not to build the parser (see run_evolve):
+    from gielis.evolve.config import ConfigError, RunConfig  # (imports pymoo)
+    from gielis.evolve.objectives import resolve_objectives  # (imports the measures)
+    from gielis.evolve.runner import read_run_config, run_evolution  # (pymoo)
+    from gielis.shapes.spaces import space  # (numpy)
+
     if args.resume:
         given = _given(args)
         if given:
@@ -158,9 +146,8 @@ def _evolve(args) -> int:
                                  "a resumed run keeps its options")
         run_dir = Path(args.resume)
         stored = read_run_config(run_dir)
-        config = replace(stored, workers=args.workers or stored.workers,
-                         generations=args.generations or stored.generations)
-        config = RunConfig(**config.to_dict())  # checks workers and generations again
+        config = RunConfig(**{**stored.to_dict(), "workers": args.workers or stored.workers,
+                              "generations": args.generations or stored.generations})
         print(f"Resuming {run_dir}" + (f" to {config.generations} generations"
                                        if config.generations != stored.generations else ""))
         result = run_evolution(config, run_dir, resume=True)
@@ -190,85 +177,21 @@ def _evolve(args) -> int:
     return 0
 
 
+def _list_objectives(objectives: dict) -> None:
+    # The descriptions come from the measures' docstrings (gallery.measure_info, light).
+    from gielis.gallery.measure_info import describe, direction_word
+
+    info = describe()
+    width = max(map(len, objectives))
+    for name, o in objectives.items():
+        d = info.get(name, {})
+        word = direction_word(o.direction, o.target)
+        text = d.get("explanation") or ""
+        print(f"{name:<{width}}  {word:<22} {text}")
+
+
 def _print_result(run_dir: Path) -> None:
     summary = json.loads((run_dir / "summary.json").read_text())
     print(f"Done: {summary['generations']} generations, {summary['evaluations']} evaluations, "
           f"{summary['invalid']} infeasible.")
-    _print_front(run_dir, summary["front"])
-
-
-def _print_front(run_dir: Path, front: list[dict], limit: int = 10) -> None:
-    if not front:
-        print("No feasible shape in the final set.")
-        return
-    names = list(front[0]["objectives"])
-    print(f"Final set ({len(front)} shapes), best by {names[0]} first:")
-    print("  #  " + "  ".join(f"{n:>18}" for n in names) + "  genome")
-    for i, m in enumerate(front[:limit]):
-        vals = "  ".join(f"{m['objectives'][n]:>18.5g}" for n in names)
-        genes = ",".join(f"{k}={v:g}" for k, v in m["genome"].items())
-        print(f"{i:>3}  {vals}  {genes}")
-    if len(front) > limit:
-        print(f"  ... {len(front) - limit} more in {run_dir / 'best' / 'front.csv'}")
-    best = run_dir / "best"
-    if best.exists():
-        print(f"STL, 3MF and PNG of each: {best.resolve()}")
-
-
-def _run_info(run_dir: Path) -> dict:
-    cfg = json.loads((run_dir / "config.json").read_text())["config"]
-    with RunStore(run_dir / STORE_NAME) as st:
-        sums = st.summaries()
-        status = st.get_meta("status", "unknown")
-        n = st.count()
-    done = sums[-1]["generation"] if sums else 0
-    return {"cfg": cfg, "done": done, "status": status, "evaluations": n,
-            "last": sums[-1] if sums else None}
-
-
-def run_runs(args) -> int:
-    folder = Path(args.folder)
-    runs = sorted(p.parent for p in folder.glob("*/config.json")) if folder.exists() else []
-    if not runs:
-        print(f"No runs under {folder}/ (start one with 'gielis evolve').")
-        return 0
-    print(f"{'run':<40} {'algorithm':<11} {'gens':>9} {'evals':>7}  status      objectives")
-    for r in runs:
-        try:
-            info = _run_info(r)
-        except Exception as e:  # noqa: BLE001 - a damaged run folder is listed, not fatal
-            print(f"{r.name:<40} (unreadable: {type(e).__name__})")
-            continue
-        c = info["cfg"]
-        status = "complete" if info["status"] == "complete" else "incomplete"
-        print(f"{r.name:<40} {c['algorithm']:<11} {info['done']:>4}/{c['generations']:<4} "
-              f"{info['evaluations']:>7}  {status:<10}  {','.join(c['objectives'])}")
-    return 0
-
-
-def run_show(args) -> int:
-    run_dir = Path(args.run_dir)
-    if not (run_dir / "config.json").exists():
-        raise ParameterError(f"{run_dir} is not a run folder (no config.json)")
-    info = _run_info(run_dir)
-    c = info["cfg"]
-    print(f"Run {run_dir}")
-    print(f"  algorithm   {c['algorithm']}  (pop {c['pop']}, seed {c['seed']})")
-    print(f"  objectives  {', '.join(c['objectives'])}")
-    if c["algorithm"] in ("ep", "paper-moea"):
-        cross = (f"crossover {c.get('crossover_reading', '?')} {c['crossover_rate']}, "
-                 if c["algorithm"] == "paper-moea" else "")
-        rate = c["mutation_rate"] if c["algorithm"] == "paper-moea" else 1.0
-        print(f"  operators   {cross}mutation {c.get('mutation_reading', '?')} "
-              f"rate {rate} sigma {c['sigma']}")
-    print(f"  space       {c['genome']} {c['range'] if c['genome'] == 'supershape' else ''}")
-    print(f"  progress    {info['done']}/{c['generations']} generations, "
-          f"{info['evaluations']} evaluations, {info['status']}")
-    if info["last"] and info["last"].get("best"):
-        best = "  ".join(f"{k}={v:.4g}" for k, v in info["last"]["best"].items())
-        print(f"  best        {best}")
-    if (run_dir / "summary.json").exists():
-        _print_front(run_dir, json.loads((run_dir / "summary.json").read_text())["front"])
-    else:
-        print(f"Not finished: continue with gielis evolve --resume {run_dir}")
-    return 0
+    print_front(run_dir, summary["front"])

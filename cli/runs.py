@@ -152,6 +152,12 @@ def run_show(args) -> int:
     print(f"Run {run_dir}")
     print(f"  algorithm   {c['algorithm']}  (pop {c['pop']}, seed {c['seed']})")
     print(f"  objectives  {', '.join(c['objectives'])}")
+    if c["algorithm"] in ("ep", "paper-moea"):
+        cross = (f"crossover {c.get('crossover_reading', '?')} {c['crossover_rate']}, "
+                 if c["algorithm"] == "paper-moea" else "")
+        rate = c["mutation_rate"] if c["algorithm"] == "paper-moea" else 1.0
+        print(f"  operators   {cross}mutation {c.get('mutation_reading', '?')} "
+              f"rate {rate} sigma {c['sigma']}")
     print(f"  space       {c['genome']} {c['range'] if c['genome'] == 'supershape' else ''}")
     print(f"  progress    {info['done']}/{c['generations']} generations, "
           f"{info['evaluations']} evaluations, {info['status']}")

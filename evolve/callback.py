@@ -70,6 +70,18 @@ class Progress(Callback):
     def __init__(self, say: Callable[[str], None] | None = None):
         self.say = say or (lambda s: print(s, file=sys.stderr, flush=True))
 
+    def initialize(self, run) -> None:
+        """Say that the workers are starting (the first line waits for a generation).
+
+        Parameters
+        ----------
+        run : EvolutionRun
+            The run being advanced.
+        """
+        if run.algorithm.has_next():
+            self.say(f"starting {run.config.workers} evaluation worker(s); the first "
+                     f"generation's line follows once its {run.config.pop} shapes are scored")
+
     def notify(self, run) -> None:
         """Say the line for ``run.report``.
 

@@ -26,9 +26,26 @@ def export_front(run_dir: Path, space, front: list[dict], *,
                  resolution: int = PRINT_RESOLUTION, picture_size: int = PICTURE_SIZE,
                  turntable_frames: int = 24,
                  turntable_size: int = 160, progress=None) -> Path:
-    """Write ``best/NN.stl`` (60 mm), ``best/NN.png`` (a lit view), ``best/NN-turntable.png``
-    (a sprite of frames around the vertical axis) and ``best/front.csv``;
-    ``progress(done, total)`` is called after each shape.
+    """Write a run's final set as files for people and printers.
+
+    ``best/NN.stl`` and ``best/NN.3mf`` (60 mm), ``best/NN.png`` (a lit view),
+    ``best/NN-turntable.png`` (a sprite of frames around the vertical axis) and
+    ``best/front.csv``.
+
+    Parameters
+    ----------
+    run_dir : Path
+        The run folder; files go to its ``best/``.
+    space : gielis.ParameterSpace
+        The run's space, to mesh each genome.
+    front : list of dict
+        The final set (``genome``, ``objectives``, ``measures``), best first.
+    resolution : int
+        Mesh grid of the exported shapes.
+    picture_size, turntable_frames, turntable_size : int
+        Sizes of the pictures.
+    progress : callable(done, total), optional
+        Called after each shape.
     """
     # OpenGL is loaded only when the final set is exported (not to read a run).
     from gielis.render import save_png, turntable

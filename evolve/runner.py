@@ -31,8 +31,9 @@ from .algorithms import build_algorithm
 from .callback import Callback, Checkpoint, Progress
 from .config import IDENTITY, ConfigError, RunConfig
 from .evaluate import Evaluation, Evaluator
-from .export import export_front
+from .export import PRINT_RESOLUTION, export_front
 from .invariants import RunInvariantError, check_population, rescore_sample
+from .lineage import parent_keys, record_lineage
 from .objectives import resolve_objectives
 from .problem import ShapeProblem, objective_matrix
 from .store import STORE_NAME, RunStore
@@ -133,7 +134,7 @@ class EvolutionRun:
         self.objectives = resolve_objectives(config.objectives)
         self.space = make_space(config.space_name)
         self.problem = ShapeProblem(self.space, self.objectives)
-        self.algorithm = build_algorithm(self.space, config)
+        self.algorithm = record_lineage(build_algorithm(self.space, config))
         # pymoo counts the initial population as a generation; the papers count the
         # rounds of children after it ("10 generations" of a (1 + 100) EP is 10 x 100
         # children). The initial population is generation 0; ``generations`` rounds follow.
@@ -210,8 +211,10 @@ class EvolutionRun:
         for row in self.store.evaluations():
             self.scored[row["key"]] = row["objectives"]
 
-    def _keep(self, genomes: list[dict], i: int, ev: Evaluation, reused: bool) -> None:
-        self.store.add_evaluation(self.generation, i, genome_key(genomes[i]), ev, None, reused)
+    def _keep(self, genomes: list[dict], parents: list, i: int, ev: Evaluation,
+              reused: bool) -> None:
+        self.store.add_evaluation(self.generation, i, genome_key(genomes[i]), ev, None, reused,
+                                  parents=parents[i])
         if not reused:
             self.store.commit()  # each new evaluation is durable at once
 
@@ -222,7 +225,8 @@ class EvolutionRun:
         pop = self.algorithm.ask()
         genomes = [self.space.to_genome(x) for x in pop.get("X")]
         computed_before = self.evaluator.n_computed
-        evals = self.evaluator.evaluate(genomes, on_result=partial(self._keep, genomes))
+        keep = partial(self._keep, genomes, parent_keys(pop, self.space))
+        evals = self.evaluator.evaluate(genomes, on_result=keep)
         F, G, why = objective_matrix(self.objectives, evals)
         for i, g in enumerate(genomes):
             f = None if G[i, 0] > 0 else [float(v) for v in F[i]]
@@ -280,13 +284,15 @@ class EvolutionRun:
             raise RunInvariantError(f"the algorithm's best {held} is not the best stored "
                                     f"({self.objectives[0].name}={best})")
 
-    def finish(self, export: bool = True) -> RunResult:
+    def finish(self, export: bool = True, say=None) -> RunResult:
         """End the run: final set, invariant checks, ``summary.json`` and ``best/``.
 
         Parameters
         ----------
         export : bool
             Write the final set as STL, 3MF and PNG into ``run_dir/best``.
+        say : callable(str), optional
+            Told about the export as it goes (it takes seconds per shape).
         """
         front = self.final_set()
         self._check_best(front)
@@ -297,8 +303,12 @@ class EvolutionRun:
         self.store.set_meta("front", front)
         n_evals, n_invalid = self.store.count(), self.store.count_infeasible()
         if export:
+            say = say or (lambda s: None)
+            say(f"exporting the final set to {self.run_dir / 'best'}: STL, 3MF and pictures "
+                f"of {len(front)} shapes")
             export_front(self.run_dir, self.space, front,
-                         resolution=max(self.config.resolution, 96))
+                         resolution=max(self.config.resolution, PRINT_RESOLUTION),
+                         progress=partial(_say_every_5, say))
         atomic_write(self.run_dir / "summary.json", json.dumps(
             {"generations": self.generation, "evaluations": n_evals, "invalid": n_invalid,
              "front": front}, indent=2))
@@ -309,6 +319,11 @@ class EvolutionRun:
         """Stop the workers and close the store."""
         self.evaluator.close()
         self.store.close()
+
+
+def _say_every_5(say, done: int, total: int) -> None:
+    if done % 5 == 0 or done == total:
+        say(f"  exported {done}/{total}")
 
 
 def _resumed_config(stored: RunConfig, given: RunConfig | None) -> RunConfig:
@@ -347,13 +362,14 @@ def run_evolution(config: RunConfig | None = None, run_dir: str | Path = "runs/r
     """
     run = EvolutionRun.open(config, run_dir, resume=resume)
     try:
-        hooks = (Checkpoint(), Progress(progress), *callbacks)
+        line = Progress(progress)
+        hooks = (Checkpoint(), line, *callbacks)
         for cb in hooks:
             cb.initialize(run)
         while run.algorithm.has_next():
             run.step()
             for cb in hooks:
                 cb.notify(run)
-        return run.finish(export)
+        return run.finish(export, say=line.say)
     finally:
         run.close()

@@ -8,7 +8,9 @@ import time
 
 import pytest
 from gielis.cli import main
+from gielis.cli.evolve import _DEFAULTS_HELP
 from gielis.evolve import RunConfig, run_evolution
+from gielis.evolve.config import ALGORITHM_DEFAULTS
 
 FORMULA = ("formula_symmetry", "radius_differential")
 CHEAP = ["--objectives", ",".join(FORMULA), "--resolution", "24", "--workers", "1"]
@@ -16,14 +18,14 @@ CHEAP = ["--objectives", ",".join(FORMULA), "--resolution", "24", "--workers", "
 
 @pytest.mark.parametrize("argv,needle", [
     (["--objectives", "nope"], "unknown objective 'nope'"),
-    (["--algorithm", "nope"], "invalid choice"),
+    (["--algorithm", "nope"], "--algorithm 'nope' is unknown; choose from"),
     (["--range", "0-abc"], "range '0-abc' is malformed"),
     (["--objectives", "formula_symmetry:up"], "must be max or min"),
     (["--pop", "0"], "--pop 0 is out of range"),
     (["--pop", "3"], "--pop 3 is too small for nsga2 (needs >= 4)"),
     (["--workers", "0"], "--workers 0 is out of range"),
     (["--crossover-rate", "2"], "--crossover-rate 2.0 is out of range [0, 1]"),
-    (["--mutation-reading", "times"], "invalid choice"),
+    (["--mutation-reading", "times"], "--mutation-reading 'times' is unknown"),
     (["--resume", "nowhere"], "--resume nowhere is not a run folder"),
 ])
 def test_bad_input_is_one_line_exit_2(tmp_path, argv, needle):
@@ -97,3 +99,10 @@ def test_kill_9_mid_generation_then_resume_equals_uninterrupted(tmp_path, table)
     assert main(["evolve", "--resume", str(run), "--workers", "1"]) == 0
     assert table(run) == table(full)
     assert (run / "summary.json").read_text() == (full / "summary.json").read_text()
+
+
+def test_help_states_the_defaults_the_config_holds():
+    for name, d in ALGORITHM_DEFAULTS.items():
+        assert f"{name} {d.pop}" in _DEFAULTS_HELP["pop"]
+        assert f"{name} {d.generations}" in _DEFAULTS_HELP["generations"]
+        assert f"{name} {','.join(d.objectives)}" in _DEFAULTS_HELP["objectives"]
