@@ -228,8 +228,8 @@ def run(args) -> int:
     """Score the files; print the table; write the outputs. Returns the exit status."""
     # lazy: the measures' heavy imports (see _resumable)
     from gielis.aesthetics.registry import measures as registry
+    from gielis.filescore import WorkersFailing  # lazy, as above
     from gielis.filescore.batch import find_mesh_files, score_files  # lazy, as above
-    from gielis.filescore.pool import WorkersFailing  # lazy, as above
     from gielis.filescore.table import format_table, sort_results  # lazy, as above
 
     measures, scores, limit = _check_args(args)

@@ -10,7 +10,10 @@ gallery, which use this public API:
 - :func:`prepare_mesh` — a user's file loaded and welded as the measures see it.
 """
 
+from gielis.parallel import WorkersFailing
+
 from .batch import (
+    CRASH_REASON,
     MAX_TRIANGLES,
     MESH_EXTENSIONS,
     file_measures,
@@ -21,7 +24,6 @@ from .batch import (
 )
 from .load import prepare_mesh
 from .outputs import read_results, write_csv, write_json
-from .pool import CRASH_REASON, WorkersFailing
 from .record import FileResult, file_key
 from .scorer import RENDER_SIZE, RENDER_VIEWS
 from .table import format_table, sort_results

@@ -3,7 +3,8 @@
 :func:`score_file` loads, checks and scores one file and never raises for a bad file: the
 returned :class:`FileResult` carries a one-line ``error`` instead. :func:`score_files` runs
 it over many files, in-process for ``workers=1`` or in spawned worker processes, each with
-its own renderer (one GL context per process; only numbers come back).
+its own renderer (one GL context per process; only numbers come back), through
+:mod:`gielis.parallel`.
 """
 
 from __future__ import annotations
@@ -16,10 +17,10 @@ from collections.abc import Callable, Iterable, Iterator
 from pathlib import Path
 
 import numpy as np
+from gielis.parallel import make_executor
 from gielis.shapes import MeshError
 
 from .load import MAX_TRIANGLES, prepare_mesh
-from .pool import ordered_map
 from .record import FileResult, file_key
 from .scorer import (
     BLANK_VIEWS,
@@ -31,7 +32,11 @@ from .scorer import (
 )
 
 __all__ = ["score_file", "score_files", "find_mesh_files", "FileResult", "MESH_EXTENSIONS",
-           "MAX_TRIANGLES", "file_measures", "output_names"]
+           "MAX_TRIANGLES", "file_measures", "output_names", "CRASH_REASON"]
+
+#: The error of a file whose scoring killed its worker process twice (a crash in a C
+#: library); how the worker died follows in brackets.
+CRASH_REASON = "the worker process crashed while scoring this file"
 
 #: Extensions a folder is searched for: what trimesh loads as meshes or scenes, plus DXF
 #: (gielis reads its 3DFACE entities).
@@ -183,9 +188,10 @@ def _plain(report: dict) -> dict:
     return out
 
 
-def _crashed(path: Path, reason: str) -> FileResult:
+def _crashed(path: Path, how: str) -> FileResult:
     resolved, nbytes, mtime = file_key(path)
-    return FileResult(file=str(path), path=resolved, size=nbytes, mtime_ns=mtime, error=reason)
+    return FileResult(file=str(path), path=resolved, size=nbytes, mtime_ns=mtime,
+                      error=f"{CRASH_REASON} ({how})")
 
 
 def score_files(paths: Iterable[str | Path], measures: Iterable[str] | None = None, *,
@@ -198,14 +204,18 @@ def score_files(paths: Iterable[str | Path], measures: Iterable[str] | None = No
 
     ``workers=1`` scores in this process (its renderer is reused across files); more
     spawn that many worker processes, each keeping one renderer, and only the numbers come
-    back. A worker that crashes on a file gives that file an error and the batch goes on.
-    ``progress(result)`` is called as each result is yielded. Other parameters are those of
-    :func:`score_file`; measures are checked before any file is read.
+    back (:func:`gielis.parallel.make_executor`). A file whose scoring kills its worker
+    is scored again alone; if it kills it again it gets :data:`CRASH_REASON` as its error
+    and the batch goes on. ``progress(result)`` is called as each result is yielded. Other
+    parameters are those of :func:`score_file`; measures are checked before any file is
+    read.
 
     Raises
     ------
     ValueError
         For an unknown measure or ``workers < 1``.
+    gielis.parallel.WorkersFailing
+        While iterating, when workers keep dying whatever file they score.
     """
     names = file_measures(None if measures is None else tuple(measures))
     if int(workers) < 1:
@@ -214,17 +224,14 @@ def score_files(paths: Iterable[str | Path], measures: Iterable[str] | None = No
     job = functools.partial(_score_one, names=names, max_triangles=max_triangles,
                             wall_rays=wall_rays, size=size, views=views,
                             scorer=scorer or registry_scorer, print_size=(size_mm, units))
-    if int(workers) == 1 or len(paths) <= 1:
-        results: Iterator[FileResult] = (job(p) for p in paths)
-    else:
-        results = ordered_map(job, paths, workers=int(workers), on_crash=_crashed)
-    return _reporting(results, progress)
+    return _scoring(job, paths, 1 if len(paths) <= 1 else int(workers), progress)
 
 
-def _reporting(results: Iterator[FileResult], progress) -> Iterator[FileResult]:
+def _scoring(job, paths: list[Path], workers: int, progress) -> Iterator[FileResult]:
     # A separate generator so that score_files checks its arguments when called, not
-    # when first iterated.
-    for rec in results:
-        if progress is not None:
-            progress(rec)
-        yield rec
+    # when first iterated; the workers end with it (finished, interrupted or dropped).
+    with make_executor(workers) as ex:
+        for rec in ex.map(job, paths, on_crash=_crashed):
+            if progress is not None:
+                progress(rec)
+            yield rec

@@ -9,9 +9,9 @@ import numpy as np
 import pytest
 import trimesh
 from _broken_files import BROKEN, GOOD, make_broken, make_good
+from gielis.filescore import CRASH_REASON
 from gielis.filescore.batch import FileResult, find_mesh_files, score_file, score_files
 from gielis.filescore.outputs import read_results, write_csv, write_json
-from gielis.filescore.pool import CRASH_REASON
 
 import gielis
 
@@ -115,7 +115,7 @@ def test_a_crashing_worker_loses_only_its_file(folder):
     paths = [folder / n for n in GOOD] + [folder / "empty.stl"]
     recs = list(score_files(paths, MESH_ONLY, workers=2, scorer=crashing_scorer))
     by = {r.file.rsplit("/", 1)[-1]: r for r in recs}
-    assert by["open.ply"].error == CRASH_REASON
+    assert by["open.ply"].error == f"{CRASH_REASON} (exit code 3)"
     assert all(by[n].ok for n in ("star.stl", "cube.obj", "scene.glb"))
     assert "empty" in by["empty.stl"].error
 
@@ -220,7 +220,7 @@ def dying_scorer(mesh, names, **_):
 
 @pytest.mark.slow
 def test_workers_that_always_die_stop_the_batch_with_a_clear_error(folder):
-    from gielis.filescore.pool import WorkersFailing
+    from gielis.filescore import WorkersFailing
 
     paths = [folder / n for n in GOOD] * 3
     with pytest.raises(WorkersFailing, match="died .* times in a row"):

@@ -1,0 +1,145 @@
+"""The executor interface, and the serial backend that runs tasks in the calling process.
+
+An :class:`Executor` maps a picklable function over items and yields the results in input
+order. Callers (file scoring, evolution, the gallery) only use this interface, so a backend
+(the local spawned pool of :mod:`gielis.parallel.pool`, or a cluster one) can be swapped in
+without touching them.
+"""
+
+from __future__ import annotations
+
+from abc import ABC, abstractmethod
+from collections.abc import Callable, Iterable, Iterator
+from typing import Any
+
+__all__ = ["Executor", "SerialExecutor", "WorkersFailing", "call"]
+
+#: ``on_crash(item, how)``: the result to give an item whose task killed its worker twice;
+#: ``how`` says how the worker died ("killed by SIGSEGV", "exit code 3").
+OnCrash = Callable[[Any, str], Any]
+#: ``progress(done, total)``: called as each result is yielded.
+Progress = Callable[[int, int], None]
+
+
+class WorkersFailing(RuntimeError):
+    """Worker processes keep dying before finishing any task: not one task's fault."""
+
+
+def call(fn: Callable, context: Any, item: Any) -> Any:
+    """Run one task: ``fn(item)``, or ``fn(context, item)`` when a context is given.
+
+    Parameters
+    ----------
+    fn : callable
+        The task function.
+    context : object or None
+        Shared, read-only data for every task of one :meth:`Executor.map`; ``None`` for none.
+    item : object
+        This task's input.
+    """
+    return fn(item) if context is None else fn(context, item)
+
+
+class Executor(ABC):
+    """Runs one function over many items; results come back in input order.
+
+    Use as a context manager (or call :meth:`close`) so that worker processes end with the
+    work. One executor may run many :meth:`map` calls (an evolution maps once per
+    generation over the same workers).
+    """
+
+    #: How many tasks run at once.
+    workers: int = 1
+
+    @abstractmethod
+    def map(self, fn: Callable, items: Iterable[Any], *, context: Any = None,
+            on_crash: OnCrash | None = None, progress: Progress | None = None
+            ) -> Iterator[Any]:
+        """Yield ``fn(item)`` (or ``fn(context, item)``) for each item, in input order.
+
+        Parameters
+        ----------
+        fn : callable
+            A module-level function (or a ``functools.partial`` of one): backends that run
+            tasks elsewhere pickle it by name. It should return plain data (numbers, dicts,
+            small dataclasses), never meshes or renderers.
+        items : iterable
+            The tasks' inputs; each is sent to a worker, so keep them light (a path, a
+            genome).
+        context : object, optional
+            Heavy, read-only data every task needs (a parameter space, the measure names):
+            sent to each worker once per map, not with every task, and passed as ``fn``'s
+            first argument.
+        on_crash : callable, optional
+            ``on_crash(item, how)`` gives the result for an item whose task killed its
+            worker, alone, twice. Without it such an item yields a :class:`Crashed`.
+        progress : callable, optional
+            ``progress(done, total)``, called as each result is yielded.
+
+        Raises
+        ------
+        WorkersFailing
+            When workers die many times in a row without finishing a task.
+        Exception
+            Whatever ``fn`` raised for an item, when that item's turn comes.
+        """
+
+    def close(self) -> None:  # noqa: B027  (a backend without resources needs nothing)
+        """End the workers; the executor cannot be used afterwards."""
+
+    def __enter__(self) -> Executor:
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.close()
+
+
+class Crashed:
+    """The result of an item whose task killed its worker, when no ``on_crash`` was given.
+
+    Parameters
+    ----------
+    how : str
+        How the worker died, e.g. ``"killed by SIGSEGV"``.
+    """
+
+    __slots__ = ("how",)
+
+    def __init__(self, how: str):
+        self.how = how
+
+    def __repr__(self) -> str:
+        return f"Crashed({self.how!r})"
+
+    def __eq__(self, other) -> bool:
+        return isinstance(other, Crashed) and other.how == self.how
+
+    def __hash__(self) -> int:
+        return hash(("Crashed", self.how))
+
+
+class SerialExecutor(Executor):
+    """Runs every task in the calling process, one after another (``workers=1``).
+
+    The process's own cached renderer is reused across tasks, so there is no start-up cost;
+    a task that crashes the process ends it, as any in-process call would.
+    """
+
+    workers = 1
+
+    def map(self, fn: Callable, items: Iterable[Any], *, context: Any = None,
+            on_crash: OnCrash | None = None, progress: Progress | None = None
+            ) -> Iterator[Any]:
+        """Yield ``fn(item)`` for each item, in order (see :meth:`Executor.map`).
+
+        Parameters
+        ----------
+        fn, items, context, on_crash, progress
+            As for :meth:`Executor.map`; ``on_crash`` is never called here.
+        """
+        items = list(items)
+        for done, item in enumerate(items, 1):
+            result = call(fn, context, item)
+            if progress is not None:
+                progress(done, len(items))
+            yield result
