@@ -20,7 +20,7 @@ from .mirror import mirror_symmetry
 from .printability import print_checks, printability, thinnest_wall
 from .registry import Measure, NotApplicable, get, measures, register
 from .registry import default_names as _default_names
-from .scoring import Scores, score
+from .scoring import Scores, render_views, score
 from .symmetry import axis_symmetry, formula_symmetry
 
 #: Names of the default measure set (see the module docstring).
@@ -31,5 +31,5 @@ __all__ = [
     "axis_symmetry", "dfn", "dihedral_angles", "faces", "formula_symmetry", "get",
     "measures", "mirror_symmetry", "normal_hist", "normalized_entropy", "paper_fitness",
     "paper_fitness_power", "print_checks", "printability", "radius_differential",
-    "register", "score", "thinnest_wall", "view_complexity",
+    "register", "render_views", "score", "thinnest_wall", "view_complexity",
 ]

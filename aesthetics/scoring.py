@@ -5,9 +5,12 @@ from __future__ import annotations
 import math
 from collections.abc import Iterable, Mapping
 
+import gielis.render as render
+
+from .meshfacts import facts
 from .registry import Measure, NotApplicable, default_names, get
 
-__all__ = ["score", "Scores", "VIEW_SIZE", "VIEW_SET", "CHANNELS"]
+__all__ = ["score", "render_views", "Scores", "VIEW_SIZE", "VIEW_SET", "CHANNELS"]
 
 #: How :func:`score` renders views it was not given (DESIGN.md: 42 views at 128 px).
 VIEW_SIZE = 128
@@ -45,10 +48,41 @@ def _resolve(names) -> list[Measure]:
     return out
 
 
-def _render(mesh):
-    import render  # imported lazily: OSMesa is only needed when views are
+def render_views(mesh, measures: Iterable[str] | str | None = None, *, size: int = VIEW_SIZE,
+                 views: str = VIEW_SET, cull: bool | str | None = None):
+    """Render the views the named measures need, once; ``None`` when none needs views.
 
-    return render.get_renderer(VIEW_SIZE, VIEW_SET).render(mesh, channels=CHANNELS)
+    The one place that decides whether a shape is rendered for scoring: :func:`score`,
+    the evolution's evaluation and file scoring all call it. It uses the process's cached
+    renderer (:func:`gielis.render.get_renderer`), so a worker process keeps one renderer.
+
+    Parameters
+    ----------
+    mesh : trimesh.Trimesh or None
+        The shape; ``None`` renders nothing.
+    measures : iterable of str or str, optional
+        Registry or output names, as for :func:`score` (default: the default set).
+    size : int
+        Pixels on a side of each view.
+    views : str
+        A viewpoint set name (:data:`gielis.render.VIEWPOINT_SETS`).
+    cull : bool, "if-closed" or None
+        Back-face culling; ``None`` leaves the renderer's default (on), ``"if-closed"``
+        culls only a watertight, consistently wound mesh (culling an open or badly wound
+        one would drop faces seen through its holes).
+
+    Returns
+    -------
+    gielis.render.ViewSet or None
+        Silhouette and depth views (:data:`CHANNELS`), or ``None`` when no measure needs them.
+    """
+    if mesh is None or not any("views" in m.needs for m in _resolve(measures)):
+        return None
+    if cull == "if-closed":
+        # The edge facts the measures share answer it (trimesh's own checks cost 8 ms more).
+        mf = facts(mesh)
+        cull = bool(mf.watertight and mf.winding_consistent)
+    return render.get_renderer(size, views).render(mesh, channels=CHANNELS, cull=cull)
 
 
 def score(mesh, views=None, genome: Mapping[str, float] | None = None,
@@ -99,13 +133,13 @@ def score(mesh, views=None, genome: Mapping[str, float] | None = None,
     if unknown:
         raise ValueError(f"options given for measure(s) not requested: {unknown}")
     out = Scores()
+    if views is None:
+        views = render_views(mesh, [m.name for m in chosen])
     inputs = {"mesh": mesh, "views": views, "genome": genome}
     for m in chosen:
         try:
             if "views" in m.needs and inputs["views"] is None:
-                if mesh is None:
-                    raise NotApplicable("no views and no mesh to render them from")
-                inputs["views"] = _render(mesh)
+                raise NotApplicable("no views and no mesh to render them from")
             val = m.func(**{k: inputs[k] for k in m.needs}, **options.get(m.name, {}))
         except NotApplicable as exc:
             for o in m.outputs:

@@ -4,7 +4,9 @@ The fast path is ``gielis evolve``'s loop: NSGA-II with the default objectives
 (view_complexity, mirror_symmetry, paper_fitness), 42 views at 128 px, 2 spawned workers
 that mesh, render and measure and return numbers, the SQLite store and a checkpoint per
 generation. The baseline is the floor under it: the same distinct genomes meshed and
-rendered (silhouette + depth) by 2 spawned workers, no measures, no pymoo, no store.
+rendered (silhouette + depth) by 2 spawned workers of a plain ``ProcessPoolExecutor`` (not
+gielis.parallel, so the baseline does not move with the code measured), no measures, no
+pymoo, no store.
 Target on the 2-core machine: >= 30 evaluations/s and >= 80 % of the render-only rate.
 
 Run: ``.venv/bin/python benchmarks/bench_evolve.py [--pop 40] [--generations 6]``
@@ -24,7 +26,7 @@ from pathlib import Path
 
 def _init():
     os.environ.setdefault("PYOPENGL_PLATFORM", "osmesa")
-    import render  # noqa: F401
+    import gielis.render  # noqa: F401  (sets the platform before any OpenGL import)
 
 
 def _render_only(args) -> int:

@@ -23,7 +23,7 @@ _EXPORTS = {
     "register_algorithm": "algorithms",
     "Callback": "callback", "Checkpoint": "callback", "Progress": "callback",
     "ALGORITHM_DEFAULTS": "config", "ConfigError": "config", "RunConfig": "config",
-    "Evaluation": "evaluate", "Evaluator": "evaluate", "evaluate_genome": "evaluate",
+    "Evaluation": "evaluate", "GenomeEvaluator": "evaluate", "evaluate_genome": "evaluate",
     "genome_key": "evaluate",
     "RunInvariantError": "invariants",
     "Objective": "objectives", "resolve_objectives": "objectives",

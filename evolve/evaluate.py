@@ -1,25 +1,29 @@
-"""Evaluating genomes: mesh, render and measure, in a pool of spawned workers.
+"""Evaluating genomes: mesh, render and measure, in-process or in spawned workers.
 
-Each worker keeps one renderer for its lifetime (``aesthetics.score`` uses the
-per-process renderer) and returns plain numbers, never meshes or images: pickling depth
-stacks back costs more than it saves (DESIGN.md). Identical genomes are evaluated once
-per run: results are cached by genome.
+Batches run on a :mod:`gielis.parallel` executor started once per evaluator: each worker
+keeps one renderer for its lifetime (:func:`gielis.aesthetics.render_views` uses the
+per-process renderer) and returns plain numbers, never meshes or images (pickling depth
+stacks back costs more than it saves). What every task needs (the parameter space, the
+measures, the render settings) travels once per worker as the map's context; a task is
+one genome. Identical genomes are evaluated once per run: results are cached by genome.
 """
 
 from __future__ import annotations
 
-import multiprocessing as mp
 import time
 from collections.abc import Callable, Iterable
-from concurrent.futures import ProcessPoolExecutor
-from concurrent.futures.process import BrokenProcessPool
 from dataclasses import dataclass, field
 
+import gielis.aesthetics as aesthetics
+from gielis.parallel import Executor, make_executor
+from gielis.shapes.errors import GielisError
 from gielis.shapes.spaces import genome_key
 
-__all__ = ["Evaluation", "evaluate_genome", "Evaluator", "genome_key", "CRASH_REASON"]
+__all__ = ["Evaluation", "EvalContext", "evaluate_genome", "GenomeEvaluator", "genome_key",
+           "CRASH_REASON"]
 
-#: Why a genome is infeasible when evaluating it kills its worker (a crash in a C library).
+#: Why a genome is infeasible when evaluating it kills its worker twice (a crash in a C
+#: library); how the worker died follows in brackets.
 CRASH_REASON = "the worker process crashed while evaluating this genome"
 
 
@@ -35,16 +39,33 @@ class Evaluation:
     seconds: float = 0.0
 
     def to_dict(self) -> dict:
+        """Return the evaluation as plain data (what a worker sends back)."""
         return {"genome": self.genome, "valid": self.valid, "reason": self.reason,
                 "measures": self.measures, "reasons": self.reasons, "seconds": self.seconds}
 
 
 def evaluate_genome(space, genome: dict, measures: tuple[str, ...], resolution: int = 64,
                     render_size: int = 128, views: str = "fibonacci-42") -> Evaluation:
-    """Mesh ``genome`` in ``space`` and score it; an invalid shape is a result, not an error."""
-    import gielis.aesthetics as aesthetics
-    from gielis.shapes.errors import GielisError
+    """Mesh ``genome`` in ``space`` and score it; an invalid shape is a result, not an error.
 
+    Parameters
+    ----------
+    space : gielis.ParameterSpace
+        The space the genome belongs to (its kind says how to mesh it).
+    genome : dict
+        Gene name -> value.
+    measures : tuple of str
+        Registry measure names to compute.
+    resolution : int
+        Mesh grid resolution (supershapes; a donut has its own).
+    render_size, views : int, str
+        Render settings for the measures that need views.
+
+    Returns
+    -------
+    Evaluation
+        ``valid`` False with the reason when the shape cannot be meshed or scored.
+    """
     t0 = time.perf_counter()
     try:
         shape = space.shape(genome)
@@ -52,14 +73,10 @@ def evaluate_genome(space, genome: dict, measures: tuple[str, ...], resolution: 
     except GielisError as e:
         return Evaluation(genome, False, str(e), seconds=time.perf_counter() - t0)
     try:
-        viewset = None
-        if any("views" in aesthetics.get(m).needs for m in measures):
-            import gielis.render as render
-            viewset = render.get_renderer(render_size, views).render(
-                mesh, channels=("silhouette", "depth"))
+        viewset = aesthetics.render_views(mesh, measures, size=render_size, views=views)
         scores = aesthetics.score(mesh, views=viewset, genome=genome, measures=list(measures),
                                   explain=True)
-    except Exception as e:  # a measure crashing on one odd shape must not end a run
+    except Exception as e:  # noqa: BLE001  (a measure crashing on one odd shape must not end a run)
         reason = f"scoring failed: {type(e).__name__}: {str(e).splitlines()[0][:160]}"
         return Evaluation(genome, False, reason, seconds=time.perf_counter() - t0)
     values = {k: float(v) for k, v in scores.items()}
@@ -67,21 +84,47 @@ def evaluate_genome(space, genome: dict, measures: tuple[str, ...], resolution: 
     return Evaluation(genome, True, None, values, reasons, time.perf_counter() - t0)
 
 
-def _worker_task(args) -> dict:
-    space_json, genome, measures, resolution, size, views = args
-    from gielis.shapes.spaces import ParameterSpace
+@dataclass(frozen=True)
+class EvalContext:
+    """What every evaluation of one run shares: sent once to each worker, not per genome.
 
-    space = _SPACES.get(space_json)
-    if space is None:
-        space = _SPACES[space_json] = ParameterSpace.from_json(space_json)
-    return evaluate_genome(space, genome, measures, resolution, size, views).to_dict()
+    Parameters
+    ----------
+    space : gielis.ParameterSpace
+    measures : tuple of str
+    resolution, render_size : int
+    views : str
+    """
+
+    space: object
+    measures: tuple[str, ...]
+    resolution: int
+    render_size: int
+    views: str
 
 
-_SPACES: dict = {}
+def evaluate_task(ctx: EvalContext, genome: dict) -> dict:
+    """Evaluate one genome as a worker task: :func:`evaluate_genome` as a plain dict.
+
+    Parameters
+    ----------
+    ctx : EvalContext
+        The run's shared settings.
+    genome : dict
+        The genome to evaluate.
+    """
+    return evaluate_genome(ctx.space, genome, ctx.measures, ctx.resolution, ctx.render_size,
+                           ctx.views).to_dict()
 
 
-class Evaluator:
+def _crashed(genome: dict, how: str) -> dict:
+    return Evaluation(genome, False, f"{CRASH_REASON} ({how})").to_dict()
+
+
+class GenomeEvaluator:
     """Evaluates batches of genomes with a cache and an optional pool of spawned workers.
+
+    Named so as not to be taken for pymoo's ``Evaluator``, which the run loop also uses.
 
     Parameters
     ----------
@@ -89,11 +132,18 @@ class Evaluator:
     measures : tuple of str
         The measure names to compute (those the objectives need, plus any extras).
     workers : int
-        1 evaluates in this process; more starts a ``spawn`` pool once, on first use.
+        1 evaluates in this process; more starts that many spawned workers once, on first
+        use, kept until :meth:`close`.
+    resolution, render_size, views
+        Mesh and render settings (see :func:`evaluate_genome`).
+    task : callable, optional
+        Stand-in for :func:`evaluate_task`, ``task(ctx, genome) -> dict``; module-level, so
+        spawned workers can unpickle it.
     """
 
     def __init__(self, space, measures, *, workers: int = 1, resolution: int = 64,
-                 render_size: int = 128, views: str = "fibonacci-42", task=None):
+                 render_size: int = 128, views: str = "fibonacci-42",
+                 task: Callable[[EvalContext, dict], dict] | None = None):
         self.space = space
         self.measures = tuple(measures)
         self.workers = max(1, int(workers))
@@ -101,20 +151,25 @@ class Evaluator:
         self.render_size = int(render_size)
         self.views = views
         self.cache: dict[str, Evaluation] = {}
-        self._pool: ProcessPoolExecutor | None = None
-        self._task = task or _worker_task  # module-level, so spawned workers can unpickle it
+        self._context = EvalContext(space, self.measures, self.resolution, self.render_size,
+                                    views)
+        self._executor: Executor | None = None
+        self._in_process = make_executor(1)
+        self._task = task or evaluate_task
         self.n_computed = 0
-
-    def _pool_get(self) -> ProcessPoolExecutor:
-        if self._pool is None:
-            self._pool = ProcessPoolExecutor(self.workers, mp_context=mp.get_context("spawn"))
-        return self._pool
 
     def evaluate(self, genomes: list[dict],
                  on_result: Callable[[int, Evaluation, bool], None] | None = None
                  ) -> list[Evaluation]:
-        """Evaluate ``genomes`` in order; ``on_result(i, evaluation, reused)`` is called as
-        each one is known (cached ones first), so a caller can store them as they come.
+        """Evaluate ``genomes`` in order, each distinct one once.
+
+        Parameters
+        ----------
+        genomes : list of dict
+            The genomes of one generation.
+        on_result : callable, optional
+            ``on_result(i, evaluation, reused)``, called as each one is known (cached ones
+            first), so a caller can store them as they come.
         """
         results: list[Evaluation | None] = [None] * len(genomes)
         todo: dict[str, list[int]] = {}
@@ -139,50 +194,22 @@ class Evaluator:
 
     def _compute(self, genomes: list[dict]) -> Iterable[Evaluation]:
         if self.workers == 1 or len(genomes) == 1:
-            for g in genomes:
-                yield evaluate_genome(self.space, g, self.measures, self.resolution,
-                                      self.render_size, self.views)
-            return
-        from gielis.render import worker_environment
-
-        sj = self.space.to_json()
-        tasks = [(sj, g, self.measures, self.resolution, self.render_size, self.views)
-                 for g in genomes]
-        with worker_environment():  # the pool starts (and restarts) processes on submit
-            yield from self._compute_in_pool(tasks)
-
-    def _compute_in_pool(self, tasks: list) -> Iterable[Evaluation]:
-        i = 0
-        while i < len(tasks):
-            futures = [self._pool_get().submit(self._task, t) for t in tasks[i:]]
-            try:
-                for f in futures:
-                    yield Evaluation(**f.result())
-                    i += 1
-            except BrokenProcessPool:
-                # A worker died: the first unfinished genome, or one in flight with it. Run
-                # that one alone; if it kills its worker again it is the culprit.
-                self._reset_pool()
-                try:
-                    d = self._pool_get().submit(self._task, tasks[i]).result()
-                except BrokenProcessPool:
-                    self._reset_pool()
-                    d = Evaluation(tasks[i][1], False, CRASH_REASON).to_dict()
-                yield Evaluation(**d)
-                i += 1
-
-    def _reset_pool(self) -> None:
-        if self._pool is not None:
-            self._pool.shutdown(wait=False, cancel_futures=True)
-            self._pool = None
+            ex = self._in_process  # one genome: not worth a round trip to a worker
+        else:
+            if self._executor is None:
+                self._executor = make_executor(self.workers)
+            ex = self._executor
+        for d in ex.map(self._task, genomes, context=self._context, on_crash=_crashed):
+            yield Evaluation(**d)
 
     def close(self) -> None:
-        if self._pool is not None:
-            self._pool.shutdown(cancel_futures=True)
-            self._pool = None
+        """End the worker processes, if any were started."""
+        if self._executor is not None:
+            self._executor.close()
+            self._executor = None
 
-    def __enter__(self):
+    def __enter__(self) -> GenomeEvaluator:
         return self
 
-    def __exit__(self, *exc):
+    def __exit__(self, *exc) -> None:
         self.close()

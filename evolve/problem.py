@@ -1,8 +1,8 @@
 """The pymoo problem: a parameter space and named objectives, evaluated by the runner.
 
 The problem only describes the search (bounds, number of objectives, one constraint);
-evaluation happens outside it in :class:`evolve.evaluate.Evaluator`, so pickling the
-problem (checkpoints, pymoo internals) never drags renderers, pools or meshes along.
+evaluation happens outside it in :class:`evolve.evaluate.GenomeEvaluator`, so pickling
+the problem (checkpoints, pymoo internals) never drags renderers, pools or meshes along.
 """
 
 from __future__ import annotations

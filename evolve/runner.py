@@ -30,7 +30,7 @@ from pymoo.util.nds.non_dominated_sorting import NonDominatedSorting
 from .algorithms import build_algorithm
 from .callback import Callback, Checkpoint, Progress
 from .config import IDENTITY, ConfigError, RunConfig
-from .evaluate import Evaluation, Evaluator
+from .evaluate import Evaluation, GenomeEvaluator
 from .export import PRINT_RESOLUTION, export_front
 from .invariants import RunInvariantError, check_population, rescore_sample
 from .lineage import parent_keys, record_lineage
@@ -143,7 +143,7 @@ class EvolutionRun:
         self.generation, self.hv_norm = -1, None
         self.report: GenerationReport | None = None
         self.scored: dict[str, list[float] | None] = {}
-        self.evaluator = Evaluator(self.space, measures_for(config, self.objectives),
+        self.evaluator = GenomeEvaluator(self.space, measures_for(config, self.objectives),
                                    workers=config.workers, resolution=config.resolution,
                                    render_size=config.render_size, views=config.views)
         self.t_start = time.perf_counter()

@@ -13,7 +13,7 @@ import math
 import gielis.aesthetics as aesthetics
 import numpy as np
 import trimesh
-from gielis.aesthetics.meshfacts import facts
+from gielis.aesthetics import render_views
 from gielis.aesthetics.registry import default_names, measures
 
 __all__ = ["file_measures", "output_names", "registry_scorer", "RENDER_SIZE", "RENDER_VIEWS",
@@ -129,11 +129,12 @@ def registry_scorer(mesh: trimesh.Trimesh, names: tuple[str, ...], *,
         Render settings for the view-based measures.
     """
     reg = measures()
-    viewset = None
     scores: dict[str, float] = {}
     reasons: dict[str, str] = {}
-    if any("views" in reg[n].needs for n in names):
-        viewset = _render(mesh, size, views)
+    # Rendered only if a measure needs views. A user's file may be open or badly wound:
+    # back faces are culled only when it is closed.
+    viewset = render_views(mesh, names, size=size, views=views, cull="if-closed")
+    if viewset is not None:
         blank = blank_views_reason(view_coverage(viewset.silhouette), viewset.n_views)
         if blank is not None:
             for n in names:
@@ -161,17 +162,6 @@ def registry_scorer(mesh: trimesh.Trimesh, names: tuple[str, ...], *,
     return scores, reasons
 
 
-def _render(mesh: trimesh.Trimesh, size: int, views: str):
-    # lazy: it picks the OpenGL platform on import, and only view measures need it
-    import gielis.render as render
-
-    # Back-face culling is exact only for a closed, consistently wound mesh; on an open
-    # or badly wound file it would drop faces seen through the holes.
-    # The edge facts the measures share answer it (trimesh's own checks cost 8 ms more).
-    mf = facts(mesh)
-    cull = bool(mf.watertight and mf.winding_consistent)
-    return render.get_renderer(size, views).render(mesh, channels=("silhouette", "depth"),
-                                                   cull=cull)
 
 
 def _plain_failure(e: BaseException, mesh: trimesh.Trimesh) -> str:

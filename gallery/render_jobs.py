@@ -4,14 +4,14 @@ Each job builds one mesh and writes what its page lacks: the lit picture (the sa
 size and camera as the run's ``best/NN.png``, which final-set shapes reuse instead), the
 four-view strip (featured shapes), the 3D view's compact mesh (``meshes/SLUG.js``), the
 3MF download (final set only; copied from ``best/``) and the printability report.
-Workers are started with the ``spawn`` context (a process that used OSMesa must never
-fork) and each keeps one renderer per picture size through :func:`render.get_renderer`;
-only short dicts travel back.
+Jobs run on a :mod:`gielis.parallel` executor: spawned workers (a process that used OSMesa
+must never fork), each keeping one renderer per picture size through
+:func:`gielis.render.get_renderer`; only short dicts travel back, and a shape whose job
+kills its worker is retried alone, then reported as failed.
 """
 
 from __future__ import annotations
 
-import multiprocessing
 import shutil
 import sys
 import time
@@ -22,11 +22,12 @@ import gielis.shapes as shapes
 import numpy as np
 from gielis.evolve.export import PICTURE_ELEVATION, PICTURE_SIZE
 from gielis.filescore import prepare_mesh
+from gielis.parallel import make_executor
 from gielis.shapes.atomic import atomic_write
 
 from .viewmesh import encode, fingerprint, view_script
 
-__all__ = ["make_assets", "run_jobs", "progress_line", "THUMB_SIZE", "STRIP_SIZE",
+__all__ = ["make_assets", "run_jobs", "progress_line", "CRASH_REASON", "THUMB_SIZE", "STRIP_SIZE",
            "PRINT_SIZE_MM", "STRIP_VIEWS"]
 
 #: Longest side of the downloads and of the printability check (one constant for the project).
@@ -136,29 +137,38 @@ def _make(mesh, todo: list[str], paths: dict, want_report: bool) -> dict:
     return res
 
 
-def run_jobs(jobs: Iterable[dict], *, workers: int = 2,
-             progress: Callable[[int, int], None] | None = None) -> Iterator[dict]:
-    """Run :func:`make_assets` over ``jobs``; yields results as they finish.
+#: The error of a shape whose job killed its worker process twice; how it died follows.
+CRASH_REASON = "the worker process crashed while making this shape's pictures and files"
 
-    ``workers=1`` runs in this process; more start that many spawned processes.
+
+def _crashed(job: dict, how: str) -> dict:
+    return {"slug": job["slug"], "error": f"{CRASH_REASON} ({how})", "printability": None,
+            "fingerprint": None, "seconds": 0.0}
+
+
+def run_jobs(jobs: Iterable[dict], *, workers: int = 2,
+             progress: Callable[[int, int], None] | None = None,
+             task: Callable[[dict], dict] = make_assets) -> Iterator[dict]:
+    """Run :func:`make_assets` over ``jobs``; yields their results in job order.
+
+    Parameters
+    ----------
+    jobs : iterable of dict
+        See :func:`make_assets`.
+    workers : int
+        1 runs in this process; more start that many spawned workers (no more than there
+        are jobs). A job that kills its worker is run again alone; if it kills it again its
+        result carries :data:`CRASH_REASON` as its error and the other jobs go on.
+    progress : callable, optional
+        ``progress(done, total)``, called as each result is yielded.
+    task : callable
+        Stand-in for :func:`make_assets` (module-level, so workers can unpickle it).
     """
     jobs = list(jobs)
     if not jobs:
         return
-    if workers <= 1:
-        for i, job in enumerate(jobs):
-            yield make_assets(job)
-            if progress:
-                progress(i + 1, len(jobs))
-        return
-    from gielis.render import worker_environment
-
-    ctx = multiprocessing.get_context("spawn")  # ctx.Pool starts its processes here
-    with worker_environment(), ctx.Pool(min(workers, len(jobs))) as pool:
-        for i, res in enumerate(pool.imap_unordered(make_assets, jobs, chunksize=1)):
-            yield res
-            if progress:
-                progress(i + 1, len(jobs))
+    with make_executor(max(1, min(int(workers), len(jobs)))) as ex:
+        yield from ex.map(task, jobs, on_crash=_crashed, progress=progress)
 
 
 def progress_line(stream=sys.stderr) -> Callable[[int, int], None]:

@@ -51,7 +51,9 @@ def watch_parent(parent_pid: int, every: float = PARENT_POLL_SECONDS) -> None:
     On Linux the kernel kills it at once (``PR_SET_PDEATHSIG``); everywhere a daemon thread
     also checks every ``every`` seconds that the parent is still its parent (an orphan is
     re-parented), which covers systems without ``prctl`` and a parent that died before the
-    request was made.
+    request was made. The kernel's signal comes when the parent *thread* that started the
+    worker ends, so an executor should be used from the thread that created it (the
+    callers here start and use theirs in one thread).
 
     Parameters
     ----------

@@ -27,24 +27,39 @@ def test_reasons_empty_without_explain():
     assert math.isnan(s["paper_fitness"]) and s.reasons == {}
 
 
-def test_views_rendered_only_when_needed(monkeypatch):
-    from gielis.aesthetics import scoring as score_mod
+def _count_renders(monkeypatch):
+    import gielis.render as render
 
     calls = []
-    monkeypatch.setattr(score_mod, "_render", lambda mesh: calls.append(1))
-    aesthetics.score(trimesh.creation.box(), measures=["axis_symmetry", "normal_hist"])
+    real = render.Renderer.render
+    monkeypatch.setattr(render.Renderer, "render",
+                        lambda self, *a, **k: calls.append(k.get("cull")) or real(self, *a, **k))
+    return calls
+
+
+def test_views_rendered_only_when_needed(monkeypatch):
+    calls = _count_renders(monkeypatch)
+    box = trimesh.creation.box()
+    aesthetics.score(box, measures=["axis_symmetry", "normal_hist"])
+    assert aesthetics.render_views(box, ["axis_symmetry", "normal_hist"]) is None
     assert calls == []
 
 
 def test_views_rendered_lazily_once(renderer, monkeypatch):
-    from gielis.aesthetics import scoring as score_mod
-
-    calls = []
-    real = score_mod._render
-    monkeypatch.setattr(score_mod, "_render", lambda mesh: calls.append(1) or real(mesh))
+    calls = _count_renders(monkeypatch)
     s = aesthetics.score(trimesh.creation.box(),
                          measures=["view_complexity", "mirror_symmetry"])
-    assert calls == [1] and s["view_complexity"] > 0
+    assert len(calls) == 1 and s["view_complexity"] > 0
+
+
+def test_render_views_culls_only_closed_meshes_when_asked(renderer, monkeypatch):
+    calls = _count_renders(monkeypatch)
+    closed = trimesh.creation.box()
+    opened = trimesh.Trimesh(closed.vertices, closed.faces[2:], process=False)
+    for mesh in (closed, opened):
+        vs = aesthetics.render_views(mesh, "view_complexity", cull="if-closed")
+        assert vs.silhouette.any()
+    assert calls == [True, False]
 
 
 def test_options_reach_the_measure():

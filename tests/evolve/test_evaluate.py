@@ -1,24 +1,36 @@
 import os
 
-from gielis.evolve.evaluate import CRASH_REASON, Evaluator, _worker_task, genome_key
+from gielis.evolve.evaluate import CRASH_REASON, GenomeEvaluator, evaluate_task, genome_key
 
 from gielis import space
 
 
-def crash_on_m1_7(args):
+def crash_on_m1_7(ctx, genome):
     """A worker task that dies like a segfaulting C library would, for one genome."""
-    if args[1]["m1"] == 7:
+    if genome["m1"] == 7:
         os._exit(139)
-    return _worker_task(args)
+    return evaluate_task(ctx, genome)
 
 
 def test_a_genome_that_kills_its_worker_is_infeasible_and_the_rest_are_scored():
     sp = space("0-20")
     genomes = [{**sp.sample(s), "m1": m} for s, m in enumerate([3, 7, 4, 5, 6])]
-    with Evaluator(sp, ("formula_symmetry",), workers=2, resolution=16,
-                   task=crash_on_m1_7) as ev:
+    with GenomeEvaluator(sp, ("formula_symmetry",), workers=2, resolution=16,
+                         task=crash_on_m1_7) as ev:
         out = ev.evaluate(genomes)
     assert [e.valid for e in out] == [True, False, True, True, True]
-    assert out[1].reason == CRASH_REASON
+    assert out[1].reason == f"{CRASH_REASON} (exit code 139)"
     assert all("formula_symmetry" in e.measures for e in out if e.valid)
     assert len({genome_key(g) for g in genomes}) == ev.n_computed == 5
+
+
+def test_workers_give_the_in_process_numbers():
+    sp = space("0-20")
+    genomes = [sp.sample(s) for s in range(6)]
+    measures = ("view_complexity", "mirror_symmetry", "paper_fitness")
+    with GenomeEvaluator(sp, measures, workers=1, resolution=24) as one, \
+            GenomeEvaluator(sp, measures, workers=2, resolution=24) as two:
+        a, b = one.evaluate(genomes), two.evaluate(genomes)
+    assert [e.to_dict() | {"seconds": 0} for e in a] == \
+        [e.to_dict() | {"seconds": 0} for e in b]
+    assert sum(e.valid for e in a) >= 4

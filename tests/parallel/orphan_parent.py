@@ -1,4 +1,7 @@
-"""A parent that starts two workers on endless tasks and waits: the test kill -9s it."""
+"""A parent that starts two workers on endless tasks and waits: the test kill -9s it.
+
+Usage: python orphan_parent.py FOLDER (each task marks its start there).
+"""
 
 import sys
 
@@ -7,5 +10,5 @@ from gielis.parallel import ProcessExecutor
 
 if __name__ == "__main__":
     with ProcessExecutor(2) as ex:
-        for _ in ex.map(parallel_tasks.sleep_forever, range(4), progress=None):
+        for _ in ex.map(parallel_tasks.sleep_forever, range(4), context=sys.argv[1]):
             sys.exit("a task that sleeps for ten minutes returned")

@@ -65,6 +65,8 @@ def add_context(ctx, x):
     return ctx.value + x
 
 
-def sleep_forever(x):
+def sleep_forever(folder, x):
+    """Marks that it started, then sleeps for ten minutes."""
+    Path(folder, f"started-{x}-{os.getpid()}").touch()
     time.sleep(600)
     return x

@@ -151,42 +151,61 @@ def _alive(procs: list[psutil.Process]) -> list[psutil.Process]:
     return out
 
 
-def _kill_and_watch(cmd: list[str], n_children: int, cwd: Path, env=None,
-                    start_timeout: float = 120.0) -> list[psutil.Process]:
-    """Start ``cmd``, wait for ``n_children`` worker processes, SIGKILL it; the survivors."""
-    proc = subprocess.Popen(cmd, cwd=cwd, env=env, stdout=subprocess.DEVNULL,
-                            stderr=subprocess.PIPE)
+def _past_startup(p: psutil.Process) -> bool:
+    # A worker starts its parent watch (a second thread) once Python and the modules its
+    # parent's main script imports have loaded, which takes seconds on a loaded machine.
+    try:
+        return p.num_threads() >= 2
+    except psutil.NoSuchProcess:
+        return False
+
+
+def _kill_and_watch(cmd: list[str], n_workers: int, cwd: Path, *, wait_ready: bool = True,
+                    grace: float = 5.0, start_timeout: float = 180.0) -> list[psutil.Process]:
+    """Start ``cmd``, wait for its workers, SIGKILL it; the descendants alive ``grace`` s on."""
+    proc = subprocess.Popen(cmd, cwd=cwd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+    everyone: list[psutil.Process] = []
     try:
         parent = psutil.Process(proc.pid)
         deadline = time.monotonic() + start_timeout
-        workers: list[psutil.Process] = []
         while time.monotonic() < deadline:
             assert proc.poll() is None, proc.stderr.read().decode()
             workers = [c for c in parent.children(recursive=True)
-                       if "resource_tracker" not in " ".join(c.cmdline())]
-            if len(workers) >= n_children:
+                       if "spawn_main" in " ".join(c.cmdline())]
+            if len(workers) >= n_workers and (
+                    not wait_ready or all(_past_startup(w) for w in workers)):
                 break
-            time.sleep(0.1)
-        assert len(workers) >= n_children, "the workers never started"
-        time.sleep(1.0)  # let them get going (imports, a task)
-        everyone = parent.children(recursive=True)
+            time.sleep(0.05)
+        else:
+            pytest.fail("the workers never started")
+        everyone = parent.children(recursive=True)  # the resource tracker too
         os.kill(proc.pid, signal.SIGKILL)
         proc.wait()
-        deadline = time.monotonic() + 5.0
+        deadline = time.monotonic() + grace
         while _alive(everyone) and time.monotonic() < deadline:
             time.sleep(0.1)
         return _alive(everyone)
     finally:
-        for p in _alive(psutil.Process(proc.pid).children(recursive=True)
-                        if psutil.pid_exists(proc.pid) else []):
+        for p in _alive(everyone):
             p.kill()
         if proc.poll() is None:
             proc.kill()
+            proc.wait()
         proc.stderr.close()
 
 
-def test_kill_9_of_the_parent_leaves_no_worker_alive():
-    left = _kill_and_watch([sys.executable, str(HERE / "orphan_parent.py")], 2, HERE)
+def test_kill_9_of_the_parent_leaves_no_worker_alive(tmp_path):
+    """Workers in the middle of a task exit within a few seconds of their parent's death."""
+    left = _kill_and_watch([sys.executable, str(HERE / "orphan_parent.py"), str(tmp_path)],
+                           2, HERE)
+    assert len(list(tmp_path.glob("started-*"))) >= 1  # they were running tasks
+    assert not left, [p.cmdline() for p in left]
+
+
+@pytest.mark.slow
+def test_a_worker_still_starting_when_its_parent_dies_exits_once_started(tmp_path):
+    left = _kill_and_watch([sys.executable, str(HERE / "orphan_parent.py"), str(tmp_path)],
+                           2, HERE, wait_ready=False, grace=60.0)
     assert not left, [p.cmdline() for p in left]
 
 

@@ -1,0 +1,25 @@
+"""gallery.render_jobs.run_jobs: every job reported once, in order, even one that kills its
+worker."""
+
+import os
+
+from gielis.gallery.render_jobs import CRASH_REASON, run_jobs
+
+
+def dies_for_b(job):
+    """A job that dies the way a segfault in a C library would, for the shape "b"."""
+    if job["slug"] == "b":
+        os._exit(11)
+    return {"slug": job["slug"], "error": None, "printability": None, "fingerprint": None,
+            "seconds": 0.0}
+
+
+def test_a_job_that_kills_its_worker_fails_alone_and_the_gallery_goes_on():
+    jobs = [{"slug": s} for s in "abcde"]
+    seen = []
+    out = list(run_jobs(jobs, workers=2, task=dies_for_b,
+                        progress=lambda d, n: seen.append((d, n))))
+    assert [r["slug"] for r in out] == list("abcde")
+    assert out[1]["error"] == f"{CRASH_REASON} (exit code 11)"
+    assert all(r["error"] is None for i, r in enumerate(out) if i != 1)
+    assert seen == [(d, 5) for d in range(1, 6)]
