@@ -44,6 +44,10 @@ __all__ = ["ProcessExecutor", "MAX_DEATHS_IN_A_ROW"]
 MAX_DEATHS_IN_A_ROW = 6
 #: Seconds :meth:`ProcessExecutor.close` waits for a worker to finish before killing it.
 _CLOSE_WAIT = 5.0
+#: Tasks queued on one worker: the one it runs and the next, already in its pipe, so it
+#: never waits for a busy parent to hand it work. A worker runs its tasks in order, so the
+#: first unanswered one is the one it was running when it died.
+_PER_WORKER = 2
 
 
 class _Worker:
@@ -143,11 +147,12 @@ class ProcessExecutor(Executor):
         self._pool.append(w)
         return w
 
-    def _idle(self, busy: dict[_Worker, int]) -> _Worker:
+    def _free(self, queued: dict[_Worker, deque[int]], depth: int) -> _Worker | None:
+        """Return a worker with fewer than ``depth`` tasks queued, started if need be."""
         for w in self._pool:
-            if w not in busy:
+            if len(queued.get(w, ())) < depth:
                 return w
-        return self._start()
+        return self._start() if len(self._pool) < self.workers else None
 
     def _drop(self, w: _Worker) -> None:
         if w in self._pool:
@@ -194,16 +199,19 @@ class _Run:
         self.todo = deque(range(len(items)))
         self.retry: deque[int] = deque()  # killed its worker once: run again, alone
         self.retried: set[int] = set()
-        self.busy: dict[_Worker, int] = {}
+        self.queued: dict[_Worker, deque[int]] = {}  # per worker, in the order sent
         self.done: dict[int, tuple[bool, Any]] = {}
         self.deaths = 0
+
+    def in_flight(self) -> int:
+        return sum(len(q) for q in self.queued.values())
 
     def results(self) -> Iterator[Any]:
         n, nxt, finished = len(self.items), 0, False
         try:
             while nxt < n:
                 self._dispatch()
-                if self.busy:
+                if self.queued:
                     self._collect()
                 while nxt in self.done:
                     ok, value = self.done.pop(nxt)
@@ -218,51 +226,60 @@ class _Run:
             if not finished:
                 # Interrupted (Ctrl-C, a task's exception, the caller stopped reading): do
                 # not wait for the running tasks, whose results nobody will read.
-                for w in list(self.busy):
+                for w in list(self.queued):
                     self.ex._drop(w)
 
-    def _send(self, i: int) -> None:
-        w = self.ex._idle(self.busy)
-        self.busy[w] = i
+    def _send(self, w: _Worker, i: int) -> None:
+        self.queued.setdefault(w, deque()).append(i)
         try:
             if self.key not in w.jobs:
                 w.conn.send(("job", self.key, self.blob))
                 w.jobs.add(self.key)
             w.conn.send(("task", next(self.ex._ids), self.key, self.items[i]))
-        except OSError:  # the worker is already dead: _collect sees it and retries
+        except OSError:  # the worker is already dead: _collect sees it
             pass
 
     def _dispatch(self) -> None:
         if self.retry:
-            if not self.busy:
-                self._send(self.retry.popleft())
+            if not self.queued:
+                self._send(self.ex._free(self.queued, 1), self.retry.popleft())
             return
-        while self.todo and len(self.busy) < self.ex.workers \
-                and len(self.busy) + len(self.done) < self.ex.window:
-            self._send(self.todo.popleft())
+        while self.todo and self.in_flight() + len(self.done) < self.ex.window:
+            # Every worker gets a task before any gets a second one.
+            w = self.ex._free(self.queued, 1) or self.ex._free(self.queued, _PER_WORKER)
+            if w is None:
+                return
+            self._send(w, self.todo.popleft())
 
     def _collect(self) -> None:
         ends = {}
-        for w in self.busy:
+        for w in self.queued:
             ends[w.conn] = w
             ends[w.proc.sentinel] = w
         for ready in wait(list(ends)):
             w = ends[ready]
-            if w not in self.busy:
+            if w not in self.queued:
                 continue  # both its pipe and its sentinel were ready
-            try:
-                got = w.conn.recv() if w.conn.poll() else None
-            except (EOFError, OSError):
-                got = None
-            if got is None:
-                self._died(w)
-            else:
-                _, ok, value = got
-                self.done[self.busy.pop(w)] = (ok, value)
+            while w in self.queued:  # read all it sent before it died, if it did
+                if not w.conn.poll():
+                    if not w.proc.is_alive():
+                        self._died(w)
+                    break
+                try:
+                    _, ok, value = w.conn.recv()
+                except (EOFError, OSError):  # its end closed: it died
+                    self._died(w)
+                    break
+                q = self.queued[w]
+                self.done[q.popleft()] = (ok, value)
+                if not q:
+                    del self.queued[w]
                 self.deaths = 0
 
     def _died(self, w: _Worker) -> None:
-        i = self.busy.pop(w)
+        q = self.queued.pop(w)
+        i = q.popleft()  # the task it was running; the others never started
+        self.todo.extendleft(reversed(q))
         w.proc.join(2.0)  # its pipe may close a moment before it has an exit code
         how = _how(w.proc.exitcode)
         self.ex._drop(w)
