@@ -25,6 +25,8 @@ __all__ = ["Evaluation", "EvalContext", "evaluate_genome", "GenomeEvaluator", "g
 #: Why a genome is infeasible when evaluating it kills its worker twice (a crash in a C
 #: library); how the worker died follows in brackets.
 CRASH_REASON = "the worker process crashed while evaluating this genome"
+#: Genomes in flight or done but not yet yielded: more than any generation holds.
+_WINDOW = 100_000
 
 
 @dataclass
@@ -197,7 +199,8 @@ class GenomeEvaluator:
             ex = self._in_process  # one genome: not worth a round trip to a worker
         else:
             if self._executor is None:
-                self._executor = make_executor(self.workers)
+                # A generation is used whole: no task waits for a slow one before it.
+                self._executor = make_executor(self.workers, window=_WINDOW)
             ex = self._executor
         for d in ex.map(self._task, genomes, context=self._context, on_crash=_crashed):
             yield Evaluation(**d)

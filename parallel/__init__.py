@@ -27,7 +27,7 @@ __all__ = ["Crashed", "Executor", "MAX_DEATHS_IN_A_ROW", "ProcessExecutor", "Ser
 
 
 def make_executor(workers: int, *, initializer: Callable | None = None,
-                  initargs: tuple = ()) -> Executor:
+                  initargs: tuple = (), window: int | None = None) -> Executor:
     """Return the executor for ``workers``: this process for 1, spawned processes for more.
 
     Parameters
@@ -39,6 +39,9 @@ def make_executor(workers: int, *, initializer: Callable | None = None,
         calling process is already set up).
     initargs : tuple
         Arguments for ``initializer``.
+    window : int, optional
+        For spawned workers: tasks in flight or done but not yet yielded, at most (see
+        :class:`ProcessExecutor`).
 
     Returns
     -------
@@ -59,4 +62,5 @@ def make_executor(workers: int, *, initializer: Callable | None = None,
         raise ValueError(f"workers={workers} must be >= 1")
     if int(workers) == 1:
         return SerialExecutor()
-    return ProcessExecutor(int(workers), initializer=initializer, initargs=initargs)
+    return ProcessExecutor(int(workers), initializer=initializer, initargs=initargs,
+                           window=window)

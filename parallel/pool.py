@@ -106,7 +106,8 @@ class ProcessExecutor(Executor):
     initargs : tuple
         Arguments for ``initializer``; must pickle.
     window : int, optional
-        Tasks in flight or finished but not yet yielded, at most; default ``4 * workers``.
+        Tasks in flight or finished but not yet yielded, at most (results come in input
+        order, so one slow task holds back those after it); default ``16 * workers``.
     max_deaths : int
         Worker deaths in a row before :class:`WorkersFailing` is raised.
 
@@ -124,7 +125,7 @@ class ProcessExecutor(Executor):
         if int(workers) < 1:
             raise ValueError(f"workers={workers} must be >= 1")
         self.workers = int(workers)
-        self.window = max(int(window or 4 * self.workers), self.workers)
+        self.window = max(int(window or 16 * self.workers), self.workers)
         self.max_deaths = int(max_deaths)
         self._initializer = initializer
         self._initargs = tuple(initargs)
@@ -245,8 +246,11 @@ class _Run:
                 self._send(self.ex._free(self.queued, 1), self.retry.popleft())
             return
         while self.todo and self.in_flight() + len(self.done) < self.ex.window:
-            # Every worker gets a task before any gets a second one.
-            w = self.ex._free(self.queued, 1) or self.ex._free(self.queued, _PER_WORKER)
+            # Every worker gets a task before any gets a second one, and near the end no
+            # task is queued behind another: it goes to whichever worker is free first.
+            w = self.ex._free(self.queued, 1)
+            if w is None and len(self.todo) > self.ex.workers:
+                w = self.ex._free(self.queued, _PER_WORKER)
             if w is None:
                 return
             self._send(w, self.todo.popleft())
