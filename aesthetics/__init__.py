@@ -7,14 +7,25 @@ where a measure does not apply.
 
 ``DEFAULT`` — the measures cheap enough to run on every candidate of an evolution (a few
 ms given the views): view_complexity, mirror_symmetry, normal_hist, area_hist,
-axis_symmetry, formula_symmetry, paper_fitness, radius_differential, print_checks.
-Opt-in (costlier or narrower): paper_fitness_power, faces, thinnest_wall, hist_noise.
+axis_symmetry, formula_symmetry, fitness_eq2_p000, fitness_eq5_p001,
+radius_differential, print_checks.
+Opt-in (costlier or narrower): fitness_eq3_p000_log10 (-inf when n22 = n23), the
+``*_print`` readings of the fitness, faces,
+thinnest_wall, hist_noise, and the aliases paper_fitness (= eq. 2) and paper_fitness_power.
 """
 
 from . import _load  # noqa: F401  (registers the measures)
 from .complexity import view_complexity
 from .distribution import dfn, normalized_entropy
-from .formula import faces, paper_fitness, paper_fitness_power, radius_differential
+from .formula import (
+    faces,
+    fitness_eq2_p000,
+    fitness_eq3_p000_log10,
+    fitness_eq5_p001,
+    paper_fitness,
+    paper_fitness_power,
+    radius_differential,
+)
 from .histograms import area_differences, area_hist, dihedral_angles, normal_hist
 from .mirror import mirror_symmetry
 from .printability import print_checks, printability, thinnest_wall
@@ -28,7 +39,9 @@ DEFAULT: tuple[str, ...] = _default_names()
 
 __all__ = [
     "DEFAULT", "Measure", "NotApplicable", "Scores", "area_differences", "area_hist",
-    "axis_symmetry", "dfn", "dihedral_angles", "faces", "formula_symmetry", "get",
+    "axis_symmetry", "dfn",
+    "fitness_eq2_p000", "fitness_eq3_p000_log10", "fitness_eq5_p001", "dihedral_angles",
+    "faces", "formula_symmetry", "get",
     "measures", "mirror_symmetry", "normal_hist", "normalized_entropy", "paper_fitness",
     "paper_fitness_power", "print_checks", "printability", "radius_differential",
     "register", "render_views", "score", "thinnest_wall", "view_complexity",

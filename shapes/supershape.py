@@ -9,13 +9,14 @@ import numpy as np
 
 from ._params import check_genes, number
 from .errors import InvalidShape, ParameterError
+from .sampling import resolution_for
 from .superformula import log_superformula
 from .topology import sphere_faces
 
 if TYPE_CHECKING:  # for annotations only; mesh() imports it when it runs
     import trimesh
 
-__all__ = ["Supershape", "GENES", "MAX_LOG_RANGE"]
+__all__ = ["Supershape", "GENES", "MAX_LOG_RANGE", "grid_size"]
 
 #: The papers' genome, in their order (a = b = 1).
 GENES = ("m1", "n11", "n12", "n13", "m2", "n21", "n22", "n23")
@@ -27,6 +28,20 @@ MAX_LOG_RANGE = float(np.log(1e9))
 #: Radii are normalised so the largest is 1 only when they would overflow float64 math
 #: downstream; beyond this magnitude the shape is invalid.
 MAX_LOG_RADIUS = float(np.log(1e12))
+
+
+def grid_size(resolution) -> tuple[int, int]:
+    """``(U, V)`` from a resolution given as one number (U = V) or a pair."""
+    if isinstance(resolution, (tuple, list)):
+        if len(resolution) != 2:
+            raise ParameterError(f"resolution={resolution!r}: give N or (U, V)")
+        u, v = (int(x) for x in resolution)
+    else:
+        u = v = int(resolution)
+    if u < 3 or v < 2:
+        raise ParameterError(f"resolution={resolution!r} is out of range: U must be >= 3 "
+                             "and V >= 2")
+    return u, v
 
 
 @dataclass(frozen=True)
@@ -86,16 +101,16 @@ class Supershape:
         return cls(**d)
 
     # --- geometry -----------------------------------------------------------------
-    def log_radii(self, resolution: int = 64) -> tuple[np.ndarray, np.ndarray]:
+    def log_radii(self, resolution=64) -> tuple[np.ndarray, np.ndarray]:
         """Log r1 at the U longitudes and log r2 at the V+1 latitudes (poles included)."""
-        u = v = int(resolution)
+        u, v = grid_size(resolution)
         theta = -np.pi + 2.0 * np.pi * np.arange(u) / u
         phi = -np.pi / 2 + np.pi * np.arange(v + 1) / v
         lr1 = log_superformula(theta, self.m1, self.n11, self.n12, self.n13, self.a1, self.b1)
         lr2 = log_superformula(phi, self.m2, self.n21, self.n22, self.n23, self.a2, self.b2)
         return lr1, lr2
 
-    def _checked_log_radii(self, resolution: int):
+    def _checked_log_radii(self, resolution):
         lr1, lr2 = self.log_radii(resolution)
         for name, lr in (("r1", lr1), ("r2", lr2)):
             if not np.all(np.isfinite(lr)):
@@ -113,11 +128,9 @@ class Supershape:
             raise InvalidShape(f"radius of order e^{top:.0f} is out of range", self.genome)
         return lr1, lr2
 
-    def vertices(self, resolution: int = 64) -> np.ndarray:
+    def vertices(self, resolution=64) -> np.ndarray:
         """Return the ``U(V-1)+2`` vertices of :meth:`mesh` (rings south to north, then poles)."""
-        u = v = int(resolution)
-        if u < 3:
-            raise ParameterError(f"resolution={resolution} is out of range: must be >= 3")
+        u, v = grid_size(resolution)
         lr1, lr2 = self._checked_log_radii(resolution)
         r1, r2 = np.exp(lr1), np.exp(lr2)
         theta = -np.pi + 2.0 * np.pi * np.arange(u) / u
@@ -130,10 +143,20 @@ class Supershape:
         poles = np.array([[0.0, 0.0, -r2[0]], [0.0, 0.0, r2[-1]]])
         return np.concatenate([ring.reshape(-1, 3), poles])
 
-    def mesh(self, resolution: int = 64) -> trimesh.Trimesh:
-        """Return a watertight, outward-wound triangle mesh on a ``resolution``² grid.
+    def resolution_for(self, use: str = "render", **options) -> tuple[int, int]:
+        """Return the grid ``(U, V)`` this shape needs for ``use``.
 
-        ``U = V = resolution``: U periodic longitudes, V-1 latitude rings and two poles,
+        ``use`` is ``"measure"``, ``"render"`` or ``"export"``; the grid is chosen from
+        the shape's m and exponents (see :func:`gielis.shapes.sampling.resolution_for`
+        for the rules and ``options``).
+        """
+        return resolution_for(self, use, **options)
+
+    def mesh(self, resolution=64) -> trimesh.Trimesh:
+        """Return a watertight, outward-wound triangle mesh on a U x V grid.
+
+        ``resolution`` is N (U = V = N) or a pair ``(U, V)``, e.g. from
+        :meth:`resolution_for`: U periodic longitudes, V-1 latitude rings and two poles,
         so ``U(V-1)+2`` vertices and ``2U(V-1)`` triangles (8064 at the default 64).
 
         Raises
@@ -142,8 +165,7 @@ class Supershape:
             When the radii are non-finite, zero, or span more than ``1e9``.
         """
         verts = self.vertices(resolution)
-        r = int(resolution)
-        faces = sphere_faces(r, r)
+        faces = sphere_faces(*grid_size(resolution))
         # Signed volume by the divergence theorem: cheaper than trimesh's full mass
         # properties, and what guards against a surface folded by rounding.
         a, b, c = verts[faces[:, 0]], verts[faces[:, 1]], verts[faces[:, 2]]
