@@ -8,7 +8,7 @@ where a measure does not apply.
 ``DEFAULT`` — the measures cheap enough to run on every candidate of an evolution (a few
 ms given the views): view_complexity, mirror_symmetry, normal_hist, area_hist,
 axis_symmetry, formula_symmetry, fitness_eq2_p000, fitness_eq5_p001,
-radius_differential, print_checks.
+radius_differential, print_checks, intricacy.
 Opt-in (costlier or narrower): fitness_eq3_p000_log10 (-inf when n22 = n23), the
 ``*_print`` readings of the fitness, faces,
 thinnest_wall, hist_noise, and the aliases paper_fitness (= eq. 2) and paper_fitness_power.
@@ -16,6 +16,7 @@ thinnest_wall, hist_noise, and the aliases paper_fitness (= eq. 2) and paper_fit
 
 from . import _load  # noqa: F401  (registers the measures)
 from .complexity import view_complexity
+from .detail import intricacy
 from .distribution import dfn, normalized_entropy
 from .formula import (
     faces,
@@ -41,7 +42,7 @@ __all__ = [
     "DEFAULT", "Measure", "NotApplicable", "Scores", "area_differences", "area_hist",
     "axis_symmetry", "dfn",
     "fitness_eq2_p000", "fitness_eq3_p000_log10", "fitness_eq5_p001", "dihedral_angles",
-    "faces", "formula_symmetry", "get",
+    "faces", "formula_symmetry", "get", "intricacy",
     "measures", "mirror_symmetry", "normal_hist", "normalized_entropy", "paper_fitness",
     "paper_fitness_power", "print_checks", "printability", "radius_differential",
     "register", "render_views", "score", "thinnest_wall", "view_complexity",

@@ -2,6 +2,7 @@
 
 from . import (  # noqa: F401
     complexity,
+    detail,
     formula,
     histograms,
     mirror,

@@ -137,6 +137,13 @@ def view_complexity(views, *, descriptor: str = "tilt") -> float:
     descriptor : {"tilt", "silhouette"}
         The per-view descriptor (keyword); ``"silhouette"`` is the silhouette reading.
 
+    What it does and does not capture: it measures how much the outline (and the tilt
+    inside it) changes from one view to another, not how much detail the surface holds.
+    A shape that looks different from different sides scores high even when it is plain:
+    on real models a flat disc, a tray and a cube rank above a bunny, a cow and a teapot,
+    whose many small features look alike from every side. For surface detail use
+    ``intricacy`` (total absolute curvature, :mod:`aesthetics.detail`).
+
     Returns
     -------
     float

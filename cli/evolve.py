@@ -91,7 +91,8 @@ def add_parser(sub) -> None:
     p.add_argument("--sigma", type=float,
                    help="ep, paper-moea: Gaussian mutation step (additive: a fraction of "
                    "each gene's range; default 0.1)")
-    p.add_argument("--resolution", type=int, help="mesh grid (default 64)")
+    p.add_argument("--resolution", type=int,
+                   help="mesh grid N x N; default 0: per genome, from its m and exponents")
     p.add_argument("--run", metavar="DIR", help="run folder (default runs/ALGO-DATE-sSEED)")
     p.add_argument("--resume", metavar="DIR", help="continue the run in DIR (or extend a "
                    "finished one with a larger --generations)")

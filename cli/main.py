@@ -27,7 +27,8 @@ __all__ = ["main", "build_parser"]
 #: Subcommand modules, in the order ``gielis --help`` lists them. Each must stay cheap to
 #: import: no numpy, trimesh, pymoo or OpenGL at module level.
 COMMAND_MODULES = ("gielis.cli.shape", "gielis.cli.render", "gielis.cli.score",
-                   "gielis.cli.evolve", "gielis.cli.runs", "gielis.cli.gallery")
+                   "gielis.cli.evolve", "gielis.cli.runs", "gielis.cli.gallery",
+                   "gielis.cli.measures")
 
 _EXAMPLES = """examples:
   gielis presets                          # the named shapes

@@ -93,7 +93,7 @@ class RunConfig:
     generations: int | None = None
     seed: int = 1
     workers: int | None = None
-    resolution: int = 64
+    resolution: int = 0  # 0: each genome on the grid its m and exponents need
     render_size: int = 128
     views: str = "fibonacci-42"  # aesthetics.scoring.VIEW_SET: see why there
     crossover_rate: float = 0.5
@@ -118,8 +118,8 @@ class RunConfig:
     def _check(self) -> None:
         for name in ("pop", "generations", "resolution", "render_size", "workers"):
             v = getattr(self, name)
-            if int(v) != v or v < (0 if name == "generations" else 1):
-                low = 0 if name == "generations" else 1
+            low = 0 if name in ("generations", "resolution") else 1
+            if int(v) != v or v < low:
                 raise ConfigError(name, f"{v} is out of range: a whole number >= {low}")
         need = ALGORITHM_DEFAULTS[self.algorithm].min_pop
         if self.pop < need:

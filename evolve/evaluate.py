@@ -17,6 +17,7 @@ from dataclasses import dataclass, field
 import gielis.aesthetics as aesthetics
 from gielis.parallel import Executor, make_executor
 from gielis.shapes.errors import GielisError
+from gielis.shapes.sampling import mesh_for
 from gielis.shapes.spaces import genome_key
 
 __all__ = ["Evaluation", "EvalContext", "evaluate_genome", "GenomeEvaluator", "genome_key",
@@ -46,7 +47,7 @@ class Evaluation:
                 "measures": self.measures, "reasons": self.reasons, "seconds": self.seconds}
 
 
-def evaluate_genome(space, genome: dict, measures: tuple[str, ...], resolution: int = 64,
+def evaluate_genome(space, genome: dict, measures: tuple[str, ...], resolution: int = 0,
                     render_size: int = 128, views: str = "fibonacci-42") -> Evaluation:
     """Mesh ``genome`` in ``space`` and score it; an invalid shape is a result, not an error.
 
@@ -59,7 +60,8 @@ def evaluate_genome(space, genome: dict, measures: tuple[str, ...], resolution: 
     measures : tuple of str
         Registry measure names to compute.
     resolution : int
-        Mesh grid resolution (supershapes; a donut has its own).
+        0 meshes each genome on the grid it needs (:func:`gielis.shapes.mesh_for`); N > 0 on
+        a fixed N x N grid (supershapes; a donut has its own).
     render_size, views : int, str
         Render settings for the measures that need views.
 
@@ -71,7 +73,8 @@ def evaluate_genome(space, genome: dict, measures: tuple[str, ...], resolution: 
     t0 = time.perf_counter()
     try:
         shape = space.shape(genome)
-        mesh = shape.mesh(resolution)
+        # resolution 0: the grid this genome's m and exponents need at this view size
+        mesh = mesh_for(shape, "render", resolution=resolution, view_size=render_size)
     except GielisError as e:
         return Evaluation(genome, False, str(e), seconds=time.perf_counter() - t0)
     try:
@@ -143,7 +146,7 @@ class GenomeEvaluator:
         spawned workers can unpickle it.
     """
 
-    def __init__(self, space, measures, *, workers: int = 1, resolution: int = 64,
+    def __init__(self, space, measures, *, workers: int = 1, resolution: int = 0,
                  render_size: int = 128, views: str = "fibonacci-42",
                  task: Callable[[EvalContext, dict], dict] | None = None):
         self.space = space

@@ -9,11 +9,13 @@ from pathlib import Path
 from gielis.shapes.atomic import atomic_write
 from gielis.shapes.io import export_mesh
 from gielis.shapes.printsize import PRINT_SIZE_MM
+from gielis.shapes.sampling import mesh_for
 
 __all__ = ["export_front", "PRINT_SIZE_MM", "PRINT_RESOLUTION", "PICTURE_SIZE",
            "PICTURE_ELEVATION"]
 
-#: Grid of the exported meshes (the run's own resolution where finer).
+#: Grid of the exported meshes of a run with a fixed grid (its own where finer); a run
+#: with resolution 0 exports each shape on its own grid (gielis.shapes.mesh_for).
 PRINT_RESOLUTION = 96
 #: The lit view of each shape (best/NN.png, and every gallery thumbnail): pixels, and the
 #: camera's height above the equator in degrees. The gallery reuses these pictures, so
@@ -23,7 +25,7 @@ PICTURE_ELEVATION = 25.0
 
 
 def export_front(run_dir: Path, space, front: list[dict], *,
-                 resolution: int = PRINT_RESOLUTION, picture_size: int = PICTURE_SIZE,
+                 resolution: int = 0, picture_size: int = PICTURE_SIZE,
                  turntable_frames: int = 24,
                  turntable_size: int = 160, progress=None) -> Path:
     """Write a run's final set as files for people and printers.
@@ -41,7 +43,10 @@ def export_front(run_dir: Path, space, front: list[dict], *,
     front : list of dict
         The final set (``genome``, ``objectives``, ``measures``), best first.
     resolution : int
-        Mesh grid of the exported shapes.
+        0 meshes each printed file on the grid whose chords stay within
+        ``gielis.shapes.sampling.EXPORT_TOLERANCE_MM`` of the formula at the print size, and
+        each picture on the render grid (:func:`gielis.shapes.mesh_for`); N > 0 uses N x N
+        for both.
     picture_size, turntable_frames, turntable_size : int
         Sizes of the pictures.
     progress : callable(done, total), optional
@@ -55,10 +60,11 @@ def export_front(run_dir: Path, space, front: list[dict], *,
     rows = []
     for i, member in enumerate(front):
         shape = space.shape(member["genome"])
-        mesh = shape.mesh(resolution)
+        printed = mesh_for(shape, "export", resolution=resolution, print_size_mm=PRINT_SIZE_MM)
+        mesh = mesh_for(shape, "render", resolution=resolution)  # as evolve and gallery do
         stem = f"{i:02d}"
-        export_mesh(mesh, out / f"{stem}.stl", size_mm=PRINT_SIZE_MM)
-        export_mesh(mesh, out / f"{stem}.3mf", size_mm=PRINT_SIZE_MM)
+        export_mesh(printed, out / f"{stem}.stl", size_mm=PRINT_SIZE_MM)
+        export_mesh(printed, out / f"{stem}.3mf", size_mm=PRINT_SIZE_MM)
         hero, _ = turntable(mesh, frames=1, size=picture_size, elevation=PICTURE_ELEVATION)
         save_png(out / f"{stem}.png", hero)
         sprite, fw = turntable(mesh, frames=turntable_frames, size=turntable_size)

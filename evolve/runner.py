@@ -307,7 +307,8 @@ class EvolutionRun:
             say(f"exporting the final set to {self.run_dir / 'best'}: STL, 3MF and pictures "
                 f"of {len(front)} shapes")
             export_front(self.run_dir, self.space, front,
-                         resolution=max(self.config.resolution, PRINT_RESOLUTION),
+                         resolution=self.config.resolution
+                         and max(self.config.resolution, PRINT_RESOLUTION),
                          progress=partial(_say_every_5, say))
         atomic_write(self.run_dir / "summary.json", json.dumps(
             {"generations": self.generation, "evaluations": n_evals, "invalid": n_invalid,

@@ -11,6 +11,12 @@ ARROWS = {"maximize": "↑", "minimize": "↓", "target": "◎"}
 
 #: Plain words for the outputs whose measure docstring speaks for a group.
 _OUTPUT_NOTES = {
+    "view_complexity": "How much the outline changes from one view to another (Saleem et "
+                       "al. 2011), not how much detail the surface has: a flat disc or a "
+                       "cube scores above a bunny or a teapot. For detail, see intricacy.",
+    "intricacy": "Surface detail: how much the surface bends both ways (total absolute "
+                 "curvature, 1 for any convex shape such as a sphere or a cube); bumps, "
+                 "dents, saddles, spikes and handles raise it.",
     "normal_hist_dfn": "How far the folds' angle histogram is from a bell curve (Bergen & "
                        "Ross; bins scaled to the data are ours).",
     "normal_hist_entropy": "How evenly the folds' angles spread over the bins (Bergen & "
@@ -38,7 +44,10 @@ _OUTPUT_NOTES = {
     "axis_symmetry_mean": "The mean over the three principal axes, not the best one.",
     "formula_symmetry_r1": "The same, for the first (longitude) superformula only.",
     "formula_symmetry_r2": "The same, for the second (latitude) superformula only.",
-    "paper_fitness_factor": "The |n22 − n23| term read as a factor.",
+    "paper_fitness_factor": "Old name of fitness_eq5_p001 (paper 001 eq. 5 as printed: "
+                            "the |n22 − n23| term as a factor).",
+    "paper_fitness_power_log10": "Old name of fitness_eq3_p000_log10 (paper 000 eq. 3: "
+                                 "the |n22 − n23| term as a power, in log10).",
 }
 
 

@@ -41,11 +41,13 @@ STRIP_VIEWS = (((0.0, 15.0), "front"), ((90.0, 15.0), "side"), ((30.0, 80.0), "f
                ((45.0, -35.0), "from below"))
 
 
-def _mesh(source: tuple):
+def _mesh(source: tuple, use: str = "render"):
     if source[0] == "genome":
         _, space_name, genome, resolution = source
         shape = shapes.space(space_name).shape(genome)
-        return shape.mesh(resolution)
+        # resolution 0: the grid this genome needs for pictures or for printing, as evolve
+        # and gielis.evolve.export choose it (gielis shape --resolution 0 prints the same)
+        return shapes.mesh_for(shape, use, resolution=resolution)
     mesh, _, _ = prepare_mesh(source[1], max_triangles=200_000)
     return mesh
 
@@ -102,7 +104,8 @@ def make_assets(job: dict) -> dict:
         todo = [n for n in wanted if not paths[n].is_file()]
         mesh = _mesh(job["source"])
         res["fingerprint"] = fingerprint(mesh.vertices)
-        res.update(_make(mesh, todo, paths, job.get("printability")))
+        printed = _mesh(job["source"], "export") if "3mf" in todo else None
+        res.update(_make(mesh, todo, paths, job.get("printability"), printed))
     except Exception as e:  # noqa: BLE001 one odd shape must not stop a gallery of hundreds
         text = str(e).strip().splitlines()[0][:200] if str(e).strip() else type(e).__name__
         res["error"] = text
@@ -110,7 +113,7 @@ def make_assets(job: dict) -> dict:
     return res
 
 
-def _make(mesh, todo: list[str], paths: dict, want_report: bool) -> dict:
+def _make(mesh, todo: list[str], paths: dict, want_report: bool, printed=None) -> dict:
     # The renderer and the exporters are loaded in the workers only.
     from gielis.render import save_png, turntable
     from gielis.shapes import export_mesh  # trimesh's exporters, in the workers only
@@ -127,7 +130,7 @@ def _make(mesh, todo: list[str], paths: dict, want_report: bool) -> dict:
         paths["view"].parent.mkdir(parents=True, exist_ok=True)
         atomic_write(paths["view"], view_script(encode(mesh.vertices, mesh.faces)))
     if "3mf" in todo:
-        export_mesh(mesh, paths["3mf"], size_mm=PRINT_SIZE_MM)
+        export_mesh(mesh if printed is None else printed, paths["3mf"], size_mm=PRINT_SIZE_MM)
     if want_report:
         # Only jobs that want the report pay for the measures (scipy, the ray engine).
         from gielis.aesthetics.printability import printability

@@ -62,7 +62,7 @@ def load_run(run_dir: str | Path, *, max_shapes: int = 500, per_objective: int =
     objectives = list(cfg.get("objectives") or [])
     kind = cfg.get("genome", "supershape")
     space_name = "donut" if kind == "donut" else cfg.get("range", "0-60")
-    resolution = int(cfg.get("resolution") or 64)
+    resolution = int(cfg.get("resolution") or 0)  # 0: per genome (gielis.shapes.mesh_for)
     summary = {}
     if (run_dir / "summary.json").is_file():
         summary = json.loads((run_dir / "summary.json").read_text())
@@ -96,11 +96,12 @@ def load_run(run_dir: str | Path, *, max_shapes: int = 500, per_objective: int =
 
     entries = []
     best = run_dir / "best"
-    print_res = max(resolution, PRINT_RESOLUTION)  # as the runner exports best/
+    # as the runner exports best/; 0: each shape on its own grid (gielis.shapes.mesh_for)
+    print_res = resolution and max(resolution, PRINT_RESOLUTION)
     slug_of: dict[str, str] = {}
     for n, k in enumerate(order):
         r = by_key[k]
-        res = print_res if k in final_keys else max(resolution, 64)
+        res = print_res if k in final_keys else resolution and max(resolution, 64)
         e = Entry(slug=slug(f"g{r['generation']}-{r['idx']}", k),
                   title=f"generation {r['generation']} · #{r['idx']}",
                   source=("genome", space_name, r["genome"], res),

@@ -28,6 +28,7 @@ _EXPORTS = {
     "RANGE_PRESETS": "spaces", "Gene": "spaces", "ParameterSpace": "spaces",
     "donut_space": "spaces", "genome_key": "spaces", "space": "spaces",
     "supershape_space": "spaces",
+    "mesh_for": "sampling", "resolution_for": "sampling",
     "superformula": "superformula",
     "GENES": "supershape", "Supershape": "supershape",
 }
@@ -37,7 +38,7 @@ __all__ = [
     "superformula", "Supershape", "GENES", "Donut", "DONUT_GENES",
     "Gene", "ParameterSpace", "genome_key", "RANGE_PRESETS", "space", "supershape_space",
     "donut_space",
-    "PRESETS", "preset", "presets",
+    "PRESETS", "preset", "presets", "resolution_for", "mesh_for",
     "load_mesh", "export_mesh", "scale_for_print", "EXPORTERS", "atomic_write", "atomic_path",
     "PRINT_SIZE_MM", "UNITS", "print_scale", "format_size",
 ]

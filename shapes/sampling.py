@@ -15,14 +15,16 @@ Three uses want different grids, so each is chosen separately (:func:`resolution
     factor, not a mesh: ε = 1e-5, at least 1024 and at most 65536 samples per factor.
 ``"render"``
     The mesh drawn into the views: ε = one pixel of a ``view_size`` view of the unit
-    bounding sphere (1 / view_size), at least 64 (today's grid) and at most what the view
-    can show (one sample per pixel of the outline: π·view_size around, half that from pole
-    to pole).
+    bounding sphere (1 / view_size), at least 64 (the grid every shape had before) and at
+    most what the view can show: a feature narrower than two pixels does not survive
+    rasterisation, so one sample per two pixels of the outline (π·view_size / 2 around,
+    half that from pole to pole: 202 x 101 at 128 px, 40 000 triangles).
 ``"export"``
-    The printed mesh: the smallest grid on a ladder (64 ... 1024) whose chords stay within
+    The printed mesh: the smallest grid on a ladder (64 ... 512) whose chords stay within
     ``tolerance_mm`` of the formula's curves at ``print_size_mm`` (measured on a fine
-    sample of the two profile curves; see :func:`chord_error_mm`). The cap (1024 x 1024,
-    2 million triangles) wins when nothing on the ladder meets the tolerance.
+    sample of the two profile curves; see :func:`chord_error_mm`). The cap (512 x 512,
+    half a million triangles, a 26 MB STL) wins when nothing on the ladder meets the
+    tolerance.
 """
 
 from __future__ import annotations
@@ -34,7 +36,7 @@ import numpy as np
 from .errors import ParameterError
 from .superformula import log_superformula
 
-__all__ = ["USES", "resolution_for", "samples_for", "chord_error_mm", "EXPORT_LADDER",
+__all__ = ["USES", "resolution_for", "mesh_for", "samples_for", "chord_error_mm", "EXPORT_LADDER",
            "MEASURE_EPS", "MEASURE_CAP", "RENDER_FLOOR", "EXPORT_TOLERANCE_MM",
            "PRINT_SIZE_MM"]
 
@@ -47,10 +49,10 @@ MEASURE_FLOOR, MEASURE_CAP = 1024, 65536
 #: Fewest longitudes/latitudes of a render mesh (the grid every shape had before).
 RENDER_FLOOR = 64
 #: Default print size (largest extent) and chord tolerance of :func:`resolution_for`'s
-#: ``"export"`` use: 0.05 mm is below a typical FDM nozzle's positioning step.
-PRINT_SIZE_MM, EXPORT_TOLERANCE_MM = 60.0, 0.05
+#: ``"export"`` use: 0.1 mm, a fine FDM layer and a quarter of a 0.4 mm nozzle.
+PRINT_SIZE_MM, EXPORT_TOLERANCE_MM = 60.0, 0.1
 #: Grid sizes the export search tries, coarse to fine (all divide :data:`_FINE`).
-EXPORT_LADDER = (64, 96, 128, 192, 256, 384, 512, 768, 1024)
+EXPORT_LADDER = (64, 96, 128, 192, 256, 384, 512)
 _FINE = 12288
 
 
@@ -94,7 +96,7 @@ def samples_for(m: float, n1: float, n2: float, n3: float, *, span: float, eps: 
 
 def _render(shape, view_size: int) -> tuple[int, int]:
     eps = 1.0 / view_size
-    caps = (math.ceil(math.pi * view_size), math.ceil(math.pi * view_size / 2))
+    caps = (math.ceil(math.pi * view_size / 2), math.ceil(math.pi * view_size / 4))
     u = samples_for(*_factor(shape, 1)[:4], span=2 * math.pi, eps=eps, floor=RENDER_FLOOR,
                     cap=max(caps[0], RENDER_FLOOR))
     v = samples_for(*_factor(shape, 2)[:4], span=math.pi, eps=eps, floor=RENDER_FLOOR,
@@ -231,3 +233,33 @@ def resolution_for(shape, use: str = "render", *, view_size: int = 128,
                                  f"{tolerance_mm:g} must both be > 0")
         return _export(shape, float(print_size_mm), float(tolerance_mm))
     raise ParameterError(f"use={use!r} is not one of {', '.join(USES)}")
+
+
+def mesh_for(shape, use: str = "render", *, resolution=None, **options):
+    """Mesh ``shape`` for ``use`` on the grid :func:`resolution_for` picks for it.
+
+    Parameters
+    ----------
+    shape : Supershape or Donut
+        A donut carries its own grid (its U and V genes) and is meshed as it is.
+    use : str
+        ``"measure"`` is not a mesh use (the formula measures sample 1-D grids), so
+        ``"render"`` or ``"export"``.
+    resolution : int or (int, int), optional
+        A fixed grid instead of the per-genome one (0 or None: per genome).
+    **options
+        Passed to :func:`resolution_for` (``view_size``, ``print_size_mm``,
+        ``tolerance_mm``).
+
+    Returns
+    -------
+    trimesh.Trimesh
+        The shape's mesh.
+    """
+    if not hasattr(shape, "resolution_for"):
+        return shape.mesh()
+    if resolution:
+        return shape.mesh(resolution)
+    if use not in ("render", "export"):
+        raise ParameterError(f"use={use!r}: a mesh is for 'render' or 'export'")
+    return shape.mesh(resolution_for(shape, use, **options))
