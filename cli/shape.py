@@ -45,8 +45,10 @@ def add_parser(sub) -> None:
     p.add_argument("--seed", type=int, default=0, help="seed for --random (default 0)")
     p.add_argument("-o", "--output", metavar="FILE",
                    help="write the mesh: .stl (binary), .3mf, .obj, .ply or .dxf")
-    p.add_argument("--resolution", type=int, default=64,
-                   help="grid size U = V for supershapes (default 64: 8064 triangles)")
+    p.add_argument("--resolution", type=int, default=0,
+                   help="grid size U = V for supershapes; default 0: per shape, the grid "
+                   "whose chords stay within 0.1 mm of the formula at --size-mm with -o, "
+                   "else the grid a 128 px view can show")
     # The default is gielis.shapes.PRINT_SIZE_MM, filled in when the command runs: importing
     # it here would load numpy and trimesh for every `gielis --help`.
     p.add_argument("--size-mm", type=float, default=None,
@@ -101,12 +103,18 @@ def run_shape(args) -> int:
     from gielis.aesthetics.printability import printability
     from gielis.shapes import PRINT_SIZE_MM, export_mesh, scale_for_print  # trimesh, as above
 
-    if args.resolution < 3:
-        raise ParameterError(f"--resolution {args.resolution} is out of range: must be >= 3")
+    if args.resolution and args.resolution < 3:
+        raise ParameterError(f"--resolution {args.resolution} is out of range: must be >= 3"
+                             " (or 0: per shape)")
     if args.size_mm is None:
         args.size_mm = PRINT_SIZE_MM
     shape = shape_from_args(args)
-    mesh = shape.mesh(args.resolution)
+    if args.resolution or not hasattr(shape, "resolution_for"):  # a donut has its own grid
+        mesh = shape.mesh(args.resolution or 64)
+    elif args.output:
+        mesh = shape.mesh(shape.resolution_for("export", print_size_mm=args.size_mm))
+    else:
+        mesh = shape.mesh(shape.resolution_for("render"))
     shown = scale_for_print(mesh, args.size_mm)
     report = printability(shown, size_mm=None)
     info = {

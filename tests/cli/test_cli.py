@@ -4,7 +4,7 @@ import sys
 
 import pytest
 
-from gielis import load_mesh
+from gielis import load_mesh, preset
 from gielis.cli import main
 
 
@@ -12,7 +12,9 @@ def test_shape_preset_exports_and_reports(tmp_path, capsys):
     out = tmp_path / "a.stl"
     assert main(["shape", "--preset", "range20-run3", "-o", str(out), "--size-mm", "60"]) == 0
     text = capsys.readouterr().out
-    assert "triangles     8064" in text and "watertight    yes" in text
+    assert "watertight    yes" in text
+    u, v = preset("range20-run3").resolution_for("export", print_size_mm=60)
+    assert f"triangles     {2 * u * (v - 1)}" in text  # the per-shape export grid
     assert load_mesh(out).extents.max() == pytest.approx(60, rel=1e-5)
 
 
