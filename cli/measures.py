@@ -4,7 +4,7 @@
 and the first line of its docstring. ``gielis measures --report`` scores seeded random
 genomes of each range (and the donut) with the default measures and prints, per genome
 kind and range, each output's spread (percentiles over the genomes, flagged when it is
-saturated: its middle 90 % spans under 5 % of its range, or nothing at all) and the
+saturated: its middle half spans under 5 % of its range, or nothing at all) and the
 pairs of outputs whose Spearman rank correlation is at least ``--rho`` in size (two such
 objectives rank genomes nearly the same way). It is the evidence the default NSGA-II
 objectives were chosen from (README, benchmarks/RESULTS.md).
@@ -31,7 +31,7 @@ _EXAMPLES = """examples:
   gielis measures --report --kinds donut --workers 2
 """
 
-#: A middle-90 % spread under this fraction of the range flags an output as saturated.
+#: A middle-50 % spread under this fraction of the range flags an output as saturated.
 SATURATION = 0.05
 
 
@@ -67,7 +67,7 @@ def add_parser(sub) -> None:
 
 
 def spread(values: np.ndarray) -> dict[str, float]:
-    """Percentiles of the finite ``values``: min, p5, median, p95, max and their count.
+    """Percentiles of the finite ``values``: min, p5, p25, median, p75, p95, max, count.
 
     Parameters
     ----------
@@ -77,15 +77,20 @@ def spread(values: np.ndarray) -> dict[str, float]:
     Returns
     -------
     dict
-        ``n``, ``min``, ``p5``, ``median``, ``p95``, ``max`` (NaN when none is finite).
+        ``n`` and ``min``, ``p5``, ``p25``, ``median``, ``p75``, ``p95``, ``max`` (NaN
+        when none is finite).
     """
     v = np.asarray(values, dtype=float)
     v = v[np.isfinite(v)]
     if not v.size:
-        return {"n": 0, **{k: math.nan for k in ("min", "p5", "median", "p95", "max")}}
-    p5, med, p95 = np.percentile(v, [5, 50, 95])
-    return {"n": int(v.size), "min": float(v.min()), "p5": float(p5), "median": float(med),
-            "p95": float(p95), "max": float(v.max())}
+        return {"n": 0, **{k: math.nan for k in _STATS}}
+    q = np.percentile(v, [5, 25, 50, 75, 95])
+    return {"n": int(v.size), "min": float(v.min()),
+            **{k: float(x) for k, x in zip(_STATS[1:-1], q, strict=True)},
+            "max": float(v.max())}
+
+
+_STATS = ("min", "p5", "p25", "median", "p75", "p95", "max")
 
 
 def saturated(s: dict[str, float], value_range: tuple[float, float]) -> str:
@@ -96,18 +101,19 @@ def saturated(s: dict[str, float], value_range: tuple[float, float]) -> str:
     s : dict
         A :func:`spread` result.
     value_range : (float, float)
-        The measure's registered range; an unbounded side is replaced by the observed
-        extreme.
+        The measure's registered range. For an unbounded one the middle half is compared
+        with the size of its ends instead (``max(|p25|, |p75|)``), so outliers do not
+        make a spread look small.
 
     Returns
     -------
     str
-        ``"constant"``, ``"saturated"`` (the middle 90 % spans under 5 % of the range),
+        ``"constant"``, ``"saturated"`` (the middle half spans under 5 % of the range),
         ``"no values"`` or ``""``.
 
     Examples
     --------
-    >>> saturated(spread([0.97, 0.98, 0.99, 1.0]), (0.0, 1.0))
+    >>> saturated(spread([0.97, 0.98, 0.99, 0.99, 1.0]), (0.0, 1.0))
     'saturated'
     >>> saturated(spread([0.1, 0.5, 0.9]), (0.0, 1.0))
     ''
@@ -116,10 +122,10 @@ def saturated(s: dict[str, float], value_range: tuple[float, float]) -> str:
         return "no values"
     if s["max"] == s["min"]:
         return "constant"
-    lo = value_range[0] if math.isfinite(value_range[0]) else s["min"]
-    hi = value_range[1] if math.isfinite(value_range[1]) else s["max"]
-    width = hi - lo
-    if width > 0 and (s["p95"] - s["p5"]) < SATURATION * width:
+    lo, hi = value_range
+    width = hi - lo if math.isfinite(lo) and math.isfinite(hi) else max(abs(s["p25"]),
+                                                                        abs(s["p75"]))
+    if width > 0 and (s["p75"] - s["p25"]) < SATURATION * width:
         return "saturated"
     return ""
 
@@ -253,11 +259,10 @@ def _group(kind, rng_name, n, table, aesthetics, rho) -> dict:
 def _print_report(rep: dict, out) -> None:
     for g in rep["groups"]:
         print(f"\n## {g['kind']} {g['range']}: {g['n']} genomes", file=out)
-        print(f"{'output':<26}{'min':>10}{'p5':>10}{'median':>10}{'p95':>10}{'max':>10}  flag",
-              file=out)
+        print(f"{'output':<24}" + "".join(f"{c:>10}" for c in _STATS) + "  flag", file=out)
         for k, s in g["outputs"].items():
-            cells = "".join(f"{s[c]:>10.4g}" for c in ("min", "p5", "median", "p95", "max"))
-            print(f"{k:<26}{cells}  {s['flag']}", file=out)
+            cells = "".join(f"{s[c]:>10.4g}" for c in _STATS)
+            print(f"{k:<24}{cells}  {s['flag']}", file=out)
         print(f"pairs with |Spearman rho| >= {rep['rho']:g}:", file=out)
         for a, b, r in g["pairs"] or [["(none)", "", math.nan]]:
             print(f"  {a:<26} {b:<26} {r:+.3f}" if b else f"  {a}", file=out)
