@@ -6,8 +6,9 @@ range for the formula measures, ``--n-mesh 20`` of them for the mesh and view me
 ``--ref 512`` the reference grid of those). Genomes: paper 001's 25 presets and seeded
 uniform samples of each of its five ranges (invalid shapes skipped). For each measure
 output and sampling it prints the median and 90th percentile of |value - converged|, and
-that 90th percentile over the output's spread across the genomes (its standard deviation
-at the converged value): an error well below the spread does not change rankings.
+that 90th percentile over the output's spread across the genomes (the interquartile range
+of the converged values): an error well below the spread does not change rankings; and
+the median and 90th percentile of the relative error |value - converged| / |converged|.
 
 - formula measures (radius_differential, fitness_eq2_p000, fitness_eq5_p001): "before"
   is today's reading off the 64 x 64 render mesh, "after" the default (1-D grids from
@@ -91,18 +92,21 @@ def mesh_values(g: dict, grids: dict, renderer) -> tuple[dict, dict]:
 
 def _table(rows: dict[str, dict[str, list]], samplings: tuple[str, ...], ref: str) -> None:
     print(f"{'output':<24} {'sampling':<8} {'median |err|':>13} {'p90 |err|':>11} "
-          f"{'p90/spread':>11}")
+          f"{'p90/IQR':>9} {'median rel':>11} {'p90 rel':>9}")
     for out, by in rows.items():
         conv = np.asarray(by[ref], dtype=float)
-        spread = float(np.nanstd(conv[np.isfinite(conv)])) or float("nan")
+        fin = conv[np.isfinite(conv)]
+        iqr = float(np.subtract(*np.percentile(fin, [75, 25]))) if fin.size else 0.0
         for smp in samplings:
             err = np.abs(np.asarray(by[smp], dtype=float) - conv)
-            err = err[np.isfinite(err)]
-            if not err.size:
+            ok = np.isfinite(err)
+            if not ok.any():
                 continue
-            p90 = float(np.percentile(err, 90))
-            print(f"{out:<24} {smp:<8} {np.median(err):>13.4g} {p90:>11.4g} "
-                  f"{p90 / spread:>11.3f}")
+            rel = err[ok] / np.maximum(np.abs(conv[ok]), 1e-12)
+            p90 = float(np.percentile(err[ok], 90))
+            ratio = f"{p90 / iqr:>9.3f}" if iqr > 0 else f"{'-':>9}"
+            print(f"{out:<24} {smp:<8} {np.median(err[ok]):>13.4g} {p90:>11.4g} {ratio} "
+                  f"{np.median(rel):>11.2e} {np.percentile(rel, 90):>9.2e}")
 
 
 def main() -> None:
@@ -111,6 +115,7 @@ def main() -> None:
     ap.add_argument("--n-mesh", type=int, default=20,
                     help="random genomes per range for the mesh/view measures")
     ap.add_argument("--ref", type=int, default=512, help="reference grid U (V = U/2)")
+    ap.add_argument("--formula-only", action="store_true", help="skip the mesh/view part")
     args = ap.parse_args()
     print(f"bench_resolution {date.today()} on {platform.node()} ({os.cpu_count()} CPUs), "
           f"python {platform.python_version()}")
@@ -138,6 +143,8 @@ def main() -> None:
           f"{1e3 * t_after / len(gs):.2f} ms (building the 64 mesh alone: "
           f"{1e3 * t_before / len(gs):.2f} ms)")
 
+    if args.formula_only:
+        return
     mg = [x for x in gs if x[0].startswith("preset")]
     for r in RANGE_PRESETS:
         mg += [x for x in gs if x[0] == r][:args.n_mesh]
