@@ -61,7 +61,7 @@ def run_demo_evolution(out: Path) -> Path:
     resume = (run_dir / STORE_NAME).exists()
     cfg = RunConfig(**DEMO_RUN, workers=os.cpu_count() or 1)
     print(f"  evolution: NSGA-II, pop {cfg.pop}, {cfg.generations} generations, objectives "
-          "view_complexity, mirror_symmetry, paper_fitness"
+          "view_complexity, intricacy, fitness_eq5_p001"
           + (" (resuming)" if resume else ""))
     run_evolution(cfg, run_dir, resume=resume, progress=lambda s: print("    " + s, flush=True))
     return run_dir

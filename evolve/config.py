@@ -25,12 +25,13 @@ __all__ = ["RunConfig", "ConfigError", "AlgorithmDefaults", "ALGORITHM_DEFAULTS"
            "EP_OBJECTIVE", "NSGA2_OBJECTIVES", "PAPER_MOEA_OBJECTIVES", "IDENTITY",
            "package_versions"]
 
-#: EP's default objective: paper 001 eq. 5. Switch this one name when the measure is
-#: renamed by equation (``fitness_eq5_p001``, eq. 5 as printed).
-EP_OBJECTIVE = "paper_fitness"
-#: NSGA-II's default mix: two image-based measures (how varied the views are, and how
-#: mirror-symmetric) and the papers' formula fitness.
-NSGA2_OBJECTIVES = ("view_complexity", "mirror_symmetry", "paper_fitness")
+#: EP's default objective: paper 001 eq. 5 as printed (with its |n22 - n23| factor).
+EP_OBJECTIVE = "fitness_eq5_p001"
+#: NSGA-II's default mix, chosen from ``gielis measures --report`` (benchmarks/RESULTS.md):
+#: how the outline changes between views, surface detail, and paper 001's eq. 5 as
+#: printed; pairwise |Spearman rho| <= 0.50 over random genomes of every range, none
+#: saturated (mirror_symmetry, the old second objective, has half its values in 0.993-0.999).
+NSGA2_OBJECTIVES = ("view_complexity", "intricacy", "fitness_eq5_p001")
 #: Paper 000 §3.2: "The two fitness functions used in this experiment are the symmetry
 #: evaluation and radius differential."
 PAPER_MOEA_OBJECTIVES = ("formula_symmetry", "radius_differential")
