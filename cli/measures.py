@@ -21,6 +21,7 @@ import time
 import numpy as np
 from gielis.shapes.atomic import atomic_write
 from gielis.shapes.errors import InvalidShape, ParameterError
+from gielis.shapes.spaces import space as make_space
 
 __all__ = ["add_parser", "run", "spread", "saturated", "correlated_pairs", "report"]
 
@@ -216,7 +217,6 @@ def report(kinds, ranges, n: int, measures, *, seed: int = 0, workers: int = 1,
     """
     import gielis.aesthetics as aesthetics  # heavy: the measures load OpenCV
     from gielis.evolve.evaluate import Evaluator  # heavy: pools and the renderer
-    from gielis.shapes.spaces import space as make_space
 
     groups, pooled = [], {}
     plan = [("supershape", r) for r in ranges if "supershape" in kinds]
