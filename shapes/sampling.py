@@ -34,6 +34,7 @@ import math
 import numpy as np
 
 from .errors import ParameterError
+from .printsize import PRINT_SIZE_MM
 from .superformula import log_superformula
 
 __all__ = ["USES", "resolution_for", "mesh_for", "samples_for", "chord_error_mm", "EXPORT_LADDER",
@@ -48,9 +49,10 @@ MEASURE_EPS = 1e-5
 MEASURE_FLOOR, MEASURE_CAP = 1024, 65536
 #: Fewest longitudes/latitudes of a render mesh (the grid every shape had before).
 RENDER_FLOOR = 64
-#: Default print size (largest extent) and chord tolerance of :func:`resolution_for`'s
-#: ``"export"`` use: 0.1 mm, a fine FDM layer and a quarter of a 0.4 mm nozzle.
-PRINT_SIZE_MM, EXPORT_TOLERANCE_MM = 60.0, 0.1
+#: Chord tolerance of :func:`resolution_for`'s ``"export"`` use, at the print size
+#: (:data:`gielis.shapes.printsize.PRINT_SIZE_MM`, the project's one print size): 0.1 mm,
+#: a fine FDM layer and a quarter of a 0.4 mm nozzle.
+EXPORT_TOLERANCE_MM = 0.1
 #: Grid sizes the export search tries, coarse to fine (all divide :data:`_FINE`).
 EXPORT_LADDER = (64, 96, 128, 192, 256, 384, 512)
 _FINE = 12288
