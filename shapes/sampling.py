@@ -34,12 +34,10 @@ import math
 import numpy as np
 
 from .errors import ParameterError
-from .printsize import PRINT_SIZE_MM
 from .superformula import log_superformula
 
 __all__ = ["USES", "resolution_for", "mesh_for", "samples_for", "chord_error_mm", "EXPORT_LADDER",
-           "MEASURE_EPS", "MEASURE_CAP", "RENDER_FLOOR", "EXPORT_TOLERANCE_MM",
-           "PRINT_SIZE_MM"]
+           "MEASURE_EPS", "MEASURE_CAP", "RENDER_FLOOR", "EXPORT_TOLERANCE_MM"]
 
 #: The uses a grid is chosen for.
 USES = ("measure", "render", "export")
@@ -146,7 +144,7 @@ def _chord(points: np.ndarray, n: int, closed: bool) -> float:
     return float(dist.max())
 
 
-def chord_error_mm(shape, u: int, v: int, *, print_size_mm: float = PRINT_SIZE_MM) -> float:
+def chord_error_mm(shape, u: int, v: int, *, print_size_mm: float | None = None) -> float:
     """Largest distance (mm) between a U x V grid's chords and the formula's curves.
 
     Measured on the two profile curves at their largest scale in the solid (the ring
@@ -168,11 +166,21 @@ def chord_error_mm(shape, u: int, v: int, *, print_size_mm: float = PRINT_SIZE_M
     float
         Millimetres, ``>= 0``.
     """
+    print_size_mm = _print_size(print_size_mm)
     if _FINE % u or _FINE % v:
         raise ParameterError(f"grid {u} x {v}: both must divide {_FINE}")
     ring, meridian, extent = _curves(shape, _FINE)
     scale = print_size_mm / extent
     return scale * max(_chord(ring, u, closed=True), _chord(meridian, v, closed=False))
+
+
+def _print_size(size_mm: float | None) -> float:
+    if size_mm is not None:
+        return float(size_mm)
+    # printsize loads trimesh, which listing or sampling shapes must not (CLI start-up)
+    from .printsize import PRINT_SIZE_MM
+
+    return PRINT_SIZE_MM
 
 
 def _export(shape, print_size_mm: float, tolerance_mm: float) -> tuple[int, int]:
@@ -190,7 +198,7 @@ def _export(shape, print_size_mm: float, tolerance_mm: float) -> tuple[int, int]
 
 
 def resolution_for(shape, use: str = "render", *, view_size: int = 128,
-                   print_size_mm: float = PRINT_SIZE_MM,
+                   print_size_mm: float | None = None,
                    tolerance_mm: float = EXPORT_TOLERANCE_MM) -> tuple[int, int]:
     """Return the grid ``(U, V)`` a supershape needs for one use (module docstring).
 
@@ -230,6 +238,7 @@ def resolution_for(shape, use: str = "render", *, view_size: int = 128,
             raise ParameterError(f"view_size={view_size} is out of range: must be >= 8")
         return _render(shape, int(view_size))
     if use == "export":
+        print_size_mm = _print_size(print_size_mm)
         if not (print_size_mm > 0 and tolerance_mm > 0):
             raise ParameterError(f"print_size_mm={print_size_mm:g} and tolerance_mm="
                                  f"{tolerance_mm:g} must both be > 0")
