@@ -28,6 +28,15 @@ TOLERANCES = {
                           tessellation=None),
     "paper_fitness_power": dict(translation=EXACT, scale=None, permutation=EXACT,
                                 rotation=None, tessellation=None),
+    # the papers' equations read V̄ and σ off the formula's fine grid for a supershape
+    # genome (the mesh only without one: NaN here); intricacy is angles only, and follows
+    # the tessellation as a smooth surface's total curvature converges (star 3.44 -> 3.64)
+    **{n: dict(translation=0, scale=0, permutation=0, rotation=0, tessellation=0)
+       for n in ("fitness_eq2_p000", "fitness_eq5_p001", "fitness_eq3_p000_log10",
+                 "fitness_eq2_p000_print", "fitness_eq5_p001_print",
+                 "fitness_eq3_p000_log10_print")},
+    "intricacy": dict(translation=EXACT, scale=EXACT, permutation=EXACT, rotation=EXACT,
+                      tessellation=0.25, subdivision=1e-9),
     "radius_differential": dict(translation=0, scale=0, permutation=0, rotation=0,
                                 tessellation=0),
     "faces": dict(translation=0, scale=0, permutation=0, rotation=0, tessellation=0),
