@@ -37,7 +37,7 @@ its registry direction, or as NAME:max / NAME:min. Exit codes: 0 done, 1 failed,
 #: are checked by RunConfig when the command runs, so that building the parser stays instant.
 _ALGORITHM_HELP = "nsga2 (default), ep (paper 001), paper-moea (paper 000, exp. 2)"
 _DEFAULTS_HELP = {
-    "objectives": "nsga2 view_complexity,mirror_symmetry,paper_fitness; ep paper_fitness; "
+    "objectives": "nsga2 view_complexity,intricacy,fitness_eq5_p001; ep fitness_eq5_p001; "
                   "paper-moea formula_symmetry,radius_differential",
     "pop": "nsga2 40; ep 100; paper-moea 100",
     "generations": "nsga2 25; ep 10; paper-moea 200",

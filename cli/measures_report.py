@@ -168,7 +168,7 @@ def report(kinds, ranges, n: int, measures, *, seed: int = 0, workers: int = 1,
         ``"all"``) pools every range.
     """
     import gielis.aesthetics as aesthetics  # heavy: the measures load OpenCV
-    from gielis.evolve.evaluate import Evaluator  # heavy: pools and the renderer
+    from gielis.evolve.evaluate import GenomeEvaluator  # heavy: pools and the renderer
 
     groups, pooled = [], {}
     plan = [("supershape", r) for r in ranges if "supershape" in kinds]
@@ -177,7 +177,7 @@ def report(kinds, ranges, n: int, measures, *, seed: int = 0, workers: int = 1,
         sp = make_space(rng_name)
         genomes = _sample(sp, n, np.random.default_rng(seed))
         t = time.perf_counter()
-        with Evaluator(sp, tuple(measures), workers=workers) as ev:
+        with GenomeEvaluator(sp, tuple(measures), workers=workers) as ev:
             evals = [e for e in ev.evaluate(genomes) if e.valid]
         table: dict[str, list] = {}
         for e in evals:
