@@ -28,7 +28,7 @@ __all__ = ["main", "build_parser"]
 #: import: no numpy, trimesh, pymoo or OpenGL at module level.
 COMMAND_MODULES = ("gielis.cli.shape", "gielis.cli.render", "gielis.cli.score",
                    "gielis.cli.evolve", "gielis.cli.runs", "gielis.cli.gallery",
-                   "gielis.cli.measures")
+                   "gielis.cli.measures", "gielis.cli.interactive")
 
 _EXAMPLES = """examples:
   gielis presets                          # the named shapes
@@ -36,6 +36,7 @@ _EXAMPLES = """examples:
   gielis evolve --pop 24 --generations 8  # evolve shapes (NSGA-II)
   gielis runs                             # list runs; gielis show RUN for one
   gielis gallery runs/RUN -o site/        # an HTML gallery to open from disk
+  gielis interactive                      # rate shapes in the browser, evolve your taste
   gielis score my-models/ --json s.json   # score your own STL files
 
 Run 'gielis COMMAND --help' for a command's options and examples.
