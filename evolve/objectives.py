@@ -3,13 +3,14 @@
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from collections.abc import Callable
+from dataclasses import dataclass, field
 
 import gielis.aesthetics as aesthetics
 
 from .config import ConfigError
 
-__all__ = ["Objective", "resolve_objectives", "known_objectives"]
+__all__ = ["Objective", "resolve_objectives", "known_objectives", "register_objective_kind"]
 
 
 @dataclass(frozen=True)
@@ -24,6 +25,16 @@ class Objective:
     measure: str
     direction: str
     target: float | None = None
+    #: A derived objective (e.g. ``taste:RUN``): computed by ``derive(measures)`` from the
+    #: measure outputs in ``inputs`` instead of read from one measure.
+    inputs: tuple[str, ...] = ()
+    derive: Callable[[dict], float] | None = field(default=None, compare=False)
+
+    def value(self, measures: dict) -> float:
+        """Return the value for a shape's measures (a derived objective computes it)."""
+        if self.derive is not None:
+            return self.derive(measures)
+        return measures.get(self.name, math.nan)
 
     def to_minimize(self, value: float) -> float:
         """Return the value pymoo minimizes for a measure value (NaN when undefined).
@@ -66,6 +77,23 @@ def known_objectives() -> dict[str, Objective]:
     return out
 
 
+#: Objective kinds named ``KIND:ARGUMENT`` (``taste:RUN``): kind -> resolver(argument).
+_KINDS: dict[str, Callable[[str], Objective]] = {}
+
+
+def register_objective_kind(kind: str, resolver: Callable[[str], Objective]) -> None:
+    """Let ``KIND:ARGUMENT`` name an objective built by ``resolver(ARGUMENT)``.
+
+    Parameters
+    ----------
+    kind : str
+        The name before the colon (not a measure output).
+    resolver : callable
+        Returns an :class:`Objective` (usually derived) or raises ParameterError.
+    """
+    _KINDS[kind] = resolver
+
+
 def resolve_objectives(names) -> tuple[Objective, ...]:
     """Objectives by output name, each read in its registry direction.
 
@@ -89,6 +117,9 @@ def resolve_objectives(names) -> tuple[Objective, ...]:
     out = []
     for item in names:
         n, _, way = item.partition(":")
+        if n in _KINDS:
+            out.append(_KINDS[n](way))
+            continue
         if n not in known:
             raise ConfigError("objectives", f"names an unknown objective {n!r}; choose "
                               f"from: {', '.join(known)}")

@@ -45,7 +45,7 @@ def objective_matrix(objectives, evaluations) -> tuple[np.ndarray, np.ndarray, l
         if not ev.valid:
             why.append(ev.reason)
             continue
-        f = [o.to_minimize(ev.measures.get(o.name, math.nan)) for o in objectives]
+        f = [o.to_minimize(o.value(ev.measures)) for o in objectives]
         bad = [o.name for o, v in zip(objectives, f, strict=True) if not math.isfinite(v)]
         if bad:
             why.append(f"{bad[0]} is undefined: {ev.reasons.get(bad[0], 'NaN')}")

@@ -81,7 +81,8 @@ def measures_for(config: RunConfig, objectives) -> tuple[str, ...]:
     objectives : sequence of Objective
         The run's objectives.
     """
-    return tuple(dict.fromkeys([o.measure for o in objectives] + list(config.extra_measures)))
+    names = [m for o in objectives for m in (o.inputs or (o.measure,))]  # derived: inputs
+    return tuple(dict.fromkeys(names + list(config.extra_measures)))
 
 
 def read_run_config(run_dir: str | Path) -> RunConfig:
