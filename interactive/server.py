@@ -10,6 +10,7 @@ cannot guess it, so it can neither read the run nor rate for the person. Routes,
 - ``POST api/rate``          ``{"generation": G, "shape": I, "rating": 1-10}``
 - ``POST api/next``          tell this generation, ask the next (or finish)
 - ``GET  turntable/I``       shape I's turntable sprite (made on demand)
+- ``GET  /favicon.ico`` (no token: browsers ask on their own) is answered with nothing
 - ``GET  file/PATH``         a picture or gallery file of the run folder, never anything
   outside it (``..``, absolute paths, links out of the folder and other file types are
   refused)
@@ -42,7 +43,7 @@ MAX_BODY = 4096
 #: File types served from the run folder (pictures and the gallery); the store never is.
 SERVED_TYPES = {".png": "image/png", ".html": "text/html; charset=utf-8",
                 ".css": "text/css; charset=utf-8", ".js": "text/javascript; charset=utf-8",
-                ".svg": "image/svg+xml", ".json": "application/json",
+                ".svg": "image/svg+xml",
                 ".stl": "model/stl", ".3mf": "model/3mf", ".csv": "text/csv; charset=utf-8",
                 ".jpg": "image/jpeg", ".webp": "image/webp"}
 _PAGE_CSP = ("default-src 'self'; img-src 'self' data:; style-src 'self' 'unsafe-inline'; "
@@ -216,6 +217,8 @@ class _Handler(BaseHTTPRequestHandler):
 
     def _drain(self) -> None:
         """Read a small unread body so the connection stays usable; close on a big one."""
+        if getattr(self, "_body_read", False):
+            return
         n = self.headers.get("Content-Length")
         if self.command == "POST" and n and n.isdigit() and int(n) <= MAX_BODY:
             self.rfile.read(int(n))
@@ -223,6 +226,10 @@ class _Handler(BaseHTTPRequestHandler):
             self.close_connection = True
 
     def do_GET(self):  # noqa: N802  (the standard library's name)
+        if urlsplit(self.path).path == "/favicon.ico":
+            # Browsers ask for it on their own, without the token: answer nothing, serve nothing.
+            self._send(HTTPStatus.NO_CONTENT, b"", "image/x-icon")
+            return
         self._handle(self._get)
 
     def do_HEAD(self):  # noqa: N802
@@ -288,6 +295,7 @@ class _Handler(BaseHTTPRequestHandler):
             raise _Refused(HTTPStatus.REQUEST_ENTITY_TOO_LARGE,
                            f"body of {n} bytes is too large (at most {MAX_BODY})")
         raw = self.rfile.read(int(n))
+        self._body_read = True
         try:
             doc = json.loads(raw)
         except (ValueError, UnicodeDecodeError):

@@ -102,10 +102,12 @@ class Session:
         Spawned processes for meshes, measures and pictures (1: this process).
     gallery_workers : int, optional
         Processes for the final gallery (default ``workers``).
+    gallery : bool
+        Build ``RUN/gallery`` at the end (experiments may skip it).
     """
 
     def __init__(self, run_dir, config: SessionConfig | None = None, *, resume: bool = False,
-                 workers: int = 2, gallery_workers: int | None = None):
+                 workers: int = 2, gallery_workers: int | None = None, gallery: bool = True):
         self.run_dir = Path(run_dir)
         self._prepare_dir(resume)
         self.config = (SessionConfig.read(self.run_dir / "config.json") if resume
@@ -117,6 +119,7 @@ class Session:
         rater = [self.config.rater.partition(":")[0]] if self.config.rater else []
         self.measures = tuple(dict.fromkeys([*self.features, *extra, *rater]))
         self.gallery_workers = gallery_workers or workers
+        self.make_gallery = gallery
         self.workers = Workers(workers)
         self.workers.warm_up()
         self.store = RunStore(self.run_dir / STORE_NAME)
@@ -445,7 +448,8 @@ class Session:
         atomic_write(self.run_dir / "summary.json", json.dumps(summary, indent=2))
         self.store.set_meta("front", front)
         self.store.set_meta("status", "complete")
-        self.build_gallery()
+        if self.make_gallery:
+            self.build_gallery()
 
     def build_gallery(self) -> Path:
         """Write the run's gallery into ``RUN/gallery`` (see :mod:`gielis.gallery`)."""

@@ -1,0 +1,35 @@
+"""``gielis interactive --rater`` end to end, and ``gielis evolve`` against the taste it left."""
+
+from __future__ import annotations
+
+import json
+
+import pytest
+from gielis.cli.main import main
+
+from .conftest import stored_ratings
+
+
+def test_bad_arguments_are_one_line_and_exit_2(tmp_path, capsys):
+    assert main(["interactive", "--objectives", "faces:min", "--run", str(tmp_path / "r")]) == 2
+    err = capsys.readouterr().err
+    assert "leaves out 'rating'" in err and err.count("\n") == 1
+    assert main(["interactive", "--rater", "nosuch", "--run", str(tmp_path / "r")]) == 2
+    assert main(["interactive", "--resume", str(tmp_path / "missing")]) == 2
+    assert "not a run folder" in capsys.readouterr().err
+
+
+@pytest.mark.slow
+def test_rater_run_then_evolve_against_its_taste(tmp_path, capsys):
+    run = tmp_path / "sim"
+    assert main(["interactive", "--rater", "faces", "--pop", "6", "--generations", "3",
+                 "--run", str(run)]) == 0
+    cur, _ = stored_ratings(run)
+    assert len(cur) == 18 and {s for *_, s in cur} == {"rater"}
+    taste = json.loads((run / "taste.json").read_text())
+    assert taste["n"] == 18
+    ev = tmp_path / "ev"
+    assert main(["evolve", "--genome", "donut", "--objectives", f"taste:{run},faces:min",
+                 "--pop", "6", "--generations", "1", "--workers", "2", "--run", str(ev)]) == 0
+    front = json.loads((ev / "summary.json").read_text())["front"]
+    assert front and all(1 - 3 <= m["objectives"][f"taste:{run}"] <= 10 + 3 for m in front)
