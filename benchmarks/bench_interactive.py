@@ -25,6 +25,7 @@ import argparse
 import http.client
 import json
 import math
+import os
 import platform
 import statistics
 import tempfile
@@ -128,7 +129,8 @@ def main() -> None:
         fast = wait_times(pop, 2, gens, seed=1)
         base = wait_times(pop, 1, gens, seed=1)
         mf, mb = statistics.median(fast), statistics.median(base)
-        print(f"pop {pop:>2}: 2 workers median {mf:5.2f} s (max {max(fast):5.2f}), in-process "
+        load = os.getloadavg()[0]
+        print(f"pop {pop:>2} (load average {load:4.1f}): 2 workers median {mf:5.2f} s (max {max(fast):5.2f}), in-process "
               f"median {mb:5.2f} s (max {max(base):5.2f}); ratio {mb / mf:4.2f}x")
 
     pop, generations = 10, 10

@@ -8,9 +8,10 @@ by maximum likelihood). Only ratings a person (or a ``--rater`` measure standing
 one) gave train it, never the model's own.
 
 How well it predicts is its cross-validated rank correlation: each rating is predicted by
-a model fitted without its fold (5 folds), and Spearman's rho between those predictions
-and the ratings is reported (1 = it orders shapes as the person does, 0 = no better than
-chance). The model is *confident* about a shape when the standard deviation of its mean
+a model fitted without its fold (5 folds; the kernel's hyperparameters are the ones fitted
+on all ratings, which makes the figure slightly optimistic), and Spearman's rho between
+those predictions and the ratings is reported (1 = it orders shapes as the person does,
+0 = no better than chance). The model is *confident* about a shape when the standard deviation of its mean
 prediction (the white noise excluded) is below a threshold in rating points.
 
 A finished run keeps the training data in ``taste.json``; :func:`load_taste` refits the
@@ -29,6 +30,7 @@ import numpy as np
 from gielis.evolve.objectives import Objective, register_objective_kind
 from gielis.shapes.atomic import atomic_write
 from gielis.shapes.errors import ParameterError
+from scipy.optimize import minimize
 from scipy.stats import spearmanr
 from sklearn.exceptions import ConvergenceWarning
 from sklearn.gaussian_process import GaussianProcessRegressor
@@ -51,10 +53,18 @@ def taste_features() -> tuple[str, ...]:
     return tuple(o for n in aesthetics.DEFAULT for o in aesthetics.get(n).outputs)
 
 
+def _short_lbfgs(obj_func, initial_theta, bounds):
+    """Maximum likelihood for the kernel, at most 40 L-BFGS steps (warm starts need few)."""
+    res = minimize(obj_func, initial_theta, method="L-BFGS-B", jac=True, bounds=bounds,
+                   options={"maxiter": 40})
+    return res.x, res.fun
+
+
 def _gp() -> GaussianProcessRegressor:
-    kernel = (ConstantKernel(1.0, (1e-2, 1e2)) * RBF(3.0, (1e-1, 1e3))
+    kernel = (ConstantKernel(1.0, (1e-2, 1e3)) * RBF(3.0, (1e-1, 1e3))
               + WhiteKernel(0.1, (1e-4, 1e1)))
-    return GaussianProcessRegressor(kernel, normalize_y=True, random_state=0)
+    return GaussianProcessRegressor(kernel, normalize_y=True, optimizer=_short_lbfgs,
+                                    random_state=0)
 
 
 def _pipeline():
@@ -108,14 +118,24 @@ class TasteModel:
             Their ratings, in the same order.
         """
         self.X, self.y = self.matrix(measures), np.asarray(ratings, dtype=np.float64)
+        previous = self.model
         self.model, self.spearman = None, math.nan
         if self.n < MIN_RATINGS or np.ptp(self.y) == 0:
             return self
         with warnings.catch_warnings():
             warnings.simplefilter("ignore", ConvergenceWarning)
-            self.model = _pipeline().fit(self.X, self.y)
+            model = _pipeline()
+            if previous is not None:  # refitting after a generation: start where it was
+                model.set_params(gaussianprocessregressor__kernel=previous[-1].kernel_)
+            self.model = model.fit(self.X, self.y)
+            # The folds keep the kernel fitted on all ratings (no optimizer): 5 solves, not 5
+            # fits, so the figure is ready with the next page; bench_interactive checks it
+            # against predictions for generations not yet rated.
+            fixed = _pipeline().set_params(
+                gaussianprocessregressor__kernel=self.model[-1].kernel_,
+                gaussianprocessregressor__optimizer=None)
             folds = KFold(min(5, self.n), shuffle=True, random_state=0)
-            pred = cross_val_predict(_pipeline(), self.X, self.y, cv=folds)
+            pred = cross_val_predict(fixed, self.X, self.y, cv=folds)
         if np.ptp(pred) > 0:
             self.spearman = float(spearmanr(pred, self.y).statistic)
         return self

@@ -101,16 +101,16 @@ def test_children_come_from_the_ratings(tmp_path, small_config):
 def test_resume_returns_to_the_same_generation_and_run(tmp_path, small_config):
     """Closing after every single rating and reopening gives exactly the uninterrupted run."""
     a, b = tmp_path / "a", tmp_path / "b"
-    with Session(a, small_config(), workers=1) as s:
+    with Session(a, small_config(), workers=1, gallery=False) as s:
         _play(s, _plain)
-    s = Session(b, small_config(), workers=1)
+    s = Session(b, small_config(), workers=1, gallery=False)
     while not s.finished:
         todo = s.to_rate()
         if todo:
             g, i = s.generation, todo[0]
             s.rate(i, _plain(g, i), generation=g)
             s.close()
-            s = Session(b, resume=True, workers=1)
+            s = Session(b, resume=True, workers=1, gallery=False)
             assert s.generation == g and s.current_ratings()[i] == (_plain(g, i), "person")
         else:
             s.advance()
