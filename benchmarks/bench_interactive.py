@@ -33,6 +33,7 @@ import time
 from pathlib import Path
 
 import numpy as np
+import psutil
 from gielis.interactive import Session, SessionConfig
 from gielis.interactive.server import RatingServer
 from scipy.stats import spearmanr
@@ -50,8 +51,20 @@ def _call(port, method, path, doc=None):
     return json.loads(data) if r.getheader("Content-Type") == "application/json" else data
 
 
-def wait_times(pop: int, workers: int, generations: int, seed: int) -> list[float]:
-    """Seconds from 'next generation' to the page ready, per generation."""
+def _cpu() -> float:
+    """CPU seconds of this process and its worker processes so far."""
+    me = psutil.Process()
+    total = sum(me.cpu_times()[:2])
+    for c in me.children(recursive=True):
+        try:
+            total += sum(c.cpu_times()[:2])
+        except psutil.NoSuchProcess:
+            pass
+    return total
+
+
+def wait_times(pop: int, workers: int, generations: int, seed: int) -> list[tuple]:
+    """(wall, CPU) seconds from 'next generation' to the page ready, per generation."""
     with tempfile.TemporaryDirectory() as tmp:
         srv = RatingServer(Path(tmp) / "run", SessionConfig(pop=pop, generations=generations
                                                             + 1, seed=seed),
@@ -69,13 +82,13 @@ def wait_times(pop: int, workers: int, generations: int, seed: int) -> list[floa
                 for s in state["shapes"]:  # the person looks at the turntables meanwhile
                     if s["valid"] and workers > 1:
                         _call(srv.port, "GET", base + s["turntable"])
-                t0 = time.perf_counter()
+                c0, t0 = _cpu(), time.perf_counter()
                 state = _call(srv.port, "POST", base + "api/next",
                               {"generation": state["generation"]})
                 for s in state["shapes"]:
                     if s["valid"]:
                         _call(srv.port, "GET", base + s["thumb"])
-                out.append(time.perf_counter() - t0)
+                out.append((time.perf_counter() - t0, _cpu() - c0))
         finally:
             srv.stop()
     return out
@@ -120,18 +133,26 @@ def _fmt(x) -> str:
 def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--quick", action="store_true", help="fewer generations and seeds")
+    ap.add_argument("--part", choices=("all", "wait", "taste"), default="all")
     args = ap.parse_args()
     print(f"# bench_interactive  {time.strftime('%Y-%m-%d %H:%M')}  {platform.node()}  "
           f"{platform.processor() or platform.machine()}")
     gens = 2 if args.quick else 4
-    print("\n## wait: 'next generation' -> page ready (new state + every picture fetched)")
-    for pop in (9, 25):
-        fast = wait_times(pop, 2, gens, seed=1)
-        base = wait_times(pop, 1, gens, seed=1)
-        mf, mb = statistics.median(fast), statistics.median(base)
-        load = os.getloadavg()[0]
-        print(f"pop {pop:>2} (load average {load:4.1f}): 2 workers median {mf:5.2f} s (max {max(fast):5.2f}), in-process "
-              f"median {mb:5.2f} s (max {max(base):5.2f}); ratio {mb / mf:4.2f}x")
+    if args.part in ("all", "wait"):
+        print("\n## wait: 'next generation' -> page ready (new state + every picture fetched)")
+        print("CPU = CPU seconds of the server and its workers in that time; on an idle 2-core "
+              "machine the wait is about CPU / 2 with workers, CPU without")
+        for pop in (9, 25):
+            fast = wait_times(pop, 2, gens, seed=1)
+            base = wait_times(pop, 1, gens, seed=1)
+            mf, mb = (statistics.median(w for w, _ in x) for x in (fast, base))
+            cf, cb = (statistics.median(c for _, c in x) for x in (fast, base))
+            load = os.getloadavg()[0]
+            print(f"pop {pop:>2} (load average {load:4.1f}): 2 workers median {mf:5.2f} s "
+                  f"(CPU {cf:5.2f} s), in-process median {mb:5.2f} s (CPU {cb:5.2f} s); "
+                  f"ratio {mb / mf:4.2f}x")
+    if args.part == "wait":
+        return
 
     pop, generations = 10, 10
     seeds = (1,) if args.quick else (1, 2, 3)

@@ -98,6 +98,7 @@ def test_children_come_from_the_ratings(tmp_path, small_config):
         assert np.array_equal(sp.quantize(x)[0], x) and sp.contains(g)
 
 
+@pytest.mark.slow
 def test_resume_returns_to_the_same_generation_and_run(tmp_path, small_config):
     """Closing after every single rating and reopening gives exactly the uninterrupted run."""
     a, b = tmp_path / "a", tmp_path / "b"

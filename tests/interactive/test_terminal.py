@@ -5,6 +5,7 @@ from __future__ import annotations
 import subprocess
 import sys
 
+import pytest
 from PIL import Image
 
 from .conftest import stored_ratings
@@ -39,6 +40,7 @@ def test_terminal_session_with_a_bad_line(tmp_path):
     assert (d / "gallery" / "index.html").is_file()
 
 
+@pytest.mark.slow
 def test_input_ending_early_keeps_the_ratings_and_resumes(tmp_path):
     d = tmp_path / "run"
     p = _gielis("--terminal", "--pop", "3", "--generations", "2", "--run", str(d),
