@@ -137,7 +137,10 @@ class SessionConfig:
     def to_dict(self) -> dict:
         """Return the options as JSON-ready values (``algorithm`` says it is an interactive run)."""
         d = asdict(self)
-        d["objectives"] = list(self.objectives)
+        # "objectives" holds the measure names a gallery reads columns by; the directions
+        # given (faces:min) are kept in "objective_specs", which a resumed run reads.
+        d["objectives"] = [o.name for o in parse_objectives(self.objectives)]
+        d["objective_specs"] = list(self.objectives)
         d["algorithm"] = "interactive"
         return d
 
@@ -151,7 +154,10 @@ class SessionConfig:
             As read from config.json.
         """
         names = {f.name for f in fields(cls)}
-        return cls(**{k: v for k, v in d.items() if k in names})
+        kw = {k: v for k, v in d.items() if k in names}
+        if "objective_specs" in d:
+            kw["objectives"] = tuple(d["objective_specs"])
+        return cls(**kw)
 
     def write(self, path: Path, space: dict) -> None:
         """Write config.json: the options, the space and the package versions.

@@ -109,6 +109,7 @@ def test_a_whole_session_by_click_and_keyboard(browser, tmp_path):
         rows = page.locator("#shapes tbody tr")
         assert rows.count() == 8
         assert page.locator("#shapes thead th", has_text="rating").count() >= 1
+        assert page.locator(".plot svg a").count() >= 1  # rating against faces, plotted
         page.wait_for_function("() => Array.from(document.images).every(i => i.complete)")
         assert page.evaluate("() => Array.from(document.images)"
                              ".filter(i => !(i.naturalWidth > 0)).length") == 0
