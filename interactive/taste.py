@@ -11,8 +11,9 @@ How well it predicts is its cross-validated rank correlation: each rating is pre
 a model fitted without its fold (5 folds; the kernel's hyperparameters are the ones fitted
 on all ratings, which makes the figure slightly optimistic), and Spearman's rho between
 those predictions and the ratings is reported (1 = it orders shapes as the person does,
-0 = no better than chance). The model is *confident* about a shape when the standard deviation of its mean
-prediction (the white noise excluded) is below a threshold in rating points.
+0 = no better than chance). The model is *confident* about a shape when the standard
+deviation of its mean prediction (the white noise excluded) is below a threshold in
+rating points.
 
 A finished run keeps the training data in ``taste.json``; :func:`load_taste` refits the
 same model from it (no pickled code is ever loaded from a run folder).

@@ -7,6 +7,7 @@ import json
 import os
 import shutil
 import sqlite3
+import threading
 from pathlib import Path
 
 import pytest
@@ -72,17 +73,39 @@ class Raw:
         return self.request("POST", path, body, {"Content-Type": "application/json", **kw})
 
 
-@pytest.fixture(scope="session")
-def browser():
-    """Headless Debian Chromium through Playwright (its own browser download is not used)."""
+@pytest.fixture
+def in_browser():
+    """Run ``fn(browser)`` with headless Debian Chromium, in a thread of its own.
+
+    Playwright's sync API allows one running instance per thread, and the gallery tests
+    keep theirs open for the whole session: a thread of our own has its own.
+    """
     if not os.path.exists(CHROMIUM) and not shutil.which("chromium"):
         pytest.skip(f"{CHROMIUM} is missing: install Debian's chromium to run browser tests")
     sync_api = pytest.importorskip("playwright.sync_api", reason="playwright is not installed")
-    with sync_api.sync_playwright() as pw:
-        b = pw.chromium.launch(executable_path=CHROMIUM if os.path.exists(CHROMIUM)
-                               else shutil.which("chromium"), args=CHROMIUM_ARGS)
-        yield b
-        b.close()
+
+    def run(fn):
+        box = {}
+
+        def target():
+            try:
+                with sync_api.sync_playwright() as pw:
+                    b = pw.chromium.launch(executable_path=CHROMIUM if os.path.exists(CHROMIUM)
+                                           else shutil.which("chromium"), args=CHROMIUM_ARGS)
+                    try:
+                        box["value"] = fn(b)
+                    finally:
+                        b.close()
+            except BaseException as e:  # noqa: BLE001  (re-raised in the test's thread below)
+                box["error"] = e
+
+        t = threading.Thread(target=target)
+        t.start()
+        t.join()
+        if "error" in box:
+            raise box["error"]
+        return box.get("value")
+    return run
 
 
 def screenshot(page, name: str) -> Path:

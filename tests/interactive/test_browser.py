@@ -29,8 +29,11 @@ def _ratings_shown(page) -> list:
         return b ? Number(b.dataset.value) : null; })""")
 
 
-def test_a_whole_session_by_click_and_keyboard(browser, tmp_path):
-    d = tmp_path / "run"
+def test_a_whole_session_by_click_and_keyboard(in_browser, tmp_path):
+    in_browser(lambda b: _whole_session(b, tmp_path / "run"))
+
+
+def _whole_session(browser, d):
     srv = RatingServer(d, SessionConfig(pop=4, generations=2, seed=4), workers=2).start()
     try:
         ctx, page = _page(browser)
@@ -122,7 +125,11 @@ def test_a_whole_session_by_click_and_keyboard(browser, tmp_path):
     assert [r for *_, r, _ in cur] == [8, 4, 3, 10, 5, 9, 2, 6]
 
 
-def test_rating_page_reads_at_phone_width(browser, tmp_path):
+def test_rating_page_reads_at_phone_width(in_browser, tmp_path):
+    in_browser(lambda b: _phone(b, tmp_path))
+
+
+def _phone(browser, tmp_path):
     srv = RatingServer(tmp_path / "run", SessionConfig(pop=3, generations=2, seed=5),
                        workers=2).start()
     try:
