@@ -113,9 +113,11 @@ def _whole_session(browser, d):
         assert rows.count() == 8
         assert page.locator("#shapes thead th", has_text="rating").count() >= 1
         assert page.locator(".plot svg a").count() >= 1  # rating against faces, plotted
+        page.evaluate("() => document.querySelectorAll('img').forEach(i => {"
+                      " i.loading = 'eager'; })")  # the gallery loads pictures lazily
         page.wait_for_function("() => Array.from(document.images).every(i => i.complete)")
         assert page.evaluate("() => Array.from(document.images)"
-                             ".filter(i => !(i.naturalWidth > 0)).length") == 0
+                             ".filter(i => !(i.naturalWidth > 0)).map(i => i.src)") == []
         screenshot(page, "gallery")
         assert page.problems == []
         ctx.close()
