@@ -115,8 +115,10 @@ def _whole_session(browser, d):
         assert page.locator(".plot svg a").count() >= 1  # rating against faces, plotted
         page.evaluate("() => document.querySelectorAll('img').forEach(i => {"
                       " i.loading = 'eager'; })")  # the gallery loads pictures lazily
-        page.wait_for_function("() => Array.from(document.images).every(i => i.complete)")
+        page.wait_for_function("() => Array.from(document.images).filter(i => "
+                               "i.getAttribute('src')).every(i => i.complete)")
         assert page.evaluate("() => Array.from(document.images)"
+                             ".filter(i => i.getAttribute('src'))"  # a picture holder waits empty
                              ".filter(i => !(i.naturalWidth > 0)).map(i => i.src)") == []
         screenshot(page, "gallery")
         assert page.problems == []
