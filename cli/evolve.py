@@ -135,6 +135,9 @@ def run_evolve(args) -> int:
 
 def _evolve(args) -> int:
     # Loaded with pymoo when the command runs, not to build the parser (see run_evolve):
+    if any(str(o).startswith("taste:") for o in (args.objectives or "").split(",")):
+        # a taste learned in an interactive run: gielis.interactive registers that kind
+        import gielis.interactive  # noqa: F401
     from gielis.evolve.config import ConfigError, RunConfig  # (imports pymoo)
     from gielis.evolve.objectives import resolve_objectives  # (imports the measures)
     from gielis.evolve.runner import read_run_config, run_evolution  # (pymoo)

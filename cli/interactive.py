@@ -6,12 +6,12 @@ import argparse
 import sys
 import time
 from pathlib import Path
+from typing import TYPE_CHECKING
 
-from gielis.interactive import SessionConfig
-from gielis.interactive.server import RatingServer
-from gielis.interactive.session import Session
-from gielis.interactive.terminal import run_terminal, run_with_rater
 from gielis.shapes.errors import ParameterError
+
+if TYPE_CHECKING:
+    from gielis.interactive import SessionConfig
 
 __all__ = ["add_parser", "run_interactive"]
 
@@ -69,6 +69,9 @@ def add_parser(sub) -> None:
 
 
 def _config(args) -> SessionConfig:
+    # gielis.interactive loads pymoo, scikit-learn and the measures: only when a session runs
+    from gielis.interactive import SessionConfig
+
     return SessionConfig(genome=args.genome, range=args.range, pop=args.pop,
                          generations=args.generations,
                          objectives=tuple(s.strip() for s in args.objectives.split(",")
@@ -85,6 +88,9 @@ def run_interactive(args) -> int:
     args : argparse.Namespace
         The parsed options.
     """
+    # heavy (pymoo, scikit-learn, the renderer): loaded when the command runs, not for --help
+    from gielis.interactive import SessionConfig
+    from gielis.interactive.server import RatingServer  # (the same)
     if args.workers < 1:
         raise ParameterError(f"--workers {args.workers} is out of range: >= 1")
     if not 0 <= args.port <= 65535:
@@ -115,6 +121,10 @@ def run_interactive(args) -> int:
 
 
 def _local(run_dir: Path, config, resume: bool, args) -> int:
+    # heavy, as above
+    from gielis.interactive.session import Session
+    from gielis.interactive.terminal import run_terminal, run_with_rater  # (the same)
+
     session = Session(run_dir, config, resume=resume, workers=args.workers)
     try:
         print(f"Run folder {run_dir}", flush=True)

@@ -63,7 +63,7 @@ def test_missing_measures_do_not_break_it():
     X = _shapes(20)
     for m in X[::3]:
         m["formula_symmetry"] = float("nan")
-        del m["paper_fitness"]
+        del m[sorted(k for k in m if k != "formula_symmetry")[0]]
     model = TasteModel().fit(X, [_rating(m) for m in X])
     pred, std = model.predict(X[:4])
     assert np.all(np.isfinite(pred)) and np.all(np.isfinite(std))
