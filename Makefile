@@ -23,7 +23,7 @@ $(STAMP): pyproject.toml
 	$(BIN)/python -m pip install --quiet --upgrade pip
 	@# opencv-python-headless (before the contrib wheel) and the contrib wheel both provide cv2
 	@$(BIN)/python -m pip uninstall --quiet --yes opencv-python-headless 2>/dev/null || true
-	$(BIN)/python -m pip install --quiet -e '.[dev]'
+	$(BIN)/python -m pip install --quiet -e '.[dev,dask]'
 	@touch $(STAMP)
 
 demo: setup

@@ -10,6 +10,7 @@ from pathlib import Path
 
 from gielis.shapes.errors import ParameterError
 
+from .options import add_dask_option
 from .runs import print_front
 
 __all__ = ["add_parser"]
@@ -74,6 +75,7 @@ def add_parser(sub) -> None:
                    f"population (default per algorithm: {_DEFAULTS_HELP['generations']}); "
                    "with --resume, a larger number extends the run")
     p.add_argument("--seed", type=int, help="random seed (default 1)")
+    add_dask_option(p)
     p.add_argument("--workers", type=int,
                    help=f"evaluation processes (default: all cores, {os.cpu_count()})")
     p.add_argument("--crossover-rate", type=float,

@@ -8,6 +8,8 @@ from pathlib import Path
 
 from gielis.shapes.errors import ParameterError
 
+from .options import add_dask_option
+
 __all__ = ["add_parser", "run"]
 
 _EXAMPLES = """examples:
@@ -45,6 +47,7 @@ def add_parser(sub) -> None:
                    help="the gallery folder to write (created if missing)")
     p.add_argument("--force", action="store_true",
                    help="replace the gallery already in DIR (else a non-empty DIR is refused)")
+    add_dask_option(p)
     p.add_argument("-j", "--workers", type=int, default=2, metavar="N",
                    help="worker processes rendering pictures (default 2; 1: in-process)")
     p.add_argument("--max-shapes", type=int, default=500, metavar="N",

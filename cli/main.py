@@ -112,6 +112,26 @@ def unknown_option(parser: argparse.ArgumentParser, argv: list[str]) -> str | No
     return None
 
 
+def _dispatch(args) -> int:
+    spec = getattr(args, "dask", None)
+    if not spec:
+        return int(args.func(args) or 0)
+    # gielis.parallel loads the renderer's environment: only when a cluster is asked for
+    from gielis.parallel import use_cluster
+
+    if hasattr(args, "workers"):
+        # a map goes to the cluster when it has more than one worker
+        n = spec.split(":", 1)[1] if spec.startswith("local:") else ""
+        args.workers = int(n) if n.isdigit() and int(n) > 1 else max(args.workers or 0, 2)
+    try:
+        with use_cluster(spec):
+            return int(args.func(args) or 0)
+    except ValueError as e:
+        if "dask cluster" in str(e):
+            raise ParameterError(f"--dask: {e}") from e
+        raise
+
+
 def main(argv: list[str] | None = None) -> int:
     """Run the ``gielis`` command; returns the exit status.
 
@@ -131,7 +151,7 @@ def main(argv: list[str] | None = None) -> int:
         parser.print_help()
         return 2
     try:
-        return int(args.func(args) or 0)
+        return _dispatch(args)
     except ParameterError as e:
         if args.traceback:
             raise

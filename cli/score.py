@@ -11,6 +11,8 @@ from pathlib import Path
 
 from gielis.shapes.errors import GielisError, ParameterError
 
+from .options import add_dask_option
+
 __all__ = ["add_parser", "run"]
 
 _EXAMPLES = """examples:
@@ -68,6 +70,7 @@ def add_parser(sub) -> None:
     p.add_argument("--csv", metavar="FILE", help="write one row per file as CSV")
     p.add_argument("--gallery", metavar="DIR",
                    help="write a static HTML gallery of the scored files (ranked by --sort)")
+    add_dask_option(p)
     p.add_argument("-j", "--workers", type=int, default=1, metavar="N",
                    help="worker processes, each with its own renderer (default 1: in-process)")
     p.add_argument("--resume", action="store_true",

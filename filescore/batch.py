@@ -231,6 +231,10 @@ def _scoring(job, paths: list[Path], workers: int, progress) -> Iterator[FileRes
     # A separate generator so that score_files checks its arguments when called, not
     # when first iterated; the workers end with it (finished, interrupted or dropped).
     with make_executor(workers) as ex:
+        if hasattr(ex, "check_readable"):
+            # a cluster's workers read the files themselves, on their own machines
+            paths = [p.absolute() for p in paths]
+            ex.check_readable([p for p in paths[:8] if p.is_file()])
         for rec in ex.map(job, paths, on_crash=_crashed):
             if progress is not None:
                 progress(rec)

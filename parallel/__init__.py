@@ -9,21 +9,76 @@ results in input order, ``close()`` (or a ``with`` block) ends the workers. Back
   that kills its worker is retried alone, then reported through ``on_crash``; workers exit
   when their parent dies.
 
-:func:`make_executor` picks one for a worker count. A new backend (a Dask cluster, say)
-implements :class:`Executor` and callers stay as they are. This package sits above
+:func:`make_executor` picks one for a worker count. A third backend,
+:class:`gielis.parallel.dask.DaskExecutor`, runs the same maps on a Dask cluster: inside
+``with use_cluster("local:4")`` (or ``"tcp://HOST:8786"``) every :func:`make_executor` call
+for more than one worker returns it, so callers stay as they are (``--dask`` on the
+command line). Dask is an optional extra: ``pip install 'gielis[dask]'``. This package sits above
 :mod:`gielis.render` (whose :func:`~gielis.render.worker_environment` it starts workers in)
 and below everything that runs batches.
 """
 
 from __future__ import annotations
 
-from collections.abc import Callable
+import contextlib
+import importlib
+from collections.abc import Callable, Iterator
 
 from .executor import Crashed, Executor, SerialExecutor, WorkersFailing
 from .pool import MAX_DEATHS_IN_A_ROW, ProcessExecutor
 
 __all__ = ["Crashed", "Executor", "MAX_DEATHS_IN_A_ROW", "ProcessExecutor", "SerialExecutor",
-           "WorkersFailing", "make_executor"]
+           "WorkersFailing", "make_executor", "use_cluster", "current_cluster", "DASK_HINT"]
+
+#: What to install when ``--dask`` is asked for without Dask.
+DASK_HINT = "Dask is not installed: pip install 'gielis[dask]' (or pip install distributed)"
+
+_CLUSTER: list[str] = []
+
+
+@contextlib.contextmanager
+def use_cluster(spec: str | None) -> Iterator[None]:
+    """Run every multi-worker map inside the block on the Dask cluster ``spec``.
+
+    Parameters
+    ----------
+    spec : str or None
+        ``local:N`` (a local cluster of N worker processes, started for each executor) or
+        a scheduler address such as ``tcp://HOST:8786``; None changes nothing.
+
+    Raises
+    ------
+    ValueError
+        For a spec that is neither (checked on entry).
+    """
+    if spec is None:
+        yield
+        return
+    _parse(spec)
+    _CLUSTER.append(spec)
+    try:
+        yield
+    finally:
+        _CLUSTER.pop()
+
+
+def current_cluster() -> str | None:
+    """Return the Dask cluster of the innermost :func:`use_cluster` block, or None."""
+    return _CLUSTER[-1] if _CLUSTER else None
+
+
+def _parse(spec: str):
+    # the same rules as gielis.parallel.dask.parse_address, without importing Dask
+    spec = str(spec).strip()
+    if spec.startswith("local:"):
+        n = spec[len("local:"):]
+        if n.isdigit() and int(n) >= 1:
+            return
+        raise ValueError(f"dask cluster {spec!r}: local:N needs a whole number N >= 1")
+    if "://" in spec and spec.split("://", 1)[1]:
+        return
+    raise ValueError(f"dask cluster {spec!r} is not local:N or a scheduler address such as "
+                     "tcp://HOST:8786")
 
 
 def make_executor(workers: int, *, initializer: Callable | None = None,
@@ -62,5 +117,12 @@ def make_executor(workers: int, *, initializer: Callable | None = None,
         raise ValueError(f"workers={workers} must be >= 1")
     if int(workers) == 1:
         return SerialExecutor()
+    if _CLUSTER:
+        try:
+            # Dask is an optional extra: loaded only when a cluster was asked for
+            dask = importlib.import_module("gielis.parallel.dask")
+        except ImportError as e:
+            raise WorkersFailing(DASK_HINT) from e
+        return dask.DaskExecutor(_CLUSTER[-1], initializer=initializer, initargs=initargs)
     return ProcessExecutor(int(workers), initializer=initializer, initargs=initargs,
                            window=window)
