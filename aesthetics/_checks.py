@@ -26,7 +26,7 @@ def check_mesh(mesh) -> trimesh.Trimesh:
 
 
 def check_views(views):
-    """``views`` as a ViewSet-like object with an (N, H, W) silhouette stack, N >= 2."""
+    """Check ``views`` is a ViewSet-like object with an (N, H, W) silhouette stack, N >= 2."""
     if views is None:
         raise NotApplicable("no views given")
     sil = getattr(views, "silhouette", None)
@@ -42,7 +42,7 @@ def check_views(views):
 
 
 def gene(genome: Mapping | None, name: str, default: float | None = None) -> float:
-    """The finite gene ``name`` from ``genome``; NotApplicable when there is none."""
+    """Return the finite gene ``name`` from ``genome``; NotApplicable when there is none."""
     if genome is None:
         raise NotApplicable("no genome given (a formula measure needs the genes)")
     if name not in genome:

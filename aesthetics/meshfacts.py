@@ -16,7 +16,6 @@ from dataclasses import dataclass
 import numpy as np
 import trimesh
 import xxhash
-
 from gielis.shapes.geometry import edge_cross
 
 __all__ = ["MeshFacts", "facts", "dihedral"]
@@ -40,7 +39,7 @@ class MeshFacts:
 
 
 def facts(mesh: trimesh.Trimesh) -> MeshFacts:
-    """The :class:`MeshFacts` of ``mesh``, from its cache when the data is unchanged."""
+    """Return the :class:`MeshFacts` of ``mesh``, from its cache when the data is unchanged."""
     cache = mesh._cache
     cache.verify()
     got = cache.cache.get(_KEY)
@@ -53,8 +52,11 @@ def facts(mesh: trimesh.Trimesh) -> MeshFacts:
 
 @dataclass(frozen=True)
 class _Topology:
-    """What the faces alone decide: the edge pairing, and for each pair the second face's
-    vertex off the shared edge (for the dihedral sign)."""
+    """What the faces alone decide.
+
+    The edge pairing, and for each pair the second face's vertex off the shared edge (for
+    the dihedral sign).
+    """
 
     adjacency: np.ndarray
     shared: np.ndarray

@@ -22,8 +22,11 @@ DIRECTIONS = ("maximize", "minimize", "target")
 
 
 class NotApplicable(ValueError):
-    """The measure does not apply to this input (no genome, open mesh, ...); the message
-    says why. :func:`aesthetics.score` reports it as NaN with this reason."""
+    """The measure does not apply to this input (no genome, open mesh, ...).
+
+    The message says why; :func:`gielis.aesthetics.score` reports it as NaN with this
+    reason.
+    """
 
 
 @dataclass(frozen=True)
@@ -63,13 +66,14 @@ class Measure:
     output_directions: dict = field(default_factory=dict)
 
     def direction_of(self, output: str) -> str:
-        """The direction of one output (``output_directions`` where it differs)."""
+        """Return the direction of one output (``output_directions`` where it differs)."""
         if output not in self.outputs:
             raise ValueError(f"{self.name} has no output {output!r}; it has {self.outputs}")
         return self.output_directions.get(output, self.direction)
 
     @property
     def doc(self) -> str:
+        """The measure function's docstring."""
         return (self.func.__doc__ or "").strip()
 
     @property
@@ -85,7 +89,7 @@ def register(name: str, *, direction: str, range: tuple[float, float], needs: tu
              outputs: tuple[str, ...] | None = None, default: bool = False,
              target: float | None = None,
              output_directions: dict[str, str] | None = None) -> Callable[[Callable], Callable]:
-    """Decorator adding a measure function to the registry; returns the function unchanged.
+    """Register a measure function (a decorator; the function is returned unchanged).
 
     Raises
     ------
@@ -131,8 +135,11 @@ def measures() -> dict[str, Measure]:
 
 
 def get(name: str) -> Measure:
-    """The measure called ``name``, or the one with an output of that name
-    (``get("normal_hist_dfn")`` is ``normal_hist``); ValueError naming the known ones."""
+    """Return the measure called ``name``, or the one with an output of that name.
+
+    ``get("normal_hist_dfn")`` is ``normal_hist``; an unknown name raises ValueError naming
+    the known ones.
+    """
     reg = measures()
     if name in reg:
         return reg[name]

@@ -15,7 +15,6 @@ import platform
 import time
 
 import numpy as np
-
 from gielis.evolve.config import ALGORITHM_DEFAULTS
 from gielis.evolve.evaluate import GenomeEvaluator, evaluate_task
 from gielis.parallel import use_cluster

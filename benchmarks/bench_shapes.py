@@ -15,9 +15,9 @@ import time
 
 import numpy as np
 import trimesh
+from gielis.shapes.topology import sphere_faces
 
 from gielis import preset
-from gielis.shapes.topology import sphere_faces
 
 
 def naive_mesh(genome: dict, res: int) -> trimesh.Trimesh:

@@ -16,6 +16,10 @@ import sys
 import time
 from pathlib import Path
 
+import gielis.render as render
+from gielis.evolve import RunConfig, run_evolution
+from gielis.evolve.store import STORE_NAME
+from gielis.gallery import build_run_gallery
 from gielis.shapes.io import export_mesh
 from gielis.shapes.presets import PRESETS, preset
 from gielis.shapes.printsize import PRINT_SIZE_MM
@@ -37,8 +41,7 @@ def write_presets(out: Path) -> Path:
 
 
 def write_sheets(out: Path) -> Path:
-    """A contact sheet (20 lit views) of every preset."""
-    import gielis.render as render
+    """Write a contact sheet (20 lit views) of every preset; returns their folder."""
     folder = out / "sheets"
     r = render.get_renderer(160, "dodecahedron-20", margin=0.06)
     for i, name in enumerate(PRESETS, 1):
@@ -50,9 +53,7 @@ def write_sheets(out: Path) -> Path:
 
 
 def run_demo_evolution(out: Path) -> Path:
-    from gielis.evolve import RunConfig, run_evolution
-    from gielis.evolve.store import STORE_NAME
-
+    """Run the demo evolution (NSGA-II on the defaults) into ``out``; returns its folder."""
     run_dir = out / "run"
     done = (run_dir / "summary.json").exists()
     if done:
@@ -67,15 +68,13 @@ def run_demo_evolution(out: Path) -> Path:
     return run_dir
 
 
-def write_gallery(run_dir: Path, out: Path) -> Path | None:
-    try:
-        from gielis.gallery import build_run_gallery
-    except ImportError:
-        return None
+def write_gallery(run_dir: Path, out: Path) -> Path:
+    """Build the run's gallery under ``out``; returns its index page."""
     return Path(build_run_gallery(run_dir, out / "gallery"))
 
 
 def main(argv: list[str] | None = None) -> int:
+    """Run ``make demo``: presets, sheets, an evolution and its gallery; returns 0."""
     t0 = time.perf_counter()
     print("gielis demo")
     presets_dir = write_presets(OUT)

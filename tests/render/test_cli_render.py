@@ -7,9 +7,8 @@ import sys
 
 import pytest
 import trimesh
-from PIL import Image
-
 from gielis.cli import render as cli_render
+from PIL import Image
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 
