@@ -16,11 +16,11 @@ import argparse
 import difflib
 import importlib
 import importlib.util
+from importlib.metadata import version
 import sys
 
 from gielis.shapes.errors import GielisError, ParameterError
 
-from gielis import __version__
 
 __all__ = ["main", "build_parser"]
 
@@ -56,7 +56,7 @@ def build_parser() -> argparse.ArgumentParser:
         description="Judge 3D shapes by how they look and evolve better ones.",
         epilog=_EXAMPLES, formatter_class=argparse.RawDescriptionHelpFormatter,
     )
-    parser.add_argument("--version", action="version", version=f"gielis {__version__}")
+    parser.add_argument("--version", action="version", version=f"gielis {version('gielis')}")
     parser.add_argument("--traceback", action="store_true",
                         help="show the full Python traceback on errors (for bug reports)")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
