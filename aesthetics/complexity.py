@@ -120,10 +120,10 @@ def view_complexity(views, *, descriptor: str = "tilt") -> float:
     pose tested and was dropped.
 
     Rotation: over 8 poses (the original and 7 random rotations) the largest deviation
-    from the mean is 0.5 % (ellipsoid), 3.8 % (star), 4.3 % (cube preset, box) with
-    :func:`score`'s fibonacci-42 views. sphere < ellipsoid < cube preset and box holds in
-    every pose; the cube preset and the star differ by only 1-2 %, so cube < star holds
-    in 5 of 8 poses. With fibonacci-64 views (1.5 x the rendering cost,
+    from the mean is 0.5 % (ellipsoid), 3.8 % (star), 4.3 % (cube preset, box) with 42
+    Fibonacci views: sphere < ellipsoid < cube preset and box holds in every pose, but the
+    cube preset and the star differ by only 1-2 %, so cube < star holds in 5 of 8. With
+    :func:`score`'s fibonacci-64 views (1.5 x the rendering cost of 42,
     benchmarks/RESULTS.md) the deviations drop to 0.4-2.0 % and sphere < ellipsoid <
     cube < star holds in all 8 poses (fibonacci-100: 0.4-1.8 %, 2.4 x the cost). Stated
     tolerances (tests/aesthetics/test_invariance.py, absolute): translation, scale,

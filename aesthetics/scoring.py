@@ -12,13 +12,16 @@ from .registry import Measure, NotApplicable, default_names, get
 
 __all__ = ["score", "render_views", "Scores", "VIEW_SIZE", "VIEW_SET", "CHANNELS"]
 
-#: How :func:`score` renders views it was not given (DESIGN.md: 42 views at 128 px).
+#: How :func:`score` renders views it was not given: 64 views at 128 px, orthographic.
 VIEW_SIZE = 128
-# fibonacci-42, not icosphere-42: the icosphere's directions come in antipodal pairs and an
+# Fibonacci directions, not an icosphere's: those come in antipodal pairs and an
 # orthographic view from -d is the mirror image of the one from d, so for mirror-invariant
-# descriptors it shows only 21 distinct views. With 42 distinct ones view_complexity moves
-# <= 4.2 % (max) under random rotations of a cube, against 8 % (DESIGN.md asks < 5 %).
-VIEW_SET = "fibonacci-42"
+# descriptors the icosphere's 42 show only 21 distinct views. 64 rather than 42: at 42,
+# view_complexity moves up to 4.3 % between poses, about the gap between the cube preset
+# and the star, so their documented order held in only 5 of 8 poses; at 64 the deviations
+# are 0.4-2.0 % and sphere < ellipsoid < cube < star holds in every pose tested, for 1.5 x
+# the rendering (benchmarks/RESULTS.md).
+VIEW_SET = "fibonacci-64"
 CHANNELS = ("silhouette", "depth")
 
 
@@ -97,7 +100,7 @@ def score(mesh, views=None, genome: Mapping[str, float] | None = None,
     views : render.ViewSet, optional
         Precomputed views. When a requested measure needs views and none are given they are
         rendered once, lazily, by the process's renderer
-        (``render.get_renderer(VIEW_SIZE, VIEW_SET)``: 128 px, fibonacci-42, silhouette and depth).
+        (``render.get_renderer(VIEW_SIZE, VIEW_SET)``: 128 px, fibonacci-64, silhouette and depth).
     genome : mapping, optional
         The genes, for the formula-based measures (NaN without).
     measures : iterable of str or str, optional

@@ -15,6 +15,7 @@ from dataclasses import asdict, dataclass, fields
 from importlib.metadata import PackageNotFoundError, version
 from pathlib import Path
 
+from gielis.aesthetics.scoring import VIEW_SET
 from gielis.shapes.atomic import atomic_write
 from gielis.shapes.errors import ParameterError
 
@@ -96,7 +97,7 @@ class RunConfig:
     workers: int | None = None
     resolution: int = 0  # 0: each genome on the grid its m and exponents need
     render_size: int = 128
-    views: str = "fibonacci-42"  # aesthetics.scoring.VIEW_SET: see why there
+    views: str = VIEW_SET  # the measures' own view set: see why in aesthetics.scoring
     crossover_rate: float = 0.5
     crossover_reading: str = DEFAULT_CROSSOVER_READING
     mutation_rate: float = 0.1

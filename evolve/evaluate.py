@@ -15,6 +15,7 @@ from collections.abc import Callable, Iterable
 from dataclasses import dataclass, field
 
 import gielis.aesthetics as aesthetics
+from gielis.aesthetics.scoring import VIEW_SET
 from gielis.parallel import Executor, make_executor
 from gielis.shapes.errors import GielisError
 from gielis.shapes.sampling import mesh_for
@@ -48,7 +49,7 @@ class Evaluation:
 
 
 def evaluate_genome(space, genome: dict, measures: tuple[str, ...], resolution: int = 0,
-                    render_size: int = 128, views: str = "fibonacci-42") -> Evaluation:
+                    render_size: int = 128, views: str = VIEW_SET) -> Evaluation:
     """Mesh ``genome`` in ``space`` and score it; an invalid shape is a result, not an error.
 
     Parameters
@@ -147,7 +148,7 @@ class GenomeEvaluator:
     """
 
     def __init__(self, space, measures, *, workers: int = 1, resolution: int = 0,
-                 render_size: int = 128, views: str = "fibonacci-42",
+                 render_size: int = 128, views: str = VIEW_SET,
                  task: Callable[[EvalContext, dict], dict] | None = None):
         self.space = space
         self.measures = tuple(measures)

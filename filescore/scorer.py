@@ -19,7 +19,7 @@ from gielis.aesthetics.registry import default_names, measures
 __all__ = ["file_measures", "output_names", "registry_scorer", "RENDER_SIZE", "RENDER_VIEWS",
            "MIN_COVERAGE", "BLANK_VIEWS", "view_coverage", "blank_views_reason"]
 
-#: Rendering settings for view-based measures: those of aesthetics.score (42 views, 128 px).
+#: Rendering settings for view-based measures: those of aesthetics.score (64 views, 128 px).
 from gielis.aesthetics.scoring import VIEW_SET as RENDER_VIEWS  # noqa: E402
 from gielis.aesthetics.scoring import VIEW_SIZE as RENDER_SIZE  # noqa: E402
 

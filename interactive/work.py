@@ -16,6 +16,7 @@ from pathlib import Path
 
 import gielis.aesthetics as aesthetics
 import gielis.render as render
+from gielis.aesthetics.scoring import VIEW_SET, VIEW_SIZE
 from gielis.shapes import GielisError, ParameterSpace
 from gielis.shapes.atomic import atomic_path
 
@@ -78,7 +79,7 @@ def shape_job(job: dict) -> dict:
         out["seconds"] = time.perf_counter() - t0
         return out
     try:
-        views = render.get_renderer(128, "fibonacci-42").render(
+        views = render.get_renderer(VIEW_SIZE, VIEW_SET).render(
             mesh, channels=("silhouette", "depth"))
         scores = aesthetics.score(mesh, views=views, genome=job["genome"],
                                   measures=list(job["measures"]), explain=True)
@@ -122,7 +123,7 @@ def turntable_job(job: dict) -> dict:
 def _warm_up(_: int) -> float:
     """Create the renderers a worker will use, so the first generation does not wait."""
     t0 = time.perf_counter()
-    render.get_renderer(128, "fibonacci-42")
+    render.get_renderer(VIEW_SIZE, VIEW_SET)
     _picture_renderer(THUMB_SIZE)
     _picture_renderer(TURNTABLE_SIZE)
     time.sleep(0.2)  # hold this worker so the next warm-up lands on another one

@@ -25,4 +25,4 @@ def test_roll_invariant(shapes, renderer):
 
 def test_per_view_range(views):
     s = view_mirror_symmetry(views["heart"])
-    assert s.shape == (42,) and np.all((s >= 0) & (s <= 1))
+    assert s.shape == (views["heart"].n_views,) and np.all((s >= 0) & (s <= 1))
