@@ -47,7 +47,7 @@ _DEFAULTS_HELP = {
 #: Options a run is made of: given with --resume they would change the run.
 _RUN_OPTIONS = ("objectives", "genome", "range", "pop", "seed", "resolution",
                 "crossover_rate", "crossover_reading", "mutation_rate", "mutation_reading",
-                "sigma")
+                "sigma", "require")
 
 
 def add_parser(sub) -> None:
@@ -98,6 +98,10 @@ def add_parser(sub) -> None:
     p.add_argument("--run", metavar="DIR", help="run folder (default runs/ALGO-DATE-sSEED)")
     p.add_argument("--resume", metavar="DIR", help="continue the run in DIR (or extend a "
                    "finished one with a larger --generations)")
+    p.add_argument("--require", metavar="A,B",
+                   help="measure outputs every candidate must pass (>= 1), as constraints: "
+                   "e.g. print_ok keeps only shapes that pass the print checks at the "
+                   "60 mm print size")
     p.add_argument("--list-objectives", action="store_true",
                    help="list the measures usable as objectives and exit")
     p.set_defaults(func=run_evolve)

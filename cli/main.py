@@ -16,11 +16,10 @@ import argparse
 import difflib
 import importlib
 import importlib.util
-from importlib.metadata import version
 import sys
+from importlib.metadata import version
 
 from gielis.shapes.errors import GielisError, ParameterError
-
 
 __all__ = ["main", "build_parser"]
 

@@ -74,7 +74,7 @@ ALGORITHM_DEFAULTS: dict[str, AlgorithmDefaults] = {
 #: changes speed only, ``generations`` may grow to extend a run).
 IDENTITY = ("algorithm", "objectives", "genome", "range", "pop", "seed", "resolution",
             "render_size", "views", "crossover_rate", "crossover_reading", "mutation_rate",
-            "mutation_reading", "sigma", "extra_measures")
+            "mutation_reading", "sigma", "extra_measures", "require")
 
 
 @dataclass
@@ -104,6 +104,9 @@ class RunConfig:
     mutation_reading: str = DEFAULT_MUTATION_READING
     sigma: float = 0.1
     extra_measures: tuple[str, ...] = ()
+    #: Measure outputs every candidate must pass (value >= 1, e.g. ``print_ok``): a
+    #: candidate that fails one is infeasible, whatever its objectives.
+    require: tuple[str, ...] = ()
 
     def __post_init__(self):
         if self.algorithm not in ALGORITHM_DEFAULTS:
@@ -112,6 +115,9 @@ class RunConfig:
         d = ALGORITHM_DEFAULTS[self.algorithm]
         self.objectives = tuple(self.objectives) or d.objectives
         self.extra_measures = tuple(self.extra_measures)
+        if isinstance(self.require, str):
+            self.require = tuple(r.strip() for r in self.require.split(",") if r.strip())
+        self.require = tuple(self.require)
         self.pop = d.pop if self.pop is None else self.pop
         self.generations = d.generations if self.generations is None else self.generations
         self.workers = (os.cpu_count() or 1) if self.workers is None else self.workers
@@ -156,6 +162,7 @@ class RunConfig:
         d = asdict(self)
         d["objectives"] = list(self.objectives)
         d["extra_measures"] = list(self.extra_measures)
+        d["require"] = list(self.require)
         return d
 
     @classmethod

@@ -35,8 +35,13 @@ class ShapeProblem(Problem):
         raise RuntimeError("ShapeProblem is evaluated by evolve.runner, not by pymoo")
 
 
-def objective_matrix(objectives, evaluations) -> tuple[np.ndarray, np.ndarray, list]:
-    """F (n, n_obj), G (n, 1) and per-row reasons for infeasibility (None if feasible)."""
+def objective_matrix(objectives, evaluations, required: tuple[str, ...] = ()
+                     ) -> tuple[np.ndarray, np.ndarray, list]:
+    """F (n, n_obj), G (n, 1) and per-row reasons for infeasibility (None if feasible).
+
+    A row is infeasible when its genome could not be scored, an objective is undefined, or
+    one of the ``required`` measure outputs is below 1 (fails: ``print_ok`` 0, say).
+    """
     n, k = len(evaluations), len(objectives)
     F = np.full((n, k), INFEASIBLE_F)
     G = np.ones((n, 1))
@@ -49,6 +54,12 @@ def objective_matrix(objectives, evaluations) -> tuple[np.ndarray, np.ndarray, l
         bad = [o.name for o, v in zip(objectives, f, strict=True) if not math.isfinite(v)]
         if bad:
             why.append(f"{bad[0]} is undefined: {ev.reasons.get(bad[0], 'NaN')}")
+            continue
+        failed = [r for r in required if not ev.measures.get(r, math.nan) >= 1]
+        if failed:
+            v = ev.measures.get(failed[0], math.nan)
+            why.append(f"required {failed[0]} is {v:g}: "
+                       f"{ev.reasons.get(failed[0], 'the candidate fails it')}")
             continue
         F[i] = f
         G[i] = 0.0

@@ -17,6 +17,7 @@ from dataclasses import dataclass, replace
 from functools import partial
 from pathlib import Path
 
+import gielis.aesthetics as aesthetics
 import numpy as np
 from gielis.shapes.atomic import atomic_write
 from gielis.shapes.spaces import genome_key
@@ -77,11 +78,16 @@ def measures_for(config: RunConfig, objectives) -> tuple[str, ...]:
     Parameters
     ----------
     config : RunConfig
-        For ``extra_measures``.
+        For ``extra_measures`` and the measures of the ``require`` outputs.
     objectives : sequence of Objective
         The run's objectives.
     """
     names = [m for o in objectives for m in (o.inputs or (o.measure,))]  # derived: inputs
+    for r in config.require:
+        try:
+            names.append(aesthetics.get(r).name)  # the registry's look-up by output name
+        except ValueError as e:
+            raise ConfigError("require", f"{r!r} is not a measure output ({e})") from e
     return tuple(dict.fromkeys(names + list(config.extra_measures)))
 
 
@@ -228,7 +234,7 @@ class EvolutionRun:
         computed_before = self.evaluator.n_computed
         keep = partial(self._keep, genomes, parent_keys(pop, self.space))
         evals = self.evaluator.evaluate(genomes, on_result=keep)
-        F, G, why = objective_matrix(self.objectives, evals)
+        F, G, why = objective_matrix(self.objectives, evals, self.config.require)
         for i, g in enumerate(genomes):
             f = None if G[i, 0] > 0 else [float(v) for v in F[i]]
             self.store.set_objectives(self.generation, i, f, why[i])

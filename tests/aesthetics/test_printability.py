@@ -232,6 +232,33 @@ def test_a_run_with_print_ok_as_its_objective_ends_with_a_set_that_passes(tmp_pa
         assert printability(space.shape(m["genome"]).mesh(24))["ok"]
 
 
+def test_a_run_that_requires_print_ok_keeps_only_printable_shapes(tmp_path):
+    from gielis.evolve import RunConfig, RunStore, run_evolution
+
+    cfg = RunConfig(algorithm="nsga2", objectives=("formula_symmetry", "radius_differential"),
+                    require=("print_ok",), pop=8, generations=2, seed=3, workers=1,
+                    resolution=24, range="0-60")
+    res = run_evolution(cfg, tmp_path / "run", export=False, progress=lambda s: None)
+    assert res.front and all(m["measures"]["print_ok"] == 1 for m in res.front)
+    space = shapes_space("0-60")
+    for m in res.front:  # recomputed from scratch, not read from the store
+        assert printability(space.shape(m["genome"]).mesh(24))["ok"]
+    with RunStore(tmp_path / "run" / "run.sqlite") as st:
+        rows = st.evaluations()
+    failing = [r for r in rows if r["valid"] and r["measures"].get("print_ok") == 0]
+    assert failing, "the seed should meet some unprintable shapes"
+    assert all(r["objectives"] is None and "required print_ok" in r["reason"]
+               for r in failing)
+
+
+def test_an_unknown_requirement_is_named(tmp_path):
+    from gielis.evolve import ConfigError, RunConfig, run_evolution
+
+    with pytest.raises(ConfigError, match="printable_please"):
+        run_evolution(RunConfig(algorithm="nsga2", require=("printable_please",), pop=8,
+                                generations=1, workers=1), tmp_path / "run", export=False)
+
+
 def test_gielis_score_checks_a_file_at_its_own_size_in_its_units(tmp_path, capsys):
     import csv
     import json
