@@ -20,11 +20,12 @@ Three uses want different grids, so each is chosen separately (:func:`resolution
     rasterisation, so one sample per two pixels of the outline (π·view_size / 2 around,
     half that from pole to pole: 202 x 101 at 128 px, 40 000 triangles).
 ``"export"``
-    The printed mesh: the smallest grid on a ladder (64 ... 512) whose chords stay within
+    The printed mesh: the smallest grid on a ladder (64 ... 256) whose chords stay within
     ``tolerance_mm`` of the formula's curves at ``print_size_mm`` (measured on a fine
-    sample of the two profile curves; see :func:`chord_error_mm`). The cap (512 x 512,
-    half a million triangles, a 26 MB STL) wins when nothing on the ladder meets the
-    tolerance.
+    sample of the two profile curves; see :func:`chord_error_mm`). The cap (256 x 256,
+    130 000 triangles, a 6.5 MB STL) wins when nothing on the ladder meets the tolerance:
+    the spikes that need more are thinner than a nozzle and fail the print checks anyway,
+    and a 512 grid made 26 MB files that filled a run's ``best/`` with gigabytes.
 """
 
 from __future__ import annotations
@@ -48,11 +49,11 @@ MEASURE_FLOOR, MEASURE_CAP = 1024, 65536
 #: Fewest longitudes/latitudes of a render mesh (the grid every shape had before).
 RENDER_FLOOR = 64
 #: Chord tolerance of :func:`resolution_for`'s ``"export"`` use, at the print size
-#: (:data:`gielis.shapes.printsize.PRINT_SIZE_MM`, the project's one print size): 0.1 mm,
-#: a fine FDM layer and a quarter of a 0.4 mm nozzle.
-EXPORT_TOLERANCE_MM = 0.1
+#: (:data:`gielis.shapes.printsize.PRINT_SIZE_MM`, the project's one print size): 0.2 mm,
+#: a common FDM layer and half a 0.4 mm nozzle (a printer does not resolve finer).
+EXPORT_TOLERANCE_MM = 0.2
 #: Grid sizes the export search tries, coarse to fine (all divide :data:`_FINE`).
-EXPORT_LADDER = (64, 96, 128, 192, 256, 384, 512)
+EXPORT_LADDER = (64, 96, 128, 192, 256)
 _FINE = 12288
 
 

@@ -42,13 +42,13 @@ def test_chord_error_of_a_sphere_is_the_sagitta():
 @pytest.mark.parametrize("name", ["star", "range20-run1", "range60-run4", "heart"])
 def test_export_grid_is_the_coarsest_within_tolerance(name):
     shape = preset(name)
-    u, v = resolution_for(shape, "export", tolerance_mm=0.1)
-    assert chord_error_mm(shape, u, v) <= 0.1
+    u, v = resolution_for(shape, "export", tolerance_mm=0.2)
+    assert chord_error_mm(shape, u, v) <= 0.2
     # one step coarser on either side breaks the tolerance (unless already the coarsest)
     if u > EXPORT_LADDER[0]:
         coarser = EXPORT_LADDER[EXPORT_LADDER.index(u) - 1]
-        assert chord_error_mm(shape, coarser, v) > 0.1
-    tighter = resolution_for(shape, "export", tolerance_mm=0.02)
+        assert chord_error_mm(shape, coarser, v) > 0.2
+    tighter = resolution_for(shape, "export", tolerance_mm=0.05)
     assert tighter[0] >= u and tighter[1] >= v
 
 
