@@ -40,9 +40,25 @@ def _finite(v) -> bool:
     return isinstance(v, int | float) and math.isfinite(v)
 
 
+#: Final-set shapes that get a 3MF download in the gallery, best first; the others keep
+#: their "make it yourself" command and 3D view (a 3-objective front can hold many more
+#: shapes than a population, and each 3MF is up to a megabyte or so).
+MAX_DOWNLOADS = 24
+
+
 def load_run(run_dir: str | Path, *, max_shapes: int = 500, per_objective: int = 10,
-             turntables: int = 30) -> tuple[list[Entry], RunInfo]:
+             turntables: int = 30, max_downloads: int = MAX_DOWNLOADS
+             ) -> tuple[list[Entry], RunInfo]:
     """Read a run folder into gallery entries (see the module docstring for the choice).
+
+    Parameters
+    ----------
+    run_dir : path
+        The run folder.
+    max_shapes, per_objective, turntables : int
+        Which shapes get pages, and which get turntables (see the module docstring).
+    max_downloads : int
+        The first this many of the final set (best first) get a 3MF download.
 
     Raises
     ------
@@ -110,7 +126,7 @@ def load_run(run_dir: str | Path, *, max_shapes: int = 500, per_objective: int =
                   reasons=dict(r["reasons"] or {}), genome=dict(r["genome"]),
                   genome_kind=kind, generation=r["generation"], featured=n < turntables)
         if k in final_keys:
-            _mark_final(e, final_keys[k], best)
+            _mark_final(e, final_keys[k], best, final_keys[k] < max_downloads)
         entries.append(e)
         slug_of[k] = e.slug
     _link_lineage(entries, rows, slug_of)
@@ -127,9 +143,9 @@ def load_run(run_dir: str | Path, *, max_shapes: int = 500, per_objective: int =
     return entries, info
 
 
-def _mark_final(e: Entry, i: int, best: Path) -> None:
-    """Title a final-set entry and reuse its ``best/`` picture and 3MF."""
-    e.final = e.download = True
+def _mark_final(e: Entry, i: int, best: Path, download: bool) -> None:
+    """Title a final-set entry and reuse its ``best/`` picture and (if kept) its 3MF."""
+    e.final, e.download = True, download
     e.title = f"final set #{i} · generation {e.generation}"
     for name, path in (("thumb", best / f"{i:02d}.png"), ("3mf", best / f"{i:02d}.3mf")):
         if path.is_file():
