@@ -27,7 +27,7 @@ __all__ = ["main", "build_parser"]
 #: import: no numpy, trimesh, pymoo or OpenGL at module level.
 COMMAND_MODULES = ("gielis.cli.shape", "gielis.cli.render", "gielis.cli.score",
                    "gielis.cli.evolve", "gielis.cli.runs", "gielis.cli.gallery",
-                   "gielis.cli.measures", "gielis.cli.interactive")
+                   "gielis.cli.measures", "gielis.cli.interactive", "gielis.cli.experiment")
 
 _EXAMPLES = """examples:
   gielis presets                          # the named shapes
@@ -37,6 +37,7 @@ _EXAMPLES = """examples:
   gielis gallery runs/RUN -o site/        # an HTML gallery to open from disk
   gielis interactive                      # rate shapes in the browser, evolve your taste
   gielis score my-models/ --json s.json   # score your own STL files
+  gielis experiment range-sweep --quick   # rerun a paper's experiment, with its report
 
 Run 'gielis COMMAND --help' for a command's options and examples.
 """

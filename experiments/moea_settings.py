@@ -1,0 +1,287 @@
+"""Paper 000, Experiment 2: which crossover/mutation setting feeds the merged Pareto front.
+
+Four settings (crossover 50 % / 90 % × mutation 1 % / 10 %), each run with paper 000's
+multi-objective evolution (``paper-moea``: parents are the Pareto front, uniform
+crossover, Gaussian mutation) for 200 generations of 100 children, objectives
+``formula_symmetry`` and ``radius_differential`` (both maximized), once per seed. For each
+seed the four final sets are merged and the merged Pareto front is counted by setting; the
+counts over seeds give the answer an error bar. The hypervolume of everything a run found
+up to each generation is plotted per setting.
+
+The paper's finding: 50 % / 10 % contributed most points to the merged front, 90 % / 1 %
+none.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+from gielis.evolve import RunConfig
+from gielis.shapes.atomic import atomic_write
+from pymoo.indicators.hv import HV
+from pymoo.util.nds.non_dominated_sorting import NonDominatedSorting
+
+from . import report as rep
+from .runs import RunSpec, evaluations, run_all
+from .stats import bootstrap_ci
+
+__all__ = ["MoeaSettings", "SETTINGS", "OBJECTIVES", "run_moea_settings"]
+
+#: (crossover rate, mutation rate) per setting, as paper 000 §3.2 lists them.
+SETTINGS = ((0.5, 0.01), (0.5, 0.1), (0.9, 0.01), (0.9, 0.1))
+#: Paper 000 §3.2's two objectives, both maximized.
+OBJECTIVES = ("formula_symmetry", "radius_differential")
+#: Paper 000 names no parameter range for Experiment 2; paper 001's favoured 0-60 it is.
+RANGE = "0-60"
+ALGORITHM = "paper-moea"
+
+
+@dataclass(frozen=True)
+class MoeaSettings:
+    """How big the experiment is: the paper's (default) or ``--quick``."""
+
+    seeds: int = 5
+    generations: int = 200
+    pop: int = 100
+
+    @classmethod
+    def quick(cls, seeds: int | None = None) -> MoeaSettings:
+        """Return a run small enough for tests: 2 seeds × 3 generations × 12 children."""
+        return cls(seeds=seeds or 2, generations=3, pop=12)
+
+
+def setting_name(cx: float, mut: float) -> str:
+    """``"cx50-mut10"`` for crossover 50 %, mutation 10 %."""
+    return f"cx{round(cx * 100)}-mut{round(mut * 100)}"
+
+
+def _specs(s: MoeaSettings) -> list[RunSpec]:
+    out = []
+    for seed in range(1, s.seeds + 1):
+        for cx, mut in SETTINGS:
+            cfg = RunConfig(algorithm=ALGORITHM, objectives=OBJECTIVES, range=RANGE, pop=s.pop,
+                            generations=s.generations, seed=seed, workers=1,
+                            crossover_rate=cx, mutation_rate=mut)
+            out.append(RunSpec(f"{setting_name(cx, mut)}-seed{seed}", cfg,
+                               (("setting", setting_name(cx, mut)), ("seed", seed))))
+    return out
+
+
+def _points(front: list[dict]) -> np.ndarray:
+    """Final-set objective values as rows of (symmetry, log10 radius differential)."""
+    rows = [(m["objectives"][OBJECTIVES[0]], np.log10(m["objectives"][OBJECTIVES[1]]))
+            for m in front]
+    return np.array(rows, dtype=np.float64).reshape(-1, 2)
+
+
+def merged_front_counts(fronts: dict[str, np.ndarray]) -> dict[str, int]:
+    """How many points of each setting's final set lie on the merged Pareto front.
+
+    Points are maximized; a point shared by two settings counts for both.
+
+    Parameters
+    ----------
+    fronts : dict
+        Setting name -> (n, 2) array of maximized objective values.
+    """
+    names = [k for k, v in fronts.items() if len(v)]
+    if not names:
+        return dict.fromkeys(fronts, 0)
+    allp = np.vstack([fronts[k] for k in names])
+    owner = np.concatenate([[k] * len(fronts[k]) for k in names])
+    nd = NonDominatedSorting().do(-allp, only_non_dominated_front=True)
+    counts = dict.fromkeys(fronts, 0)
+    for i in nd:
+        counts[str(owner[i])] += 1
+    return counts
+
+
+def _hv_curve(run_dir: Path, scale: float, generations: int) -> np.ndarray:
+    """Hypervolume of everything found up to each generation (normalized objectives)."""
+    rows = evaluations(run_dir)
+    hv = HV(ref_point=np.array([0.0, 0.0]))
+    nd = np.empty((0, 2))
+    out = np.zeros(generations + 1)
+    by_gen: dict[int, list] = {}
+    for r in rows:
+        if r["objectives"] is None:
+            continue
+        sym, rd = r["measures"].get(OBJECTIVES[0]), r["measures"].get(OBJECTIVES[1])
+        if sym is None or rd is None or not np.isfinite(rd) or rd <= 0:
+            continue
+        by_gen.setdefault(r["generation"], []).append((-sym, -np.log10(rd) / scale))
+    for g in range(generations + 1):
+        if by_gen.get(g):
+            cand = np.vstack([nd, np.array(by_gen[g])])
+            nd = cand[NonDominatedSorting().do(cand, only_non_dominated_front=True)]
+        out[g] = float(hv(nd)) if len(nd) else 0.0
+    return out
+
+
+def _scale(outcomes) -> float:
+    lrd = [p[1] for o in outcomes for p in _points(o.front) if np.isfinite(p[1])]
+    return float(max(lrd)) if lrd and max(lrd) > 0 else 1.0
+
+
+def run_moea_settings(out: Path, *, settings: MoeaSettings | None = None, workers: int = 1,
+                      say=None) -> Path:
+    """Run (or resume) the experiment in ``out`` and write ``out/report.md``.
+
+    Parameters
+    ----------
+    out : path
+        The experiment folder (run folders in ``out/runs``).
+    settings : MoeaSettings
+        The paper's size by default.
+    workers : int
+        Runs at once.
+    say : callable(str), optional
+        Progress lines.
+
+    Returns
+    -------
+    Path
+        The report.
+    """
+    s = settings or MoeaSettings()
+    out = Path(out)
+    outcomes = run_all(_specs(s), out, workers=workers, say=say)
+    names = [setting_name(cx, m) for cx, m in SETTINGS]
+    per_seed: dict[int, dict[str, int]] = {}
+    sizes: dict[int, int] = {}
+    for seed in range(1, s.seeds + 1):
+        fronts = {o.spec.label("setting"): _points(o.front) for o in outcomes
+                  if o.spec.label("seed") == seed}
+        per_seed[seed] = merged_front_counts(fronts)
+        sizes[seed] = sum(per_seed[seed].values())
+    scale = _scale(outcomes)
+    curves: dict[str, list[np.ndarray]] = {n: [] for n in names}
+    for o in outcomes:
+        curves[o.spec.label("setting")].append(_hv_curve(o.run_dir, scale, s.generations))
+    _plot_hv(curves, out / "hypervolume.png")
+    _gallery(out, [o for o in outcomes if o.spec.label("seed") == 1])
+    text = _report_text(s, outcomes, names, per_seed, sizes, curves, scale)
+    return atomic_write(out / "report.md", text) or out / "report.md"
+
+
+def _gallery(out: Path, outcomes, per_setting: int = 8) -> None:
+    """Write cards of up to ``per_setting`` final-set members per setting (seed 1)."""
+    sections = []
+    for o in outcomes:
+        front = sorted(o.front, key=lambda m: m["objectives"][OBJECTIVES[0]])
+        pick = sorted(set(np.linspace(0, len(front) - 1, min(per_setting, len(front)))
+                          .round().astype(int).tolist())) if front else []
+        cards = []
+        for k in pick:
+            m = front[k]
+            img = f"pictures/{o.spec.name}-{k:03d}.png"
+            rep.picture(m["genome"], out / img)
+            cards.append({"img": img, "caption": f"{o.spec.label('setting')} #{k}",
+                          "lines": [rep.genome_text(m["genome"]),
+                                    f"symmetry {rep.fmt(m['objectives'][OBJECTIVES[0]])}, "
+                                    f"radius differential "
+                                    f"{rep.fmt(m['objectives'][OBJECTIVES[1]])}"]})
+        sections.append((f"{o.spec.label('setting')}: final set of seed 1 "
+                         f"({len(front)} shapes, {len(cards)} shown)", cards))
+    rep.write_gallery(out / "gallery.html", "Paper 000 Experiment 2: final sets per setting",
+                      "Shapes spread along each setting's final Pareto set (seed 1), by "
+                      "formula symmetry.", sections)
+
+
+def _plot_hv(curves: dict[str, list[np.ndarray]], path: Path) -> None:
+    fig, ax = rep.plt.subplots(figsize=(7, 4))
+    for name, cs in curves.items():
+        if not cs:
+            continue
+        a = np.vstack(cs)
+        g = np.arange(a.shape[1])
+        ax.plot(g, a.mean(axis=0), label=f"{name} (mean of {len(cs)})")
+        ax.fill_between(g, a.min(axis=0), a.max(axis=0), alpha=0.15)
+    ax.set_xlabel("generation")
+    ax.set_ylabel("hypervolume of all points found so far")
+    ax.set_title("Paper 000 Experiment 2: hypervolume per setting (band: min-max over seeds)")
+    ax.legend(fontsize=8)
+    rep.save_figure(fig, path)
+
+
+def _report_text(s, outcomes, names, per_seed, sizes, curves, scale) -> str:
+    seeds = sorted(per_seed)
+    count_rows, shares = [], {}
+    for n in names:
+        counts = [per_seed[k][n] for k in seeds]
+        share = [per_seed[k][n] / sizes[k] if sizes[k] else np.nan for k in seeds]
+        shares[n] = bootstrap_ci(share)
+        final_hv = [c[-1] for c in curves[n]]
+        count_rows.append([n, " ".join(str(c) for c in counts), rep.ci_text(bootstrap_ci(counts)),
+                           rep.ci_text(shares[n]), rep.ci_text(bootstrap_ci(final_hv))])
+    most = [max(names, key=lambda n, k=k: per_seed[k][n]) for k in seeds]
+    tally = {n: most.count(n) for n in names}
+    best = max(names, key=lambda n: shares[n][0])
+    zero = [n for n in names if all(per_seed[k][n] == 0 for k in seeds)]
+    wall = sum(o.seconds or 0.0 for o in outcomes)
+    lines = [
+        "# Paper 000, Experiment 2: crossover and mutation settings",
+        "",
+        f"{len(outcomes)} runs: {len(SETTINGS)} settings × {s.seeds} seeds, algorithm "
+        f"`{ALGORITHM}` (parents = the Pareto front, uniform crossover, Gaussian mutation), "
+        f"{s.generations} generations of {s.pop} children, range {RANGE}, objectives "
+        f"{', '.join(f'`{o}`' for o in OBJECTIVES)} (both maximized). Summed run time "
+        f"{wall:.0f} s (CPU seconds of the runs, on a shared 2-core machine).",
+        "",
+        "## Who feeds the merged Pareto front",
+        "",
+        "For each seed the four settings' final sets are merged and its Pareto front "
+        "(non-dominated points of the merge) is counted by setting. Intervals: 95 % "
+        "bootstrap over seeds.",
+        "",
+        rep.md_table(["setting", "points on merged front, per seed", "mean count",
+                      "share of the merged front", "final hypervolume"], count_rows),
+        "",
+        f"Most points per seed: {', '.join(f'{n} in {c}' for n, c in tally.items() if c)} of "
+        f"{len(seeds)} seeds. Largest mean share: **{best}**.",
+        "",
+        "## Against the paper",
+        "",
+        _verdicts(best, zero, shares),
+        "",
+        "## Hypervolume over generations",
+        "",
+        "![hypervolume per setting](hypervolume.png)",
+        "",
+        "Hypervolume of the non-dominated set of everything a run evaluated up to each "
+        "generation, in (formula_symmetry, log10 radius_differential / "
+        f"{rep.fmt(scale)}) with reference point (0, 0): the largest log10 radius "
+        "differential of any final set scales the second axis to [0, 1], so every run and "
+        "setting is measured on the same axes.",
+        "",
+        "## Readings",
+        "",
+        "- Crossover rate: read as this gielis's `paper-moea` reads it (its README names the "
+        "reading and its default); mutation likewise. The paper's text allows more than one.",
+        "- Radius differential is compared in log10: it spans orders of magnitude.",
+        "- Paper 000 names no parameter range for this experiment; 0-60 is used.",
+        "",
+        "The gallery (`gallery.html`) shows shapes from each setting's final set (seed 1).",
+    ]
+    return "\n".join(lines) + "\n"
+
+
+def _verdicts(best: str, zero: list[str], shares: dict) -> str:
+    out = []
+    if best == "cx50-mut10":
+        out.append("- **Agrees**: 50 % / 10 % contributes the largest share of the merged "
+                   "front, as the paper found.")
+    else:
+        out.append(f"- **Disagrees**: the largest share is {best}'s "
+                   f"({rep.ci_text(shares[best])}), not 50 % / 10 %'s "
+                   f"({rep.ci_text(shares['cx50-mut10'])}). The paper reports one run per "
+                   "setting; with several seeds the ranking is what the table shows.")
+    if "cx90-mut1" in zero:
+        out.append("- **Agrees**: 90 % / 1 % puts no point on the merged front in any seed.")
+    else:
+        out.append(f"- **Disagrees**: 90 % / 1 % does put points on the merged front "
+                   f"(share {rep.ci_text(shares['cx90-mut1'])}); the paper found none "
+                   "(from one run per setting).")
+    return "\n".join(out)

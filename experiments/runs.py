@@ -1,0 +1,165 @@
+"""Running an experiment's evolution runs: each in its own run folder, in parallel, resumable.
+
+An experiment is a list of :class:`RunSpec` (a run folder name and a
+:class:`gielis.evolve.RunConfig`). :func:`run_all` runs every one that is not finished, one
+run per worker process (each run evaluates in its own process, ``workers=1``: the formula
+objectives need no rendering), continuing a run that was killed from its last checkpoint
+and never redoing a finished one (its ``summary.json`` is the mark). The results are read
+back from the run folders, so a report can be rebuilt at any time from what is on disk.
+"""
+
+from __future__ import annotations
+
+import json
+import shutil
+import sys
+from collections.abc import Callable, Iterable
+from dataclasses import dataclass
+from pathlib import Path
+
+from gielis.evolve import RunConfig, RunStore, run_evolution
+from gielis.evolve.store import STORE_NAME
+from gielis.shapes.atomic import atomic_write
+from gielis.shapes.errors import GielisError
+
+try:  # the project's one worker pool, once it is on this install
+    from gielis.parallel import make_executor
+except ImportError:  # older gielis: a plain spawned process pool (see _map)
+    make_executor = None
+from concurrent.futures import ProcessPoolExecutor
+from multiprocessing import get_context
+
+from gielis.render import worker_environment
+
+__all__ = ["RunSpec", "RunOutcome", "run_all", "is_finished", "read_run", "parallel_map",
+           "evaluations"]
+
+#: The folder (under the experiment's folder) that holds the run folders.
+RUNS_DIR = "runs"
+
+
+@dataclass(frozen=True)
+class RunSpec:
+    """One evolution run of an experiment: its folder name, its configuration, its labels.
+
+    ``labels`` are what the report groups by (range, reading, setting, seed, ...).
+    """
+
+    name: str
+    config: RunConfig
+    labels: tuple[tuple[str, object], ...] = ()
+    export: bool = False
+
+    def label(self, key: str, default=None):
+        """Return the value of one label."""
+        return dict(self.labels).get(key, default)
+
+
+@dataclass
+class RunOutcome:
+    """A finished run as the report reads it: its final set and where it lies."""
+
+    spec: RunSpec
+    run_dir: Path
+    front: list[dict]
+    generations: int
+    evaluations: int
+    invalid: int
+    seconds: float | None
+
+
+def is_finished(run_dir: Path) -> bool:
+    """Tell whether a run folder holds a finished run (``summary.json`` is written last)."""
+    return (Path(run_dir) / "summary.json").exists()
+
+
+def _run_task(task: tuple[str, dict, bool]) -> dict:
+    """Run or resume one run in this process; module level so spawned workers import it."""
+    run_dir, cfg, export = Path(task[0]), RunConfig.from_dict(task[1]), task[2]
+    cfg.workers = 1
+    if is_finished(run_dir):
+        return {"run_dir": str(run_dir), "skipped": True, "seconds": 0.0}
+    resume = (run_dir / "config.json").exists() and (run_dir / STORE_NAME).exists()
+    if not resume and run_dir.exists():
+        shutil.rmtree(run_dir)  # killed before its config was written: nothing to keep
+    result = run_evolution(cfg, run_dir, resume=resume, progress=lambda s: None, export=export)
+    seconds = result.seconds
+    timing = run_dir / "experiment-seconds.json"
+    if timing.exists():  # a resumed run adds to the time it already spent
+        seconds += float(json.loads(timing.read_text()).get("seconds", 0.0))
+    atomic_write(timing, json.dumps({"seconds": seconds}))
+    return {"run_dir": str(run_dir), "skipped": False, "seconds": seconds}
+
+
+def parallel_map(fn: Callable, items: list, workers: int) -> Iterable:
+    """``map(fn, items)`` on ``workers`` spawned processes (in this one for 1), in order.
+
+    Parameters
+    ----------
+    fn : callable
+        A module-level function (spawned workers import it).
+    items : list
+        Its arguments, one per task.
+    workers : int
+        Processes at once.
+    """
+    if workers <= 1 or len(items) <= 1:
+        yield from map(fn, items)
+        return
+    if make_executor is not None:
+        with make_executor(min(workers, len(items))) as ex:
+            yield from ex.map(fn, items)
+        return
+    with worker_environment(), ProcessPoolExecutor(min(workers, len(items)),
+                                                   mp_context=get_context("spawn")) as pool:
+        yield from pool.map(fn, items)
+
+
+def run_all(specs: list[RunSpec], out: Path, *, workers: int = 1,
+            say: Callable[[str], None] | None = None) -> list[RunOutcome]:
+    """Run every spec not yet finished under ``out/runs``, then read them all back.
+
+    Parameters
+    ----------
+    specs : list of RunSpec
+        The experiment's runs; their names must be distinct.
+    out : path
+        The experiment folder.
+    workers : int
+        Runs at once, one per spawned process (1: one after another in this process).
+    say : callable(str), optional
+        Receives a progress line per finished run (default: stderr).
+
+    Returns
+    -------
+    list of RunOutcome
+        In the order of ``specs``.
+    """
+    say = say or (lambda s: print(s, file=sys.stderr, flush=True))
+    names = [s.name for s in specs]
+    if len(set(names)) != len(names):
+        raise GielisError("an experiment names a run twice")
+    root = Path(out) / RUNS_DIR
+    root.mkdir(parents=True, exist_ok=True)
+    todo = [s for s in specs if not is_finished(root / s.name)]
+    if len(todo) < len(specs):
+        say(f"{len(specs) - len(todo)} of {len(specs)} runs already finished: kept as they are")
+    tasks = [(str(root / s.name), s.config.to_dict(), s.export) for s in todo]
+    for k, r in enumerate(parallel_map(_run_task, tasks, workers), start=1):
+        say(f"run {k}/{len(tasks)} finished: {Path(r['run_dir']).name} ({r['seconds']:.1f} s)")
+    return [read_run(s, root / s.name) for s in specs]
+
+
+def read_run(spec: RunSpec, run_dir: Path) -> RunOutcome:
+    """Read a finished run's final set and counts from its folder."""
+    summary = json.loads((run_dir / "summary.json").read_text())
+    timing = run_dir / "experiment-seconds.json"
+    seconds = json.loads(timing.read_text())["seconds"] if timing.exists() else None
+    return RunOutcome(spec, run_dir, summary.get("front", []), int(summary["generations"]),
+                      int(summary["evaluations"]), int(summary["invalid"]), seconds)
+
+
+def evaluations(run_dir: Path) -> list[dict]:
+    """Every stored evaluation of a run (generation, genome, measures, objectives)."""
+    with RunStore(Path(run_dir) / STORE_NAME) as store:
+        return store.evaluations()

@@ -1,0 +1,333 @@
+"""The range sweep's report: the paper's tables beside ours, measured, and the verdicts."""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+from gielis.shapes.atomic import atomic_write
+
+from . import report as rep
+from .paper001 import DIVERSE, SPIKY, TABLES
+from .readings import UNIT_READINGS
+from .stats import bootstrap_ci, diversity_ci, diversity_stat, group_ci, mean_of
+
+__all__ = ["write_report", "verdict"]
+
+PICTURES = "pictures"
+
+
+def verdict(ci, *, expect_positive: bool = True) -> str:
+    """``agrees`` / ``disagrees`` / ``no clear difference`` from a difference's interval.
+
+    Parameters
+    ----------
+    ci : tuple of float
+        ``(estimate, low, high)`` of a difference the paper says is positive.
+    expect_positive : bool
+        False when the paper says the difference is negative.
+
+    Examples
+    --------
+    >>> verdict((0.2, 0.1, 0.3)), verdict((0.2, -0.1, 0.3)), verdict((-0.2, -0.3, -0.1))
+    ('agrees', 'no clear difference', 'disagrees')
+    """
+    est, lo, hi = ci
+    if not expect_positive:
+        est, lo, hi = -est, -hi, -lo
+    if any(math.isnan(x) for x in (est, lo, hi)):
+        return "not measurable"
+    if lo > 0:
+        return "agrees"
+    if hi < 0:
+        return "disagrees"
+    return "no clear difference"
+
+
+def _img(path: str, width: int = 96) -> str:
+    return f'<img src="{path}" width="{width}">'
+
+
+def _sources(outcomes, papers, facts, outputs) -> dict[str, dict[int, list[dict]]]:
+    """Facts per source ("paper", or a units reading) per range, one dict per run."""
+    src: dict[str, dict[int, list[dict]]] = {"paper": {}}
+    for hi, gs in papers.items():
+        src["paper"][hi] = [dict(facts(g), genome=g, run=k)
+                            for k, g in enumerate(gs, start=1)]
+    for units in outputs:
+        src[units] = {}
+    for o in outcomes:
+        if not o.front:
+            continue
+        g = o.front[0]["genome"]
+        f = facts(g)
+        if "error" in f:
+            continue
+        item = dict(f, genome=g, run=o.spec.label("seed"), name=o.spec.name,
+                    fitness=next(iter(o.front[0]["objectives"].values())))
+        src[o.spec.label("units")].setdefault(o.spec.label("range"), []).append(item)
+    return src
+
+
+def _claims(src) -> tuple[list[list], list[str]]:
+    rows, notes = [], []
+    for name, by_range in src.items():
+        label = "paper's tables" if name == "paper" else f"ours, {name} units"
+        div = group_ci(by_range, diversity_stat, DIVERSE, SPIKY)
+        sol = group_ci(by_range, mean_of("solidity"), DIVERSE, SPIKY)
+        lrr = group_ci(by_range, mean_of("log_radius_ratio"), DIVERSE, SPIKY)
+        v = (verdict(div), verdict(sol), verdict(lrr, expect_positive=False))
+        rows.append([label, rep.ci_text(div), v[0], rep.ci_text(sol), v[1], rep.ci_text(lrr),
+                     v[2]])
+        notes.append(f"- {label}: diversity claim {v[0]}; spikiness claim {v[1]} by solidity, "
+                     f"{v[2]} by radius ratio.")
+    return rows, notes
+
+
+def _range_rows(src) -> list[list]:
+    rows = []
+    for name, by_range in src.items():
+        label = "paper" if name == "paper" else f"ours ({name})"
+        for hi, items in sorted(by_range.items()):
+            div = diversity_ci([np.asarray(i["d2"]) for i in items])
+            sol = bootstrap_ci([i["solidity"] for i in items])
+            lrr = bootstrap_ci([i["log_radius_ratio"] for i in items])
+            msum = np.median([i["genome"]["m1"] + i["genome"]["m2"] for i in items])
+            ok = sum(bool(i["print_ok"]) for i in items)
+            rows.append([f"0-{hi}", label, len(items), rep.ci_text(div), rep.ci_text(sol),
+                         rep.ci_text(lrr), rep.fmt(msum), f"{ok}/{len(items)}"])
+    return rows
+
+
+def _pictures(out: Path, src) -> None:
+    for name, by_range in src.items():
+        for hi, items in by_range.items():
+            for i in items:
+                stem = f"paper-range{hi}-run{i['run']}" if name == "paper" else i["name"]
+                i["picture"] = f"{PICTURES}/{stem}.png"
+                rep.picture(i["genome"], out / i["picture"])
+
+
+def _table_section(hi, src, outputs, paper_fit, main_output) -> list[str]:
+    lines = [f"### Range 0-{hi} (paper 001 Table {TABLES[hi]})", ""]
+    header = ["run", "paper: parameters", "paper", f"paper F ({main_output})"]
+    for units in outputs:
+        header += [f"ours ({units}): parameters", "ours", "F"]
+    rows = []
+    paper = src["paper"][hi]
+    n = max([len(paper)] + [len(src[u].get(hi, [])) for u in outputs])
+    for k in range(n):
+        row = [str(k + 1)]
+        if k < len(paper):
+            p = paper[k]
+            row += [rep.genome_text(p["genome"]), _img(p["picture"]),
+                    rep.fmt(paper_fit[hi][k].get(main_output))]
+        else:
+            row += ["", "", ""]
+        for units in outputs:
+            items = sorted(src[units].get(hi, []), key=lambda i: i["run"])
+            if k < len(items):
+                i = items[k]
+                row += [rep.genome_text(i["genome"]), _img(i["picture"]), rep.fmt(i["fitness"])]
+            else:
+                row += ["", "", ""]
+        rows.append(row)
+    return lines + [rep.md_table(header, rows), ""]
+
+
+def _ranks_section(ranks, all_readings, s) -> list[str]:
+    header = ["range", "reading", "percentiles of the 5 table sets",
+              f"median best of {s.best_of} random", "table sets below it"]
+    rows = []
+    for (hi, label), r in sorted(ranks.items()):
+        rows.append([f"0-{hi}", label, ", ".join(rep.fmt(p, 2) for p in r["percentiles"]),
+                     rep.fmt(r["median_best"]), f"{r['beaten']}/5"])
+    pcts = [p for r in ranks.values() for p in r["percentiles"] if np.isfinite(p)]
+    beaten = sum(r["beaten"] for r in ranks.values())
+    total = 5 * len(ranks)
+    lines = [
+        "## The paper's table values against random genomes",
+        "",
+        f"Each range's {s.n_random} random genomes (uniform over the range's grid, seeded) are "
+        "scored under every fitness reading this gielis offers; a table set's percentile is "
+        "the share of random genomes it beats. The best of "
+        f"{s.best_of} random genomes (500 draws) is what an EP's initial population alone "
+        "finds.",
+        "",
+        rep.md_table(header, rows),
+        "",
+    ]
+    if pcts:
+        lines += [
+            f"Over all ranges and readings the table sets lie between the "
+            f"{rep.fmt(min(pcts), 2)}th and {rep.fmt(max(pcts), 2)}th percentile, and "
+            f"{beaten} of {total} table values are below the median best of {s.best_of} random "
+            "genomes. "
+            + ("So the tables cannot be maxima of any of these readings of eq. 5: a (1 + 100) "
+               "EP keeps the best of its first 100 random genomes and never loses it, so its "
+               "final shape scores at least that. Either the paper's program computed another "
+               "fitness than the one printed, or the tables do not list the fittest shape of "
+               "each run (the paper picked shapes by eye for printing; the tables may be picks "
+               "too)." if beaten >= 0.8 * total else
+               "Some table values reach what an EP finds; see the rows above."),
+            "",
+        ]
+    return lines
+
+
+def _units_section(src, outputs, missing) -> list[str]:
+    lines = ["## The two readings of the units", ""]
+    for units, desc in UNIT_READINGS.items():
+        if units in missing:
+            lines.append(f"- **{units}** ({desc}): not run: this gielis has no measure for "
+                         "it (paper 001 eq. 5 with a print-scale volume term).")
+            continue
+        by_range = src.get(units, {})
+        ms = [i["genome"]["m1"] + i["genome"]["m2"] for items in by_range.values()
+              for i in items]
+        zero = sum(1 for m in ms if m == 0)
+        lines.append(f"- **{units}** ({desc}): median m1 + m2 of the results "
+                     f"{rep.fmt(float(np.median(ms)) if ms else float('nan'))}; {zero} of "
+                     f"{len(ms)} results have m1 = m2 = 0.")
+    pm = [i["genome"]["m1"] + i["genome"]["m2"] for items in src["paper"].values()
+          for i in items]
+    lines += [f"- **paper's tables**: median m1 + m2 {rep.fmt(float(np.median(pm)))}; none "
+              "has m1 = m2 = 0.", ""]
+    lines += ["At genome units V̄ is a few units while the constant is 200000, so "
+              "F ≈ 200000·|n22 − n23| / (m1 + m2 + 1) and the EP drives m1 + m2 to 0 whatever "
+              "the range. At print scale V̄ (mm³) is comparable to 200000 and the volume "
+              "term weighs in. The reading whose results look more like the tables (m1 + m2 "
+              "away from 0) is the better guess at what the paper ran; the tables' own "
+              "fitness ranks (below) say neither reproduces them.", ""]
+    return lines
+
+
+def write_report(out: Path, *, s, outputs, missing, outcomes, papers, facts, paper_fit,
+                 all_readings, ranks, baseline, m120) -> Path:
+    """Write ``report.md`` and ``gallery.html`` of the range sweep into ``out``.
+
+    Parameters
+    ----------
+    out : path
+        The experiment folder.
+    s : SweepSettings
+        The settings run.
+    outputs : dict
+        Units reading -> fitness output the EP maximized.
+    missing : list of str
+        Units readings this install cannot run.
+    outcomes : list of RunOutcome
+        The runs.
+    papers : dict
+        Range -> the paper's five genomes.
+    facts : callable(genome) -> dict
+        Solidity, radius ratio, D2 descriptor and print verdict of a genome.
+    paper_fit : dict
+        Range -> per table set, fitness under each reading.
+    all_readings : dict
+        Reading label -> output name.
+    ranks : dict
+        (range, reading label) -> percentiles of the table sets.
+    baseline : dict
+        Range -> the random genomes' rows.
+    m120 : dict or None
+        Solidity of random 0-240 genomes with m above / at most 120.
+    """
+    out = Path(out)
+    src = _sources(outcomes, papers, facts, outputs)
+    _pictures(out, src)
+    claim_rows, claim_notes = _claims(src)
+    wall = sum(o.seconds or 0.0 for o in outcomes)
+    main_output = next(iter(outputs.values()))
+    lines = [
+        "# Paper 001: the range sweep",
+        "",
+        f"(1 + {s.lam}) EP (`gielis evolve --algorithm ep`), {s.generations} generations, "
+        f"{s.seeds} runs (seeds 1-{s.seeds}) per range and reading of the units, maximizing "
+        "paper 001 eq. 5 as printed: F = ((200000 − V̄) + σx + σy + σz)·|n22 − n23| / "
+        f"(m1 + m2 + 1). Ranges: {', '.join(f'0-{h}' for h in s.ranges)}. Fitness outputs: "
+        + ", ".join(f"{u}: `{o}`" for u, o in outputs.items())
+        + f". {len(outcomes)} runs; summed run time {wall:.0f} s on a shared 2-core machine.",
+        "",
+        "Measured for the paper's shapes and ours alike (the paper only looked):",
+        "",
+        "- **diversity**: mean pairwise D2 shape distance between a range's results (Osada "
+        "et al. 2002: histogram of distances between random surface points, scaled by their "
+        "mean; total variation between histograms, 0 = same, 1 = disjoint).",
+        "- **solidity**: volume / convex-hull volume on a 160 × 160 grid (1 convex, near 0 "
+        "spiky or thin); **log10 radius ratio**: largest over smallest radius on the same "
+        "grid (0 for a sphere, higher spikier).",
+        "- **printable**: `print_ok` of the print checks at 60 mm (closed, thick enough "
+        "walls, supports, stable, one part).",
+        "",
+        "Intervals are 95 % percentile bootstrap over the runs.",
+        "",
+        "## The paper's claims, measured",
+        "",
+        "Each claim as a difference between the ranges the paper calls diverse "
+        f"({', '.join(f'0-{h}' for h in DIVERSE)}) and those it calls spiky "
+        f"({', '.join(f'0-{h}' for h in SPIKY)}): diversity and solidity should be higher in "
+        "the first group, the radius ratio lower.",
+        "",
+        rep.md_table(["source", "diversity: diverse − spiky", "", "solidity: diverse − spiky",
+                      "", "log10 radius ratio: diverse − spiky", ""], claim_rows),
+        "",
+        *claim_notes,
+        "",
+    ]
+    if m120 is not None:
+        lines += _m120_lines(m120, src)
+    lines += [
+        "## Per range",
+        "",
+        rep.md_table(["range", "source", "runs", "diversity", "solidity",
+                      "log10 radius ratio", "median m1 + m2", "printable"], _range_rows(src)),
+        "",
+    ]
+    lines += _units_section(src, outputs, missing)
+    lines += _ranks_section(ranks, all_readings, s)
+    lines += ["## The tables, the paper's beside ours", "",
+              "Pictures: one lit view, 128 × 128 grid. F: the fitness each EP maximized "
+              f"(for the paper's shapes: `{main_output}`).", ""]
+    for hi in s.ranges:
+        lines += _table_section(hi, src, outputs, paper_fit, main_output)
+    lines += ["The gallery (`gallery.html`) shows the same shapes as cards.", ""]
+    _gallery(out, src, s)
+    return atomic_write(out / "report.md", "\n".join(lines) + "\n") or out / "report.md"
+
+
+def _m120_lines(m120, src) -> list[str]:
+    v = verdict(m120["diff"])
+    lines = ["### m above 120", "",
+             f"Among {m120['n']} random genomes of 0-240, solidity with max(m1, m2) ≤ 120 "
+             f"({m120['n_below']}): {rep.ci_text(m120['below'])}; above 120 "
+             f"({m120['n_above']}): {rep.ci_text(m120['above'])}; difference "
+             f"{rep.ci_text(m120['diff'])}: the claim that m above 120 makes shapes spiky "
+             f"{v}."]
+    t5 = src["paper"].get(240, [])
+    if t5:
+        lines.append("In the paper's Table V: " + "; ".join(
+            f"run {i['run']} (max m {rep.fmt(max(i['genome']['m1'], i['genome']['m2']))}) "
+            f"solidity {rep.fmt(i['solidity'])}" for i in t5) + ".")
+    return lines + [""]
+
+
+def _gallery(out: Path, src, s) -> None:
+    sections = []
+    for hi in s.ranges:
+        for name, by_range in src.items():
+            items = sorted(by_range.get(hi, []), key=lambda i: i["run"])
+            if not items:
+                continue
+            who = "paper 001, Table " + TABLES[hi] if name == "paper" else f"ours, {name} units"
+            cards = [{"img": i["picture"], "caption": f"run {i['run']}",
+                      "lines": [rep.genome_text(i["genome"]),
+                                f"solidity {rep.fmt(i['solidity'])}, printable "
+                                f"{'yes' if i['print_ok'] else 'no'}"]
+                      + ([f"F {rep.fmt(i['fitness'])}"] if "fitness" in i else [])}
+                     for i in items]
+            sections.append((f"0-{hi}: {who}", cards))
+    rep.write_gallery(out / "gallery.html", "Paper 001's range sweep: its shapes and ours",
+                      "The 25 parameter sets printed in paper 001's Tables I-V beside the "
+                      "shapes our (1 + 100) EP evolved in the same ranges.", sections)
