@@ -177,7 +177,8 @@ def _gallery(out: Path, outcomes, per_setting: int = 8) -> None:
         for k in pick:
             m = front[k]
             img = f"pictures/{o.spec.name}-{k:03d}.png"
-            rep.picture(m["genome"], out / img)
+            if rep.picture(m["genome"], out / img) is None:
+                continue
             cards.append({"img": img, "caption": f"{o.spec.label('setting')} #{k}",
                           "lines": [rep.genome_text(m["genome"]),
                                     f"symmetry {rep.fmt(m['objectives'][OBJECTIVES[0]])}, "

@@ -96,6 +96,19 @@ def _solidity_task(genome: dict) -> float:
         return float("nan")
 
 
+def _cached_map(fn, genomes: list[dict], workers: int, path: Path) -> list:
+    """Map ``fn`` over ``genomes`` in parallel, results kept in ``path`` (JSON) for reruns."""
+    cache = json.loads(path.read_text()) if path.exists() else {}
+    keys = [json.dumps(g, sort_keys=True) for g in genomes]
+    todo = list(dict.fromkeys(k for k in keys if k not in cache))
+    if todo:
+        for k, r in zip(todo, parallel_map(fn, [json.loads(k) for k in todo], workers),
+                        strict=True):
+            cache[k] = r
+        atomic_write(path, json.dumps(cache))
+    return [cache[k] for k in keys]
+
+
 def _fitness(genome: dict, outputs: list[str]) -> dict[str, float]:
     mesh = Supershape.from_dict(genome).mesh(EVAL_GRID)
     names = list(dict.fromkeys(readings.measure_of(o) for o in outputs))
@@ -209,7 +222,7 @@ def run_range_sweep(out: Path, *, settings: SweepSettings | None = None, workers
     papers = {hi: paper_table(hi) for hi in s.ranges}
     ours = [o.front[0]["genome"] if o.front else None for o in outcomes]
     genomes = [g for hi in s.ranges for g in papers[hi]] + [g for g in ours if g]
-    facts = list(parallel_map(_facts_task, genomes, workers))
+    facts = _cached_map(_facts_task, genomes, workers, out / "shape-facts.json")
     by_key = {json.dumps(g, sort_keys=True): f for g, f in zip(genomes, facts, strict=True)}
     paper_fit = {hi: [_fitness(g, list(all_readings.values())) for g in papers[hi]]
                  for hi in s.ranges}
@@ -219,17 +232,17 @@ def run_range_sweep(out: Path, *, settings: SweepSettings | None = None, workers
         for label, o in all_readings.items():
             vals = np.array([r[o] for r in rows], dtype=np.float64)
             ranks[(hi, label)] = _percentiles(vals, [f[o] for f in paper_fit[hi]], s.best_of)
-    m120 = _m_above_120(baseline, s, workers) if 240 in s.ranges else None
+    m120 = _m_above_120(baseline, s, workers, out) if 240 in s.ranges else None
     return write_report(out, s=s, outputs=outputs, missing=missing, outcomes=outcomes,
                         papers=papers, facts=lambda g: by_key[json.dumps(g, sort_keys=True)],
                         paper_fit=paper_fit, all_readings=all_readings, ranks=ranks,
                         baseline=baseline, m120=m120)
 
 
-def _m_above_120(baseline: dict, s: SweepSettings, workers: int) -> dict:
+def _m_above_120(baseline: dict, s: SweepSettings, workers: int, out: Path) -> dict:
     """Solidity of random 0-240 genomes with max(m1, m2) above and at most 120."""
     path_genomes = [r["genome"] for r in baseline[240]["rows"]][: max(60, s.n_random // 4)]
-    values = list(parallel_map(_solidity_task, path_genomes, workers))
+    values = _cached_map(_solidity_task, path_genomes, workers, out / "solidity-0-240.json")
     hi_m, lo_m = [], []
     for g, v in zip(path_genomes, values, strict=True):
         if np.isfinite(v):

@@ -13,6 +13,7 @@ matplotlib.use("Agg")  # files only: no display on a server or in CI
 import matplotlib.pyplot as plt  # noqa: E402
 from gielis.shapes import Supershape  # noqa: E402
 from gielis.shapes.atomic import atomic_path, atomic_write  # noqa: E402
+from gielis.shapes.errors import GielisError  # noqa: E402
 
 __all__ = ["fmt", "ci_text", "md_table", "genome_text", "picture", "save_figure",
            "write_gallery", "GENE_ORDER"]
@@ -61,8 +62,11 @@ def genome_text(genome: dict) -> str:
     return ", ".join(f"{g}={fmt(genome[g], 4)}" for g in GENE_ORDER if g in genome)
 
 
-def picture(genome: dict, path: Path, *, size: int = 160) -> Path:
+def picture(genome: dict, path: Path, *, size: int = 160) -> Path | None:
     """Render one lit view of a supershape genome into ``path`` (kept if it exists).
+
+    A genome that cannot be meshed finely (radii beyond the mesher's limits) is drawn on
+    the evolution's coarser grid; one that cannot be meshed at all gets no picture (None).
 
     Parameters
     ----------
@@ -80,7 +84,15 @@ def picture(genome: dict, path: Path, *, size: int = 160) -> Path:
     # without new pictures never starts it)
     import gielis.render as render
 
-    mesh = Supershape.from_dict(genome).mesh(_PICTURE_GRID)
+    mesh = None
+    for grid in (_PICTURE_GRID, 64):
+        try:
+            mesh = Supershape.from_dict(genome).mesh(grid)
+            break
+        except GielisError:
+            continue
+    if mesh is None:
+        return None
     image, _ = render.turntable(mesh, frames=1, size=size, elevation=25.0)
     path.parent.mkdir(parents=True, exist_ok=True)
     with atomic_path(path) as tmp:

@@ -67,7 +67,10 @@ def _specs(s: SingleSettings) -> list[RunSpec]:
 def _print_task(task: tuple[dict, str]) -> dict:
     """Export one genome as STL and 3MF at the print size and judge it (a worker task)."""
     genome, stem = task
-    mesh = Supershape.from_dict(genome).mesh(PRINT_GRID)
+    try:
+        mesh = Supershape.from_dict(genome).mesh(PRINT_GRID)
+    except GielisError as e:
+        return {"ok": False, "verdict": f"not exported: {e}"}
     for ext in ("stl", "3mf"):
         export_mesh(mesh, Path(f"{stem}.{ext}"), size_mm=PRINT_SIZE_MM)
     report = printability(mesh)
@@ -105,7 +108,8 @@ def run_single_objective(out: Path, *, settings: SingleSettings | None = None,
     for o, p in zip(outcomes, prints, strict=True):
         g = o.front[0]["genome"]
         img = f"pictures/{o.spec.name}.png"
-        rep.picture(g, out / img)
+        if rep.picture(g, out / img) is None:
+            img = ""
         eq = o.spec.label("equation")
         upper.setdefault(eq, []).append(g["m1"] > hi / 2 and g["m2"] > hi / 2)
         fit = next(iter(o.front[0]["objectives"].values()))

@@ -46,14 +46,22 @@ def verdict(ci, *, expect_positive: bool = True) -> str:
 
 
 def _img(path: str, width: int = 96) -> str:
-    return f'<img src="{path}" width="{width}">'
+    return f'<img src="{path}" width="{width}">' if path else "(cannot be meshed)"
+
+
+def _or_nan(f: dict) -> dict:
+    """Return a shape's facts, or NaNs when it could not be measured."""
+    if "error" not in f:
+        return f
+    return {"solidity": math.nan, "log_radius_ratio": math.nan, "print_ok": False,
+            "d2": [math.nan] * 32, "error": f["error"]}
 
 
 def _sources(outcomes, papers, facts, outputs) -> dict[str, dict[int, list[dict]]]:
     """Facts per source ("paper", or a units reading) per range, one dict per run."""
     src: dict[str, dict[int, list[dict]]] = {"paper": {}}
     for hi, gs in papers.items():
-        src["paper"][hi] = [dict(facts(g), genome=g, run=k)
+        src["paper"][hi] = [dict(_or_nan(facts(g)), genome=g, run=k)
                             for k, g in enumerate(gs, start=1)]
     for units in outputs:
         src[units] = {}
@@ -106,7 +114,8 @@ def _pictures(out: Path, src) -> None:
             for i in items:
                 stem = f"paper-range{hi}-run{i['run']}" if name == "paper" else i["name"]
                 i["picture"] = f"{PICTURES}/{stem}.png"
-                rep.picture(i["genome"], out / i["picture"])
+                if rep.picture(i["genome"], out / i["picture"]) is None:
+                    i["picture"] = ""
 
 
 def _table_section(hi, src, outputs, paper_fit, main_output) -> list[str]:
@@ -187,9 +196,15 @@ def _units_section(src, outputs, missing) -> list[str]:
         ms = [i["genome"]["m1"] + i["genome"]["m2"] for items in by_range.values()
               for i in items]
         zero = sum(1 for m in ms if m == 0)
+        sol = [i["solidity"] for items in by_range.values() for i in items]
         lines.append(f"- **{units}** ({desc}): median m1 + m2 of the results "
                      f"{rep.fmt(float(np.median(ms)) if ms else float('nan'))}; {zero} of "
-                     f"{len(ms)} results have m1 = m2 = 0.")
+                     f"{len(ms)} results have m1 = m2 = 0; median solidity "
+                     f"{rep.fmt(float(np.nanmedian(sol)) if sol else float('nan'))}."
+                     + (" Every result is the unit sphere (m1 = m2 = 0 makes r ≡ 1 whatever "
+                        "the n's): the EP found the maximum of this reading, "
+                        "200000·max|n22 − n23| / 1, and the ranges cannot differ."
+                        if ms and zero == len(ms) else ""))
     pm = [i["genome"]["m1"] + i["genome"]["m2"] for items in src["paper"].values()
           for i in items]
     lines += [f"- **paper's tables**: median m1 + m2 {rep.fmt(float(np.median(pm)))}; none "

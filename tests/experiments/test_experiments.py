@@ -1,0 +1,140 @@
+"""The papers' experiments in their --quick form: reports, tables, files, resumption."""
+
+from __future__ import annotations
+
+import math
+import re
+
+import numpy as np
+import pytest
+import trimesh
+from gielis.cli.main import main
+from gielis.experiments.moea_settings import merged_front_counts
+from gielis.experiments.stats import (
+    bootstrap_ci,
+    d2_descriptor,
+    diversity_ci,
+    shape_distance,
+    solidity,
+)
+from gielis.shapes import Supershape, load_mesh
+from gielis.shapes.presets import PRESETS
+
+_GENE = re.compile(r"(m1|m2|n11|n12|n13|n21|n22|n23)=([-0-9.e+]+)")
+
+
+def _run(name, out, *extra):
+    assert main(["experiment", name, "--quick", "--workers", "1", "--out", str(out),
+                 *extra]) == 0
+    return (out / "report.md").read_text()
+
+
+@pytest.fixture(scope="module")
+def sweep(tmp_path_factory):
+    out = tmp_path_factory.mktemp("range-sweep")
+    return out, _run("range-sweep", out)
+
+
+@pytest.mark.slow
+def test_range_sweep_report_holds_every_range_and_the_papers_tables(sweep):
+    out, text = sweep
+    for hi, table in ((20, "I"), (240, "V")):  # the --quick ranges
+        assert f"### Range 0-{hi} (paper 001 Table {table})" in text
+        section = text.split(f"### Range 0-{hi}")[1].split("### Range")[0]
+        rows = [r for r in section.splitlines() if r.startswith("| ") and r[2].isdigit()]
+        assert len(rows) == 5
+        for k, row in enumerate(rows, start=1):
+            paper_cell = row.split("|")[2]
+            genes = {g: float(v) for g, v in _GENE.findall(paper_cell)}
+            assert genes == {g: float(v) for g, v in PRESETS[f"range{hi}-run{k}"][0].items()}
+            assert (out / f"pictures/paper-range{hi}-run{k}.png").stat().st_size > 0
+
+
+@pytest.mark.slow
+def test_range_sweep_numbers_are_finite_and_claims_are_judged(sweep):
+    _, text = sweep
+    claims = text.split("## The paper's claims, measured")[1].split("###")[0]
+    paper_row = next(r for r in claims.splitlines() if r.startswith("| paper's tables"))
+    numbers = [float(x) for x in re.findall(r"-?\d+\.?\d*(?:e[-+]?\d+)?", paper_row)]
+    assert numbers and all(math.isfinite(x) for x in numbers)
+    assert re.search(r"\| (agrees|disagrees|no clear difference) \|", paper_row)
+    ranks = text.split("## The paper's table values against random genomes")[1]
+    pct_rows = [r for r in ranks.splitlines() if r.startswith("| 0-")]
+    assert len(pct_rows) >= 2 * 2  # each range under at least two fitness readings
+    for r in pct_rows:
+        pcts = [float(x) for x in r.split("|")[3].split(",")]
+        assert len(pcts) == 5 and all(0 <= p <= 100 for p in pcts)
+
+
+@pytest.mark.slow
+def test_range_sweep_gallery_shows_the_25_paper_sets_beside_ours(sweep):
+    out, _ = sweep
+    page = (out / "gallery.html").read_text()
+    assert page.count("paper 001, Table") == 2  # the quick ranges' sections
+    assert page.count("pictures/paper-range") == 10
+    assert "ours, genome units" in page
+
+
+@pytest.mark.slow
+def test_range_sweep_resumes_without_redoing_finished_runs(sweep, capsys):
+    out, _ = sweep
+    summaries = sorted((out / "runs").glob("*/summary.json"))
+    before = {p: p.stat().st_mtime_ns for p in summaries}
+    _run("range-sweep", out)
+    assert "already finished" in capsys.readouterr().err
+    assert {p: p.stat().st_mtime_ns for p in summaries} == before
+
+
+def test_single_objective_exports_prints_at_60_mm(tmp_path):
+    text = _run("single-objective", tmp_path)
+    assert "| eq2 |" in text and "| eq3 |" in text
+    stls = sorted((tmp_path / "prints").glob("*.stl"))
+    assert len(stls) == 4 and len(list((tmp_path / "prints").glob("*.3mf"))) == 4
+    for p in stls:
+        mesh = load_mesh(p)
+        assert abs(float(np.ptp(mesh.vertices, axis=0).max()) - 60.0) < 0.01
+    assert re.search(r"\d+ of 4 final shapes pass every print check", text)
+    assert (tmp_path / "gallery.html").exists()
+
+
+def test_moea_settings_report_counts_every_setting(tmp_path):
+    text = _run("moea-settings", tmp_path)
+    rows = [r for r in text.splitlines() if re.match(r"\| cx(50|90)-mut(1|10) \|", r)]
+    assert len(rows) == 4
+    for r in rows:
+        per_seed = r.split("|")[2].split()
+        assert len(per_seed) == 2 and all(c.isdigit() for c in per_seed)
+    assert (tmp_path / "hypervolume.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    assert "## Against the paper" in text
+
+
+def test_merged_front_counts_against_a_hand_made_front():
+    fronts = {"a": np.array([[1.0, 0.0], [0.5, 0.5]]),  # both non-dominated
+              "b": np.array([[0.4, 0.4]]),               # dominated by a's (0.5, 0.5)
+              "c": np.array([[0.0, 1.0], [0.1, 0.1]])}   # first non-dominated, second not
+    assert merged_front_counts(fronts) == {"a": 2, "b": 0, "c": 1}
+
+
+def test_solidity_tells_a_spiky_shape_from_a_blob():
+    blob = Supershape(m1=4, n11=10, n12=10, n13=10, m2=4, n21=10, n22=10, n23=10).mesh(96)
+    spiky = Supershape(m1=40, n11=0.3, n12=1, n13=1, m2=40, n21=0.3, n22=1, n23=1).mesh(96)
+    assert solidity(trimesh.creation.box()) == pytest.approx(1.0)
+    assert solidity(blob) > 0.8 > 0.4 > solidity(spiky)
+
+
+def test_d2_distance_ignores_size_and_separates_shapes():
+    ball = trimesh.creation.icosphere(3)
+    big = ball.copy()
+    big.apply_scale(7.0)
+    rod = trimesh.creation.box(extents=(8, 1, 1))
+    assert shape_distance(d2_descriptor(ball), d2_descriptor(big)) < 1e-9
+    assert shape_distance(d2_descriptor(ball), d2_descriptor(rod)) > 0.2
+    same = [d2_descriptor(ball)] * 4
+    assert diversity_ci(same)[0] == 0.0
+
+
+def test_bootstrap_interval_brackets_the_mean():
+    rng = np.random.default_rng(0)
+    x = rng.normal(5.0, 1.0, 50)
+    est, lo, hi = bootstrap_ci(x)
+    assert est == pytest.approx(x.mean()) and lo < 5.0 < hi and hi - lo < 1.0
