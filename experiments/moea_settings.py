@@ -14,6 +14,7 @@ none.
 
 from __future__ import annotations
 
+import json
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -259,14 +260,30 @@ def _report_text(s, outcomes, names, per_seed, sizes, curves, scale) -> str:
         "",
         "## Readings",
         "",
-        "- Crossover rate: read as this gielis's `paper-moea` reads it (its README names the "
-        "reading and its default); mutation likewise. The paper's text allows more than one.",
+        f"- Crossover: {_reading(outcomes, 'crossover_reading', _GENE_CX)}; mutation: "
+        f"{_reading(outcomes, 'mutation_reading', _GENE_MUT)}. The paper's text allows more "
+        "than one reading of both.",
         "- Radius differential is compared in log10: it spans orders of magnitude.",
         "- Paper 000 names no parameter range for this experiment; 0-60 is used.",
         "",
         "The gallery (`gallery.html`) shows shapes from each setting's final set (seed 1).",
     ]
     return "\n".join(lines) + "\n"
+
+
+_GENE_CX = ("each gene swapped with probability = the rate (the only reading of the gielis "
+            "that ran it)")
+_GENE_MUT = ("each gene mutated with probability = the rate, additive Gaussian step (the only "
+             "reading of the gielis that ran it)")
+
+
+def _reading(outcomes, key: str, default: str) -> str:
+    """Return how the runs read an operator rate, from their own config.json."""
+    seen = set()
+    for o in outcomes:
+        cfg = json.loads((o.run_dir / "config.json").read_text())["config"]
+        seen.add(str(cfg.get(key, default)))
+    return " / ".join(sorted(seen)) or default
 
 
 def _verdicts(best: str, zero: list[str], shares: dict) -> str:
