@@ -247,6 +247,11 @@ def _report_text(s, outcomes, names, per_seed, sizes, curves, scale) -> str:
         "## Against the paper",
         "",
         _verdicts(best, zero, shares),
+        f"- One run per setting, as in the paper, would have named 50 % / 10 % the best in "
+        f"{tally['cx50-mut10']} of {len(seeds)} seeds here, and would have seen 90 % / 1 % "
+        f"put no point on the merged front in "
+        f"{sum(per_seed[k]['cx90-mut1'] == 0 for k in seeds)} of {len(seeds)} seeds: a single "
+        "run cannot rank these settings.",
         "",
         "## Hypervolume over generations",
         "",

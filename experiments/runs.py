@@ -12,12 +12,13 @@ from __future__ import annotations
 
 import json
 import shutil
+import sqlite3
 import sys
 from collections.abc import Callable, Iterable
 from dataclasses import dataclass
 from pathlib import Path
 
-from gielis.evolve import RunConfig, RunStore, run_evolution
+from gielis.evolve import RunConfig, run_evolution
 from gielis.evolve.store import STORE_NAME
 from gielis.shapes.atomic import atomic_write
 from gielis.shapes.errors import GielisError
@@ -160,6 +161,16 @@ def read_run(spec: RunSpec, run_dir: Path) -> RunOutcome:
 
 
 def evaluations(run_dir: Path) -> list[dict]:
-    """Every stored evaluation of a run (generation, genome, measures, objectives)."""
-    with RunStore(Path(run_dir) / STORE_NAME) as store:
-        return store.evaluations()
+    """Return every stored evaluation of a run: generation, measures, objectives.
+
+    Read with a plain query of the columns every version of the run store has, so a
+    report can be rebuilt from runs an older gielis made.
+    """
+    db = sqlite3.connect(f"file:{Path(run_dir) / STORE_NAME}?mode=ro", uri=True)
+    try:
+        rows = db.execute("SELECT generation, measures, objectives FROM evaluations "
+                          "ORDER BY generation, idx").fetchall()
+    finally:
+        db.close()
+    return [{"generation": g, "measures": json.loads(m),
+             "objectives": None if o is None else json.loads(o)} for g, m, o in rows]

@@ -148,9 +148,9 @@ def _text(s, outcomes, rows, upper, prints, hi) -> str:
         "",
     ]
     why = {"eq2": "eq. 2 divides by m1 + m2 + 1, so a sound EP keeps m small.",
-           "eq3": "in the power reading the exponent |n22 − n23| dominates the score and "
-                  "m1 + m2 counts only through −log10(m1 + m2 + 1), so m is left about "
-                  "where selection on |n22 − n23| puts it."}
+           "eq3": "eq. 3 divides by m1 + m2 + 1 too (−log10(m1 + m2 + 1) in log space): "
+                  "once |n22 − n23| reaches the range's width, lowering m is all that is "
+                  "left to gain."}
     for eq, flags in upper.items():
         k = int(np.sum(flags))
         lines.append(f"- {eq}: {k} of {len(flags)} final shapes have both m1 and m2 in the "

@@ -78,10 +78,13 @@ def _sources(outcomes, papers, facts, outputs) -> dict[str, dict[int, list[dict]
     return src
 
 
-def _claims(src) -> tuple[list[list], list[str]]:
-    rows, notes = [], []
+_LABEL = {"paper": "paper's tables", "genome": "ours, genome units", "print": "ours, print scale"}
+
+
+def _claims(src) -> tuple[list[list], list[str], dict]:
+    rows, notes, verdicts = [], [], {}
     for name, by_range in src.items():
-        label = "paper's tables" if name == "paper" else f"ours, {name} units"
+        label = _LABEL.get(name, f"ours, {name}")
         div = group_ci(by_range, diversity_stat, DIVERSE, SPIKY)
         sol = group_ci(by_range, mean_of("solidity"), DIVERSE, SPIKY)
         lrr = group_ci(by_range, mean_of("log_radius_ratio"), DIVERSE, SPIKY)
@@ -90,7 +93,9 @@ def _claims(src) -> tuple[list[list], list[str]]:
                      v[2]])
         notes.append(f"- {label}: diversity claim {v[0]}; spikiness claim {v[1]} by solidity, "
                      f"{v[2]} by radius ratio.")
-    return rows, notes
+        verdicts[name] = {"diversity": (v[0], div), "solidity": (v[1], sol),
+                          "radius": (v[2], lrr)}
+    return rows, notes, verdicts
 
 
 def _range_rows(src) -> list[list]:
@@ -252,7 +257,7 @@ def write_report(out: Path, *, s, outputs, missing, outcomes, papers, facts, pap
     out = Path(out)
     src = _sources(outcomes, papers, facts, outputs)
     _pictures(out, src)
-    claim_rows, claim_notes = _claims(src)
+    claim_rows, claim_notes, verdicts = _claims(src)
     wall = sum(o.seconds or 0.0 for o in outcomes)
     main_output = next(iter(outputs.values()))
     lines = [
@@ -302,6 +307,7 @@ def write_report(out: Path, *, s, outputs, missing, outcomes, papers, facts, pap
     ]
     lines += _units_section(src, outputs, missing)
     lines += _ranks_section(ranks, all_readings, s)
+    lines += _conclusions(src, verdicts, ranks, m120)
     lines += ["## The tables, the paper's beside ours", "",
               "Pictures: one lit view, 128 × 128 grid. F: the fitness each EP maximized "
               f"(for the paper's shapes: `{main_output}`).", ""]
@@ -310,6 +316,63 @@ def write_report(out: Path, *, s, outputs, missing, outcomes, papers, facts, pap
     lines += ["The gallery (`gallery.html`) shows the same shapes as cards.", ""]
     _gallery(out, src, s)
     return atomic_write(out / "report.md", "\n".join(lines) + "\n") or out / "report.md"
+
+
+def _msum(items_by_range) -> tuple[float, int, int]:
+    ms = [i["genome"]["m1"] + i["genome"]["m2"] for items in items_by_range.values()
+          for i in items]
+    return (float(np.median(ms)) if ms else float("nan"), sum(m == 0 for m in ms), len(ms))
+
+
+def _conclusions(src, verdicts, ranks, m120) -> list[str]:
+    """Write the findings in plain sentences, each from the numbers above it."""
+    lines = ["## Conclusions", ""]
+    pm, _, _ = _msum(src["paper"])
+    ours = [u for u in src if u != "paper"]
+    parts = []
+    for u in ours:
+        med, zero, n = _msum(src[u])
+        parts.append(f"{_LABEL.get(u, u)}: median m1 + m2 {rep.fmt(med)}, {zero} of {n} "
+                     "results with m1 = m2 = 0")
+    lines.append("1. **No reading of the units reproduces the tables.** The paper's 25 sets "
+                 f"have median m1 + m2 {rep.fmt(pm)}; ours: " + "; ".join(parts) + ". Eq. 5 "
+                 "divides by m1 + m2 + 1, so an EP that keeps its best drives m toward 0 in "
+                 "every range; the print scale changes which shapes win (the volume term then "
+                 "rewards thin shapes), not that pull. We keep genome units as the default "
+                 "reading (the formula as printed, unscaled) and report both.")
+    pcts = [p for r in ranks.values() for p in r["percentiles"] if np.isfinite(p)]
+    beaten = sum(r["beaten"] for r in ranks.values())
+    if pcts:
+        lines.append(f"2. **The tables are not maxima of eq. 5 under any reading.** Their "
+                     f"sets lie between the {rep.fmt(min(pcts), 2)}th and "
+                     f"{rep.fmt(max(pcts), 2)}th percentile of random genomes of their range, "
+                     f"and {beaten} of {5 * len(ranks)} (set, reading) values are below the "
+                     "median best of a random initial population. An elitist (1 + 100) EP "
+                     "cannot end below its initial best, so the printed equation, an elitist "
+                     "EP and these tables do not fit together: the program must have computed "
+                     "something else (another formula, scale or a bug), or not kept the best, "
+                     "or the tables list picked rather than final shapes. The paper's range "
+                     "conclusions therefore rest on shapes whose origin its text does not "
+                     "explain.")
+    pv = verdicts.get("paper", {})
+    if pv:
+        lines.append("3. **The paper's claims measured on its own shapes:** diversity "
+                     f"(0-20, 0-60, 0-120 more diverse than 0-40, 0-240) {pv['diversity'][0]} "
+                     f"({rep.ci_text(pv['diversity'][1])}); spikiness (0-40, 0-240 spikier) "
+                     f"{pv['solidity'][0]} by solidity ({rep.ci_text(pv['solidity'][1])}) and "
+                     f"{pv['radius'][0]} by radius ratio ({rep.ci_text(pv['radius'][1])}).")
+    for u in ours:
+        v = verdicts.get(u)
+        if v:
+            lines.append(f"4. **The claims on our results, {_LABEL.get(u, u)}:** diversity "
+                         f"{v['diversity'][0]}, spikiness {v['solidity'][0]} by solidity and "
+                         f"{v['radius'][0]} by radius ratio: with eq. 5 as the fitness the "
+                         "range makes no measurable difference of the kind the paper saw.")
+    if m120 is not None:
+        lines.append(f"5. **m above 120:** among random 0-240 genomes the claim "
+                     f"{verdict(m120['diff'])} (solidity difference "
+                     f"{rep.ci_text(m120['diff'])}).")
+    return lines + [""]
 
 
 def _m120_lines(m120, src) -> list[str]:
