@@ -37,7 +37,8 @@ from .sweep_report import write_report
 
 __all__ = ["SweepSettings", "run_range_sweep", "random_baseline"]
 
-#: Mesh resolution the EP scores at (as ``gielis evolve``'s default).
+#: Mesh resolution of the meshes handed to the fitness measures when the paper's shapes and
+#: random genomes are scored (the formula measures read V̄ and σ from the formula's grid).
 EVAL_GRID = 64
 
 
@@ -66,8 +67,7 @@ def _specs(s: SweepSettings, outputs: dict[str, str]) -> list[RunSpec]:
         for hi in s.ranges:
             for seed in range(1, s.seeds + 1):
                 cfg = RunConfig(algorithm="ep", objectives=(output,), range=f"0-{hi}",
-                                pop=s.lam, generations=s.generations, seed=seed, workers=1,
-                                resolution=EVAL_GRID)
+                                pop=s.lam, generations=s.generations, seed=seed, workers=1)
                 # the output is in the name: a run under another measure is another run
                 out.append(RunSpec(f"{output}-0-{hi}-seed{seed}", cfg,
                                    (("units", units), ("range", hi), ("seed", seed),

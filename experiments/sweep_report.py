@@ -206,9 +206,10 @@ def _units_section(src, outputs, missing) -> list[str]:
                      f"{rep.fmt(float(np.median(ms)) if ms else float('nan'))}; {zero} of "
                      f"{len(ms)} results have m1 = m2 = 0; median solidity "
                      f"{rep.fmt(float(np.nanmedian(sol)) if sol else float('nan'))}."
-                     + (" Every result is the unit sphere (m1 = m2 = 0 makes r ≡ 1 whatever "
-                        "the n's): the EP found the maximum of this reading, "
-                        "200000·max|n22 − n23| / 1, and the ranges cannot differ."
+                     + (" Every result is a sphere (m1 = m2 = 0 makes each superformula's "
+                        "radius a constant whatever the n's): the EP found the maximum of this "
+                        "reading, about 200000·max|n22 − n23| / 1, and the ranges cannot "
+                        "differ."
                         if ms and zero == len(ms) else ""))
     pm = [i["genome"]["m1"] + i["genome"]["m2"] for items in src["paper"].values()
           for i in items]
@@ -217,9 +218,7 @@ def _units_section(src, outputs, missing) -> list[str]:
     lines += ["At genome units V̄ is a few units while the constant is 200000, so "
               "F ≈ 200000·|n22 − n23| / (m1 + m2 + 1) and the EP drives m1 + m2 to 0 whatever "
               "the range. At print scale V̄ (mm³) is comparable to 200000 and the volume "
-              "term weighs in. The reading whose results look more like the tables (m1 + m2 "
-              "away from 0) is the better guess at what the paper ran; the tables' own "
-              "fitness ranks (below) say neither reproduces them.", ""]
+              "term weighs in.", ""]
     return lines
 
 
