@@ -10,19 +10,17 @@ from __future__ import annotations
 
 import gielis.aesthetics as aesthetics
 
-from . import interim  # registers the print-scale reading where the install lacks it
-
 __all__ = ["EQ5", "EQ2", "EQ3", "UNIT_READINGS", "resolve", "measure_of"]
 
 #: Paper 001 eq. 5 as printed (the |n22 - n23| factor), per reading of the units.
 EQ5 = {"genome": ("fitness_eq5_p001", "paper_fitness_factor"),
-       "print": ("fitness_eq5_p001_print", interim.OUTPUTS[0])}
+       "print": ("fitness_eq5_p001_print",)}
 #: Paper 000 eq. 2 (no |n22 - n23| term), per reading of the units.
 EQ2 = {"genome": ("fitness_eq2_p000", "paper_fitness"),
-       "print": ("fitness_eq2_p000_print", interim.OUTPUTS[1])}
+       "print": ("fitness_eq2_p000_print",)}
 #: Paper 000 eq. 3, the power reading, as log10, per reading of the units.
 EQ3 = {"genome": ("fitness_eq3_p000_log10", "paper_fitness_power_log10"),
-       "print": ("fitness_eq3_p000_log10_print", interim.OUTPUTS[2])}
+       "print": ("fitness_eq3_p000_log10_print",)}
 
 #: The readings of the units: the genome's own units, or mm / mm³ at the print size.
 UNIT_READINGS = {"genome": "genome units (a shape spans about 2 units)",
