@@ -247,11 +247,7 @@ def _report_text(s, outcomes, names, per_seed, sizes, curves, scale) -> str:
         "## Against the paper",
         "",
         _verdicts(best, zero, shares),
-        f"- One run per setting, as in the paper, would have named 50 % / 10 % the best in "
-        f"{tally['cx50-mut10']} of {len(seeds)} seeds here, and would have seen 90 % / 1 % "
-        f"put no point on the merged front in "
-        f"{sum(per_seed[k]['cx90-mut1'] == 0 for k in seeds)} of {len(seeds)} seeds: a single "
-        "run cannot rank these settings.",
+        _single_run_line(per_seed, tally, seeds),
         "",
         "## Hypervolume over generations",
         "",
@@ -282,6 +278,18 @@ _GENE_MUT = ("each gene mutated with probability = the rate, additive Gaussian s
              "reading of the gielis that ran it)")
 
 
+def _single_run_line(per_seed, tally, seeds) -> str:
+    """Say what one run per setting (the paper's design) would have concluded."""
+    if len(seeds) < 2:
+        return ("- One seed only (time ran out for more): one run per setting, as in the "
+                "paper, so no interval; the verdicts above are as fragile as the paper's.")
+    empty = sum(per_seed[k]["cx90-mut1"] == 0 for k in seeds)
+    return (f"- One run per setting, as in the paper, would have named 50 % / 10 % the best in "
+            f"{tally['cx50-mut10']} of {len(seeds)} seeds here, and would have seen 90 % / 1 % "
+            f"put no point on the merged front in {empty} of {len(seeds)} seeds: a single run "
+            "cannot rank these settings.")
+
+
 def _reading(outcomes, key: str, default: str) -> str:
     """Return how the runs read an operator rate, from their own config.json."""
     seen = set()
@@ -299,8 +307,7 @@ def _verdicts(best: str, zero: list[str], shares: dict) -> str:
     else:
         out.append(f"- **Disagrees**: the largest share is {best}'s "
                    f"({rep.ci_text(shares[best])}), not 50 % / 10 %'s "
-                   f"({rep.ci_text(shares['cx50-mut10'])}). The paper reports one run per "
-                   "setting; with several seeds the ranking is what the table shows.")
+                   f"({rep.ci_text(shares['cx50-mut10'])}).")
     if "cx90-mut1" in zero:
         out.append("- **Agrees**: 90 % / 1 % puts no point on the merged front in any seed.")
     else:
