@@ -38,10 +38,10 @@ test-fast: sysdeps-test $(STAMP)
 	$(BIN)/python -m pytest -q -m "not slow" tests $(PYTEST_ARGS)
 
 lint: $(STAMP)
-	$(BIN)/ruff check gielis shapes render parallel aesthetics filescore evolve gallery interactive experiments cli benchmarks tests
+	$(BIN)/ruff check gielis shapes render parallel aesthetics filescore evolve gallery interactive papers cli benchmarks tests
 
 format: $(STAMP)
-	$(BIN)/ruff format gielis shapes render parallel aesthetics filescore evolve gallery interactive experiments cli benchmarks tests
+	$(BIN)/ruff format gielis shapes render parallel aesthetics filescore evolve gallery interactive papers cli benchmarks tests
 
 bench: setup
 	@for b in benchmarks/bench_*.py; do echo "== $$b"; $(BIN)/python $$b || exit 1; done

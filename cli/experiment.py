@@ -65,7 +65,7 @@ def run(args) -> int:
         The parsed options.
     """
     # the experiments load pymoo, trimesh and matplotlib: only when one is run
-    import gielis.experiments as ex
+    import gielis.papers as ex
 
     if args.seeds is not None and args.seeds < 1:
         raise ParameterError(f"--seeds {args.seeds} is out of range: a whole number >= 1")

@@ -13,7 +13,7 @@ import pytest
 import gielis
 
 PACKAGES = ["gielis.shapes", "gielis.render", "gielis.aesthetics", "gielis.filescore",
-            "gielis.evolve", "gielis.gallery", "gielis.experiments", "gielis.cli"]
+            "gielis.evolve", "gielis.gallery", "gielis.papers", "gielis.cli"]
 
 
 def _modules():

@@ -22,7 +22,7 @@ FLOORS = {
     "evolve": 4,
     "gallery": 5,
     "interactive": 6,
-    "experiments": 7,
+    "papers": 7,
     "cli": 9,
 }
 PACKAGES = [p for p in FLOORS if (ROOT / p / "__init__.py").exists()]

@@ -1,4 +1,4 @@
-"""experiments: the papers' experiments rerun with their stated settings, measured.
+"""gielis.papers: the papers' experiments rerun with their stated settings, measured.
 
 - :func:`run_range_sweep`: paper 001's parameter-range study (Tables I-V).
 - :func:`run_single_objective`: paper 000's Experiment 1 (eq. 2 and eq. 3).

@@ -6,7 +6,7 @@ paper's Tables I-V (from :mod:`gielis.shapes.presets`) beside our results and me
 what the paper judged by eye, for its shapes and ours alike:
 
 - diversity: mean pairwise D2 shape distance between the runs' results
-  (:func:`gielis.experiments.stats.diversity_ci`);
+  (:func:`gielis.papers.stats.diversity_ci`);
 - spikiness: solidity (volume / convex-hull volume) and log10 radius ratio on a fine grid;
 - printability: ``print_ok`` of :func:`gielis.aesthetics.print_checks` at 60 mm.
 

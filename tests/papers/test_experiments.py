@@ -9,8 +9,8 @@ import numpy as np
 import pytest
 import trimesh
 from gielis.cli.main import main
-from gielis.experiments.moea_settings import merged_front_counts
-from gielis.experiments.stats import (
+from gielis.papers.moea_settings import merged_front_counts
+from gielis.papers.stats import (
     bootstrap_ci,
     d2_descriptor,
     diversity_ci,
