@@ -10,6 +10,8 @@ from pathlib import Path
 
 from gielis.shapes.errors import ParameterError
 
+from .options import add_dask_option
+
 __all__ = ["add_parser", "run", "EXPERIMENTS"]
 
 #: Experiment name -> what it answers (the help text).
@@ -51,6 +53,7 @@ def add_parser(sub) -> None:
     p.add_argument("--quick", action="store_true",
                    help="a small version (2 seeds, 2-3 generations, few children): for tests")
     p.add_argument("--seeds", type=int, help="runs per setting (default 5; --quick 2)")
+    add_dask_option(p)
     p.add_argument("--workers", type=int, default=os.cpu_count() or 1,
                    help=f"runs at once, one per process (default: all cores, {os.cpu_count()})")
     p.set_defaults(func=run)
