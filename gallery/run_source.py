@@ -147,7 +147,10 @@ def _mark_final(e: Entry, i: int, best: Path, download: bool) -> None:
     """Title a final-set entry and reuse its ``best/`` picture and (if kept) its 3MF."""
     e.final, e.download = True, download
     e.title = f"final set #{i} · generation {e.generation}"
-    for name, path in (("thumb", best / f"{i:02d}.png"), ("3mf", best / f"{i:02d}.3mf")):
+    reused = [("thumb", best / f"{i:02d}.png")]
+    if download:
+        reused.append(("3mf", best / f"{i:02d}.3mf"))
+    for name, path in reused:
         if path.is_file():
             e.reuse[name] = str(path)
 
