@@ -221,3 +221,17 @@ def test_view_mesh_round_trips_within_quantisation():
     big = gielis.preset("star").mesh(96)             # 18240 triangles: decimated
     v, f = decode(encode(big.vertices, big.faces, max_triangles=2500))
     assert len(f) <= 2600 and np.allclose(v.min(0), big.vertices.min(0), atol=span * 0.05)
+
+
+def test_only_the_first_final_shapes_get_a_3mf(run_dir, tmp_path):
+    import json
+
+    from gielis.gallery import build_run_gallery
+
+    front = json.loads((run_dir / "summary.json").read_text())["front"]
+    assert len(front) >= 2
+    build_run_gallery(run_dir, tmp_path / "g", workers=1, max_downloads=1, progress=False)
+    files = sorted((tmp_path / "g" / "files").glob("*.3mf"))
+    assert len(files) == 1
+    # that one is the best final shape's own best/00.3mf, byte for byte
+    assert files[0].read_bytes() == (run_dir / "best" / "00.3mf").read_bytes()
