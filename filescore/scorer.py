@@ -158,18 +158,11 @@ def registry_scorer(mesh: trimesh.Trimesh, names: tuple[str, ...], *,
         except Exception as e:  # noqa: BLE001  (one measure failing must not stop a batch)
             for o in reg[n].outputs:
                 scores[o] = math.nan
-                reasons[o] = f"{n} failed: {_plain_failure(e, mesh)}"
+                reasons[o] = f"{n} failed: {type(e).__name__}: {_one_line(e)}"
     return scores, reasons
 
 
 
-
-def _plain_failure(e: BaseException, mesh: trimesh.Trimesh) -> str:
-    text = _one_line(e)
-    if "histogram is empty" in text or "empty" in text and len(mesh.faces) < 4:
-        return (f"too little surface to measure ({len(mesh.faces)} faces give no "
-                "histogram)")
-    return f"{type(e).__name__}: {text}"
 
 
 def _one_line(e: BaseException) -> str:
