@@ -7,13 +7,16 @@ import sys
 
 from gielis.shapes.errors import GielisError, ParameterError
 
-__all__ = ["add_parser", "run"]
+__all__ = ["DEFAULT_VIEWS", "add_parser", "run"]
 
 _VIEW_SETS = {"20": "dodecahedron-20", "42": "icosphere-42", "162": "icosphere-162"}
+#: The sheet's default: 12 views no two of which are mirror images or antipodes (see
+#: gielis.render.DISTINCT_12); the measures keep their own set.
+DEFAULT_VIEWS = "distinct-12"
 
 _EXAMPLES = """examples:
-  gielis render --preset star -o star.png
-  gielis render shape.stl -o sheet.png --channel depth --views 162 --size 128
+  gielis render --preset star -o star.png            # 12 distinct views, captioned
+  gielis render shape.stl -o sheet.png --channel depth --views 42 --size 128
   gielis render --preset heart -o heart-spin.png --turntable 24 --size 256
 
 exit status: 0 written; 1 failed, or written but nearly blank (the shape covers too few
@@ -28,8 +31,10 @@ def add_parser(subparsers) -> argparse.ArgumentParser:
         "render",
         help="render a mesh file or preset as a contact sheet or turntable PNG",
         description="Render a mesh from many viewpoints into one PNG: a contact sheet of all\n"
-        "views, or with --turntable N, N frames around the vertical axis side by side\n"
-        "(the frame width is stored in the PNG's 'frame_width' text chunk).",
+        "views, each captioned with where it looks from (azimuth from +x towards +y and\n"
+        "elevation, in degrees; +z is up), or with --turntable N, N frames around the\n"
+        "vertical axis side by side (the frame width is stored in the PNG's 'frame_width'\n"
+        "text chunk).",
         epilog=_EXAMPLES,
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )
@@ -37,9 +42,12 @@ def add_parser(subparsers) -> argparse.ArgumentParser:
     src.add_argument("file", nargs="?", help="mesh file (STL, OBJ, PLY, 3MF, ...)")
     src.add_argument("--preset", metavar="NAME", help="a named shape (see 'gielis presets')")
     p.add_argument("-o", "--output", required=True, metavar="PNG", help="PNG file to write")
-    p.add_argument("--views", default="42", metavar="N|NAME",
-                   help="viewpoints: 20, 42, 162 (regular sets), any other count N "
-                   "(fibonacci-N, evenly spread), or a set name (default 42)")
+    p.add_argument("--views", default=DEFAULT_VIEWS, metavar="N|NAME",
+                   help=f"viewpoints (default {DEFAULT_VIEWS}: front, top and ten more, no "
+                   "two of them mirror images or opposite each other, every side seen); "
+                   "20, 42, 162 (regular sets over the whole sphere: opposite views are "
+                   "mirror images of each other's outline), any other count N "
+                   "(fibonacci-N, evenly spread), or a set name")
     p.add_argument("--size", type=int, default=256, metavar="PX",
                    help="pixels per view or frame (default 256)")
     p.add_argument("--channel", choices=("color", "depth", "silhouette", "normals"),
@@ -118,9 +126,11 @@ def _run(args) -> int:
         channels = ("silhouette", "depth") + ((args.channel,) if args.channel in
                                                ("color", "normals") else ())
         vs = renderer.render(mesh, channels)
-        sheet = render.contact_sheet(vs, args.channel)
+        captions = render.view_captions(vs.directions)
+        sheet = render.contact_sheet(vs, args.channel, captions=captions)
         render.save_png(args.output, sheet, {"views": views, "channel": args.channel,
-                                             "tile": args.size, "source": source})
+                                             "tile": args.size, "source": source,
+                                             "captions": " | ".join(captions)})
     print(f"wrote {args.output}: {vs.n_views} {args.channel} views of {args.size} px")
     return _blank_check(args, vs)
 

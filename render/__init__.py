@@ -12,11 +12,20 @@ from .errors import RenderError  # noqa: E402
 from .framing import framing  # noqa: E402
 from .pictures import contact_sheet, save_png, sheet, turntable  # noqa: E402
 from .renderer import CHANNELS, PICTURE_MARGIN, PROJECTIONS, Renderer, get_renderer  # noqa: E402
-from .viewpoints import VIEWPOINT_SETS, register_viewpoints, viewpoints  # noqa: E402
+from .viewpoints import (  # noqa: E402
+    DISTINCT_12,
+    VIEWPOINT_SETS,
+    azimuth_elevation,
+    from_azimuth_elevation,
+    register_viewpoints,
+    view_captions,
+    viewpoints,
+)
 from .viewset import ViewSet  # noqa: E402
 
 __all__ = [
     "CHANNELS",
+    "DISTINCT_12",
     "PICTURE_MARGIN",
     "PROJECTIONS",
     "RenderError",
@@ -24,13 +33,16 @@ __all__ = [
     "VIEWPOINT_SETS",
     "WORKER_ENV",
     "ViewSet",
+    "azimuth_elevation",
     "contact_sheet",
     "framing",
+    "from_azimuth_elevation",
     "get_renderer",
     "register_viewpoints",
     "save_png",
     "sheet",
     "turntable",
+    "view_captions",
     "viewpoints",
     "worker_environment",
 ]

@@ -8,6 +8,7 @@ from pathlib import Path
 import numpy as np
 
 from .renderer import PICTURE_MARGIN, get_renderer
+from .viewpoints import view_captions
 from .viewset import ViewSet
 
 __all__ = ["contact_sheet", "sheet", "turntable", "save_png", "depth_to_rgb",
@@ -61,7 +62,12 @@ def _channel_images(viewset: ViewSet, channel: str) -> np.ndarray:
 
 
 def contact_sheet(
-    viewset: ViewSet, channel: str = "color", *, columns: int | None = None, gap: int = 6
+    viewset: ViewSet,
+    channel: str = "color",
+    *,
+    columns: int | None = None,
+    gap: int = 6,
+    captions: bool | list[str] = False,
 ) -> np.ndarray:
     """All views of a ViewSet laid out in a grid, as one RGB image.
 
@@ -73,6 +79,9 @@ def contact_sheet(
         Tiles per row; about square when omitted.
     gap : int
         Pixels of background between and around tiles.
+    captions : bool or list of str
+        True: a line under each tile saying where it looks from (:func:`view_captions`:
+        ``"az 35° el 40°"``, ``"front: az 0° el 0°"``); or one text per view.
 
     Returns
     -------
@@ -80,15 +89,51 @@ def contact_sheet(
     """
     images = _channel_images(viewset, channel)
     n, h, w = images.shape[:3]
+    texts = view_captions(viewset.directions) if captions is True else list(captions or [])
+    if texts and len(texts) != n:
+        raise ValueError(f"{len(texts)} captions for {n} views: give one per view")
+    font = _caption_font(texts, w) if texts else None
+    strip = font.size + max(4, font.size // 2) if font else 0
     cols = columns or math.ceil(math.sqrt(n))
     rows = math.ceil(n / cols)
-    sheet = np.empty((rows * (h + gap) + gap, cols * (w + gap) + gap, 3), dtype=np.uint8)
+    sheet = np.empty((rows * (h + strip + gap) + gap, cols * (w + gap) + gap, 3), dtype=np.uint8)
     sheet[...] = BACKGROUND
     for i in range(n):
         r, c = divmod(i, cols)
-        y, x = gap + r * (h + gap), gap + c * (w + gap)
+        y, x = gap + r * (h + strip + gap), gap + c * (w + gap)
         sheet[y : y + h, x : x + w] = images[i]
+    if font:
+        _draw_captions(sheet, texts, font, cols, (w, h, strip, gap))
     return sheet
+
+
+def _caption_font(texts: list[str], width: int):
+    """Pillow's built-in font at about a sixteenth of the tile, shrunk until texts fit."""
+    # Pillow is loaded only by the processes that make pictures
+    from PIL import ImageFont
+
+    size = max(10, min(28, width // 16))
+    while True:
+        font = ImageFont.load_default(size=size)
+        if size <= 8 or max(font.getlength(t) for t in texts) <= width - 2:
+            return font
+        size -= 1
+
+
+def _draw_captions(sheet: np.ndarray, texts: list[str], font, cols: int, geometry) -> None:
+    """Write each text centred in the strip under its tile, in place."""
+    from PIL import Image, ImageDraw  # (as in _caption_font)
+
+    w, h, strip, gap = geometry
+    img = Image.fromarray(sheet)
+    draw = ImageDraw.Draw(img)
+    ink = tuple(int(v) for v in _INK)
+    for i, text in enumerate(texts):
+        r, c = divmod(i, cols)
+        x = gap + c * (w + gap) + w / 2
+        y = gap + r * (h + strip + gap) + h + strip / 2
+        draw.text((x, y), text, fill=ink, font=font, anchor="mm")
+    sheet[...] = np.asarray(img)
 
 
 def sheet(

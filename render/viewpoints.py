@@ -8,7 +8,8 @@ from collections.abc import Callable
 import numpy as np
 import trimesh
 
-__all__ = ["viewpoints", "VIEWPOINT_SETS", "register_viewpoints"]
+__all__ = ["viewpoints", "VIEWPOINT_SETS", "register_viewpoints", "DISTINCT_12",
+           "from_azimuth_elevation", "azimuth_elevation", "view_captions"]
 
 #: name -> function returning (N, 3) unit vectors; add a set with :func:`register_viewpoints`.
 VIEWPOINT_SETS: dict[str, Callable[[], np.ndarray]] = {}
@@ -55,6 +56,63 @@ def _dodecahedron() -> np.ndarray:
     return _unit(np.array(pts))
 
 
+#: The people-facing default (``gielis render``): (azimuth, elevation) in degrees, azimuth from
+#: +x towards +y, elevation above the x-y plane. Front and top, then five views from above
+#: and five from below, each going round. The mirror planes x = 0, y = 0 and z = 0, the
+#: half-turns about the axes and the point inversion map every view at least 19 degrees away
+#: from every other, so no two tiles are antipodes, mirror images or half-turns of each other
+#: for a shape with any of those symmetries (a supershape is always mirror-symmetric in y = 0
+#: and z = 0, a donut without twist in x = 0 and z = 0); with an n-fold axis along z as well
+#: (n = 3 to 6: a star, a rounded cube) two views still differ by 7 degrees or more. Each of
+#: the eight octants holds a view, so a shape without symmetry is seen from every side.
+DISTINCT_12 = ((0, 0), (0, 90), (0, 20), (35, 40),
+               (105, 60), (210, 10), (280, 25), (30, -70),
+               (105, -5), (170, -50), (235, -30), (310, -10))
+
+#: Names of the axis views, by the unit direction they look from (+z is up in every picture).
+_AXIS_NAMES = {(1, 0, 0): "front", (-1, 0, 0): "back", (0, 0, 1): "top", (0, 0, -1): "bottom"}
+
+
+def from_azimuth_elevation(az_el) -> np.ndarray:
+    """Return unit directions from (azimuth, elevation) pairs in degrees (azimuth +x to +y)."""
+    a = np.radians(np.asarray(az_el, dtype=np.float64).reshape(-1, 2))
+    az, el = a[:, 0], a[:, 1]
+    d = np.column_stack([np.cos(el) * np.cos(az), np.cos(el) * np.sin(az), np.sin(el)])
+    d[np.abs(d) < 1e-12] = 0.0  # cos(90°) is 6e-17: keep axis views exactly on the axis
+    return _unit(d)
+
+
+def azimuth_elevation(directions) -> np.ndarray:
+    """(N, 2) azimuth in [0, 360) and elevation in [-90, 90] degrees of unit directions."""
+    d = _unit(np.asarray(directions, dtype=np.float64).reshape(-1, 3))
+    az = np.degrees(np.arctan2(d[:, 1], d[:, 0])) % 360.0
+    el = np.degrees(np.arcsin(np.clip(d[:, 2], -1.0, 1.0)))
+    return np.column_stack([az, el])
+
+
+def view_captions(directions) -> list[str]:
+    """Caption each direction: ``"az 45° el 35°"``, with the name of an axis view in front.
+
+    Examples
+    --------
+    >>> view_captions(from_azimuth_elevation([(0, 0), (0, 90), (255, -45)]))
+    ['front: az 0° el 0°', 'top: el 90°', 'az 255° el -45°']
+    """
+    d = _unit(np.asarray(directions, dtype=np.float64).reshape(-1, 3))
+    out = []
+    for v, (az, el) in zip(d, azimuth_elevation(d), strict=True):
+        el_r, az_r = round(el), round(az) % 360
+        angles = f"el {el_r}°" if abs(el_r) == 90 else f"az {az_r}° el {el_r}°"
+        name = _AXIS_NAMES.get(tuple(np.round(v).astype(int).tolist()))
+        out.append(f"{name}: {angles}" if name and np.max(np.abs(v)) > 1 - 1e-9 else angles)
+    return out
+
+
+@register_viewpoints("distinct-12")
+def _distinct12() -> np.ndarray:
+    return from_azimuth_elevation(DISTINCT_12)
+
+
 def fibonacci(n: int) -> np.ndarray:
     """``n`` near-uniform directions on the Fibonacci (golden-angle) spiral."""
     i = np.arange(n, dtype=np.float64) + 0.5
@@ -70,8 +128,9 @@ def viewpoints(name: str = "icosphere-42") -> np.ndarray:
     Parameters
     ----------
     name : str
-        ``"icosphere-42"`` (default), ``"icosphere-162"``, ``"dodecahedron-20"`` or
-        ``"fibonacci-N"`` for any whole N >= 1.
+        ``"icosphere-42"`` (default), ``"icosphere-162"``, ``"dodecahedron-20"``,
+        ``"distinct-12"`` (:data:`DISTINCT_12`, for pictures) or ``"fibonacci-N"`` for any
+        whole N >= 1.
 
     Returns
     -------

@@ -2,6 +2,7 @@
 
 import argparse
 import os
+import re
 import subprocess
 import sys
 
@@ -79,3 +80,29 @@ def test_through_the_main_cli(tmp_path):
     )
     assert proc.returncode == 0, proc.stderr
     assert out.exists()
+
+
+def test_default_sheet_is_twelve_distinct_captioned_views(tmp_path):
+    out = tmp_path / "star.png"
+    assert _run("--preset", "star", "-o", str(out), "--size", "96", "--resolution", "32") == 0
+    img = Image.open(out)
+    assert img.text["views"] == "distinct-12"
+    caps = img.text["captions"].split(" | ")
+    assert len(caps) == 12 and caps[0] == "front: az 0° el 0°" and caps[1] == "top: el 90°"
+    assert len(set(caps)) == 12
+    # 4 columns of 96 px tiles with 6 px gaps; each row has a caption strip under it
+    assert img.size[0] == 4 * 102 + 6 and img.size[1] > 3 * 102 + 6 + 3 * 10
+
+
+def test_old_sets_stay_selectable(tmp_path):
+    out = tmp_path / "star42.png"
+    assert _run("--preset", "star", "-o", str(out), "--size", "16", "--views", "42",
+                "--resolution", "24") == 0
+    img = Image.open(out)
+    assert img.text["views"] == "icosphere-42" and len(img.text["captions"].split(" | ")) == 42
+
+
+def test_help_names_the_default_views(capsys):
+    with pytest.raises(SystemExit):
+        _run("--help")
+    assert re.search(r"default\s+distinct-12", capsys.readouterr().out)

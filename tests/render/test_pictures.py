@@ -46,3 +46,26 @@ def test_turntable_is_a_horizontal_sprite_of_frames(star, tmp_path):
 def test_sheet_in_one_call(star):
     img = render.sheet(star, "silhouette", size=24, views="dodecahedron-20")
     assert img.shape == (4 * 30 + 6, 5 * 30 + 6, 3)
+
+
+def test_captions_go_under_each_tile_and_leave_the_tiles_alone(star):
+    with render.Renderer(size=96, views="distinct-12") as r:
+        vs = r.render(star, ("color",))
+    plain = render.contact_sheet(vs, "color", columns=4, gap=6)
+    sheet = render.contact_sheet(vs, "color", columns=4, gap=6, captions=True)
+    assert plain.shape == (3 * 102 + 6, 4 * 102 + 6, 3)
+    strip = (sheet.shape[0] - plain.shape[0]) // 3
+    assert strip >= 10  # room for a line of text under every row
+    for i in range(12):
+        row, col = divmod(i, 4)
+        x, y, y0 = 6 + col * 102, 6 + row * (96 + strip + 6), 6 + row * 102
+        tile = sheet[y : y + 96, x : x + 96]
+        assert np.array_equal(tile, plain[y0 : y0 + 96, x : x + 96])  # the view is untouched
+        under = sheet[y + 96 : y + 96 + strip, x : x + 96]
+        assert (under != BACKGROUND).any(axis=-1).sum() > 20, i  # and its caption is there
+
+
+def test_one_caption_per_view():
+    vs = render.ViewSet(np.eye(3), np.zeros((3, 16, 16), bool))
+    with pytest.raises(ValueError, match="2 captions for 3 views"):
+        render.contact_sheet(vs, "silhouette", captions=["a", "b"])
