@@ -11,32 +11,28 @@ back from the run folders, so a report can be rebuilt at any time from what is o
 from __future__ import annotations
 
 import json
+import math
 import shutil
 import sqlite3
 import sys
+import time
 from collections.abc import Callable, Iterable
 from dataclasses import dataclass
 from pathlib import Path
 
 from gielis.evolve import RunConfig, run_evolution
 from gielis.evolve.store import STORE_NAME
+from gielis.parallel import make_executor
 from gielis.shapes.atomic import atomic_write
 from gielis.shapes.errors import GielisError
-
-try:  # the project's one worker pool, once it is on this install
-    from gielis.parallel import make_executor
-except ImportError:  # older gielis: a plain spawned process pool (see _map)
-    make_executor = None
-from concurrent.futures import ProcessPoolExecutor
-from multiprocessing import get_context
-
-from gielis.render import worker_environment
 
 __all__ = ["RunSpec", "RunOutcome", "run_all", "is_finished", "read_run", "parallel_map",
            "evaluations"]
 
 #: The folder (under the experiment's folder) that holds the run folders.
 RUNS_DIR = "runs"
+#: Seconds between two progress lines of one run.
+PROGRESS_EVERY = 30.0
 
 
 @dataclass(frozen=True)
@@ -74,6 +70,23 @@ def is_finished(run_dir: Path) -> bool:
     return (Path(run_dir) / "summary.json").exists()
 
 
+class _RunProgress:
+    """A run's generation lines, prefixed with its name, at most one per ``every`` seconds.
+
+    Runs go on in worker processes, several at once, each for minutes: this keeps the
+    terminal alive without a line per generation per run.
+    """
+
+    def __init__(self, name: str, every: float = PROGRESS_EVERY):
+        self.name, self.every, self.last = name, every, -math.inf
+
+    def __call__(self, line: str) -> None:
+        now = time.monotonic()
+        if line.startswith("gen") and now - self.last >= self.every:
+            self.last = now
+            print(f"  {self.name}: {line.split('  best')[0]}", file=sys.stderr, flush=True)
+
+
 def _run_task(task: tuple[str, dict, bool]) -> dict:
     """Run or resume one run in this process; module level so spawned workers import it."""
     run_dir, cfg, export = Path(task[0]), RunConfig.from_dict(task[1]), task[2]
@@ -83,7 +96,8 @@ def _run_task(task: tuple[str, dict, bool]) -> dict:
     resume = (run_dir / "config.json").exists() and (run_dir / STORE_NAME).exists()
     if not resume and run_dir.exists():
         shutil.rmtree(run_dir)  # killed before its config was written: nothing to keep
-    result = run_evolution(cfg, run_dir, resume=resume, progress=lambda s: None, export=export)
+    result = run_evolution(cfg, run_dir, resume=resume, progress=_RunProgress(run_dir.name),
+                           export=export)
     seconds = result.seconds
     timing = run_dir / "experiment-seconds.json"
     if timing.exists():  # a resumed run adds to the time it already spent
@@ -107,13 +121,8 @@ def parallel_map(fn: Callable, items: list, workers: int) -> Iterable:
     if workers <= 1 or len(items) <= 1:
         yield from map(fn, items)
         return
-    if make_executor is not None:
-        with make_executor(min(workers, len(items))) as ex:
-            yield from ex.map(fn, items)
-        return
-    with worker_environment(), ProcessPoolExecutor(min(workers, len(items)),
-                                                   mp_context=get_context("spawn")) as pool:
-        yield from pool.map(fn, items)
+    with make_executor(min(workers, len(items))) as ex:
+        yield from ex.map(fn, items)
 
 
 def run_all(specs: list[RunSpec], out: Path, *, workers: int = 1,
@@ -146,9 +155,20 @@ def run_all(specs: list[RunSpec], out: Path, *, workers: int = 1,
     if len(todo) < len(specs):
         say(f"{len(specs) - len(todo)} of {len(specs)} runs already finished: kept as they are")
     tasks = [(str(root / s.name), s.config.to_dict(), s.export) for s in todo]
+    if tasks:
+        say(f"{len(tasks)} run(s) to do, {max(1, min(workers, len(tasks)))} at once; "
+            f"each says how far it is every {PROGRESS_EVERY:.0f} s")
+    t0 = time.monotonic()
     for k, r in enumerate(parallel_map(_run_task, tasks, workers), start=1):
-        say(f"run {k}/{len(tasks)} finished: {Path(r['run_dir']).name} ({r['seconds']:.1f} s)")
+        left = (time.monotonic() - t0) / k * (len(tasks) - k)
+        eta = f"; about {_minutes(left)} left" if k < len(tasks) else ""
+        say(f"run {k}/{len(tasks)} finished: {Path(r['run_dir']).name} "
+            f"({r['seconds']:.1f} s){eta}")
     return [read_run(s, root / s.name) for s in specs]
+
+
+def _minutes(seconds: float) -> str:
+    return f"{seconds:.0f} s" if seconds < 120 else f"{seconds / 60:.0f} min"
 
 
 def read_run(spec: RunSpec, run_dir: Path) -> RunOutcome:
