@@ -22,7 +22,7 @@ from pathlib import Path
 
 from gielis.evolve import RunConfig, run_evolution
 from gielis.evolve.store import STORE_NAME
-from gielis.parallel import make_executor
+from gielis.parallel import Crashed, make_executor
 from gielis.shapes.atomic import atomic_write
 from gielis.shapes.errors import GielisError
 
@@ -159,11 +159,19 @@ def run_all(specs: list[RunSpec], out: Path, *, workers: int = 1,
         say(f"{len(tasks)} run(s) to do, {max(1, min(workers, len(tasks)))} at once; "
             f"each says how far it is every {PROGRESS_EVERY:.0f} s")
     t0 = time.monotonic()
-    for k, r in enumerate(parallel_map(_run_task, tasks, workers), start=1):
+    died = []
+    results = parallel_map(_run_task, tasks, workers)
+    for k, (spec, r) in enumerate(zip(todo, results, strict=True), start=1):
         left = (time.monotonic() - t0) / k * (len(tasks) - k)
         eta = f"; about {_minutes(left)} left" if k < len(tasks) else ""
-        say(f"run {k}/{len(tasks)} finished: {Path(r['run_dir']).name} "
-            f"({r['seconds']:.1f} s){eta}")
+        if isinstance(r, Crashed):  # its store keeps every whole generation it made
+            died.append(spec.name)
+            say(f"run {k}/{len(tasks)}: {spec.name}'s process died ({r.how}){eta}")
+            continue
+        say(f"run {k}/{len(tasks)} finished: {spec.name} ({r['seconds']:.1f} s){eta}")
+    if died:
+        raise GielisError(f"{len(died)} run(s) stopped when their process died "
+                          f"({', '.join(died)}); run the same command again to resume them")
     return [read_run(s, root / s.name) for s in specs]
 
 

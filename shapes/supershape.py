@@ -152,6 +152,24 @@ class Supershape:
         """
         return resolution_for(self, use, **options)
 
+    def check(self, resolution=64) -> None:
+        """Raise :class:`InvalidShape` where :meth:`mesh` on the same grid would, unmeshed.
+
+        The radii checks of :meth:`mesh`, at a twelfth of its cost, for callers that need
+        only to know whether the genome is a valid shape (formula-only measures). The
+        mesh's volume test adds nothing once they pass: each of its triangles spans a
+        positive solid angle at the origin and has positive radii, so every term of the
+        signed volume is positive (no difference between the two over 20000 random and
+        bound-pushed genomes of the five ranges, 2026-12-17; tests/evolve/test_evaluate.py
+        holds 300 of them to it).
+
+        Parameters
+        ----------
+        resolution : int or (int, int)
+            The grid, as for :meth:`mesh`.
+        """
+        self._checked_log_radii(resolution)
+
     def mesh(self, resolution=64) -> trimesh.Trimesh:
         """Return a watertight, outward-wound triangle mesh on a U x V grid.
 

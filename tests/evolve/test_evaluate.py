@@ -34,3 +34,37 @@ def test_workers_give_the_in_process_numbers():
     assert [e.to_dict() | {"seconds": 0} for e in a] == \
         [e.to_dict() | {"seconds": 0} for e in b]
     assert sum(e.valid for e in a) >= 4
+
+
+def _corpus(n_per_range: int, seed: int = 7):
+    """Random genomes of every range, a fifth of them pushed to the bounds (extreme shapes)."""
+    import numpy as np  # only these tests build genome arrays
+
+    for name in ("0-20", "0-40", "0-60", "0-120", "0-240"):
+        sp = space(name)
+        rng = np.random.default_rng(seed)
+        x = sp.sample_array(rng, n_per_range)
+        x[::5] = np.where(rng.random(x[::5].shape) < 0.5, sp.lower, sp.upper)
+        for row in sp.quantize(x):
+            yield sp, sp.to_genome(row)
+
+
+def test_formula_only_evaluation_skips_the_mesh_but_not_its_verdict():
+    """Formula measures are scored without a mesh; validity and values are the mesh path's."""
+    from gielis.evolve.evaluate import evaluate_genome  # the single-genome entry point
+
+    formula = ("formula_symmetry", "radius_differential")
+    checked = invalid = 0
+    for sp, g in _corpus(60):
+        quick = evaluate_genome(sp, g, formula)
+        # adding a mesh measure forces the mesh path: the independent verdict
+        full = evaluate_genome(sp, g, formula + ("normal_hist",))
+        assert quick.valid == full.valid, (g, quick.reason, full.reason)
+        if quick.valid:
+            assert {k: quick.measures[k] for k in formula} == \
+                {k: full.measures[k] for k in formula}
+        else:
+            assert quick.reason == full.reason
+            invalid += 1
+        checked += 1
+    assert checked == 300 and invalid > 0  # the corpus reaches invalid shapes too
