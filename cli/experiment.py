@@ -22,12 +22,16 @@ EXPERIMENTS = {
                         "exported as STL/3MF with their print verdict",
     "moea-settings": "paper 000 experiment 2: crossover 50/90 % x mutation 1/10 %; who "
                      "feeds the merged Pareto front; hypervolume per generation",
+    "interactive-sim": "paper 000 experiment 3: interactive evolution of the donut with a "
+                       "measure as the person (faces, view_complexity), with and without "
+                       "--assist; the rating over generations, faces, the learned taste",
 }
 
 _EXAMPLES = """examples:
   gielis experiment range-sweep                      # the paper's size, all cores
   gielis experiment moea-settings --seeds 10 --out results/moea
   gielis experiment single-objective --quick         # a small version, seconds
+  gielis experiment interactive-sim --workers 2      # paper 000 exp. 3, simulated persons
 
 Each writes OUT/report.md, OUT/gallery.html and keeps every run in OUT/runs/: run the
 same command again after a kill and it continues; finished runs are never redone.
@@ -51,8 +55,9 @@ def add_parser(sub) -> None:
     p.add_argument("name", choices=tuple(EXPERIMENTS), help="the experiment")
     p.add_argument("--out", type=Path, help="experiment folder (default experiments-out/NAME)")
     p.add_argument("--quick", action="store_true",
-                   help="a small version (2 seeds, 2-3 generations, few children): for tests")
-    p.add_argument("--seeds", type=int, help="runs per setting (default 5; --quick 2)")
+                   help="a small version (1-2 seeds, 2-3 generations, few children): for tests")
+    p.add_argument("--seeds", type=int,
+                   help="runs per setting (default 5; --quick 2, interactive-sim 1)")
     add_dask_option(p)
     p.add_argument("--workers", type=int, default=os.cpu_count() or 1,
                    help=f"runs at once, one per process (default: all cores, {os.cpu_count()})")
@@ -77,7 +82,8 @@ def run(args) -> int:
     out = args.out or Path("experiments-out") / args.name
     kinds = {"range-sweep": (ex.SweepSettings, ex.run_range_sweep),
              "single-objective": (ex.SingleSettings, ex.run_single_objective),
-             "moea-settings": (ex.MoeaSettings, ex.run_moea_settings)}
+             "moea-settings": (ex.MoeaSettings, ex.run_moea_settings),
+             "interactive-sim": (ex.InteractiveSettings, ex.run_interactive_sim)}
     settings_cls, runner = kinds[args.name]
     if args.quick:
         settings = settings_cls.quick(args.seeds)
