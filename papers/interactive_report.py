@@ -70,8 +70,11 @@ def _ahead(row: dict | None) -> float:
 def _taste_at(run, milestones, by_gen) -> dict[int, dict]:
     """Return the taste's figures once it had learned from at least each milestone's ratings."""
     out = {}
+    history = run.summary.get("taste", [])
     for m in milestones:
-        t = next((t for t in run.summary.get("taste", []) if t["n"] >= m), None)
+        t = next((t for t in history if t["n"] >= m), None)
+        if t is None and m == milestones[-1] and history:
+            t = history[-1]  # the run's end: fewer when shapes could not be made or --assist
         if t is None:
             out[m] = {"n": math.nan, "cv": math.nan, "ahead": math.nan}
             continue
@@ -200,7 +203,8 @@ def _taste_rows(groups, milestones) -> tuple[list[list], dict]:
             cv = bootstrap_ci([x["cv"] for x in reached])
             ahead = bootstrap_ci([x["ahead"] for x in reached])
             found[(rater, assist, m)] = (cv, ahead)
-            rows.append([setting_name(rater, assist), m, f"{len(reached)}/{len(t)}",
+            when = f"{m} (or the run's end)" if m == milestones[-1] else m
+            rows.append([setting_name(rater, assist), when, f"{len(reached)}/{len(t)}",
                          rep.fmt(_mean([x["n"] for x in reached])), rep.ci_text(cv),
                          rep.ci_text(ahead) if m != milestones[-1] or
                          math.isfinite(ahead[0]) else "— (no generation follows)"])
@@ -319,7 +323,7 @@ def _gallery(out: Path, sims) -> None:
 
 
 # --- the report ---------------------------------------------------------------------------
-def write_report(out: Path, s, sims) -> Path:
+def write_report(out: Path, s, sims, *, missing: list[str] = ()) -> Path:
     """Write ``report.md``, its plots and ``gallery.html`` into ``out``.
 
     Parameters
@@ -330,6 +334,8 @@ def write_report(out: Path, s, sims) -> Path:
         The settings run.
     sims : list of SimRun
         The finished sessions.
+    missing : list of str
+        Sessions of the experiment that did not finish (named in the report).
     """
     out = Path(out)
     groups = _groups(sims, s)
@@ -343,7 +349,7 @@ def write_report(out: Path, s, sims) -> Path:
     taste, taste_ci = _taste_rows(groups, s.milestones)
     assist, assist_ci = _assist_rows(groups, s.raters)
     wall = sum(r.seconds or 0.0 for r in sims)
-    lines = _setting_lines(s, len(sims), wall) + [
+    lines = _setting_lines(s, len(sims), wall) + _missing_lines(missing) + [
         "## Does the simulated person's rating rise?", "",
         "The rating every shape of a generation gets from the rater (what the person would "
         "have said; with `--assist` the model gives some of the ratings pymoo sees, but the "
@@ -367,7 +373,8 @@ def write_report(out: Path, s, sims) -> Path:
         "kernel fitted on all ratings). Ahead rho: Spearman between the model's predictions "
         "for the next generation, made before its ratings, and the rater's ratings of it. "
         "With `--assist` the model learns only from the ratings the rater gave, so it "
-        "reaches a milestone later or not at all (\"reached\").", "",
+        "reaches a milestone later or not at all (\"reached\": runs that got there); the "
+        "last row of each setting is the run's end, whatever the ratings learned from.", "",
         rep.md_table(["setting", "after ratings", "reached", "ratings learned from",
                       "cross-validated rho", "ahead rho"], taste), "",
         "## What `--assist` saves", "",
@@ -383,6 +390,13 @@ def write_report(out: Path, s, sims) -> Path:
     lines += ["The gallery (`gallery.html`) shows seed 1's first generation, and each "
               "setting's last generation and final Pareto front.", ""]
     return atomic_write(out / "report.md", "\n".join(lines) + "\n") or out / "report.md"
+
+
+def _missing_lines(missing) -> list[str]:
+    if not missing:
+        return []
+    return [f"**{len(missing)} session(s) did not finish** (their worker died) and are left "
+            f"out: {', '.join(missing)}. Run the same command again to resume them.", ""]
 
 
 def _setting_lines(s, n_runs: int, wall: float) -> list[str]:

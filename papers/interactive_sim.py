@@ -185,6 +185,12 @@ def run_sims(specs: list[SimSpec], out: Path, *, workers: int = 1,
         Sessions at once, one per spawned process (1: one after another in this process).
     say : callable(str), optional
         A progress line per finished session (default: stderr).
+
+    Returns
+    -------
+    list of SimRun
+        The finished sessions, in the order of ``specs`` (one whose worker died is left
+        out; the next call resumes it).
     """
     say = say or (lambda s: print(s, file=sys.stderr, flush=True))
     if len({s.name for s in specs}) != len(specs):
@@ -195,9 +201,14 @@ def run_sims(specs: list[SimSpec], out: Path, *, workers: int = 1,
     if len(todo) < len(specs):
         say(f"{len(specs) - len(todo)} of {len(specs)} runs already finished: kept as they are")
     tasks = [(str(root / s.name), s.config.to_dict()) for s in todo]
-    for k, r in enumerate(parallel_map(_sim_task, tasks, workers), start=1):
-        say(f"run {k}/{len(tasks)} finished: {Path(r['run_dir']).name} ({r['seconds']:.1f} s)")
-    return [read_sim(s, root / s.name) for s in specs]
+    results = parallel_map(_sim_task, tasks, workers)
+    for k, (spec, r) in enumerate(zip(todo, results, strict=True), start=1):
+        if isinstance(r, dict):
+            say(f"run {k}/{len(tasks)} finished: {spec.name} ({r['seconds']:.1f} s)")
+        else:  # the pool's Crashed: the worker died; every rating so far is on disk
+            say(f"run {k}/{len(tasks)} stopped: {spec.name} ({getattr(r, 'how', r)}); run the "
+                "same command again to resume it")
+    return [read_sim(s, root / s.name) for s in specs if is_finished(root / s.name)]
 
 
 def run_interactive_sim(out: Path, *, settings: InteractiveSettings | None = None,
@@ -222,5 +233,7 @@ def run_interactive_sim(out: Path, *, settings: InteractiveSettings | None = Non
     """
     s = settings or InteractiveSettings()
     out = Path(out)
-    sims = run_sims(_specs(s), out, workers=workers, say=say)
-    return write_report(out, s, sims)
+    specs = _specs(s)
+    sims = run_sims(specs, out, workers=workers, say=say)
+    done = {r.spec.name for r in sims}
+    return write_report(out, s, sims, missing=[p.name for p in specs if p.name not in done])

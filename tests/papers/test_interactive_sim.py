@@ -173,4 +173,7 @@ def test_run_facts_against_hand_computed_figures():
     assert f["taste"][4]["ahead"] == pytest.approx(0.9486833, abs=1e-6)
     # after 8: rho 0.5, and generation 3's ratings are all 10: no rank to compare
     assert f["taste"][8]["cv"] == 0.5 and math.isnan(f["taste"][8]["ahead"])
-    assert math.isnan(f["taste"][12]["n"])  # never reached
+    # the last milestone is the run's end when it is not reached (here 10 ratings)
+    assert f["taste"][12]["n"] == 10 and f["taste"][12]["cv"] == 0.7
+    assert math.isnan(f["taste"][12]["ahead"])  # no generation follows
+    assert math.isnan(run_facts(run, (11, 12, 13))["taste"][11]["n"])  # never reached
