@@ -59,12 +59,36 @@ def _content_uuids(model: bytes) -> bytes:
                                for u, p in zip(ids, parts[1:], strict=True))
 
 
+#: Significant digits of a 3MF's coordinates: what a binary STL (float32) keeps, 10 nm on a
+#: 60 mm print. trimesh writes the shortest text that reads back as the float64, up to 17
+#: digits; the digits past the seventh are noise that no compression shrinks (a quarter
+#: of a 3MF's bytes).
+MODEL_DIGITS = 7
+
+
+def _significant(values: np.ndarray, digits: int) -> np.ndarray:
+    """Round each value to ``digits`` significant digits (the float nearest that decimal)."""
+    v = np.asarray(values, dtype=np.float64)
+    mag = np.abs(v)
+    exp = np.floor(np.log10(np.where(mag > 0, mag, 1.0))).astype(np.int64)
+    places = np.clip(digits - 1 - exp, -22, 22)  # powers of ten exact as floats
+    out = np.empty_like(v)
+    # Dividing the integer by an exact power of ten gives the float nearest the decimal,
+    # whose shortest text is that decimal (multiplying by 10**-places would not).
+    up = places >= 0
+    out[up] = np.round(v[up] * 10.0 ** places[up]) / 10.0 ** places[up]
+    out[~up] = np.round(v[~up] / 10.0 ** -places[~up]) * 10.0 ** -places[~up]
+    return out
+
+
 def _export_3mf(mesh: trimesh.Trimesh, path: Path) -> None:
     # Bytes that depend on the mesh only, so one shape always gives one file (a gallery's
     # download equals what its "make it yourself" command writes): trimesh stamps each zip
     # entry with the time and each object with a random UUID; both are replaced here, the
     # UUIDs by ones derived from the model's content (uuid5).
-    src = zipfile.ZipFile(io.BytesIO(mesh.export(file_type="3mf")))
+    short = trimesh.Trimesh(_significant(mesh.vertices, MODEL_DIGITS), mesh.faces,
+                            process=False)
+    src = zipfile.ZipFile(io.BytesIO(short.export(file_type="3mf")))
     buf = io.BytesIO()
     with zipfile.ZipFile(buf, "w") as out:
         for info in src.infolist():

@@ -4,6 +4,7 @@ import struct
 import numpy as np
 import pytest
 import trimesh
+from gielis.shapes.io import scale_for_print
 
 from gielis import MeshError, ParameterError, export_mesh, load_mesh, preset
 
@@ -280,3 +281,21 @@ def test_step_files_the_readme_lists_load(tmp_path, ext):
     assert m.is_watertight and len(m.faces) == 12
     ext_sorted = np.sort(m.extents)
     assert np.allclose(ext_sorted / ext_sorted[0], [1, 2, 3])  # trimesh converts mm to m
+
+
+def test_3mf_keeps_seven_significant_digits(tmp_path, star):
+    import re
+    import zipfile
+
+    path = export_mesh(star, tmp_path / "s.3mf", size_mm=60)
+    model = zipfile.ZipFile(path).read("3D/3dmodel.model").decode()
+    numbers = re.findall(r'<vertex x="([^"]+)" y="([^"]+)" z="([^"]+)"', model)
+    written = np.array(numbers, dtype=float)
+    assert len(written) == len(star.vertices)
+    # each coordinate is the mesh's, scaled for print, to 7 significant digits (as text)
+    want = np.array([[float(f"{c:.7g}") for c in row]
+                     for row in scale_for_print(star, 60).vertices])
+    assert np.array_equal(written, want)
+    mantissas = [t.split("e")[0].lstrip("-").replace(".", "").strip("0") for row in numbers
+                 for t in row]
+    assert max(len(m) for m in mantissas) <= 7
