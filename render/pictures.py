@@ -201,8 +201,23 @@ def turntable(
     return sprite, size
 
 
-def save_png(path, image: np.ndarray, text: dict[str, object] | None = None) -> Path:
-    """Write an RGB image as PNG, with optional text chunks (e.g. a sprite's frame width)."""
+def save_png(path, image: np.ndarray, text: dict[str, object] | None = None, *,
+             colors: int | None = None) -> Path:
+    """Write an RGB image as PNG, with optional text chunks (e.g. a sprite's frame width).
+
+    Parameters
+    ----------
+    path : path
+        The file to write.
+    image : (h, w, 3) array of uint8
+        The picture.
+    text : dict, optional
+        PNG text chunks.
+    colors : int, optional
+        Store an RGB picture with a palette of this many colours (median cut, no
+        dithering): a lit render of one material holds a few thousand shades of one hue, and
+        256 of them look the same at half the bytes. None keeps every colour.
+    """
     # Pillow is loaded only by the processes that save pictures
     from PIL import Image
     from PIL.PngImagePlugin import PngInfo  # (the same)
@@ -212,5 +227,11 @@ def save_png(path, image: np.ndarray, text: dict[str, object] | None = None) -> 
         info.add_text(str(key), str(value))
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    Image.fromarray(np.ascontiguousarray(image)).save(path, pnginfo=info)
+    picture = Image.fromarray(np.ascontiguousarray(image))
+    if colors is not None and picture.mode == "RGB":
+        picture = picture.quantize(colors, method=Image.Quantize.MEDIANCUT,
+                                   dither=Image.Dither.NONE)
+        picture.save(path, pnginfo=info, optimize=True)
+    else:
+        picture.save(path, pnginfo=info)
     return path

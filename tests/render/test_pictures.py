@@ -69,3 +69,16 @@ def test_one_caption_per_view():
     vs = render.ViewSet(np.eye(3), np.zeros((3, 16, 16), bool))
     with pytest.raises(ValueError, match="2 captions for 3 views"):
         render.contact_sheet(vs, "silhouette", captions=["a", "b"])
+
+
+def test_palette_png_keeps_a_lit_picture(star, tmp_path):
+    picture, _ = render.turntable(star, frames=1, size=128, elevation=25.0)
+    full = render.save_png(tmp_path / "full.png", picture)
+    small = render.save_png(tmp_path / "small.png", picture, colors=256)
+    back = np.asarray(Image.open(small).convert("RGB")).astype(int)
+    assert Image.open(small).mode == "P"
+    err = np.abs(back - picture.astype(int))
+    # one material's shades in 256 colours: a step or two off; the most off are a few
+    # anti-aliased edge pixels, blends of the shape and the background
+    assert err.mean() < 1.0 and np.percentile(err, 99) <= 4 and err.max() <= 32
+    assert small.stat().st_size < full.stat().st_size
