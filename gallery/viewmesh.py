@@ -17,11 +17,15 @@ import struct
 
 import numpy as np
 
-__all__ = ["VIEW_TRIANGLES", "encode", "decode", "view_script", "fingerprint"]
+__all__ = ["VIEW_TRIANGLES", "TRIANGLES_SLACK", "encode", "decode", "view_script", "fingerprint"]
 
 #: Most triangles in a view mesh; finer meshes are decimated (fast-simplification).
 VIEW_TRIANGLES = 2500
+#: A decimated mesh may end this much over the target (quadric decimation stops near it).
+TRIANGLES_SLACK = 1.1
 _MAGIC = b"GLM1"
+#: Cells across the box of the first vertex clustering, when decimation alone stalls.
+_FIRST_CELLS = 256
 
 
 def _decimate(vertices: np.ndarray, faces: np.ndarray, target: int):
@@ -34,6 +38,44 @@ def _decimate(vertices: np.ndarray, faces: np.ndarray, target: int):
     return np.asarray(v, dtype=np.float64), np.asarray(f, dtype=np.int64)
 
 
+def _cluster(vertices: np.ndarray, faces: np.ndarray, cells: int):
+    """Merge the vertices in each of ``cells``³ cells of the box into their mean.
+
+    Faces that lose a corner (two in one cell) are dropped, and so are repeated faces.
+    """
+    lo = vertices.min(axis=0)
+    scale = float((vertices.max(axis=0) - lo).max()) or 1.0
+    q = np.minimum(np.floor((vertices - lo) / scale * cells), cells - 1).astype(np.int64)
+    cell, inv = np.unique((q[:, 0] * cells + q[:, 1]) * cells + q[:, 2], return_inverse=True)
+    inv = inv.ravel()
+    v = np.zeros((len(cell), 3))
+    np.add.at(v, inv, vertices)
+    v /= np.bincount(inv, minlength=len(cell))[:, None]
+    f = inv[faces]
+    f = f[(f[:, 0] != f[:, 1]) & (f[:, 1] != f[:, 2]) & (f[:, 0] != f[:, 2])]
+    _, first = np.unique(np.sort(f, axis=1), axis=0, return_index=True)
+    return v, f[np.sort(first)]
+
+
+def _reduce(vertices: np.ndarray, faces: np.ndarray, target: int):
+    """Bring a mesh to about ``target`` triangles (at most ``target * TRIANGLES_SLACK``).
+
+    The vertices are first clustered on a grid of 256 cells across the box (a quarter
+    millimetre at the print size: nothing a 3D view shows), which removes the needle-thin
+    triangles of spiky genomes and pinched poles; quadric decimation, which keeps the shape
+    best, stalls on those (every collapse left would flip a neighbour) with up to 15 times
+    the target. Decimation follows; where it still stalls, the grid is made coarser.
+    """
+    v, f = vertices, faces
+    cells = _FIRST_CELLS
+    while len(f) > target * TRIANGLES_SLACK and cells >= 8:
+        v, f = _cluster(v, f, cells)
+        if len(f) > target:
+            v, f = _decimate(v, f, target)
+        cells //= 2
+    return v, f
+
+
 def encode(vertices, faces, *, max_triangles: int = VIEW_TRIANGLES) -> bytes:
     """Pack a triangle mesh into the view format (decimated to ``max_triangles``).
 
@@ -42,7 +84,8 @@ def encode(vertices, faces, *, max_triangles: int = VIEW_TRIANGLES) -> bytes:
     vertices : (n, 3) array of float
     faces : (m, 3) array of int
     max_triangles : int
-        Meshes with more triangles are decimated to about this many.
+        Meshes with more triangles are reduced to about this many (at most
+        ``max_triangles * TRIANGLES_SLACK``).
 
     Returns
     -------
@@ -52,7 +95,7 @@ def encode(vertices, faces, *, max_triangles: int = VIEW_TRIANGLES) -> bytes:
     v = np.asarray(vertices, dtype=np.float64)
     f = np.asarray(faces, dtype=np.int64)
     if len(f) > max_triangles:
-        v, f = _decimate(v, f, max_triangles)
+        v, f = _reduce(v, f, max_triangles)
     lo, hi = v.min(axis=0), v.max(axis=0)
     span = np.where(hi - lo > 0, hi - lo, 1.0)
     q = np.rint((v - lo) / span * 65535).astype("<u2")
