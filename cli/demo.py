@@ -18,6 +18,7 @@ from pathlib import Path
 
 import gielis.render as render
 from gielis.evolve import RunConfig, run_evolution
+from gielis.evolve.export import BEST_FILES
 from gielis.evolve.store import STORE_NAME
 from gielis.gallery import build_run_gallery
 from gielis.shapes.io import export_mesh
@@ -85,7 +86,8 @@ def main(argv: list[str] | None = None) -> int:
     print(f"  paper 001 presets (STL, 60 mm): {presets_dir.resolve()}")
     print(f"  contact sheets (PNG):           {sheets.resolve()}")
     print(f"  evolution run:                  {run_dir.resolve()}  (gielis show {run_dir})")
-    print(f"  best shapes (STL, 3MF, PNG):    {(run_dir / 'best').resolve()}")
+    print(f"  best shapes (PNG, front.json; STL and 3MF of the first {BEST_FILES}): "
+          f"{(run_dir / 'best').resolve()}")
     if site is not None:
         index = site / "index.html" if site.is_dir() else site
         print(f"  gallery:                        {index.resolve()}")

@@ -44,6 +44,10 @@ _DEFAULTS_HELP = {
     "generations": "nsga2 25; ep 10; paper-moea 200",
 }
 
+#: STL and 3MF files in best/ (gielis.evolve.export.BEST_FILES; a test keeps them equal,
+#: and the parser does not import the exporter).
+_BEST_FILES = 10
+
 #: Options a run is made of: given with --resume they would change the run.
 _RUN_OPTIONS = ("objectives", "genome", "range", "pop", "seed", "resolution",
                 "crossover_rate", "crossover_reading", "mutation_rate", "mutation_reading",
@@ -98,6 +102,10 @@ def add_parser(sub) -> None:
     p.add_argument("--run", metavar="DIR", help="run folder (default runs/ALGO-DATE-sSEED)")
     p.add_argument("--resume", metavar="DIR", help="continue the run in DIR (or extend a "
                    "finished one with a larger --generations)")
+    p.add_argument("--best-files", type=int, default=_BEST_FILES, metavar="N",
+                   help="STL and 3MF files in RUN/best for the first N of the final set, "
+                   f"best first (default {_BEST_FILES}); every shape of it gets a picture and its "
+                   "genome and command in best/front.json")
     p.add_argument("--require", metavar="A,B",
                    help="measure outputs every candidate must pass (>= 1), as constraints: "
                    "e.g. print_ok keeps only shapes that pass the print checks at the "
@@ -133,6 +141,8 @@ def run_evolve(args) -> int:
     if args.list_objectives:
         _list_objectives(known_objectives())
         return 0
+    if args.best_files < 0:
+        raise ParameterError(f"--best-files {args.best_files} must be 0 or more")
     try:
         return _evolve(args)
     except ConfigError as e:  # the library names the option; the user typed a flag
@@ -160,7 +170,7 @@ def _evolve(args) -> int:
                               "generations": args.generations or stored.generations})
         print(f"Resuming {run_dir}" + (f" to {config.generations} generations"
                                        if config.generations != stored.generations else ""))
-        result = run_evolution(config, run_dir, resume=True)
+        result = run_evolution(config, run_dir, resume=True, best_files=args.best_files)
     else:
         kw = _given(args)
         if "objectives" in kw:
@@ -179,7 +189,7 @@ def _evolve(args) -> int:
               f"{config.generations} generations, seed {config.seed}, "
               f"{config.workers} workers)")
         try:
-            result = run_evolution(config, run_dir)
+            result = run_evolution(config, run_dir, best_files=args.best_files)
         except KeyboardInterrupt:
             print(f"Interrupted. Continue with: gielis evolve --resume {run_dir}")
             raise

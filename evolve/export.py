@@ -1,9 +1,11 @@
-"""Writing a run's final set for people and printers: STL, PNG, a turntable, a CSV."""
+"""Writing a run's final set for people and printers: pictures for all, files for the best."""
 
 from __future__ import annotations
 
 import csv
 import io
+import json
+import math
 from pathlib import Path
 
 from gielis.shapes.atomic import atomic_write
@@ -11,8 +13,8 @@ from gielis.shapes.io import export_mesh
 from gielis.shapes.printsize import PRINT_SIZE_MM
 from gielis.shapes.sampling import mesh_for
 
-__all__ = ["export_front", "PRINT_SIZE_MM", "PRINT_RESOLUTION", "PICTURE_SIZE",
-           "PICTURE_ELEVATION"]
+__all__ = ["export_front", "shape_command", "PRINT_SIZE_MM", "PRINT_RESOLUTION",
+           "PICTURE_SIZE", "PICTURE_ELEVATION", "PICTURE_COLORS", "BEST_FILES"]
 
 #: Grid of the exported meshes of a run with a fixed grid (its own where finer); a run
 #: with resolution 0 exports each shape on its own grid (gielis.shapes.mesh_for).
@@ -22,17 +24,65 @@ PRINT_RESOLUTION = 96
 #: both must draw them alike.
 PICTURE_SIZE = 256
 PICTURE_ELEVATION = 25.0
+#: Palette of the pictures (gielis.render.save_png): a lit view of one material loses
+#: nothing visible in 256 colours, at half the bytes of full colour.
+PICTURE_COLORS = 256
+#: How many of the final set, best first, get STL and 3MF files in best/. A per-genome
+#: print grid makes each up to 6.5 MB (STL) and 1.5 MB (3MF), and a three-objective final
+#: set can hold dozens of shapes; the others are one command away (front.json).
+BEST_FILES = 10
 
 
-def export_front(run_dir: Path, space, front: list[dict], *,
-                 resolution: int = 0, picture_size: int = PICTURE_SIZE,
-                 turntable_frames: int = 24,
-                 turntable_size: int = 160, progress=None) -> Path:
+def shape_command(genome: dict, name: str, *, kind: str = "supershape",
+                  resolution: int | None = 0) -> str:
+    """Return the ``gielis shape`` command that writes this genome's print file.
+
+    It names the grid and the print size, so running it writes the same file as the
+    run's ``best/`` and the gallery's download (3MF export is reproducible). The genes are
+    written with ``repr`` precision: a rounded gene would make a different mesh.
+
+    Parameters
+    ----------
+    genome : dict
+        The genes.
+    name : str
+        The file to write (``12.3mf``; end it in .stl for STL).
+    kind : str
+        ``"supershape"`` or ``"donut"`` (a donut has its own grid).
+    resolution : int
+        The grid, as the run exported it (0: the genome's own print grid).
+
+    Examples
+    --------
+    >>> shape_command({"m1": 3, "t1": 0.5}, "d.3mf", kind="donut")
+    'gielis shape --genome donut --params "m1=3.0,t1=0.5" --size-mm 60 -o d.3mf'
+    """
+    params = ",".join(f"{k}={float(v)!r}" for k, v in genome.items())
+    cmd = "gielis shape"
+    if kind == "donut":
+        cmd += " --genome donut"
+    else:
+        cmd += f" --resolution {resolution}"
+    size = int(PRINT_SIZE_MM) if float(PRINT_SIZE_MM).is_integer() else PRINT_SIZE_MM
+    return f'{cmd} --params "{params}" --size-mm {size} -o {name}'
+
+
+def _finite(values: dict) -> dict:
+    """NaN and infinities as None (JSON has no NaN; a measure that did not apply)."""
+    return {k: v if not isinstance(v, float) or math.isfinite(v) else None
+            for k, v in values.items()}
+
+
+def export_front(run_dir: Path, space, front: list[dict], *, resolution: int = 0,
+                 files: int = BEST_FILES, picture_size: int = PICTURE_SIZE,
+                 progress=None) -> Path:
     """Write a run's final set as files for people and printers.
 
-    ``best/NN.stl`` and ``best/NN.3mf`` (60 mm), ``best/NN.png`` (a lit view),
-    ``best/NN-turntable.png`` (a sprite of frames around the vertical axis) and
-    ``best/front.csv``.
+    For every shape of the final set ``best/NN.png`` (a lit view); for the first ``files``
+    (best first, the order the gallery lists them) also ``best/NN.stl`` and ``best/NN.3mf``
+    (60 mm). ``best/front.json`` holds each shape's rank, genome, objectives, measures,
+    files and the ``gielis shape`` command that writes its 3MF (the same bytes);
+    ``best/front.csv`` the same numbers as a table.
 
     Parameters
     ----------
@@ -47,8 +97,10 @@ def export_front(run_dir: Path, space, front: list[dict], *,
         ``gielis.shapes.sampling.EXPORT_TOLERANCE_MM`` of the formula at the print size, and
         each picture on the render grid (:func:`gielis.shapes.mesh_for`); N > 0 uses N x N
         for both.
-    picture_size, turntable_frames, turntable_size : int
-        Sizes of the pictures.
+    files : int
+        How many shapes, best first, get STL and 3MF files (0: pictures only).
+    picture_size : int
+        Pixels of the pictures.
     progress : callable(done, total), optional
         Called after each shape.
     """
@@ -57,24 +109,30 @@ def export_front(run_dir: Path, space, front: list[dict], *,
 
     out = Path(run_dir) / "best"
     out.mkdir(parents=True, exist_ok=True)
-    rows = []
+    rows, doc = [], []
     for i, member in enumerate(front):
         shape = space.shape(member["genome"])
-        printed = mesh_for(shape, "export", resolution=resolution, print_size_mm=PRINT_SIZE_MM)
-        mesh = mesh_for(shape, "render", resolution=resolution)  # as evolve and gallery do
         stem = f"{i:02d}"
-        export_mesh(printed, out / f"{stem}.stl", size_mm=PRINT_SIZE_MM)
-        export_mesh(printed, out / f"{stem}.3mf", size_mm=PRINT_SIZE_MM)
+        made = {"png": f"{stem}.png"}
+        if i < files:
+            printed = mesh_for(shape, "export", resolution=resolution,
+                               print_size_mm=PRINT_SIZE_MM)
+            for ext in ("stl", "3mf"):
+                export_mesh(printed, out / f"{stem}.{ext}", size_mm=PRINT_SIZE_MM)
+                made[ext] = f"{stem}.{ext}"
+        mesh = mesh_for(shape, "render", resolution=resolution)  # as evolve and gallery do
         hero, _ = turntable(mesh, frames=1, size=picture_size, elevation=PICTURE_ELEVATION)
-        save_png(out / f"{stem}.png", hero)
-        sprite, fw = turntable(mesh, frames=turntable_frames, size=turntable_size)
-        save_png(out / f"{stem}-turntable.png", sprite, {"frame_width": fw,
-                                                         "frames": turntable_frames})
+        save_png(out / made["png"], hero, colors=PICTURE_COLORS)
         if progress:
             progress(i + 1, len(front))
         rows.append({"rank": i, **member["genome"],
                      **{f"objective:{k}": v for k, v in member["objectives"].items()},
                      **member["measures"]})
+        doc.append({"rank": i, "genome": member["genome"],
+                    "objectives": _finite(member["objectives"]),
+                    "measures": _finite(member["measures"]), "files": made,
+                    "command": shape_command(member["genome"], f"{stem}.3mf", kind=space.kind,
+                                             resolution=resolution)})
     if rows:
         fields = list(dict.fromkeys(k for r in rows for k in r))
         text = io.StringIO(newline="")
@@ -82,4 +140,5 @@ def export_front(run_dir: Path, space, front: list[dict], *,
         w.writeheader()
         w.writerows(rows)
         atomic_write(out / "front.csv", text.getvalue())
+    atomic_write(out / "front.json", json.dumps(doc, indent=1, allow_nan=False) + "\n")
     return out

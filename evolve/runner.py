@@ -32,7 +32,7 @@ from .algorithms import build_algorithm
 from .callback import Callback, Checkpoint, Progress
 from .config import IDENTITY, ConfigError, RunConfig
 from .evaluate import Evaluation, GenomeEvaluator
-from .export import PRINT_RESOLUTION, export_front
+from .export import BEST_FILES, PRINT_RESOLUTION, export_front
 from .invariants import RunInvariantError, check_population, rescore_sample
 from .lineage import parent_keys, record_lineage
 from .objectives import resolve_objectives
@@ -291,15 +291,18 @@ class EvolutionRun:
             raise RunInvariantError(f"the algorithm's best {held} is not the best stored "
                                     f"({self.objectives[0].name}={best})")
 
-    def finish(self, export: bool = True, say=None) -> RunResult:
+    def finish(self, export: bool = True, say=None, best_files: int = BEST_FILES) -> RunResult:
         """End the run: final set, invariant checks, ``summary.json`` and ``best/``.
 
         Parameters
         ----------
         export : bool
-            Write the final set as STL, 3MF and PNG into ``run_dir/best``.
+            Write the final set into ``run_dir/best``: pictures and genomes of all, STL and
+            3MF of the first ``best_files`` (:func:`gielis.evolve.export.export_front`).
         say : callable(str), optional
             Told about the export as it goes (it takes seconds per shape).
+        best_files : int
+            How many of the final set, best first, get STL and 3MF files.
         """
         front = self.final_set()
         self._check_best(front)
@@ -311,9 +314,9 @@ class EvolutionRun:
         n_evals, n_invalid = self.store.count(), self.store.count_infeasible()
         if export:
             say = say or (lambda s: None)
-            say(f"exporting the final set to {self.run_dir / 'best'}: STL, 3MF and pictures "
-                f"of {len(front)} shapes")
-            export_front(self.run_dir, self.space, front,
+            say(f"exporting the final set to {self.run_dir / 'best'}: pictures of "
+                f"{len(front)} shapes, STL and 3MF of the first {min(best_files, len(front))}")
+            export_front(self.run_dir, self.space, front, files=best_files,
                          resolution=self.config.resolution
                          and max(self.config.resolution, PRINT_RESOLUTION),
                          progress=partial(_say_every_5, say))
@@ -347,7 +350,7 @@ def _resumed_config(stored: RunConfig, given: RunConfig | None) -> RunConfig:
 
 def run_evolution(config: RunConfig | None = None, run_dir: str | Path = "runs/run", *,
                   resume: bool = False, progress=None, callbacks: tuple[Callback, ...] = (),
-                  export: bool = True) -> RunResult:
+                  export: bool = True, best_files: int = BEST_FILES) -> RunResult:
     """Run (or resume, or extend) an evolution in ``run_dir``.
 
     Parameters
@@ -366,7 +369,9 @@ def run_evolution(config: RunConfig | None = None, run_dir: str | Path = "runs/r
         Notified after each generation, after the checkpoint is written; one that raises
         stops the run, which resumes from that checkpoint.
     export : bool
-        Write the final set as STL and PNG into ``run_dir/best``.
+        Write the final set into ``run_dir/best`` (pictures and genomes of all of it).
+    best_files : int
+        How many of the final set, best first, also get STL and 3MF files there.
     """
     run = EvolutionRun.open(config, run_dir, resume=resume)
     try:
@@ -378,6 +383,6 @@ def run_evolution(config: RunConfig | None = None, run_dir: str | Path = "runs/r
             run.step()
             for cb in hooks:
                 cb.notify(run)
-        return run.finish(export, say=line.say)
+        return run.finish(export, say=line.say, best_files=best_files)
     finally:
         run.close()

@@ -106,3 +106,10 @@ def test_help_states_the_defaults_the_config_holds():
         assert f"{name} {d.pop}" in _DEFAULTS_HELP["pop"]
         assert f"{name} {d.generations}" in _DEFAULTS_HELP["generations"]
         assert f"{name} {','.join(d.objectives)}" in _DEFAULTS_HELP["objectives"]
+
+
+def test_best_files_default_is_the_exporter_s():
+    from gielis.cli import evolve as cli_evolve
+    from gielis.evolve.export import BEST_FILES
+
+    assert cli_evolve._BEST_FILES == BEST_FILES

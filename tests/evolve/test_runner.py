@@ -6,6 +6,7 @@ from gielis.evolve import Callback, ConfigError, RunStore, run_evolution
 from gielis.evolve.algorithms import ALGORITHMS
 from gielis.evolve.config import ALGORITHM_DEFAULTS, EP_OBJECTIVE, AlgorithmDefaults
 from gielis.evolve.evaluate import evaluate_genome
+from gielis.evolve.export import BEST_FILES
 from gielis.evolve.invariants import RunInvariantError, rescore_sample
 from gielis.evolve.objectives import resolve_objectives
 from gielis.evolve.repair import QuantizeRepair
@@ -270,10 +271,41 @@ def test_image_objectives_with_two_workers(tmp_path, quick_config, table):
                   tmp_path / "one", **QUIET)
     assert table(tmp_path / "r") == table(tmp_path / "one")  # workers never change results
     best = tmp_path / "r" / "best"
+    assert len(res.front) <= BEST_FILES  # every shape of this small front gets files
     for i in range(len(res.front)):
         assert (best / f"{i:02d}.stl").stat().st_size > 84
-        assert (best / f"{i:02d}.png").exists() and (best / f"{i:02d}-turntable.png").exists()
+        assert (best / f"{i:02d}.3mf").is_file() and (best / f"{i:02d}.png").is_file()
+    # no turntable sprites: the gallery's 3D view turns each shape
+    assert not list(best.glob("*-turntable.png"))
     assert (best / "front.csv").read_text().count("\n") == len(res.front) + 1
+
+
+def test_best_holds_pictures_of_all_and_files_of_the_first(tmp_path, quick_config):
+    import shlex
+    import subprocess
+    import sys
+
+    from PIL import Image
+
+    res = run_evolution(quick_config(), tmp_path / "r", progress=lambda s: None,
+                        best_files=2)
+    best = tmp_path / "r" / "best"
+    assert len(res.front) > 2
+    doc = json.loads((best / "front.json").read_text())
+    assert [d["rank"] for d in doc] == list(range(len(res.front)))
+    for i, (d, member) in enumerate(zip(doc, res.front, strict=True)):
+        stem = f"{i:02d}"
+        assert d["genome"] == member["genome"]
+        assert Image.open(best / f"{stem}.png").size == (256, 256)
+        # files for the first two only, and front.json says which
+        assert (best / f"{stem}.stl").is_file() == (best / f"{stem}.3mf").is_file() == (i < 2)
+        assert set(d["files"]) == ({"png", "stl", "3mf"} if i < 2 else {"png"})
+    # a shape's command writes its best/ file byte for byte (so do those without files)
+    argv = shlex.split(doc[1]["command"])
+    assert argv[:2] == ["gielis", "shape"] and argv[-1] == "01.3mf"
+    subprocess.run([sys.executable, "-m", "gielis.cli.main", *argv[1:]], cwd=tmp_path,
+                   check=True, capture_output=True)
+    assert (tmp_path / "01.3mf").read_bytes() == (best / "01.3mf").read_bytes()
 
 
 class Parents(Callback):
