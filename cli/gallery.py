@@ -22,10 +22,18 @@ SOURCE is a run folder (written by 'gielis evolve') or a JSON file written by
 open DIR/index.html. For a run, pages are made for the final set, the best
 --per-objective shapes of each objective, then the newest shapes, up to --max-shapes;
 the first --turntables of those also get a four-view strip. Every page has a 3D view
-(drag to turn) that works offline. The final set's pictures and 3MF files are reused from
-the run's best/ folder (nothing is drawn twice); other shapes are made by the command on
-their page. An existing gallery folder is replaced only with --force.
+(drag to turn) that works offline. The final set's pictures are reused from the run's
+best/ folder (nothing is drawn twice), and so are the 3MF downloads of its first shapes,
+best first: at most --downloads of them, while they fit in --downloads-mb megabytes
+(the defaults keep a 200-evaluation run's gallery near 25 MB). Every other shape is made
+by the command on its page, which writes the same file. An existing gallery folder is
+replaced only with --force.
 """
+
+
+#: The download defaults (gielis.gallery.run_source's MAX_DOWNLOADS and DOWNLOAD_MB; a test
+#: keeps them equal, and the parser does not import the gallery).
+_DOWNLOADS, _DOWNLOADS_MB = 24, 8.0
 
 
 def add_parser(sub) -> None:
@@ -58,6 +66,13 @@ def add_parser(sub) -> None:
                    help="shapes that get the four-view strip, best first (default 30)")
     p.add_argument("--sort", metavar="SCORE",
                    help="scored files: the score that ranks them (default: the first)")
+    p.add_argument("--downloads", type=int, default=_DOWNLOADS, metavar="N",
+                   help="runs: 3MF downloads for at most the first N of the final set, best "
+                   f"first (default {_DOWNLOADS})...")
+    p.add_argument("--downloads-mb", type=float, default=_DOWNLOADS_MB, metavar="MB",
+                   help="...while their files together fit in MB megabytes (default "
+                   f"{_DOWNLOADS_MB:g}; "
+                   "the others keep the command on their page, which writes the same file)")
     p.add_argument("--no-downloads", action="store_true",
                    help="no 3MF downloads (the pages still give the command)")
     p.add_argument("-q", "--quiet", action="store_true", help="no progress line")
@@ -75,6 +90,9 @@ def run(args) -> int:
                                  "is too small")
     if args.per_objective < 0:
         raise ParameterError(f"--per-objective {args.per_objective} must be >= 0")
+    if args.downloads < 0 or not args.downloads_mb >= 0:
+        raise ParameterError(f"--downloads {args.downloads} / --downloads-mb "
+                             f"{args.downloads_mb} must be 0 or more")
     src = Path(args.source)
     common = {"workers": args.workers, "turntables": args.turntables,
               "downloads": not args.no_downloads, "progress": not args.quiet,
@@ -83,7 +101,9 @@ def run(args) -> int:
         if args.sort:
             raise ParameterError("--sort is for scored files; a run's table sorts in the page")
         report = build_run_gallery(src, args.output, max_shapes=args.max_shapes,
-                                   per_objective=args.per_objective, **common)
+                                   per_objective=args.per_objective,
+                                   max_downloads=args.downloads,
+                                   download_mb=args.downloads_mb, **common)
     elif src.is_file():
         report = build_scores_gallery(src, args.output, sort=args.sort, **common)
     else:

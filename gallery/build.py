@@ -13,7 +13,7 @@ from gielis.shapes.errors import GielisError
 from .entries import Entry
 from .plots import pair_plots
 from .render_jobs import progress_line, run_jobs
-from .run_source import MAX_DOWNLOADS, load_run
+from .run_source import DOWNLOAD_MB, MAX_DOWNLOADS, keep_downloads_within, load_run
 from .scores_source import load_scores
 from .site import write_site
 
@@ -92,7 +92,7 @@ def _stderr_progress() -> Callable[[int, int], None]:
 def build_run_gallery(run_dir: str | Path, out_dir: str | Path, *, workers: int = 2,
                       max_shapes: int = 500, per_objective: int = 10, turntables: int = 30,
                       downloads: bool = True, max_downloads: int = MAX_DOWNLOADS,
-                      force: bool = False,
+                      download_mb: float = DOWNLOAD_MB, force: bool = False,
                       progress: Callable[[int, int], None] | None | bool = True
                       ) -> BuildReport:
     """Write a static gallery of a ``gielis evolve`` run folder into ``out_dir``.
@@ -109,8 +109,9 @@ def build_run_gallery(run_dir: str | Path, out_dir: str | Path, *, workers: int 
         Which shapes get pages, and which get turntables: see :mod:`gallery.run_source`.
     downloads : bool
         Give the final set 3MF downloads (copied from ``best/``).
-    max_downloads : int
-        At most this many of them, best first (the rest keep the command and 3D view).
+    max_downloads, download_mb : int, float
+        At most this many of them, best first, and only while their files together fit
+        in this many megabytes (the rest keep the command and the 3D view).
     force : bool
         Replace the gallery already in ``out_dir`` (else a non-empty folder is refused).
     progress : callable or bool
@@ -122,11 +123,13 @@ def build_run_gallery(run_dir: str | Path, out_dir: str | Path, *, workers: int 
     """
     t0 = time.perf_counter()
     entries, info = load_run(run_dir, max_shapes=max_shapes, per_objective=per_objective,
-                             turntables=turntables, max_downloads=max_downloads)
+                             turntables=turntables, max_downloads=max_downloads,
+                             download_mb=download_mb)
     out = _prepare_out(out_dir, force)
     t1 = time.perf_counter()
     problems = _render(entries, out, workers=workers, downloads=downloads,
                        progress=_stderr_progress() if progress is True else progress or None)
+    keep_downloads_within(entries, out / "files", download_mb)
     t2 = time.perf_counter()
     cfg = info["config"]
     objectives = [o for o in info["objectives"]]

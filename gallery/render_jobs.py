@@ -1,7 +1,7 @@
 """Making a shape's pictures, its 3D view and its download, in spawned worker processes.
 
 Each job builds one mesh and writes what its page lacks: the lit picture (the same
-size and camera as the run's ``best/NN.png``, which final-set shapes reuse instead), the
+size, camera and palette as the run's ``best/NN.png``, which final-set shapes reuse), the
 four-view strip (featured shapes), the 3D view's compact mesh (``meshes/SLUG.js``), the
 3MF download (final set only; copied from ``best/``) and the printability report.
 Jobs run on a :mod:`gielis.parallel` executor: spawned workers (a process that used OSMesa
@@ -20,7 +20,7 @@ from pathlib import Path
 
 import gielis.shapes as shapes
 import numpy as np
-from gielis.evolve.export import PICTURE_ELEVATION, PICTURE_SIZE
+from gielis.evolve.export import PICTURE_COLORS, PICTURE_ELEVATION, PICTURE_SIZE
 from gielis.filescore import prepare_mesh
 from gielis.parallel import make_executor
 from gielis.shapes.atomic import atomic_write
@@ -121,11 +121,11 @@ def _make(mesh, todo: list[str], paths: dict, want_report: bool, printed=None) -
     res = {}
     if "thumb" in todo:  # drawn exactly as gielis.evolve.export draws best/NN.png
         hero, _ = turntable(mesh, frames=1, size=THUMB_SIZE, elevation=PICTURE_ELEVATION)
-        save_png(paths["thumb"], hero)
+        save_png(paths["thumb"], hero, colors=PICTURE_COLORS)
     if "strip" in todo:
         d, up = _directions([v for v, _ in STRIP_VIEWS])
         vs = _renderer(STRIP_SIZE).render(mesh, ("color",), directions=d, up=up)
-        save_png(paths["strip"], np.concatenate(list(vs.color), axis=1))
+        save_png(paths["strip"], np.concatenate(list(vs.color), axis=1), colors=PICTURE_COLORS)
     if "view" in todo:
         paths["view"].parent.mkdir(parents=True, exist_ok=True)
         atomic_write(paths["view"], view_script(encode(mesh.vertices, mesh.faces)))

@@ -8,11 +8,12 @@ of priority, up to ``max_shapes``:
 3. the rest, newest generation first (the last generations hold the refined shapes).
 
 Each gets a page with its picture, a 3D view, its measures, parameters, printability and
-the command that makes it; the final set also gets a 3MF download (copied from the run's
-``best/``, with its picture, so nothing is drawn twice). The first ``turntables`` of them
-in that order (the final set and the per-objective bests first) also get the four-view
-strip. Infeasible genomes are counted, not shown. Where the run store recorded each
-child's parents, pages link parents and children.
+the command that makes it. The final set's pictures are copied from the run's ``best/``
+(nothing is drawn twice), and its first shapes, best first, get a 3MF download (copied
+from ``best/`` too) while the files fit in ``download_mb`` megabytes. The first
+``turntables`` of them in that order (the final set and the per-objective bests first)
+also get the four-view strip. Infeasible genomes are counted, not shown. Where the run
+store recorded each child's parents, pages link parents and children.
 """
 
 from __future__ import annotations
@@ -29,7 +30,7 @@ from gielis.shapes.spaces import genome_key
 from .entries import Entry
 from .names import slug
 
-__all__ = ["load_run", "RunInfo"]
+__all__ = ["load_run", "keep_downloads_within", "RunInfo", "MAX_DOWNLOADS", "DOWNLOAD_MB"]
 
 
 class RunInfo(dict):
@@ -42,13 +43,16 @@ def _finite(v) -> bool:
 
 #: Final-set shapes that get a 3MF download in the gallery, best first; the others keep
 #: their "make it yourself" command and 3D view (a 3-objective front can hold many more
-#: shapes than a population, and each 3MF is up to a megabyte or so).
+#: shapes than a population, and each 3MF is up to a megabyte and a half).
 MAX_DOWNLOADS = 24
+#: Megabytes of 3MF downloads a run's gallery holds at most: the first of the final set,
+#: best first, whose files together fit (the demo run's gallery stays near 25 MB).
+DOWNLOAD_MB = 8.0
 
 
 def load_run(run_dir: str | Path, *, max_shapes: int = 500, per_objective: int = 10,
-             turntables: int = 30, max_downloads: int = MAX_DOWNLOADS
-             ) -> tuple[list[Entry], RunInfo]:
+             turntables: int = 30, max_downloads: int = MAX_DOWNLOADS,
+             download_mb: float = DOWNLOAD_MB) -> tuple[list[Entry], RunInfo]:
     """Read a run folder into gallery entries (see the module docstring for the choice).
 
     Parameters
@@ -58,7 +62,11 @@ def load_run(run_dir: str | Path, *, max_shapes: int = 500, per_objective: int =
     max_shapes, per_objective, turntables : int
         Which shapes get pages, and which get turntables (see the module docstring).
     max_downloads : int
-        The first this many of the final set (best first) get a 3MF download.
+        At most this many of the final set (best first) get a 3MF download...
+    download_mb : float
+        ...and only while their ``best/`` files together fit in this many megabytes
+        (a shape whose ``best/`` lacks its 3MF gets one made; the builder checks the
+        budget again then, see :func:`keep_downloads_within`).
 
     Raises
     ------
@@ -115,6 +123,7 @@ def load_run(run_dir: str | Path, *, max_shapes: int = 500, per_objective: int =
     # as the runner exports best/; 0: each shape on its own grid (gielis.shapes.mesh_for)
     print_res = resolution and max(resolution, PRINT_RESOLUTION)
     slug_of: dict[str, str] = {}
+    finals: list[tuple[int, Entry]] = []
     for n, k in enumerate(order):
         r = by_key[k]
         res = print_res if k in final_keys else resolution and max(resolution, 64)
@@ -126,9 +135,11 @@ def load_run(run_dir: str | Path, *, max_shapes: int = 500, per_objective: int =
                   reasons=dict(r["reasons"] or {}), genome=dict(r["genome"]),
                   genome_kind=kind, generation=r["generation"], featured=n < turntables)
         if k in final_keys:
-            _mark_final(e, final_keys[k], best, final_keys[k] < max_downloads)
+            _mark_final(e, final_keys[k], best)
+            finals.append((final_keys[k], e))
         entries.append(e)
         slug_of[k] = e.slug
+    _choose_downloads(finals, best, max_downloads, download_mb * 1e6)
     _link_lineage(entries, rows, slug_of)
     here = run_dir.resolve()
     # A folder called just "run" (make demo's out/demo/run) reads better with its parent.
@@ -143,16 +154,65 @@ def load_run(run_dir: str | Path, *, max_shapes: int = 500, per_objective: int =
     return entries, info
 
 
-def _mark_final(e: Entry, i: int, best: Path, download: bool) -> None:
-    """Title a final-set entry and reuse its ``best/`` picture and (if kept) its 3MF."""
-    e.final, e.download = True, download
+def _mark_final(e: Entry, i: int, best: Path) -> None:
+    """Title a final-set entry and reuse its ``best/`` picture."""
+    e.final = True
     e.title = f"final set #{i} · generation {e.generation}"
-    reused = [("thumb", best / f"{i:02d}.png")]
-    if download:
-        reused.append(("3mf", best / f"{i:02d}.3mf"))
-    for name, path in reused:
+    if (best / f"{i:02d}.png").is_file():
+        e.reuse["thumb"] = str(best / f"{i:02d}.png")
+
+
+def _choose_downloads(finals: list[tuple[int, Entry]], best: Path, most: int,
+                      budget: float) -> None:
+    """Give the final set's first shapes, best first, 3MF downloads while they fit.
+
+    A shape whose ``best/`` holds its 3MF reuses it and counts its size; one without (a
+    run exported with fewer files, or none) gets one made by the gallery, which then
+    checks the budget with the made file's size (:func:`keep_downloads_within`).
+    """
+    spent = 0
+    for i, e in sorted(finals, key=lambda p: p[0]):
+        path = best / f"{i:02d}.3mf"
+        size = path.stat().st_size if path.is_file() else 0
+        if i >= most or spent + size > budget:
+            break
+        spent += size
+        e.download = True
         if path.is_file():
-            e.reuse[name] = str(path)
+            e.reuse["3mf"] = str(path)
+
+
+def keep_downloads_within(entries: list[Entry], files: Path, budget_mb: float) -> int:
+    """Delete the downloads past the budget: those in ``files`` fit, best first, in order.
+
+    Parameters
+    ----------
+    entries : list of Entry
+        The gallery's shapes; the final set first, best first (as :func:`load_run`
+        orders them).
+    files : Path
+        The gallery's ``files/`` folder.
+    budget_mb : float
+        Megabytes the downloads may hold together.
+
+    Returns
+    -------
+    int
+        The bytes of the downloads kept.
+    """
+    spent, full = 0, False
+    for e in entries:
+        path = files / f"{e.slug}.3mf"
+        if not e.download or not path.is_file():
+            continue
+        size = path.stat().st_size
+        full = full or spent + size > budget_mb * 1e6
+        if full:
+            path.unlink()
+            e.download = False
+        else:
+            spent += size
+    return spent
 
 
 def _link_lineage(entries: list[Entry], rows: list[dict], slug_of: dict) -> None:

@@ -8,6 +8,7 @@ import shutil
 from importlib import resources
 from pathlib import Path
 
+from gielis.evolve.export import shape_command as make_command
 from gielis.shapes.atomic import atomic_write
 
 from .entries import Entry
@@ -118,9 +119,8 @@ def _measure_rows(e: Entry, info: dict) -> list[dict]:
 def shape_command(e: Entry, space_label: str | None = None) -> str | None:
     """Return the ``gielis shape`` command that makes this shape's 3MF, or None for a file.
 
-    It names the grid and the print size, so running it writes the same file as the
-    page's download (3MF export is reproducible). The genes are written with ``repr``
-    precision: a rounded gene would make a different mesh.
+    The run's own command (:func:`gielis.evolve.export.shape_command`): running it writes
+    the same file as the page's download.
 
     Parameters
     ----------
@@ -131,13 +131,9 @@ def shape_command(e: Entry, space_label: str | None = None) -> str | None:
     """
     if not e.genome:
         return None
-    params = ",".join(f"{k}={float(v)!r}" for k, v in e.genome.items())
-    cmd = "gielis shape"
-    if e.genome_kind == "donut":
-        cmd += " --genome donut"
-    else:
-        cmd += f" --resolution {e.resolution}"
-    return f'{cmd} --params "{params}" --size-mm {fmt(PRINT_SIZE_MM)} -o {e.slug}.3mf'
+    kind = e.genome_kind or "supershape"
+    return make_command(e.genome, f"{e.slug}.3mf", kind=kind,
+                        resolution=None if kind == "donut" else e.resolution)
 
 
 def _data(entries: list[Entry], cols: list[dict], objectives: list[str],

@@ -71,3 +71,17 @@ def test_gallery_refuses_to_overwrite_without_force(run_dir, tmp_path):
                         "-o", str(out), "-q"], capture_output=True, text=True)
     assert r.returncode == 1 and "--force" in r.stderr
     assert (out / "notes.txt").read_text() == "mine"
+
+
+def test_download_defaults_are_the_gallery_s():
+    from gielis.cli import gallery as cli_gallery
+    from gielis.gallery.run_source import DOWNLOAD_MB, MAX_DOWNLOADS
+
+    assert (cli_gallery._DOWNLOADS, cli_gallery._DOWNLOADS_MB) == (MAX_DOWNLOADS, DOWNLOAD_MB)
+
+
+def test_negative_download_budget_exits_2(run_dir, tmp_path, capsys):
+    assert main(["gallery", str(run_dir), "-o", str(tmp_path / "g"), "-q",
+                 "--downloads-mb", "-1"]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "--downloads-mb -1" in err[0]

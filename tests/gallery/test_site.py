@@ -235,3 +235,85 @@ def test_only_the_first_final_shapes_get_a_3mf(run_dir, tmp_path):
     assert len(files) == 1
     # that one is the best final shape's own best/00.3mf, byte for byte
     assert files[0].read_bytes() == (run_dir / "best" / "00.3mf").read_bytes()
+
+
+def _copy_run(run_dir: Path, to: Path) -> Path:
+    """The run folder without its best/ (to export it again with other settings)."""
+    import shutil
+
+    to.mkdir()
+    for name in ("config.json", "run.sqlite", "summary.json"):
+        shutil.copyfile(run_dir / name, to / name)
+    return to
+
+
+def test_downloads_fit_the_budget_best_first(run_dir, tmp_path):
+    from gielis.gallery import build_run_gallery
+    from gielis.gallery.run_source import load_run
+
+    best = run_dir / "best"
+    sizes = [p.stat().st_size for p in sorted(best.glob("[0-9][0-9].3mf"))]
+    assert len(sizes) >= 2
+    budget = (sizes[0] + sizes[1] / 2) / 1e6   # room for one and a half
+    out = tmp_path / "g"
+    build_run_gallery(run_dir, out, workers=1, download_mb=budget, turntables=0,
+                      progress=False)
+    kept = {p.read_bytes() for p in (out / "files").glob("*.3mf")}
+    assert kept == {(best / "00.3mf").read_bytes()}
+    assert sum(p.stat().st_size for p in (out / "files").iterdir()) <= budget * 1e6
+    # pages without a download say so and link no file; every link resolves
+    entries, _ = load_run(run_dir)
+    finals = [e for e in entries if e.final]
+    assert len(finals) >= 2
+    for e in finals[1:]:
+        html = (out / "shapes" / f"{e.slug}.html").read_text()
+        assert "files/" not in html and "the command below makes this one" in html
+    assert _bad_references(out) == []
+
+
+def test_downloads_missing_from_best_are_made_and_counted(run_dir, tmp_path):
+    from gielis.evolve.export import export_front
+    from gielis.gallery import build_run_gallery
+    from gielis.gallery.run_source import load_run
+
+    import gielis
+
+    run = _copy_run(run_dir, tmp_path / "run")
+    front = json.loads((run / "summary.json").read_text())["front"]
+    cfg = json.loads((run / "config.json").read_text())["config"]
+    export_front(run, gielis.space(cfg["range"]), front, resolution=max(cfg["resolution"], 96),
+                 files=1)
+    assert not (run / "best" / "01.3mf").exists() and (run / "best" / "01.png").exists()
+    out = tmp_path / "g"
+    build_run_gallery(run, out, workers=1, max_downloads=2, turntables=0, progress=False)
+    entries, _ = load_run(run)
+    first, second = (out / "files" / f"{e.slug}.3mf" for e in entries[:2])
+    assert first.read_bytes() == (run / "best" / "00.3mf").read_bytes()
+    # the second was made by the gallery: the very file the run's own export writes
+    assert second.read_bytes() == (run_dir / "best" / "01.3mf").read_bytes()
+    assert len(list((out / "files").iterdir())) == 2
+    # a budget smaller than the made file drops it again (the copied one fits)
+    out2 = tmp_path / "g2"
+    build_run_gallery(run, out2, workers=1, max_downloads=2, turntables=0, progress=False,
+                      download_mb=(first.stat().st_size + 1) / 1e6)
+    assert [p.read_bytes() for p in (out2 / "files").iterdir()] == [first.read_bytes()]
+
+
+def test_spiky_view_meshes_are_reduced_to_the_target():
+    from gielis.gallery.viewmesh import TRIANGLES_SLACK, decode, encode
+    from gielis.shapes import Supershape
+    from scipy.spatial import cKDTree
+
+    # Needle-thin triangles everywhere: quadric decimation alone kept ~90% of them.
+    spiky = {"m1": 33, "n11": 1.8, "n12": 45.2, "n13": 32.3, "m2": 20, "n21": 47.3,
+             "n22": 18.2, "n23": 27.2}
+    mesh = Supershape.from_dict(spiky).mesh(100)
+    assert len(mesh.faces) > 15_000
+    v, f = decode(encode(mesh.vertices, mesh.faces, max_triangles=2500))
+    assert 0 < len(f) <= 2500 * TRIANGLES_SLACK
+    span = mesh.extents.max()
+    # the view keeps the shape: its box, and every vertex near one of the true surface's
+    assert np.allclose(v.min(0), mesh.vertices.min(0), atol=span * 0.02)
+    assert np.allclose(v.max(0), mesh.vertices.max(0), atol=span * 0.02)
+    dist, _ = cKDTree(mesh.vertices).query(v)
+    assert dist.max() < span * 0.02
