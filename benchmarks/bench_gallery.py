@@ -5,16 +5,19 @@ evaluations over 10 generations, ``summary.json`` with a 10-shape final set, no 
 pictures), so every picture and download is made by the gallery itself. Its measures are
 random numbers: this measures the gallery (meshing, rendering, exports, plots, pages),
 not scoring. Each shape gets a page, a 256 px picture and a 3D-view mesh; the final set
-gets a 3MF download; the default 30 get the four-view strip.
+gets 3MF downloads within the default budget; the default 30 get the four-view strip.
 
-Size and file count are the folder's (the issue's target: about 25 MB for a gallery of a
-200-evaluation run). The figures of the gallery before issue 14 (an STL and a 3MF for
-every shape, turntables), measured on the same demo run, are printed beside them as
-``BEFORE``: they cannot be re-measured once that code is gone.
+``--run DIR`` builds the gallery of a real run folder instead (``make demo``'s
+``out/demo/run``: its pictures and 3MFs are reused from ``best/``), once, with 2 workers.
+
+Size and file count are the folder's, with the bytes of each kind of file (the issue's
+target: about 25 MB for a gallery of a 200-evaluation run). The figures of the demo run's
+gallery before this code (``BEFORES``, measured with the old code on the same run) are
+printed beside them: they cannot be re-measured once that code is gone.
 
 Run ``python benchmarks/bench_gallery.py`` (about 3 minutes on 2 cores: the serial
-baseline is the slow half) or ``--quick`` (100 shapes, no baseline). Record the output
-in benchmarks/RESULTS.md.
+baseline is the slow half), ``--quick`` (100 shapes, no baseline) or ``--run DIR``.
+Record the output in benchmarks/RESULTS.md.
 """
 
 from __future__ import annotations
@@ -31,9 +34,17 @@ from pathlib import Path
 
 import numpy as np
 
-#: The gallery of the demo-sized run (216 evaluations, 209 shapes) before issue 14, measured
-#: with the old code on 2026-12-15: build seconds, megabytes, files.
-BEFORE = {"shapes": 209, "seconds": 30.4, "mb": 133.0, "files": 899}
+#: The demo run's gallery (216 evaluations) with older code, measured on the same machine:
+#: shapes shown, build seconds (2 workers), megabytes, files. 2026-12-15: an STL and a 3MF
+#: for every shape and turntables; 2026-12-17: 24 3MFs (38.6 MB), full-colour pictures
+#: (13.2 MB), view meshes that decimation left at up to 37 000 triangles (15.5 MB); that
+#: build ran at load average 6-7 (176 CPU seconds).
+BEFORES = {"2026-12-15": {"shapes": 209, "seconds": 30.4, "mb": 133.0, "files": 899},
+           "2026-12-17": {"shapes": 213, "seconds": 258.5, "mb": 69.9, "files": 700}}
+#: The kinds of file a gallery holds, by folder and name.
+KINDS = (("3MF downloads", "files/*.3mf"), ("pictures", "img/*[!s].png"),
+         ("four-view strips", "img/*-views.png"), ("3D-view meshes", "meshes/*.js"),
+         ("pages", "**/*.html"), ("static (viewer, CSS, JS)", "static/**/*"))
 
 
 class _Ev:
@@ -82,6 +93,15 @@ def make_run(run_dir: Path, n: int, seed: int = 0) -> None:
         {"generations": 10, "evaluations": n, "invalid": 0, "front": front}))
 
 
+def by_kind(out: Path) -> list[tuple[str, int, int]]:
+    """``(kind, files, bytes)`` of each kind of file in a gallery folder."""
+    rows = []
+    for name, pattern in KINDS:
+        files = [f for f in out.glob(pattern) if f.is_file()]
+        rows.append((name, len(files), sum(f.stat().st_size for f in files)))
+    return rows
+
+
 def build(run_dir: Path, out: Path, workers: int, turntables: int) -> dict:
     from gielis.gallery import build_run_gallery
 
@@ -99,7 +119,7 @@ def build(run_dir: Path, out: Path, workers: int, turntables: int) -> dict:
     files = [f for f in out.rglob("*") if f.is_file()]
     mb = sum(f.stat().st_size for f in files) / 1e6
     return {"wall": wall, "n_pages": n_pages, "cpu": cpu, "load": load, "mb": mb,
-            "files": len(files), **rep["seconds"]}
+            "files": len(files), "kinds": by_kind(out), **rep["seconds"]}
 
 
 def _cpu_seconds() -> float:
@@ -109,36 +129,50 @@ def _cpu_seconds() -> float:
     return me.ru_utime + me.ru_stime + kids.ru_utime + kids.ru_stime
 
 
+def _table(rows: list[tuple[str, dict]]) -> None:
+    print(f"{'build':<20}{'total s':>9}{'read':>7}{'render':>8}{'plots':>7}"
+          f"{'pages':>7}{'shape pages':>13}{'CPU s':>8}{'MB':>7}{'files':>7}"
+          f"{'load before':>13}")
+    for name, r in rows:
+        print(f"{name:<20}{r['wall']:>9.1f}{r['read']:>7.2f}{r['render']:>8.1f}"
+              f"{r['plots']:>7.2f}{r['pages']:>7.2f}{r['n_pages']:>13}{r['cpu']:>8.1f}"
+              f"{r['mb']:>7.1f}{r['files']:>7}{r['load']:>13.2f}")
+    for kind, n, size in rows[0][1]["kinds"]:
+        print(f"  {kind:<26}{n:>6} files {size / 1e6:>7.2f} MB")
+    for date, b in BEFORES.items():
+        print(f"BEFORE ({date}, the demo run, {b['shapes']} shapes): {b['mb']:.1f} MB, "
+              f"{b['files']} files, {b['seconds']:.0f} s")
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--shapes", type=int, default=None, help="shapes (default 500; quick 100)")
     ap.add_argument("--turntables", type=int, default=30)
     ap.add_argument("--quick", action="store_true", help="100 shapes, no serial baseline")
+    ap.add_argument("--run", metavar="DIR", help="the gallery of this run folder instead")
     args = ap.parse_args()
-    n = args.shapes or (100 if args.quick else 500)
+    print(f"machine: {platform.machine()}, {os.cpu_count()} cores, no GPU (OSMesa); "
+          f"{time.strftime('%Y-%m-%d')}")
     tmp = Path(tempfile.mkdtemp(prefix="bench-gallery-"))
     try:
+        if args.run:
+            _table([(f"{Path(args.run).name}, 2 workers",
+                     build(Path(args.run), tmp / "g2", 2, args.turntables))])
+            print(f"load average after: {os.getloadavg()[0]:.2f}")
+            return
+        n = args.shapes or (100 if args.quick else 500)
         t0 = time.perf_counter()
         make_run(tmp / "run", n)
         print(f"synthetic run of {n} shapes written in {time.perf_counter() - t0:.1f} s")
-        print(f"machine: {platform.machine()}, {os.cpu_count()} cores, no GPU (OSMesa); "
-              f"{time.strftime('%Y-%m-%d')}")
         rows = [("2 workers", build(tmp / "run", tmp / "g2", 2, args.turntables))]
         if not args.quick:
             rows.append(("serial (1 process)", build(tmp / "run", tmp / "g1", 1,
                                                       args.turntables)))
-        print(f"{'build':<20}{'total s':>9}{'read':>7}{'render':>8}{'plots':>7}"
-              f"{'pages':>7}{'shape pages':>13}{'CPU s':>8}{'MB':>7}{'files':>7}"
-              f"{'load before':>13}")
-        for name, r in rows:
-            print(f"{name:<20}{r['wall']:>9.1f}{r['read']:>7.2f}{r['render']:>8.1f}"
-                  f"{r['plots']:>7.2f}{r['pages']:>7.2f}{r['n_pages']:>13}{r['cpu']:>8.1f}"
-                  f"{r['mb']:>7.1f}{r['files']:>7}{r['load']:>13.2f}")
+        _table(rows)
         r = rows[0][1]
         per = 200 / r["n_pages"]
         print(f"per 200 shapes: {r['mb'] * per:.1f} MB, {r['files'] * per:.0f} files "
-              f"(target about 25 MB); BEFORE issue 14, demo run of {BEFORE['shapes']} shapes: "
-              f"{BEFORE['mb']:.0f} MB, {BEFORE['files']} files, {BEFORE['seconds']:.0f} s")
+              "(target about 25 MB)")
         if len(rows) == 2:
             print(f"serial / 2 workers = {rows[1][1]['wall'] / rows[0][1]['wall']:.2f}x")
         verdict = "under" if rows[0][1]["wall"] < 60 else "OVER"
