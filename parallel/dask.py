@@ -12,9 +12,19 @@ How it keeps the work light and the results true:
   already set on the worker win) before anything imports OpenGL, then the caller's
   initializer. A worker runs one task at a time and keeps its renderer for its life
   (``gielis.render.get_renderer`` caches one per process).
+- The plugin also takes back what a Dask worker costs beside its task
+  (benchmarks/RESULTS.md, "Dask overhead"): the nanny starts workers with
+  ``MALLOC_TRIM_THRESHOLD_=65536``, which fixes glibc's mmap threshold at 128 KiB, so every
+  large array of a render is a fresh, zeroed mapping (+35 % CPU per evaluation); the plugin
+  sets glibc's thresholds back to their grown values (:func:`malloc_defaults`; local clusters
+  are started without the variable). And the worker's statistical profiler (a stack sample
+  of the task thread every 10 ms) and event-loop tick (every 20 ms) take the GIL from the
+  task: the plugin stops the one and slows the other (:data:`QUIET`).
 - A map's ``context`` (the parameter space, the measure names) is scattered to every worker
   once per map; ``fn`` and items travel with the tasks, and items go in batches so that the
-  per-task overhead of Dask (about a millisecond) stays small beside a render.
+  per-task overhead of Dask (about a millisecond) stays small beside a render. Batches
+  shrink towards the end of a map (each a quarter of the remaining items' share per worker,
+  down to one item), so that no worker idles while another finishes a long last batch.
 - Workers return numbers; results are yielded in input order.
 - A worker that dies mid-task: Dask reruns its tasks on another worker (its nanny restarts
   it). A batch that kills workers again and again (``KilledWorker``) is split and each item
@@ -27,13 +37,16 @@ How it keeps the work light and the results true:
 
 from __future__ import annotations
 
+import ctypes
 import logging
 import math
 import os
+import sys
 import uuid
 from collections.abc import Callable, Iterable, Iterator
 from typing import Any
 
+import dask
 from distributed import Client, KilledWorker, LocalCluster
 from distributed.diagnostics.plugin import WorkerPlugin
 from gielis.render import WORKER_ENV, worker_environment
@@ -42,12 +55,23 @@ from gielis.shapes.errors import GielisError, ParameterError
 from . import _parse
 from .executor import Crashed, Executor, OnCrash, Progress, WorkersFailing, call
 
-__all__ = ["DaskExecutor", "ClusterLost", "FilesNotShared", "parse_address"]
+__all__ = ["DaskExecutor", "ClusterLost", "FilesNotShared", "parse_address", "batches",
+           "malloc_defaults", "QUIET"]
 
 #: Items per task at most; fewer when there are few items for the workers.
 MAX_BATCH = 16
 #: Seconds to wait for a scheduler to answer before saying it cannot be reached.
 CONNECT_TIMEOUT = 10
+#: A worker's periodic callbacks the plugin changes: name -> new period in ms (0: stopped).
+#: The profiler samples the task thread's stack for the dashboard, which gielis never reads;
+#: the tick only watches for a blocked event loop (it warns after 3 s, so 1 s is enough).
+QUIET = {"profile": 0, "profile-cycle": 0, "tick": 1000}
+#: What a local cluster is started with: no profiler, no ``MALLOC_TRIM_THRESHOLD_``.
+_LOCAL_CONFIG = {"distributed.worker.profile.enabled": False,
+                 "distributed.nanny.pre-spawn-environ.MALLOC_TRIM_THRESHOLD_": None}
+#: glibc's mallopt parameters, and the values its dynamic thresholds grow to on 64-bit.
+_M_TRIM_THRESHOLD, _M_MMAP_THRESHOLD = -1, -3
+_MMAP_MAX = 32 * 1024 * 1024
 
 
 class ClusterLost(WorkersFailing, GielisError):
@@ -91,6 +115,77 @@ def parse_address(spec: str) -> tuple[str, int | str]:
     return "remote", spec
 
 
+def batches(n: int, workers: int, limit: int = MAX_BATCH) -> list[tuple[int, int]]:
+    """Split ``n`` items into ``(start, stop)`` batches that shrink towards the end.
+
+    Each batch takes a quarter of the remaining items' share per worker (at most ``limit``,
+    at least one), so the first batches keep the per-task overhead small and the last ones
+    are single items, handed to whichever worker is free first.
+
+    Parameters
+    ----------
+    n : int
+        Items in the map.
+    workers : int
+        Workers sharing them.
+    limit : int
+        Items per batch at most.
+
+    Returns
+    -------
+    list of tuple
+        Consecutive ``(start, stop)`` spans covering ``range(n)``.
+
+    Examples
+    --------
+    >>> [stop - start for start, stop in batches(40, 2)]
+    [5, 5, 4, 4, 3, 3, 2, 2, 2, 2, 1, 1, 1, 1, 1, 1, 1, 1]
+    """
+    out, start = [], 0
+    while start < n:
+        size = max(1, min(int(limit), math.ceil((n - start) / (4 * max(1, workers)))))
+        out.append((start, min(n, start + size)))
+        start += size
+    return out
+
+
+def malloc_defaults() -> bool:
+    """Give this process glibc's grown malloc thresholds (undo ``MALLOC_TRIM_THRESHOLD_``).
+
+    A Dask nanny starts its worker with ``MALLOC_TRIM_THRESHOLD_=65536`` (to hand freed memory
+    back to the system quickly). Setting it also stops glibc from raising its mmap threshold
+    as large blocks are freed, so each array above 128 KiB (a view stack, a depth image) is
+    mapped afresh and zero-filled page by page: an evaluation cost 35 % more CPU. This sets
+    the mmap threshold to the largest value glibc would grow it to (32 MiB) and the trim
+    threshold to twice that, as glibc itself would.
+
+    Returns
+    -------
+    bool
+        True when glibc took the values; False elsewhere (no glibc: nothing to undo).
+    """
+    if not sys.platform.startswith("linux"):
+        return False
+    try:
+        libc = ctypes.CDLL(None)
+        return bool(libc.mallopt(_M_MMAP_THRESHOLD, _MMAP_MAX)
+                    and libc.mallopt(_M_TRIM_THRESHOLD, 2 * _MMAP_MAX))
+    except (OSError, AttributeError):  # not glibc
+        return False
+
+
+def _quiet(worker) -> None:
+    callbacks = getattr(worker, "periodic_callbacks", None) or {}
+    for name, ms in QUIET.items():
+        pc = callbacks.get(name)
+        if pc is None:
+            continue
+        if ms:
+            pc.callback_time = ms
+        else:
+            pc.stop()
+
+
 def _worker_env() -> dict[str, str]:
     # what a spawned local worker starts with (values the user set win, as for the pool)
     with worker_environment():
@@ -104,9 +199,17 @@ class _Setup(WorkerPlugin):
         self.env, self.initializer, self.initargs = env, initializer, initargs
 
     def setup(self, worker=None) -> None:
-        """Set the environment (values the worker already has win), run the initializer."""
+        """Set the environment, quieten the worker, undo its malloc setting, initialize.
+
+        Values the worker already has in its environment win; see the module's notes for
+        the profiler, tick and ``MALLOC_TRIM_THRESHOLD_``.
+        """
         for k, v in self.env.items():
             os.environ.setdefault(k, v)
+        if worker is not None:
+            _quiet(worker)
+        if os.environ.get("MALLOC_TRIM_THRESHOLD_"):
+            malloc_defaults()
         if self.initializer is not None:
             self.initializer(*self.initargs)
 
@@ -149,7 +252,7 @@ class DaskExecutor(Executor):
     initargs : tuple
         Arguments of ``initializer``; must pickle.
     batch : int, optional
-        Items per task; default: enough for four tasks per worker, at most
+        Items per task; default: shrinking batches (:func:`batches`), at most
         :data:`MAX_BATCH`.
 
     Raises
@@ -166,9 +269,11 @@ class DaskExecutor(Executor):
         env = _worker_env()
         try:
             if kind == "local":
-                self._cluster = LocalCluster(
-                    n_workers=int(where), threads_per_worker=1, processes=True, env=env,
-                    dashboard_address=None, silence_logs=logging.ERROR)
+                # the nanny reads its config here, in this process, and keeps it
+                with dask.config.set(_LOCAL_CONFIG):
+                    self._cluster = LocalCluster(
+                        n_workers=int(where), threads_per_worker=1, processes=True,
+                        env=env, dashboard_address=None, silence_logs=logging.ERROR)
                 self._client = Client(self._cluster, set_as_default=False)
             else:
                 self._client = Client(where, timeout=CONNECT_TIMEOUT, set_as_default=False)
@@ -179,10 +284,11 @@ class DaskExecutor(Executor):
                                      name="gielis-setup")
         self.workers = max(1, len(self._client.scheduler_info()["workers"]))
 
-    def _batch_size(self, n: int) -> int:
+    def _batches(self, n: int) -> list[tuple[int, int]]:
         if self.batch:
-            return max(1, int(self.batch))
-        return max(1, min(MAX_BATCH, math.ceil(n / (4 * self.workers))))
+            size = max(1, int(self.batch))
+            return [(s, min(n, s + size)) for s in range(0, n, size)]
+        return batches(n, self.workers)
 
     def map(self, fn: Callable, items: Iterable[Any], *, context: Any = None,
             on_crash: OnCrash | None = None, progress: Progress | None = None
@@ -206,20 +312,19 @@ class DaskExecutor(Executor):
         try:
             ctx = (self._client.scatter(context, broadcast=True, hash=False)
                    if context is not None else None)
-            size = self._batch_size(n)
-            starts = range(0, n, size)
-            futures = [self._client.submit(_run_batch, fn, ctx, items[s:s + size],
+            spans = self._batches(n)
+            futures = [self._client.submit(_run_batch, fn, ctx, items[s:e],
                                            key=f"gielis-{tag}-{s}", pure=False)
-                       for s in starts]
+                       for s, e in spans]
         except (OSError, TimeoutError) as e:
             raise ClusterLost(self._lost(e)) from e
         done = 0
         try:
-            for s, fut in zip(starts, futures, strict=True):
+            for (s, e), fut in zip(spans, futures, strict=True):
                 try:
                     values = fut.result()
                 except KilledWorker:
-                    values = self._one_by_one(fn, ctx, items[s:s + size], on_crash, tag, s)
+                    values = self._one_by_one(fn, ctx, items[s:e], on_crash, tag, s)
                 for v in values:
                     done += 1
                     if isinstance(v, _Raised):
