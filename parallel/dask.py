@@ -44,6 +44,7 @@ import os
 import sys
 import uuid
 from collections.abc import Callable, Iterable, Iterator
+from concurrent.futures import CancelledError
 from typing import Any
 
 import dask
@@ -69,6 +70,9 @@ QUIET = {"profile": 0, "profile-cycle": 0, "tick": 1000}
 #: What a local cluster is started with: no profiler, no ``MALLOC_TRIM_THRESHOLD_``.
 _LOCAL_CONFIG = {"distributed.worker.profile.enabled": False,
                  "distributed.nanny.pre-spawn-environ.MALLOC_TRIM_THRESHOLD_": None}
+#: What a map sees when the scheduler goes away: the connection's errors, or each pending
+#: future cancelled by the client ("scheduler-connection-lost").
+_LOST = (OSError, TimeoutError, CancelledError)
 #: glibc's mallopt parameters, and the values its dynamic thresholds grow to on 64-bit.
 _M_TRIM_THRESHOLD, _M_MMAP_THRESHOLD = -1, -3
 _MMAP_MAX = 32 * 1024 * 1024
@@ -266,6 +270,7 @@ class DaskExecutor(Executor):
         kind, where = parse_address(spec)
         self.spec, self.batch = spec, batch
         self._cluster = None
+        self._gone = False  # the scheduler went away: close without its reconnect noise
         env = _worker_env()
         try:
             if kind == "local":
@@ -316,7 +321,7 @@ class DaskExecutor(Executor):
             futures = [self._client.submit(_run_batch, fn, ctx, items[s:e],
                                            key=f"gielis-{tag}-{s}", pure=False)
                        for s, e in spans]
-        except (OSError, TimeoutError) as e:
+        except _LOST as e:
             raise ClusterLost(self._lost(e)) from e
         done = 0
         try:
@@ -332,10 +337,11 @@ class DaskExecutor(Executor):
                     if progress is not None:
                         progress(done, n)
                     yield v
-        except (OSError, TimeoutError) as e:
+        except _LOST as e:
             raise ClusterLost(self._lost(e)) from e
         finally:
-            self._client.cancel(futures)
+            if self._client.status == "running":
+                self._client.cancel(futures)
 
     def _one_by_one(self, fn, ctx, batch, on_crash, tag, start) -> list:
         out = []
@@ -349,8 +355,10 @@ class DaskExecutor(Executor):
         return out
 
     def _lost(self, err: BaseException) -> str:
-        return (f"the Dask cluster at {self.spec} went away ({type(err).__name__}: {err}); "
-                "start it again and continue with --resume")
+        self._gone = True
+        why = str(err).splitlines()[0] if str(err) else type(err).__name__
+        return (f"the Dask scheduler at {self.spec} went away ({why}); start it (and its "
+                "workers) again and continue with --resume")
 
     def run_on_workers(self, fn: Callable, *args) -> dict[str, Any]:
         """Run ``fn(*args)`` once on every worker; returns ``{worker address: result}``.
@@ -383,9 +391,16 @@ class DaskExecutor(Executor):
 
     def close(self) -> None:
         """Disconnect; a local cluster started here is shut down."""
+        logs = [logging.getLogger(n) for n in ("distributed", "distributed.client")]
+        levels = [log.level for log in logs]
+        if self._gone:  # the client's reconnect, cancelled, logs a traceback: not news
+            for log in logs:
+                log.setLevel(logging.CRITICAL)
         try:
             self._client.close()
         finally:
+            for log, level in zip(logs, levels, strict=True):
+                log.setLevel(level)
             if self._cluster is not None:
                 self._cluster.close()
 
