@@ -69,7 +69,11 @@ CONNECT_TIMEOUT = 10
 QUIET = {"profile": 0, "profile-cycle": 0, "tick": 1000}
 #: What a local cluster is started with: no profiler, no ``MALLOC_TRIM_THRESHOLD_``.
 _LOCAL_CONFIG = {"distributed.worker.profile.enabled": False,
-                 "distributed.nanny.pre-spawn-environ.MALLOC_TRIM_THRESHOLD_": None}
+                 "distributed.nanny.pre-spawn-environ.MALLOC_TRIM_THRESHOLD_": None,
+                 # a task that killed two workers is reported (then its items run alone), as
+                 # the local pool does: Dask's default 3 retries restart four workers per
+                 # crashing batch, and that churn once left a map waiting on a lost result
+                 "distributed.scheduler.allowed-failures": 1}
 #: What a map sees when the scheduler goes away: the connection's errors, or each pending
 #: future cancelled by the client ("scheduler-connection-lost").
 _LOST = (OSError, TimeoutError, CancelledError)
