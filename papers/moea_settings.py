@@ -301,9 +301,18 @@ def _reading(outcomes, key: str, default: str) -> str:
 
 def _verdicts(best: str, zero: list[str], shares: dict) -> str:
     out = []
-    if best == "cx50-mut10":
+    # settings whose share interval overlaps the best one's: not told apart by these seeds
+    tied = sorted(n for n, ci in shares.items() if n != best and ci[2] >= shares[best][1])
+    if best == "cx50-mut10" and not tied:
         out.append("- **Agrees**: 50 % / 10 % contributes the largest share of the merged "
                    "front, as the paper found.")
+    elif best == "cx50-mut10" or "cx50-mut10" in tied:
+        rivals = [n for n in [best, *tied] if n != "cx50-mut10"]
+        said = ", ".join(f"{n} ({rep.ci_text(shares[n])})" for n in rivals)
+        out.append(f"- **Not decided**: 50 % / 10 % ({rep.ci_text(shares['cx50-mut10'])}) "
+                   f"has {'the largest' if best == 'cx50-mut10' else 'a'} mean share, but "
+                   f"its interval overlaps {said}: these seeds do not tell them apart "
+                   "(the paper named 50 % / 10 %).")
     else:
         out.append(f"- **Disagrees**: the largest share is {best}'s "
                    f"({rep.ci_text(shares[best])}), not 50 % / 10 %'s "

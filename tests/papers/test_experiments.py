@@ -138,3 +138,18 @@ def test_bootstrap_interval_brackets_the_mean():
     x = rng.normal(5.0, 1.0, 50)
     est, lo, hi = bootstrap_ci(x)
     assert est == pytest.approx(x.mean()) and lo < 5.0 < hi and hi - lo < 1.0
+
+
+def test_moea_verdict_says_not_decided_when_the_top_intervals_overlap():
+    from gielis.papers.moea_settings import _verdicts  # the report's sentence maker
+
+    zero = ["cx90-mut1"]
+    apart = {"cx50-mut10": (0.5, 0.45, 0.55), "cx90-mut10": (0.3, 0.2, 0.4),
+             "cx50-mut1": (0.2, 0.1, 0.3), "cx90-mut1": (0.0, 0.0, 0.0)}
+    assert "**Agrees**: 50 % / 10 %" in _verdicts("cx50-mut10", zero, apart)
+    close = {**apart, "cx90-mut10": (0.4, 0.28, 0.506), "cx50-mut10": (0.43, 0.33, 0.48)}
+    text = _verdicts("cx50-mut10", zero, close)
+    assert "**Not decided**" in text and "cx90-mut10 (0.4 [0.28, 0.506])" in text
+    assert "Agrees**: 50" not in text
+    assert "**Disagrees**: the largest share is cx90-mut10" in _verdicts(
+        "cx90-mut10", zero, {**apart, "cx90-mut10": (0.7, 0.6, 0.8)})
