@@ -467,8 +467,11 @@ def _conclusions(s, rise_ci, rho, taste_ci, assist_ci) -> list[str]:
                      f"cross-validated rho {rep.ci_text(cv)}, ahead rho {rep.ci_text(ahead)} "
                      f"(over every generation {rep.ci_text(allg)}).")
     for rater, d in assist_ci.items():
-        lines.append(f"- `--assist` with the `{rater}` rater asked {rep.ci_text(d['asked'])} "
-                     f"questions more than without it (negative: fewer); the best value found "
+        est, lo, hi = d["asked"]
+        fewer = (f"{rep.ci_text((-est, -hi, -lo))} fewer questions" if est <= 0 else
+                 f"{rep.ci_text(d['asked'])} more questions")
+        lines.append(f"- `--assist` with the `{rater}` rater asked {fewer} than without it "
+                     f"for the same seeds; the best value found "
                      f"changes by {rep.ci_text(d['best'])} ({_vs_zero(d['best'])}) and the "
                      f"last generation's mean by {rep.ci_text(d['last_value'])} "
                      f"({_vs_zero(d['last_value'])}).")
