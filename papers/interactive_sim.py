@@ -29,8 +29,6 @@ from __future__ import annotations
 
 import json
 import math
-import shutil
-import sys
 import time
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -39,10 +37,9 @@ from pathlib import Path
 from gielis.interactive import Session, SessionConfig
 from gielis.interactive.session import STORE_NAME
 from gielis.shapes.atomic import atomic_write
-from gielis.shapes.errors import GielisError
 
 from .interactive_report import write_report
-from .runs import RUNS_DIR, is_finished, parallel_map
+from .runs import add_seconds, is_finished, prepare_run_dir, read_seconds, run_pending
 
 __all__ = ["InteractiveSettings", "RATERS", "SimSpec", "SimRun", "run_interactive_sim",
            "run_sims", "ROWS_FILE"]
@@ -142,9 +139,7 @@ def _sim_task(task: tuple[str, dict]) -> dict:
     run_dir, cfg = Path(task[0]), SessionConfig.from_dict(task[1])
     if is_finished(run_dir):
         return {"run_dir": str(run_dir), "skipped": True, "seconds": 0.0}
-    resume = (run_dir / "config.json").exists() and (run_dir / STORE_NAME).exists()
-    if not resume and run_dir.exists():
-        shutil.rmtree(run_dir)  # killed before its config was written: nothing to keep
+    resume = prepare_run_dir(run_dir, STORE_NAME)
     rows = _read_rows(run_dir) if resume else []
     t0 = time.perf_counter()
     with Session(run_dir, None if resume else cfg, resume=resume, workers=1,
@@ -155,20 +150,14 @@ def _sim_task(task: tuple[str, dict]) -> dict:
                 atomic_write(run_dir / ROWS_FILE, json.dumps(rows))
             s.rate_with_rater()
             s.advance()
-    seconds = time.perf_counter() - t0
-    timing = run_dir / "experiment-seconds.json"
-    if timing.exists():  # a resumed run adds to the time it already spent
-        seconds += float(json.loads(timing.read_text()).get("seconds", 0.0))
-    atomic_write(timing, json.dumps({"seconds": seconds}))
+    seconds = add_seconds(run_dir, time.perf_counter() - t0)
     return {"run_dir": str(run_dir), "skipped": False, "seconds": seconds}
 
 
 def read_sim(spec: SimSpec, run_dir: Path) -> SimRun:
     """Read a finished simulated session back from its folder."""
-    timing = run_dir / "experiment-seconds.json"
-    seconds = json.loads(timing.read_text())["seconds"] if timing.exists() else None
     summary = json.loads((run_dir / "summary.json").read_text())
-    return SimRun(spec, run_dir, _read_rows(run_dir), summary, seconds)
+    return SimRun(spec, run_dir, _read_rows(run_dir), summary, read_seconds(run_dir))
 
 
 def run_sims(specs: list[SimSpec], out: Path, *, workers: int = 1,
@@ -192,22 +181,8 @@ def run_sims(specs: list[SimSpec], out: Path, *, workers: int = 1,
         The finished sessions, in the order of ``specs`` (one whose worker died is left
         out; the next call resumes it).
     """
-    say = say or (lambda s: print(s, file=sys.stderr, flush=True))
-    if len({s.name for s in specs}) != len(specs):
-        raise GielisError("an experiment names a run twice")
-    root = Path(out) / RUNS_DIR
-    root.mkdir(parents=True, exist_ok=True)
-    todo = [s for s in specs if not is_finished(root / s.name)]
-    if len(todo) < len(specs):
-        say(f"{len(specs) - len(todo)} of {len(specs)} runs already finished: kept as they are")
-    tasks = [(str(root / s.name), s.config.to_dict()) for s in todo]
-    results = parallel_map(_sim_task, tasks, workers)
-    for k, (spec, r) in enumerate(zip(todo, results, strict=True), start=1):
-        if isinstance(r, dict):
-            say(f"run {k}/{len(tasks)} finished: {spec.name} ({r['seconds']:.1f} s)")
-        else:  # the pool's Crashed: the worker died; every rating so far is on disk
-            say(f"run {k}/{len(tasks)} stopped: {spec.name} ({getattr(r, 'how', r)}); run the "
-                "same command again to resume it")
+    root, _ = run_pending(specs, out, _sim_task, lambda d, s: (str(d), s.config.to_dict()),
+                          workers=workers, say=say)
     return [read_sim(s, root / s.name) for s in specs if is_finished(root / s.name)]
 
 

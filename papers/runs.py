@@ -26,11 +26,14 @@ from gielis.parallel import Crashed, make_executor
 from gielis.shapes.atomic import atomic_write
 from gielis.shapes.errors import GielisError
 
-__all__ = ["RunSpec", "RunOutcome", "run_all", "is_finished", "read_run", "parallel_map",
+__all__ = ["RunSpec", "RunOutcome", "run_all", "run_pending", "is_finished", "read_run",
+           "parallel_map", "prepare_run_dir", "add_seconds", "read_seconds",
            "evaluations"]
 
 #: The folder (under the experiment's folder) that holds the run folders.
 RUNS_DIR = "runs"
+#: A run's own time, written when it finishes (a resumed run's adds to its first part's).
+TIMING_FILE = "experiment-seconds.json"
 #: Seconds between two progress lines of one run.
 PROGRESS_EVERY = 30.0
 
@@ -87,22 +90,47 @@ class _RunProgress:
             print(f"  {self.name}: {line.split('  best')[0]}", file=sys.stderr, flush=True)
 
 
+def prepare_run_dir(run_dir: Path, store_name: str = STORE_NAME) -> bool:
+    """Tell whether ``run_dir`` holds a run to resume; clear a folder killed before that.
+
+    Parameters
+    ----------
+    run_dir : Path
+        The run's folder.
+    store_name : str
+        The run store's file name (an evolution's, or an interactive session's).
+    """
+    resume = (run_dir / "config.json").exists() and (run_dir / store_name).exists()
+    if not resume and run_dir.exists():
+        shutil.rmtree(run_dir)  # killed before its config was written: nothing to keep
+    return resume
+
+
+def add_seconds(run_dir: Path, seconds: float) -> float:
+    """Record a run's time, added to what a killed earlier attempt spent; the total."""
+    timing = run_dir / TIMING_FILE
+    if timing.exists():  # a resumed run adds to the time it already spent
+        seconds += float(json.loads(timing.read_text()).get("seconds", 0.0))
+    atomic_write(timing, json.dumps({"seconds": seconds}))
+    return seconds
+
+
+def read_seconds(run_dir: Path) -> float | None:
+    """Return the time :func:`add_seconds` recorded for a run, or None."""
+    timing = run_dir / TIMING_FILE
+    return json.loads(timing.read_text())["seconds"] if timing.exists() else None
+
+
 def _run_task(task: tuple[str, dict, bool]) -> dict:
     """Run or resume one run in this process; module level so spawned workers import it."""
     run_dir, cfg, export = Path(task[0]), RunConfig.from_dict(task[1]), task[2]
     cfg.workers = 1
     if is_finished(run_dir):
         return {"run_dir": str(run_dir), "skipped": True, "seconds": 0.0}
-    resume = (run_dir / "config.json").exists() and (run_dir / STORE_NAME).exists()
-    if not resume and run_dir.exists():
-        shutil.rmtree(run_dir)  # killed before its config was written: nothing to keep
+    resume = prepare_run_dir(run_dir)
     result = run_evolution(cfg, run_dir, resume=resume, progress=_RunProgress(run_dir.name),
                            export=export)
-    seconds = result.seconds
-    timing = run_dir / "experiment-seconds.json"
-    if timing.exists():  # a resumed run adds to the time it already spent
-        seconds += float(json.loads(timing.read_text()).get("seconds", 0.0))
-    atomic_write(timing, json.dumps({"seconds": seconds}))
+    seconds = add_seconds(run_dir, result.seconds)
     return {"run_dir": str(run_dir), "skipped": False, "seconds": seconds}
 
 
@@ -125,6 +153,63 @@ def parallel_map(fn: Callable, items: list, workers: int) -> Iterable:
         yield from ex.map(fn, items)
 
 
+def run_pending(specs: list, out: Path, task: Callable, make_task: Callable, *,
+                workers: int = 1, say: Callable[[str], None] | None = None,
+                note: str = "") -> tuple[Path, list[str]]:
+    """Run ``task(make_task(root / spec.name, spec))`` for each spec whose run is not finished.
+
+    The scaffolding every experiment shares: distinct names, ``out/runs``, finished runs
+    kept, a line per run with an ETA, a run whose process died named (its folder keeps
+    what it made; the next call resumes it).
+
+    Parameters
+    ----------
+    specs : list
+        Objects with a ``name`` (the run folder's).
+    out : path
+        The experiment folder.
+    task : callable
+        Module-level (spawned workers import it); returns a dict with ``seconds``.
+    make_task : callable(Path, spec)
+        The task's picklable argument.
+    workers : int
+        Runs at once, one per spawned process (1: one after another in this process).
+    say : callable(str), optional
+        Progress lines (default: stderr).
+    note : str
+        Appended to the "to do" line.
+
+    Returns
+    -------
+    (Path, list of str)
+        The runs folder, and the names of runs whose process died.
+    """
+    say = say or (lambda s: print(s, file=sys.stderr, flush=True))
+    if len({s.name for s in specs}) != len(specs):
+        raise GielisError("an experiment names a run twice")
+    root = Path(out) / RUNS_DIR
+    root.mkdir(parents=True, exist_ok=True)
+    todo = [s for s in specs if not is_finished(root / s.name)]
+    if len(todo) < len(specs):
+        say(f"{len(specs) - len(todo)} of {len(specs)} runs already finished: kept as they are")
+    tasks = [make_task(root / s.name, s) for s in todo]
+    if tasks:
+        say(f"{len(tasks)} run(s) to do, {max(1, min(workers, len(tasks)))} at once{note}")
+    t0 = time.monotonic()
+    died = []
+    results = parallel_map(task, tasks, workers)
+    for k, (spec, r) in enumerate(zip(todo, results, strict=True), start=1):
+        left = (time.monotonic() - t0) / k * (len(tasks) - k)
+        eta = f"; about {_minutes(left)} left" if k < len(tasks) else ""
+        if isinstance(r, Crashed):  # its store keeps every whole generation it made
+            died.append(spec.name)
+            say(f"run {k}/{len(tasks)}: {spec.name}'s process died ({r.how}); the same "
+                f"command resumes it{eta}")
+            continue
+        say(f"run {k}/{len(tasks)} finished: {spec.name} ({r['seconds']:.1f} s){eta}")
+    return root, died
+
+
 def run_all(specs: list[RunSpec], out: Path, *, workers: int = 1,
             say: Callable[[str], None] | None = None) -> list[RunOutcome]:
     """Run every spec not yet finished under ``out/runs``, then read them all back.
@@ -145,30 +230,10 @@ def run_all(specs: list[RunSpec], out: Path, *, workers: int = 1,
     list of RunOutcome
         In the order of ``specs``.
     """
-    say = say or (lambda s: print(s, file=sys.stderr, flush=True))
-    names = [s.name for s in specs]
-    if len(set(names)) != len(names):
-        raise GielisError("an experiment names a run twice")
-    root = Path(out) / RUNS_DIR
-    root.mkdir(parents=True, exist_ok=True)
-    todo = [s for s in specs if not is_finished(root / s.name)]
-    if len(todo) < len(specs):
-        say(f"{len(specs) - len(todo)} of {len(specs)} runs already finished: kept as they are")
-    tasks = [(str(root / s.name), s.config.to_dict(), s.export) for s in todo]
-    if tasks:
-        say(f"{len(tasks)} run(s) to do, {max(1, min(workers, len(tasks)))} at once; "
-            f"each says how far it is every {PROGRESS_EVERY:.0f} s")
-    t0 = time.monotonic()
-    died = []
-    results = parallel_map(_run_task, tasks, workers)
-    for k, (spec, r) in enumerate(zip(todo, results, strict=True), start=1):
-        left = (time.monotonic() - t0) / k * (len(tasks) - k)
-        eta = f"; about {_minutes(left)} left" if k < len(tasks) else ""
-        if isinstance(r, Crashed):  # its store keeps every whole generation it made
-            died.append(spec.name)
-            say(f"run {k}/{len(tasks)}: {spec.name}'s process died ({r.how}){eta}")
-            continue
-        say(f"run {k}/{len(tasks)} finished: {spec.name} ({r['seconds']:.1f} s){eta}")
+    root, died = run_pending(
+        specs, out, _run_task, lambda d, s: (str(d), s.config.to_dict(), s.export),
+        workers=workers, say=say,
+        note=f"; each says how far it is every {PROGRESS_EVERY:.0f} s")
     if died:
         raise GielisError(f"{len(died)} run(s) stopped when their process died "
                           f"({', '.join(died)}); run the same command again to resume them")
@@ -182,10 +247,9 @@ def _minutes(seconds: float) -> str:
 def read_run(spec: RunSpec, run_dir: Path) -> RunOutcome:
     """Read a finished run's final set and counts from its folder."""
     summary = json.loads((run_dir / "summary.json").read_text())
-    timing = run_dir / "experiment-seconds.json"
-    seconds = json.loads(timing.read_text())["seconds"] if timing.exists() else None
     return RunOutcome(spec, run_dir, summary.get("front", []), int(summary["generations"]),
-                      int(summary["evaluations"]), int(summary["invalid"]), seconds)
+                      int(summary["evaluations"]), int(summary["invalid"]),
+                      read_seconds(run_dir))
 
 
 def evaluations(run_dir: Path) -> list[dict]:
