@@ -208,6 +208,10 @@ class EvolutionRun:
             raise ConfigError("generations", f"{self.config.generations} is fewer than the "
                               f"{self.generation} this run has done")
         self.algorithm.termination = MaximumGenerationTermination(self.config.generations + 1)
+        if ck is not None:
+            # A fresh termination reads "not done" until updated: without this a run killed
+            # after its last generation (in its export) would run one generation more.
+            self.algorithm.termination.update(self.algorithm)
         if changed:
             self.config.write(self.run_dir / "config.json", {"space": self.space.to_dict()})
             self.store.set_meta("status", "running")

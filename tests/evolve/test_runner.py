@@ -338,3 +338,26 @@ def test_paper_moea_parents_are_the_pareto_front_from_the_first_generation(tmp_p
         assert len(kept) <= 16
         for k in kept:  # no parent is dominated by another parent
             assert not any(_dominates(pool[o], pool[k]) for o in kept)
+
+
+def test_killed_in_its_export_resumes_to_the_same_run(tmp_path, quick_config, table,
+                                                      monkeypatch):
+    """A run stopped after its last generation (in the export) ends as if never stopped."""
+    import gielis.evolve.runner as runner
+
+    cfg = quick_config()
+    full = run_evolution(cfg, tmp_path / "full", **QUIET)
+
+    def dies(*a, **k):
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(runner, "export_front", dies)
+    with pytest.raises(KeyboardInterrupt):
+        run_evolution(cfg, tmp_path / "part", export=True, progress=lambda s: None)
+    monkeypatch.undo()
+    assert not (tmp_path / "part" / "summary.json").exists()
+    res = run_evolution(None, tmp_path / "part", resume=True, **QUIET)
+    assert res.generations == full.generations and res.n_evals == full.n_evals
+    assert table(tmp_path / "part") == table(tmp_path / "full")
+    assert (tmp_path / "part" / "summary.json").read_text() == \
+        (tmp_path / "full" / "summary.json").read_text()
