@@ -3,12 +3,12 @@
 from __future__ import annotations
 
 import argparse
-import json
 import os
 import time
 from pathlib import Path
 
 from gielis.shapes.errors import ParameterError
+from gielis.shapes.jsonfile import read_json
 
 from .options import add_dask_option
 from .runs import print_front
@@ -211,7 +211,7 @@ def _list_objectives(objectives: dict) -> None:
 
 
 def _print_result(run_dir: Path) -> None:
-    summary = json.loads((run_dir / "summary.json").read_text())
+    summary = read_json(run_dir / "summary.json")
     print(f"Done: {summary['generations']} generations, {summary['evaluations']} evaluations, "
           f"{summary['invalid']} infeasible.")
     print_front(run_dir, summary["front"])

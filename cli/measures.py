@@ -13,12 +13,11 @@ objectives were chosen from (README, benchmarks/RESULTS.md).
 from __future__ import annotations
 
 import argparse
-import json
 import math
 import sys
 
-from gielis.shapes.atomic import atomic_write
 from gielis.shapes.errors import ParameterError
+from gielis.shapes.jsonfile import write_json
 
 __all__ = ["add_parser", "run"]
 
@@ -125,5 +124,5 @@ def run(args) -> int:
                  rho=args.rho, progress=lambda s: print(s, file=sys.stderr, flush=True))
     _print_report(rep, sys.stdout)
     if args.json:
-        atomic_write(args.json, json.dumps(rep, indent=1, allow_nan=True))
+        write_json(args.json, rep, indent=1)
     return 0

@@ -7,6 +7,7 @@ import json
 from pathlib import Path
 
 from gielis.shapes.errors import ParameterError
+from gielis.shapes.jsonfile import read_json
 
 __all__ = ["add_parser", "run_status", "print_front", "HV_NOTE"]
 
@@ -75,7 +76,7 @@ def _run_info(run_dir: Path) -> dict:
     # The store is sqlite and json only: importing it here keeps `gielis --help` light.
     from gielis.evolve.store import STORE_NAME, RunStore
 
-    cfg = json.loads((run_dir / "config.json").read_text())["config"]
+    cfg = read_json(run_dir / "config.json")["config"]
     with RunStore(run_dir / STORE_NAME) as st:
         sums = st.summaries()
         status = st.get_meta("status", "unknown")
@@ -168,7 +169,7 @@ def run_show(args) -> int:
     if last.get("hv") is not None:
         print(f"  hv          {last['hv']:.4g}  ({HV_NOTE})")
     if (run_dir / "summary.json").exists():
-        print_front(run_dir, json.loads((run_dir / "summary.json").read_text())["front"])
+        print_front(run_dir, read_json(run_dir / "summary.json")["front"])
     else:
         print(f"Not finished: continue with gielis evolve --resume {run_dir}")
     return 0

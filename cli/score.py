@@ -3,13 +3,13 @@
 from __future__ import annotations
 
 import argparse
-import json
 import os
 import sys
 import time
 from pathlib import Path
 
 from gielis.shapes.errors import GielisError, ParameterError
+from gielis.shapes.jsonfile import read_json
 
 from .options import add_dask_option
 
@@ -197,7 +197,7 @@ def _resumable(args, paths, scores):
 def _score_names(out, records) -> list[str]:
     """Score columns of an earlier output: the JSON's list, else those the records hold."""
     if str(out).lower().endswith(".json"):
-        names = json.loads(Path(out).read_text(encoding="utf-8")).get("scores") or []
+        names = read_json(out).get("scores") or []
         return [str(n) for n in names]
     return list(dict.fromkeys(k for r in records for k in r.scores))
 

@@ -3,9 +3,9 @@
 from __future__ import annotations
 
 import argparse
-import json
 
 from gielis.shapes.errors import ParameterError
+from gielis.shapes.jsonfile import dumps
 
 __all__ = ["add_parser", "parse_params", "shape_from_args"]
 
@@ -134,7 +134,7 @@ def run_shape(args) -> int:
     if args.output:
         info["output"] = str(export_mesh(mesh, args.output, size_mm=args.size_mm))
     if args.json:
-        print(json.dumps(info, indent=2))
+        print(dumps(info, indent=2))
         return 0
     print(f"{info['shape']}: {shape.describe()}")
     print(f"  triangles     {info['triangles']}")

@@ -7,7 +7,6 @@ objectives (:data:`ALGORITHM_DEFAULTS`), and every other option as a field defau
 
 from __future__ import annotations
 
-import json
 import os
 import platform
 import sys
@@ -16,8 +15,8 @@ from importlib.metadata import PackageNotFoundError, version
 from pathlib import Path
 
 from gielis.aesthetics.scoring import VIEW_SET
-from gielis.shapes.atomic import atomic_write
 from gielis.shapes.errors import ParameterError
+from gielis.shapes.jsonfile import read_json, write_json
 
 from .crossover import CROSSOVER_READINGS, DEFAULT_CROSSOVER_READING
 from .mutation import DEFAULT_MUTATION_READING, MUTATION_READINGS
@@ -190,7 +189,7 @@ class RunConfig:
         data = {"config": self.to_dict(), "versions": package_versions(),
                 "python": sys.version.split()[0], "platform": platform.platform()}
         data.update(extra or {})
-        atomic_write(path, json.dumps(data, indent=2))
+        write_json(path, data, indent=2)
 
     @classmethod
     def read(cls, path: Path) -> RunConfig:
@@ -201,7 +200,7 @@ class RunConfig:
         path : Path
             The file :meth:`write` wrote.
         """
-        return cls.from_dict(json.loads(Path(path).read_text())["config"])
+        return cls.from_dict(read_json(path)["config"])
 
 
 def package_versions() -> dict[str, str]:

@@ -4,12 +4,11 @@ from __future__ import annotations
 
 import csv
 import io
-import json
-import math
 from pathlib import Path
 
 from gielis.shapes.atomic import atomic_write
 from gielis.shapes.io import export_mesh
+from gielis.shapes.jsonfile import write_json
 from gielis.shapes.printsize import PRINT_SIZE_MM
 from gielis.shapes.sampling import mesh_for
 
@@ -65,12 +64,6 @@ def shape_command(genome: dict, name: str, *, kind: str = "supershape",
         cmd += f" --resolution {resolution}"
     size = int(PRINT_SIZE_MM) if float(PRINT_SIZE_MM).is_integer() else PRINT_SIZE_MM
     return f'{cmd} --params "{params}" --size-mm {size} -o {name}'
-
-
-def _finite(values: dict) -> dict:
-    """NaN and infinities as None (JSON has no NaN; a measure that did not apply)."""
-    return {k: v if not isinstance(v, float) or math.isfinite(v) else None
-            for k, v in values.items()}
 
 
 def export_front(run_dir: Path, space, front: list[dict], *, resolution: int = 0,
@@ -129,8 +122,9 @@ def export_front(run_dir: Path, space, front: list[dict], *, resolution: int = 0
                      **{f"objective:{k}": v for k, v in member["objectives"].items()},
                      **member["measures"]})
         doc.append({"rank": i, "genome": member["genome"],
-                    "objectives": _finite(member["objectives"]),
-                    "measures": _finite(member["measures"]), "files": made,
+                    "objectives": member["objectives"],
+                    "measures": member["measures"],
+                    "reasons": member.get("reasons") or {}, "files": made,
                     "command": shape_command(member["genome"], f"{stem}.3mf", kind=space.kind,
                                              resolution=resolution)})
     if rows:
@@ -140,5 +134,5 @@ def export_front(run_dir: Path, space, front: list[dict], *, resolution: int = 0
         w.writeheader()
         w.writerows(rows)
         atomic_write(out / "front.csv", text.getvalue())
-    atomic_write(out / "front.json", json.dumps(doc, indent=1, allow_nan=False) + "\n")
+    write_json(out / "front.json", doc, indent=1)
     return out

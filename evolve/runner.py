@@ -11,7 +11,6 @@
 
 from __future__ import annotations
 
-import json
 import time
 from dataclasses import dataclass, replace
 from functools import partial
@@ -19,7 +18,7 @@ from pathlib import Path
 
 import gielis.aesthetics as aesthetics
 import numpy as np
-from gielis.shapes.atomic import atomic_write
+from gielis.shapes.jsonfile import write_json
 from gielis.shapes.spaces import genome_key
 from gielis.shapes.spaces import space as make_space
 from pymoo.core.evaluator import Evaluator as PymooEvaluator
@@ -276,6 +275,7 @@ class EvolutionRun:
         else:
             front = NonDominatedSorting().do(F, only_non_dominated_front=True)
         out = [{"genome": rows[keys[i]]["genome"], "measures": rows[keys[i]]["measures"],
+                "reasons": rows[keys[i]]["reasons"],
                 "objectives": {o.name: float(o.from_minimized(f))
                                for o, f in zip(self.objectives, F[i], strict=True)}}
                for i in front]
@@ -324,9 +324,9 @@ class EvolutionRun:
                          resolution=self.config.resolution
                          and max(self.config.resolution, PRINT_RESOLUTION),
                          progress=partial(_say_every_5, say))
-        atomic_write(self.run_dir / "summary.json", json.dumps(
-            {"generations": self.generation, "evaluations": n_evals, "invalid": n_invalid,
-             "front": front}, indent=2))
+        write_json(self.run_dir / "summary.json",
+                   {"generations": self.generation, "evaluations": n_evals,
+                    "invalid": n_invalid, "front": front}, indent=2)
         return RunResult(self.run_dir, self.generation, n_evals, self.evaluator.n_computed,
                          n_invalid, front, time.perf_counter() - self.t_start)
 

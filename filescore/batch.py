@@ -153,7 +153,11 @@ def _score_one(path: Path, *, names: tuple[str, ...], max_triangles: int | None,
             report = printability(mesh, size_mm=print_size[0], units=print_size[1])
             rec.printability = _plain(report)
             if measured != names:
-                rec.scores.update(report_scores(report))
+                checks = report_scores(report)
+                rec.scores.update(checks)
+                why = "; ".join(report.get("reasons") or ()) or "undefined for this input"
+                rec.reasons.update({k: f"print_checks: {why}" for k, v in checks.items()
+                                    if math.isnan(v)})
     except MeshError as e:
         rec.error = e.fault
     except MemoryError:

@@ -9,12 +9,12 @@ from __future__ import annotations
 
 import csv
 import io
-import json
 import math
 from collections.abc import Iterable
 from pathlib import Path
 
 from gielis.shapes.atomic import atomic_write
+from gielis.shapes.jsonfile import dumps, loads
 
 from .record import FileResult, escape_controls
 
@@ -38,7 +38,7 @@ def write_json(path: str | Path, results: Iterable[FileResult], *,
     """Write every record as JSON; ``complete`` is False for a periodic partial save."""
     doc = {"format": "gielis-scores", "version": FORMAT_VERSION, "complete": bool(complete),
            "scores": list(score_names), "files": [r.as_dict() for r in results]}
-    atomic_write_text(path, json.dumps(doc, indent=1, allow_nan=False) + "\n")
+    atomic_write_text(path, dumps(doc, indent=1) + "\n")
 
 
 def write_csv(path: str | Path, results: Iterable[FileResult], *,
@@ -85,7 +85,7 @@ def read_results(path: str | Path) -> list[FileResult]:
     if path.suffix.lower() == ".csv":
         return _read_csv(text, path)
     try:
-        doc = json.loads(text)
+        doc = loads(text)
         return [FileResult.from_dict(d) for d in doc["files"]]
     except (ValueError, KeyError, TypeError) as e:
         raise ValueError(f"{path} is not a 'gielis score' JSON output ({e})") from None

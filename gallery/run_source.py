@@ -18,13 +18,13 @@ store recorded each child's parents, pages link parents and children.
 
 from __future__ import annotations
 
-import json
 import math
 from pathlib import Path
 
 from gielis.evolve.export import PRINT_RESOLUTION
 from gielis.evolve.store import STORE_NAME, RunStore
 from gielis.shapes.errors import ParameterError
+from gielis.shapes.jsonfile import read_json
 from gielis.shapes.spaces import genome_key
 
 from .entries import Entry
@@ -79,7 +79,7 @@ def load_run(run_dir: str | Path, *, max_shapes: int = 500, per_objective: int =
         raise ParameterError(f"{run_dir} is not a run folder (it needs config.json and "
                              f"{STORE_NAME}, as 'gielis evolve' writes)")
     try:
-        doc = json.loads(cfg_path.read_text())
+        doc = read_json(cfg_path)
         cfg = doc["config"]
     except (ValueError, KeyError) as e:
         raise ParameterError(f"{cfg_path}: not a run config ({e})") from None
@@ -89,7 +89,7 @@ def load_run(run_dir: str | Path, *, max_shapes: int = 500, per_objective: int =
     resolution = int(cfg.get("resolution") or 0)  # 0: per genome (gielis.shapes.mesh_for)
     summary = {}
     if (run_dir / "summary.json").is_file():
-        summary = json.loads((run_dir / "summary.json").read_text())
+        summary = read_json(run_dir / "summary.json")
 
     store = RunStore(db_path)
     try:

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import json
 import math
 import shutil
 from importlib import resources
@@ -10,6 +9,7 @@ from pathlib import Path
 
 from gielis.evolve.export import shape_command as make_command
 from gielis.shapes.atomic import atomic_write
+from gielis.shapes.jsonfile import dumps
 
 from .entries import Entry
 from .measure_info import ARROWS, describe, direction_word
@@ -152,7 +152,7 @@ def _data(entries: list[Entry], cols: list[dict], objectives: list[str],
            "history": [{"generation": h["generation"], "hv": num(h.get("hv")),
                         "best": {k: num(v) for k, v in (h.get("best") or {}).items()}}
                        for h in history]}
-    return json.dumps(doc, separators=(",", ":")).replace("<", "\\u003c")
+    return dumps(doc, separators=(",", ":")).replace("<", "\\u003c")
 
 
 def write_site(out: Path, entries: list[Entry], *, title: str, lede: str, facts: list,

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import json
 import math
 import platform
 import sys
@@ -11,8 +10,8 @@ from importlib.metadata import PackageNotFoundError, version
 from pathlib import Path
 
 import gielis.aesthetics as aesthetics
-from gielis.shapes.atomic import atomic_write
 from gielis.shapes.errors import ParameterError
+from gielis.shapes.jsonfile import read_json, write_json
 
 __all__ = ["SessionConfig", "Objective", "parse_objectives", "RATING"]
 
@@ -177,7 +176,7 @@ class SessionConfig:
                 versions[pkg] = "not installed"
         doc = {"config": self.to_dict(), "space": space, "versions": versions,
                "python": sys.version.split()[0], "platform": platform.platform()}
-        atomic_write(path, json.dumps(doc, indent=2))
+        write_json(path, doc, indent=2)
 
     @classmethod
     def read(cls, path: Path) -> SessionConfig:
@@ -194,7 +193,7 @@ class SessionConfig:
             When it is not an interactive run's config.
         """
         try:
-            d = json.loads(path.read_text())["config"]
+            d = read_json(path)["config"]
         except (OSError, ValueError, KeyError) as e:
             raise ParameterError(f"{path}: not a run config ({e})") from None
         if d.get("algorithm") != "interactive":

@@ -33,6 +33,7 @@ from pathlib import Path
 from urllib.parse import unquote, urlsplit
 
 from gielis.shapes.errors import GielisError
+from gielis.shapes.jsonfile import dumps
 
 from .session import RatingError, Session, StaleGeneration
 
@@ -184,7 +185,7 @@ class _Handler(BaseHTTPRequestHandler):
             self.wfile.write(body)
 
     def _json(self, status: int, doc) -> None:
-        self._send(status, json.dumps(doc).encode(), "application/json")
+        self._send(status, dumps(doc).encode(), "application/json")
 
     def _route(self) -> str:
         """Return the path after the token; refuse a missing or wrong token, foreign hosts."""

@@ -10,7 +10,6 @@ was on, with the ratings already given.
 
 from __future__ import annotations
 
-import json
 import math
 import time
 from pathlib import Path
@@ -19,8 +18,8 @@ from types import SimpleNamespace
 import gielis.gallery as gallery
 import numpy as np
 from gielis.evolve import RunStore
-from gielis.shapes.atomic import atomic_write
 from gielis.shapes.errors import ParameterError
+from gielis.shapes.jsonfile import write_json
 from gielis.shapes.spaces import space as make_space
 from pymoo.algorithms.moo.nsga2 import NSGA2
 from pymoo.core.evaluator import Evaluator as PymooEvaluator
@@ -434,7 +433,8 @@ class Session:
         out = []
         for j in sorted(first, key=lambda j: tuple(F[j])):
             r = rows[j]
-            out.append({"genome": r["genome"], "measures": r["measures"], "generation":
+            out.append({"genome": r["genome"], "measures": r["measures"],
+                        "reasons": r["reasons"], "generation":
                         r["generation"], "objectives": {
                             o.name: (-f if o.direction == "maximize" else f)
                             for o, f in zip(self.objectives, r["objectives"], strict=True)}})
@@ -445,7 +445,7 @@ class Session:
         summary = {"generations": self.generation, "evaluations": self.store.count(),
                    "invalid": self.store.count_infeasible(), "front": front,
                    "ratings_asked": self.asked(), "taste": self.ratings.taste_history()}
-        atomic_write(self.run_dir / "summary.json", json.dumps(summary, indent=2))
+        write_json(self.run_dir / "summary.json", summary, indent=2)
         self.store.set_meta("front", front)
         self.store.set_meta("status", "complete")
         if self.make_gallery:

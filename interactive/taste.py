@@ -21,7 +21,6 @@ same model from it (no pickled code is ever loaded from a run folder).
 
 from __future__ import annotations
 
-import json
 import math
 import warnings
 from pathlib import Path
@@ -29,8 +28,8 @@ from pathlib import Path
 import gielis.aesthetics as aesthetics
 import numpy as np
 from gielis.evolve.objectives import Objective, register_objective_kind
-from gielis.shapes.atomic import atomic_write
 from gielis.shapes.errors import ParameterError
+from gielis.shapes.jsonfile import read_json, write_json
 from scipy.optimize import minimize
 from scipy.stats import spearmanr
 from sklearn.exceptions import ConvergenceWarning
@@ -188,7 +187,7 @@ class TasteModel:
                "spearman_cv": None if math.isnan(self.spearman) else self.spearman,
                "X": [[None if math.isnan(v) else float(v) for v in row] for row in self.X],
                "y": [float(v) for v in self.y]}
-        return atomic_write(path, json.dumps(doc, indent=1))
+        return write_json(path, doc, indent=1)
 
 
 def load_taste(run: str | Path) -> TasteModel:
@@ -208,7 +207,7 @@ def load_taste(run: str | Path) -> TasteModel:
     if path.is_dir():
         path = path / TASTE_FILE
     try:
-        doc = json.loads(path.read_text())
+        doc = read_json(path)
         features = tuple(str(f) for f in doc["features"])
         X = [{f: (math.nan if v is None else float(v)) for f, v in zip(features, row,
                                                                         strict=True)}

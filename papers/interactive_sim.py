@@ -36,7 +36,7 @@ from pathlib import Path
 
 from gielis.interactive import Session, SessionConfig
 from gielis.interactive.session import STORE_NAME
-from gielis.shapes.atomic import atomic_write
+from gielis.shapes.jsonfile import read_json, write_json
 
 from .interactive_report import write_report
 from .runs import add_seconds, is_finished, prepare_run_dir, read_seconds, run_pending
@@ -131,7 +131,7 @@ def _observe(s: Session) -> dict:
 
 def _read_rows(run_dir: Path) -> list[dict]:
     path = run_dir / ROWS_FILE
-    return json.loads(path.read_text()) if path.exists() else []
+    return read_json(path) if path.exists() else []
 
 
 def _sim_task(task: tuple[str, dict]) -> dict:
@@ -147,7 +147,7 @@ def _sim_task(task: tuple[str, dict]) -> dict:
         while not s.finished:
             if all(r["generation"] != s.generation for r in rows):
                 rows.append(_observe(s))
-                atomic_write(run_dir / ROWS_FILE, json.dumps(rows))
+                write_json(run_dir / ROWS_FILE, rows, indent=None)
             s.rate_with_rater()
             s.advance()
     seconds = add_seconds(run_dir, time.perf_counter() - t0)

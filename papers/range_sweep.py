@@ -25,8 +25,8 @@ import gielis.aesthetics as aesthetics
 import numpy as np
 from gielis.evolve import RunConfig
 from gielis.shapes import Supershape
-from gielis.shapes.atomic import atomic_write
 from gielis.shapes.errors import GielisError
+from gielis.shapes.jsonfile import read_json, write_json
 from gielis.shapes.spaces import space as make_space
 
 from . import readings
@@ -98,14 +98,14 @@ def _solidity_task(genome: dict) -> float:
 
 def _cached_map(fn, genomes: list[dict], workers: int, path: Path) -> list:
     """Map ``fn`` over ``genomes`` in parallel, results kept in ``path`` (JSON) for reruns."""
-    cache = json.loads(path.read_text()) if path.exists() else {}
+    cache = read_json(path) if path.exists() else {}
     keys = [json.dumps(g, sort_keys=True) for g in genomes]
     todo = list(dict.fromkeys(k for k in keys if k not in cache))
     if todo:
         for k, r in zip(todo, parallel_map(fn, [json.loads(k) for k in todo], workers),
                         strict=True):
             cache[k] = r
-        atomic_write(path, json.dumps(cache))
+        write_json(path, cache, indent=None)
     return [cache[k] for k in keys]
 
 
@@ -147,12 +147,12 @@ def random_baseline(s: SweepSettings, outputs: list[str], out: Path, workers: in
     path = Path(out) / "random-genomes.json"
     key = {"ranges": list(s.ranges), "n": s.n_random, "outputs": outputs}
     if path.exists():
-        cached = json.loads(path.read_text())
+        cached = read_json(path)
         if cached.get("key") == key:
             return {int(k): v for k, v in cached["data"].items()}
     tasks = [(hi, s.n_random, outputs, 1000 + hi) for hi in s.ranges]
     data = {r["range"]: r for r in parallel_map(_random_task, tasks, workers)}
-    atomic_write(path, json.dumps({"key": key, "data": data}))
+    write_json(path, {"key": key, "data": data}, indent=None)
     return data
 
 

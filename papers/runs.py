@@ -23,8 +23,8 @@ from pathlib import Path
 from gielis.evolve import RunConfig, run_evolution
 from gielis.evolve.store import STORE_NAME
 from gielis.parallel import Crashed, make_executor
-from gielis.shapes.atomic import atomic_write
 from gielis.shapes.errors import GielisError
+from gielis.shapes.jsonfile import read_json, write_json
 
 __all__ = ["RunSpec", "RunOutcome", "run_all", "run_pending", "is_finished", "read_run",
            "parallel_map", "prepare_run_dir", "add_seconds", "read_seconds",
@@ -110,15 +110,15 @@ def add_seconds(run_dir: Path, seconds: float) -> float:
     """Record a run's time, added to what a killed earlier attempt spent; the total."""
     timing = run_dir / TIMING_FILE
     if timing.exists():  # a resumed run adds to the time it already spent
-        seconds += float(json.loads(timing.read_text()).get("seconds", 0.0))
-    atomic_write(timing, json.dumps({"seconds": seconds}))
+        seconds += float(read_json(timing).get("seconds", 0.0))
+    write_json(timing, {"seconds": seconds})
     return seconds
 
 
 def read_seconds(run_dir: Path) -> float | None:
     """Return the time :func:`add_seconds` recorded for a run, or None."""
     timing = run_dir / TIMING_FILE
-    return json.loads(timing.read_text())["seconds"] if timing.exists() else None
+    return read_json(timing)["seconds"] if timing.exists() else None
 
 
 def _run_task(task: tuple[str, dict, bool]) -> dict:

@@ -18,6 +18,7 @@ import types
 #: Public name -> the submodule that defines it.
 _EXPORTS = {
     "atomic_path": "atomic", "atomic_write": "atomic",
+    "read_json": "jsonfile", "write_json": "jsonfile",
     "DONUT_GENES": "donut", "Donut": "donut",
     "GielisError": "errors", "InvalidShape": "errors", "MeshError": "errors",
     "ParameterError": "errors",

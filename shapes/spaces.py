@@ -2,13 +2,13 @@
 
 from __future__ import annotations
 
-import json
 from dataclasses import dataclass
 
 import numpy as np
 
 from .donut import DONUT_GENES, Donut
 from .errors import ParameterError
+from .jsonfile import dumps, loads
 from .supershape import GENES, Supershape
 
 __all__ = ["Gene", "ParameterSpace", "RANGE_PRESETS", "supershape_space", "donut_space", "space",
@@ -131,7 +131,7 @@ class ParameterSpace:
 
     def to_json(self) -> str:
         """Return the space as JSON text (see :meth:`from_json`)."""
-        return json.dumps(self.to_dict(), indent=2)
+        return dumps(self.to_dict(), indent=2)
 
     @classmethod
     def from_dict(cls, d: dict) -> ParameterSpace:
@@ -143,7 +143,7 @@ class ParameterSpace:
     @classmethod
     def from_json(cls, s: str) -> ParameterSpace:
         """Rebuild a space from :meth:`to_json`'s text."""
-        return cls.from_dict(json.loads(s))
+        return cls.from_dict(loads(s))
 
 
 def _parse_range(name: str) -> float:
