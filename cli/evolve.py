@@ -9,6 +9,7 @@ from pathlib import Path
 
 from gielis.shapes.errors import ParameterError
 from gielis.shapes.jsonfile import read_json
+from gielis.shapes.locks import check_free
 
 from .options import add_dask_option
 from .runs import print_front
@@ -183,6 +184,7 @@ def _evolve(args) -> int:
         run_dir = Path(args.run or f"runs/{args.algorithm}-{time.strftime('%Y%m%d-%H%M%S')}"
                        f"-s{config.seed}")
         if run_dir.exists() and any(run_dir.iterdir()):
+            check_free(run_dir)  # a run going there: say so (exit 2)
             raise ConfigError("run_dir", f"{run_dir} already exists: continue it with "
                               f"--resume {run_dir}, or choose another --run")
         print(f"Run folder {run_dir}  ({args.algorithm}, pop {config.pop}, "

@@ -19,7 +19,7 @@ import importlib.util
 import sys
 from importlib.metadata import version
 
-from gielis.shapes.errors import GielisError, ParameterError
+from gielis.shapes.errors import BusyError, GielisError, ParameterError
 
 __all__ = ["main", "build_parser"]
 
@@ -152,7 +152,7 @@ def main(argv: list[str] | None = None) -> int:
         return 2
     try:
         return _dispatch(args)
-    except ParameterError as e:
+    except (ParameterError, BusyError) as e:  # a bad argument, or a folder already in use
         if args.traceback:
             raise
         print(f"gielis {args.command}: error: {e}", file=sys.stderr)

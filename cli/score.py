@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import contextlib
 import os
 import sys
 import time
@@ -10,6 +11,7 @@ from pathlib import Path
 
 from gielis.shapes.errors import GielisError, ParameterError
 from gielis.shapes.jsonfile import read_json
+from gielis.shapes.locks import lock_file
 
 from .options import add_dask_option
 
@@ -230,10 +232,7 @@ class _Saver:
 def run(args) -> int:
     """Score the files; print the table; write the outputs. Returns the exit status."""
     # lazy: the measures' heavy imports (see _resumable)
-    from gielis.aesthetics.registry import measures as registry
-    from gielis.filescore import WorkersFailing  # lazy, as above
-    from gielis.filescore.batch import find_mesh_files, score_files  # lazy, as above
-    from gielis.filescore.table import format_table, sort_results  # lazy, as above
+    from gielis.filescore.batch import find_mesh_files  # lazy, as above
 
     measures, scores, limit = _check_args(args)
     paths = find_mesh_files(args.paths, recursive=args.recursive)
@@ -241,6 +240,21 @@ def run(args) -> int:
         raise ParameterError(f"no mesh files found in {', '.join(args.paths)}"
                              + ("" if args.recursive else " (try --recursive)"))
     _check_outputs(args, paths)
+    # One writer per output: a second batch on the same --json/--csv stops here (exit 2).
+    with contextlib.ExitStack() as locks:
+        for out in (args.json, args.csv):
+            if out:
+                locks.enter_context(lock_file(out))
+        return _score(args, paths, measures, scores, limit)
+
+
+def _score(args, paths, measures, scores, limit) -> int:
+    # lazy: the measures' heavy imports (see _resumable)
+    from gielis.aesthetics.registry import measures as registry
+    from gielis.filescore import WorkersFailing  # lazy, as above
+    from gielis.filescore.batch import score_files  # lazy, as above
+    from gielis.filescore.table import format_table, sort_results  # lazy, as above
+
     slots = [None] * len(paths)
     if args.resume:
         kept, old_names = _resumable(args, paths, scores)

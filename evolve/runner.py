@@ -19,6 +19,7 @@ from pathlib import Path
 import gielis.aesthetics as aesthetics
 import numpy as np
 from gielis.shapes.jsonfile import write_json
+from gielis.shapes.locks import WriteLock, check_free, lock_folder
 from gielis.shapes.spaces import genome_key
 from gielis.shapes.spaces import space as make_space
 from pymoo.core.evaluator import Evaluator as PymooEvaluator
@@ -153,6 +154,7 @@ class EvolutionRun:
                                    workers=config.workers, resolution=config.resolution,
                                    render_size=config.render_size, views=config.views)
         self.t_start = time.perf_counter()
+        self.lock: WriteLock | None = None  # the run folder's write lock (set by open)
 
     @classmethod
     def open(cls, config: RunConfig | None, run_dir: str | Path, *,
@@ -179,17 +181,31 @@ class EvolutionRun:
         run_dir = Path(run_dir)
         if resume:
             stored = read_run_config(run_dir)
-            config = _resumed_config(stored, config)
-            run = cls(config, run_dir, RunStore(run_dir / STORE_NAME))
-            run._restore(changed=config.generations != stored.generations)
+            lock = lock_folder(run_dir)  # one writer: a second one stops here (BusyError)
+            try:
+                stored = read_run_config(run_dir)  # as the lock holder left it
+                config = _resumed_config(stored, config)
+                run = cls(config, run_dir, RunStore(run_dir / STORE_NAME))
+                run.lock = lock
+                run._restore(changed=config.generations != stored.generations)
+            except BaseException:
+                lock.release()
+                raise
             return run
         if run_dir.exists() and any(run_dir.iterdir()):
+            check_free(run_dir)  # BusyError while its run is going
             raise ConfigError("run_dir", f"{run_dir} already exists: resume the run there, "
                               "or choose another folder")
         run_dir.mkdir(parents=True, exist_ok=True)
-        run = cls(config or RunConfig(), run_dir, RunStore(run_dir / STORE_NAME))
-        run.config.write(run_dir / "config.json", {"space": run.space.to_dict()})
-        run.store.set_meta("status", "running")
+        lock = lock_folder(run_dir)
+        try:
+            run = cls(config or RunConfig(), run_dir, RunStore(run_dir / STORE_NAME))
+            run.lock = lock
+            run.config.write(run_dir / "config.json", {"space": run.space.to_dict()})
+            run.store.set_meta("status", "running")
+        except BaseException:
+            lock.release()
+            raise
         return run
 
     def _restore(self, changed: bool) -> None:
@@ -331,9 +347,13 @@ class EvolutionRun:
                          n_invalid, front, time.perf_counter() - self.t_start)
 
     def close(self) -> None:
-        """Stop the workers and close the store."""
-        self.evaluator.close()
-        self.store.close()
+        """Stop the workers, close the store and let the next writer in."""
+        try:
+            self.evaluator.close()
+            self.store.close()
+        finally:
+            if self.lock is not None:
+                self.lock.release()
 
 
 def _say_every_5(say, done: int, total: int) -> None:

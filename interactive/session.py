@@ -20,6 +20,7 @@ import numpy as np
 from gielis.evolve import RunStore
 from gielis.shapes.errors import ParameterError
 from gielis.shapes.jsonfile import write_json
+from gielis.shapes.locks import check_free, lock_folder
 from gielis.shapes.spaces import space as make_space
 from pymoo.algorithms.moo.nsga2 import NSGA2
 from pymoo.core.evaluator import Evaluator as PymooEvaluator
@@ -109,6 +110,14 @@ class Session:
                  workers: int = 2, gallery_workers: int | None = None, gallery: bool = True):
         self.run_dir = Path(run_dir)
         self._prepare_dir(resume)
+        self._lock = lock_folder(self.run_dir)  # one writer: a second one gets BusyError
+        try:
+            self._open(config, resume, workers, gallery_workers, gallery)
+        except BaseException:
+            self._lock.release()
+            raise
+
+    def _open(self, config, resume, workers, gallery_workers, gallery) -> None:
         self.config = (SessionConfig.read(self.run_dir / "config.json") if resume
                        else (config or SessionConfig()))
         self.objectives = parse_objectives(self.config.objectives)
@@ -146,6 +155,7 @@ class Session:
                                      f"{STORE_NAME}); start one with --run {d}")
             return
         if d.exists() and (not d.is_dir() or any(d.iterdir())):
+            check_free(d)  # BusyError while its session is going
             raise ParameterError(f"run folder {d} already exists: continue it with "
                                  f"--resume {d}, or choose another --run")
         d.mkdir(parents=True, exist_ok=True)
@@ -463,9 +473,12 @@ class Session:
         """Stop the workers and close the stores (every rating is already on disk)."""
         for f in self._turntables.values():
             f.cancel()
-        self.workers.close()
-        self.store.close()
-        self.ratings.close()
+        try:
+            self.workers.close()
+            self.store.close()
+            self.ratings.close()
+        finally:
+            self._lock.release()
 
     def __enter__(self):
         return self

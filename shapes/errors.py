@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-__all__ = ["GielisError", "InvalidShape", "MeshError", "ParameterError"]
+__all__ = ["BusyError", "GielisError", "InvalidShape", "MeshError", "ParameterError"]
 
 
 class GielisError(Exception):
@@ -32,3 +32,24 @@ class MeshError(GielisError, ValueError):
         super().__init__(f"{path}: {fault}")
         self.path = str(path)
         self.fault = fault
+
+
+class BusyError(GielisError):
+    """Another process holds the write lock of ``path``.
+
+    Attributes
+    ----------
+    path : str
+        The folder or file being written.
+    pid : int or None
+        The process holding it (None when it could not be read).
+    command : str
+        Its command line, as it wrote it ("" when unknown).
+    """
+
+    def __init__(self, path, pid: int | None, command: str = ""):
+        who = f"process {pid}" if pid else "another process"
+        what = f" ({command})" if command else ""
+        super().__init__(f"{path} is being written by {who}{what}; wait for it to end, or "
+                         "stop it, then try again")
+        self.path, self.pid, self.command = str(path), pid, command
