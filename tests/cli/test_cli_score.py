@@ -294,3 +294,40 @@ def test_resume_from_a_corrupt_output_exits_2_and_keeps_it(tmp_path, capsys, con
     rc, out, err = _score(capsys, d, "--measures", "axis_symmetry", "--json", js, "--resume")
     assert rc == 2 and "--resume" in err and len(err.strip().splitlines()) == 1
     assert js.read_bytes() == content.encode("latin-1")  # not overwritten
+
+
+def _records(path):
+    """The JSON's records without their timings: what an undisturbed batch repeats."""
+    doc = json.loads(Path(path).read_text())
+    return [{k: v for k, v in f.items() if k != "seconds"} for f in doc["files"]]
+
+
+def test_two_batches_on_one_json_the_second_exits_2_and_the_first_is_undisturbed(
+        tmp_path, capsys):
+    folder = tmp_path / "in"
+    for i in range(8):
+        gielis.export_mesh(gielis.preset("star" if i % 2 else "cube").mesh(24 + 4 * i),
+                           folder / f"s{i}.stl")
+    alone = tmp_path / "alone.json"
+    assert main(["score", str(folder), "--measures", "axis_symmetry,view_complexity",
+                 "--json", str(alone), "-q"]) == 0
+    out = tmp_path / "out.json"
+    first = subprocess.Popen([sys.executable, "-m", "gielis.cli", "score", str(folder),
+                              "--measures", "axis_symmetry,view_complexity", "--json",
+                              str(out), "--resume", "--save-every", "1", "-q"])
+    try:
+        deadline = time.monotonic() + 120
+        while not out.exists():  # its first partial save: it is scoring now
+            assert first.poll() is None and time.monotonic() < deadline
+            time.sleep(0.05)
+        rc, _, err = _score(capsys, folder, "--measures", "axis_symmetry,view_complexity",
+                            "--json", out, "--resume")
+        running = first.poll() is None
+        assert first.wait(timeout=300) == 0
+    finally:
+        first.kill()
+    assert running  # the second batch came while the first was writing
+    assert rc == 2 and err.count("\n") == 1, err
+    assert f"{out} is being written by process {first.pid}" in err
+    assert _records(out) == _records(alone)
+    assert not (tmp_path / ".out.json.lock").exists()
