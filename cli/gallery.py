@@ -6,7 +6,7 @@ import argparse
 import sys
 from pathlib import Path
 
-from gielis.shapes.errors import ParameterError
+from gielis.shapes.errors import GielisError, ParameterError
 
 from .options import add_dask_option
 
@@ -82,7 +82,7 @@ def add_parser(sub) -> None:
 def run(args) -> int:
     """Build the gallery; print the path of its index. Returns the exit status."""
     # The gallery pulls in rendering and the measures: only when the command runs.
-    from gielis.gallery import build_run_gallery, build_scores_gallery
+    from gielis.gallery import GalleryExists
 
     for name in ("workers", "max_shapes", "turntables"):
         if getattr(args, name) < (1 if name == "workers" else 0):
@@ -93,6 +93,20 @@ def run(args) -> int:
     if args.downloads < 0 or not args.downloads_mb >= 0:
         raise ParameterError(f"--downloads {args.downloads} / --downloads-mb "
                              f"{args.downloads_mb} must be 0 or more")
+    try:
+        return _build(args)
+    except GalleryExists as e:
+        raise GielisError(
+            f"-o {e.path} already exists and holds a gallery: pass --force to replace it, "
+            "or choose another folder" if e.is_gallery else
+            f"-o {e.path} already exists and holds other files: choose another folder "
+            "(--force replaces only a gallery, a folder with its index.html)") from None
+
+
+def _build(args) -> int:
+    # The gallery pulls in rendering and the measures: only when the command runs.
+    from gielis.gallery import build_run_gallery, build_scores_gallery
+
     src = Path(args.source)
     common = {"workers": args.workers, "turntables": args.turntables,
               "downloads": not args.no_downloads, "progress": not args.quiet,

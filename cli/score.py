@@ -105,6 +105,7 @@ def _check_args(args):
         except ImportError:
             raise ParameterError("--gallery is not available yet (the gallery package has "
                                  "no scores gallery); use --json or --csv") from None
+        _check_gallery_folder(args)
     names = None
     if args.measures is not None:
         names = [s.strip() for s in args.measures.split(",") if s.strip()]
@@ -132,6 +133,18 @@ def _check_args(args):
     if args.resume and not (args.json or args.csv):
         raise ParameterError("--resume needs --json or --csv: the output to resume from")
     return measures, scores, (limit or None)
+
+
+def _check_gallery_folder(args) -> None:
+    """Refuse a --gallery folder that is not empty before any file is scored (exit 2)."""
+    out = Path(args.gallery)
+    if out.exists() and not out.is_dir():
+        raise ParameterError(f"--gallery {out} is a file; give a folder for the gallery")
+    if out.is_dir() and any(out.iterdir()):
+        again = (f"; or score into --json and rebuild it with: gielis gallery JSON -o {out} "
+                 "--force" if (out / "index.html").is_file() else "")
+        raise ParameterError(f"--gallery {out} already exists and is not empty: choose "
+                             f"another folder or remove it{again}")
 
 
 def _check_outputs(args, paths) -> None:

@@ -8,6 +8,6 @@ filterable table, objective-pair plots linking to the shapes), a page per shape 
 printability, STL and 3MF downloads), and every picture and file beside them.
 """
 
-from .build import BuildReport, build_run_gallery, build_scores_gallery
+from .build import BuildReport, GalleryExists, build_run_gallery, build_scores_gallery
 
-__all__ = ["BuildReport", "build_run_gallery", "build_scores_gallery"]
+__all__ = ["BuildReport", "GalleryExists", "build_run_gallery", "build_scores_gallery"]

@@ -17,7 +17,26 @@ from .run_source import DOWNLOAD_MB, MAX_DOWNLOADS, keep_downloads_within, load_
 from .scores_source import load_scores
 from .site import write_site
 
-__all__ = ["build_run_gallery", "build_scores_gallery", "BuildReport"]
+__all__ = ["build_run_gallery", "build_scores_gallery", "BuildReport", "GalleryExists"]
+
+
+class GalleryExists(GielisError):
+    """``out_dir`` is not empty and ``force`` is False (or it holds something else).
+
+    Attributes
+    ----------
+    path : str
+        The folder.
+    is_gallery : bool
+        True when it holds a gallery (``force=True`` replaces it); False when it holds
+        other files, which are never replaced.
+    """
+
+    def __init__(self, path, *, is_gallery: bool):
+        what = ("holds a gallery: build with force=True to replace it" if is_gallery else
+                "holds other files (no index.html): only a gallery is ever replaced")
+        super().__init__(f"{path} already exists and {what}, or choose another folder")
+        self.path, self.is_gallery = str(path), is_gallery
 
 
 class BuildReport(dict):
@@ -72,12 +91,9 @@ def _prepare_out(out_dir, force: bool) -> Path:
     if out.exists() and not out.is_dir():
         raise GielisError(f"{out} exists and is not a folder; give a folder for the gallery")
     if out.is_dir() and any(out.iterdir()):
-        if not force:
-            raise GielisError(f"{out} already exists and is not empty: choose another "
-                              "folder, or pass --force to replace the gallery in it")
-        if not (out / "index.html").is_file():
-            raise GielisError(f"{out} is not a gallery (no index.html): --force replaces "
-                              "only galleries; choose another folder")
+        is_gallery = (out / "index.html").is_file()
+        if not force or not is_gallery:
+            raise GalleryExists(out, is_gallery=is_gallery)
         for sub in ("img", "files", "shapes", "static", "meshes"):
             shutil.rmtree(out / sub, ignore_errors=True)
     for sub in ("img", "files", "shapes", "static", "meshes"):
