@@ -41,7 +41,8 @@ def framing(vertices: np.ndarray, faces: np.ndarray) -> tuple[np.ndarray, float]
     Raises
     ------
     ValueError
-        For an empty or non-finite mesh, or one whose vertices all coincide.
+        For an empty or non-finite mesh, one whose vertices all coincide, or one whose
+        size overflows.
     """
     v = np.asarray(vertices, dtype=np.float64)
     f = np.asarray(faces, dtype=np.int64)
@@ -56,6 +57,9 @@ def framing(vertices: np.ndarray, faces: np.ndarray) -> tuple[np.ndarray, float]
         centre = v.mean(axis=0)
     d = v - centre
     radius = float(np.sqrt(np.einsum("ij,ij->i", d, d).max()))
-    if not (radius > 0 and np.isfinite(radius)):
+    if not np.isfinite(radius):  # finite coordinates whose distances overflow
+        raise ValueError(f"cannot frame a mesh whose size overflows (radius {radius}): "
+                         "coordinates near 1e154 or more; rescale it")
+    if not radius > 0:
         raise ValueError(f"cannot frame a mesh whose vertices all coincide (radius {radius})")
     return centre, radius

@@ -2,10 +2,13 @@
 
 from __future__ import annotations
 
+import re
 from pathlib import Path
 
 import numpy as np
 import trimesh
+
+from .errors import MeshError, escaped
 
 __all__ = ["export_dxf", "load_dxf"]
 
@@ -30,7 +33,17 @@ def load_dxf(path: str | Path) -> trimesh.Trimesh:
     import ezdxf
     from ezdxf.render import MeshBuilder  # (the same)
 
-    doc = ezdxf.readfile(str(path))
+    try:
+        doc = ezdxf.readfile(str(path))
+    except ezdxf.DXFStructureError as e:
+        bad = re.match(r'Invalid group code "(.*?)\s*"(?: at line (\d+))?', str(e), re.DOTALL)
+        if bad is None:
+            raise
+        # The bytes it choked on, escaped: they may hold terminal escapes and NULs.
+        shown = escaped(bad.group(1))[:60]
+        where = f" at line {bad.group(2)}" if bad.group(2) else ""
+        raise MeshError(path, f'is not a readable DXF: it holds "{shown}"{where} where a '
+                        "group code (a whole number) belongs") from None
     verts: list = []
     faces: list = []
     for e in doc.modelspace():

@@ -2,7 +2,8 @@
 
 from __future__ import annotations
 
-__all__ = ["BusyError", "GielisError", "InvalidShape", "MeshError", "ParameterError"]
+__all__ = ["BusyError", "GielisError", "InvalidShape", "MeshError", "ParameterError",
+           "escaped"]
 
 
 class GielisError(Exception):
@@ -53,3 +54,22 @@ class BusyError(GielisError):
         super().__init__(f"{path} is being written by {who}{what}; wait for it to end, or "
                          "stop it, then try again")
         self.path, self.pid, self.command = str(path), pid, command
+
+
+def escaped(text: str) -> str:
+    r"""Return ``text`` with everything but printable ASCII written as ``\xNN``/``\uNNNN``.
+
+    For the bytes a parser quotes from a broken file: escaped, they cannot break a line
+    or repaint a terminal, and the reason shows what they were.
+
+    Parameters
+    ----------
+    text : str
+        Any text.
+
+    Examples
+    --------
+    >>> escaped('Invalid group code "\x1b[31m\x00\xff"')
+    'Invalid group code "\\x1b[31m\\x00\\xff"'
+    """
+    return "".join(c if " " <= c <= "~" else ascii(c)[1:-1] for c in text)

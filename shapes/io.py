@@ -18,10 +18,14 @@ import trimesh
 
 from .atomic import atomic_path
 from .dxf import export_dxf, load_dxf
-from .errors import MeshError, ParameterError
+from .errors import MeshError, ParameterError, escaped
 from .readers import check_declared_sizes, read_stl, weld
 
 __all__ = ["load_mesh", "export_mesh", "scale_for_print", "EXPORTERS", "register_exporter"]
+
+#: The largest coordinate magnitude read: products of two coordinates (areas, the cross
+#: products of edges) pass the largest double (1.8e308) from about 1.3e154.
+MAX_COORDINATE = 1e150
 
 Exporter = Callable[[trimesh.Trimesh, Path], None]
 #: Exporters keyed by file extension; add one with :func:`register_exporter`.
@@ -198,6 +202,11 @@ def load_mesh(path: str | Path) -> trimesh.Trimesh:
     if not np.all(np.isfinite(mesh.vertices)):
         bad = int((~np.isfinite(mesh.vertices)).any(axis=1).sum())
         raise MeshError(path, f"has {bad} vertices with NaN or infinite coordinates")
+    big = float(np.abs(mesh.vertices).max())
+    if big > MAX_COORDINATE:
+        raise MeshError(path, f"has coordinates as large as {big:.3g}: its size overflows "
+                        "(areas and volumes pass the largest double, about 1.8e308); "
+                        "rescale the file")
     mesh = weld(mesh)
     mesh.remove_unreferenced_vertices()
     return mesh
@@ -252,4 +261,6 @@ def _parser_message(e: BaseException) -> str:
         return f"reading it needs the Python package {e.name!r}, which is not installed"
     if isinstance(e, IndexError) or "outside the range" in text:
         return "a face refers to a vertex index past the vertex count"
-    return (text.splitlines()[0] if text else type(e).__name__)[:120]
+    # A parser quotes the bytes it choked on: escaped, they cannot break a line or a
+    # terminal, and the reason says what they are.
+    return escaped((text.splitlines()[0] if text else type(e).__name__)[:120])

@@ -20,7 +20,7 @@ import sys
 import time
 from pathlib import Path
 
-from .errors import BusyError
+from .errors import BusyError, escaped
 
 __all__ = ["BusyError", "WriteLock", "lock_folder", "lock_file", "check_free",
            "FOLDER_LOCK"]
@@ -170,4 +170,4 @@ def _holder(fd: int) -> tuple[int | None, str]:
         return None, ""
     pid = int(lines[0]) if lines and lines[0].strip().isdigit() else None
     command = lines[1].strip() if len(lines) > 1 else ""
-    return pid, "".join(c if c.isprintable() else "?" for c in command)
+    return pid, escaped(command)

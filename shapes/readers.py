@@ -91,6 +91,9 @@ def _binary_loose(path: Path, data: bytes) -> trimesh.Trimesh:
             raise MeshError(path, "has no faces (binary STL with a triangle count of 0)")
         # Some exporters never fill the count in: the body itself says how many there are.
         return _binary(data, whole)
+    if _is_text(data):  # a text file named .stl: neither kind of STL
+        raise MeshError(path, "is not an STL: it is a text file that does not begin with "
+                        "'solid' (as an ASCII STL does) and is not a binary STL")
     if 50 * n > 100 * size:  # not a cut-off file: the count itself is garbage
         raise MeshError(path, f"is not a valid STL: its header claims {n} triangles "
                         f"({84 + 50 * n} bytes) but the file has {size} bytes")
@@ -98,6 +101,23 @@ def _binary_loose(path: Path, data: bytes) -> trimesh.Trimesh:
         raise MeshError(path, f"is truncated: header says {n} triangles ({84 + 50 * n} "
                         f"bytes), file has {size} bytes")
     return _binary(data, n)  # trailing bytes after the last triangle are ignored
+
+
+def _is_text(data: bytes) -> bool:
+    """Return True when the first 4 KiB are text: UTF-8 without NUL or control bytes.
+
+    Binary STL records hold NUL bytes (attribute words, small floats) nearly always.
+    """
+    head = data[:4096]
+    if b"\0" in head:
+        return False
+    try:
+        text = head.decode("utf-8")
+    except UnicodeDecodeError as e:  # a character cut at the 4 KiB mark is still text
+        if e.start < len(head) - 4:
+            return False
+        text = head[:e.start].decode("utf-8")
+    return all(c.isprintable() or c in "\t\n\r\f" for c in text)
 
 
 _FLOAT = rb"([-+0-9.eEinfINFaA]+)"
@@ -244,13 +264,16 @@ def _check_glb(path: Path, size: int) -> None:
 
 
 def weld(mesh: trimesh.Trimesh) -> trimesh.Trimesh:
-    """Merge vertices in one cell of a grid of :data:`WELD_CELLS` across the mesh's size.
+    """Merge corners closer than :data:`WELD_TOLERANCE` × the mesh's size into one vertex.
 
     Positions alone decide (UV and normal seams are ignored), on coordinates normalised to
-    the bounding box, so the result does not depend on the file's units: corners closer
-    than :data:`WELD_TOLERANCE` × the longest side become one (as with any grid, two
-    corners that close may rarely straddle a cell boundary). The kept vertex keeps its
-    original coordinates. Faces are kept as they are.
+    the bounding box, so the result does not depend on the file's units. First every
+    vertex goes to its cell of a grid of :data:`WELD_CELLS` across the longest side; then
+    kept vertices within :data:`_STRADDLE` of a cell boundary are merged with those just
+    across it, so two corners that coincide up to rounding are joined even when they fall
+    on either side of a boundary (the seams between the parts of an assembly, each part
+    placed by its own transform, do).
+    The kept vertex keeps its original coordinates. Faces are kept as they are.
 
     Parameters
     ----------
@@ -265,5 +288,38 @@ def weld(mesh: trimesh.Trimesh) -> trimesh.Trimesh:
     np.clip(grid, 0, WELD_CELLS, out=grid)
     key = (grid[:, 0] << 42) | (grid[:, 1] << 21) | grid[:, 2]
     _, first, inverse = np.unique(key, return_index=True, return_inverse=True)
-    faces = inverse.reshape(-1)[np.asarray(mesh.faces)]
-    return trimesh.Trimesh(v[first], faces, process=False)
+    inverse = inverse.reshape(-1)
+    kept = v[first]
+    label = _near_groups(grid[first], WELD_CELLS / ext * (kept - lo))
+    if label is not None:  # corners in neighbouring cells, closer than a cell: one vertex
+        _, first2, inverse2 = np.unique(label, return_index=True, return_inverse=True)
+        kept, inverse = kept[first2], inverse2.reshape(-1)[inverse]
+    faces = inverse[np.asarray(mesh.faces)]
+    return trimesh.Trimesh(kept, faces, process=False)
+
+
+#: How near a cell boundary (in cells) a corner must be for the weld to look across it,
+#: and so the largest gap it closes there: far above rounding, far below a cell.
+_STRADDLE = 0.05
+
+
+def _near_groups(cells: np.ndarray, scaled: np.ndarray) -> np.ndarray | None:
+    """Labels joining points (in cell units) that straddle a cell boundary; None if none do.
+
+    Only points within :data:`_STRADDLE` of a face of their cell can have such a
+    neighbour: the few of them are paired with a k-d tree (SciPy, a trimesh dependency).
+    """
+    near = np.flatnonzero((np.abs(scaled - cells) > 0.5 - _STRADDLE).any(axis=1))
+    if len(near) < 2:
+        return None
+    from scipy.sparse import coo_matrix  # lazy: only meshes with near-duplicate corners
+    from scipy.sparse.csgraph import connected_components  # (the same)
+    from scipy.spatial import cKDTree  # (the same)
+
+    pairs = cKDTree(scaled[near]).query_pairs(r=2 * _STRADDLE, output_type="ndarray")
+    if len(pairs) == 0:
+        return None
+    n = len(scaled)
+    i, j = near[pairs[:, 0]], near[pairs[:, 1]]
+    graph = coo_matrix((np.ones(len(i), dtype=np.int8), (i, j)), shape=(n, n))
+    return connected_components(graph, directed=False)[1]

@@ -38,3 +38,10 @@ def test_nan_vertices_are_a_clear_error():
 def test_point_mesh_is_a_clear_error():
     with pytest.raises(ValueError, match="coincide"):
         framing(np.ones((3, 3)), np.array([[0, 1, 2]]))
+
+
+def test_an_overflowing_size_is_named_as_such_not_as_coincident_vertices():
+    with pytest.raises(ValueError, match="size overflows"):
+        framing(np.array([[0, 0, 0], [1e200, 0, 0], [0, 1e200, 0]]), np.array([[0, 1, 2]]))
+    with pytest.raises(ValueError, match="coincide"):
+        framing(np.ones((3, 3)), np.array([[0, 1, 2]]))
