@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 import contextlib
 import os
+import shutil
 import sys
 import time
 from pathlib import Path
@@ -91,6 +92,10 @@ def add_parser(sub) -> None:
                    help="save partial JSON/CSV every N files (and every 30 s; default 20)")
     p.add_argument("-q", "--quiet", action="store_true",
                    help="no table and no progress bar (outputs and exit status only)")
+    p.add_argument("--wide", action="store_true",
+                   help="print every score column, however wide (on a terminal the table "
+                   "keeps to its width: the --sort score and what fits; JSON and CSV "
+                   "always hold everything)")
     p.set_defaults(func=run)
 
 
@@ -266,7 +271,7 @@ def _score(args, paths, measures, scores, limit) -> int:
     from gielis.aesthetics.registry import measures as registry
     from gielis.filescore import WorkersFailing  # lazy, as above
     from gielis.filescore.batch import score_files  # lazy, as above
-    from gielis.filescore.table import format_table, sort_results  # lazy, as above
+    from gielis.filescore.table import fit_columns, format_table, sort_results  # (as above)
 
     slots = [None] * len(paths)
     if args.resume:
@@ -313,7 +318,16 @@ def _score(args, paths, measures, scores, limit) -> int:
                              progress=not args.quiet)
     failed = sum(not r.ok for r in records)
     if not args.quiet:
-        print(format_table(records, scores))
+        width = _table_width(args)
+        shown = list(scores) if width is None else fit_columns(records, scores, width,
+                                                                first=args.sort)
+        print(format_table(records, shown, width=width))
+        hidden = [n for n in scores if n not in shown]
+        if hidden:
+            print(f"{len(hidden)} more scores not shown ({', '.join(hidden[:3])}"
+                  f"{', ...' if len(hidden) > 3 else ''}): --wide shows them all"
+                  + ("" if args.json or args.csv else "; --json or --csv keeps them"),
+                  file=sys.stderr)
         wrote = [o for o in (args.json, args.csv, args.gallery) if o]
         print(f"scored {len(records) - failed} of {len(records)} files"
               + (f" ({failed} failed)" if failed else "")
@@ -321,6 +335,13 @@ def _score(args, paths, measures, scores, limit) -> int:
               + f" in {time.perf_counter() - t0:.1f} s"
               + (f"; wrote {', '.join(wrote)}" if wrote else ""), file=sys.stderr)
     return 1 if failed else 0
+
+
+def _table_width(args) -> int | None:
+    """Return the table's width: the terminal's (or $COLUMNS); None for --wide or a pipe."""
+    if args.wide or not (sys.stdout.isatty() or os.environ.get("COLUMNS")):
+        return None
+    return max(40, shutil.get_terminal_size().columns)
 
 
 def _progress(total: int, *, quiet: bool, resumed: int):

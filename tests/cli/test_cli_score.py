@@ -331,3 +331,29 @@ def test_two_batches_on_one_json_the_second_exits_2_and_the_first_is_undisturbed
     assert f"{out} is being written by process {first.pid}" in err
     assert _records(out) == _records(alone)
     assert not (tmp_path / ".out.json.lock").exists()
+
+
+def test_the_table_fits_an_80_column_terminal_and_wide_shows_every_score(mixed, tmp_path,
+                                                                        capsys, monkeypatch):
+    monkeypatch.setenv("COLUMNS", "80")
+    js = tmp_path / "s.json"
+    rc, out, err = _score(capsys, mixed, "--json", js, "--sort", "intricacy")
+    assert rc == 1
+    lines = out.splitlines()
+    assert max(len(ln) for ln in lines) <= 80, max(lines, key=len)
+    head = lines[0].split()
+    doc = json.loads(js.read_text())
+    assert head[0] == "file" and head[1] == "intricacy"  # the sorted score comes first
+    assert set(head[1:-2]) < set(doc["scores"])  # chosen columns...
+    assert "--wide shows them all" in err
+    for name, phrase in BROKEN.values():  # every file keeps its row, failures say so
+        row = next(ln for ln in lines[1:] if name in ln)
+        assert "FAILED" in row
+    for f in doc["files"]:  # ...while the JSON keeps every score of every scored file
+        if f["error"] is None:
+            assert set(f["scores"]) == set(doc["scores"])
+
+    rc, out, err = _score(capsys, mixed, "--sort", "intricacy", "--wide")
+    head = out.splitlines()[0].split()
+    assert head[1:-2] == doc["scores"]  # every score, in the outputs' order
+    assert "more scores" not in err
