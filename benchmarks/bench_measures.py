@@ -25,14 +25,11 @@ for _k in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS", "OPENCV
 
 import numpy as np  # noqa: E402
 
-ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-sys.path.insert(0, ROOT)  # the editable install may predate some packages' __init__
-
 import trimesh  # noqa: E402
 from gielis.aesthetics.complexity import view_descriptors  # noqa: E402
 
-import aesthetics  # noqa: E402
-import render  # noqa: E402  (sets PYOPENGL_PLATFORM before OpenGL loads)
+import gielis.aesthetics as aesthetics  # noqa: E402
+import gielis.render as render  # noqa: E402  (sets PYOPENGL_PLATFORM before OpenGL loads)
 from gielis import Supershape  # noqa: E402
 
 SHAPES = {

@@ -170,7 +170,7 @@ def main(argv=None) -> int:
     n_mem = args.memory or (200 if args.quick else 1000)
     if "LP_NUM_THREADS" in os.environ:
         os.environ["_BENCH_USER_LP"] = "1"
-    import render  # noqa: F401  (sets the platform before any OpenGL import)
+    import gielis.render  # noqa: F401  (sets the platform before any OpenGL import)
 
     gs = genomes()
     ms = meshes(gs)
