@@ -24,6 +24,7 @@ from gielis.gallery import build_run_gallery
 from gielis.shapes.io import export_mesh
 from gielis.shapes.presets import PRESETS, preset
 from gielis.shapes.printsize import PRINT_SIZE_MM
+from gielis.shapes.sampling import mesh_for
 
 OUT = Path("out/demo")
 #: The demo run: small enough for a minute or two on 2 cores.
@@ -35,7 +36,7 @@ def write_presets(out: Path) -> Path:
     folder = out / "presets"
     names = [n for n in PRESETS if n.startswith("range")]
     for i, name in enumerate(names, 1):
-        export_mesh(preset(name).mesh(128), folder / f"{name}.stl", size_mm=PRINT_SIZE_MM)
+        export_mesh(mesh_for(preset(name)), folder / f"{name}.stl", size_mm=PRINT_SIZE_MM)
         print(f"\r  presets: {i}/{len(names)} STL files", end="", flush=True)
     print()
     return folder
@@ -46,7 +47,7 @@ def write_sheets(out: Path) -> Path:
     folder = out / "sheets"
     r = render.get_renderer(160, "dodecahedron-20", margin=0.06)
     for i, name in enumerate(PRESETS, 1):
-        vs = r.render(preset(name).mesh(96), ("color",))
+        vs = r.render(mesh_for(preset(name)), ("color",))
         render.save_png(folder / f"{name}.png", render.contact_sheet(vs, "color", columns=5))
         print(f"\r  contact sheets: {i}/{len(PRESETS)}", end="", flush=True)
     print()
@@ -63,7 +64,7 @@ def run_demo_evolution(out: Path) -> Path:
     resume = (run_dir / STORE_NAME).exists()
     cfg = RunConfig(**DEMO_RUN, workers=os.cpu_count() or 1)
     print(f"  evolution: NSGA-II, pop {cfg.pop}, {cfg.generations} generations, objectives "
-          "view_complexity, intricacy, fitness_eq5_p001"
+          f"{', '.join(cfg.objectives)}, requiring {', '.join(cfg.require) or 'nothing'}"
           + (" (resuming)" if resume else ""))
     run_evolution(cfg, run_dir, resume=resume, progress=lambda s: print("    " + s, flush=True))
     return run_dir

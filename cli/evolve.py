@@ -107,9 +107,10 @@ def add_parser(sub) -> None:
                    f"best first (default {_BEST_FILES}); every shape of it gets a picture and its "
                    "genome and command in best/front.json")
     p.add_argument("--require", metavar="A,B",
-                   help="measure outputs every candidate must pass (>= 1), as constraints: "
-                   "e.g. print_ok keeps only shapes that pass the print checks at the "
-                   "60 mm print size")
+                   help="measure outputs every candidate must pass (>= 1), as constraints; "
+                   "default for nsga2: print_ok (only shapes that pass the print checks at "
+                   "the 60 mm print size), for ep and paper-moea none (as the papers ran); "
+                   "'none' requires nothing")
     p.add_argument("--list-objectives", action="store_true",
                    help="list the measures usable as objectives and exit")
     p.set_defaults(func=run_evolve)

@@ -46,9 +46,9 @@ def add_parser(sub) -> None:
     p.add_argument("-o", "--output", metavar="FILE",
                    help="write the mesh: .stl (binary), .3mf, .obj, .ply or .dxf")
     p.add_argument("--resolution", type=int, default=0,
-                   help="grid size U = V for supershapes; default 0: per shape, the grid "
-                   "whose chords stay within 0.1 mm of the formula at --size-mm with -o, "
-                   "else the grid a 128 px view can show")
+                   help="grid size U = V for supershapes; default 0: the shape's one mesh, "
+                   "sampled along its profiles so every chord stays within 0.2 mm of the "
+                   "formula at --size-mm (as a run's best/ and gallery make it)")
     # The default is gielis.shapes.PRINT_SIZE_MM, filled in when the command runs: importing
     # it here would load numpy and trimesh for every `gielis --help`.
     p.add_argument("--size-mm", type=float, default=None,
@@ -101,7 +101,12 @@ def run_shape(args) -> int:
     """Make the shape, check it for printing at its size, print the summary, export it."""
     # Heavy (trimesh, scipy, the ray engine): loaded only when the command runs.
     from gielis.aesthetics.printability import printability
-    from gielis.shapes import PRINT_SIZE_MM, export_mesh, scale_for_print  # trimesh, as above
+    from gielis.shapes import (  # trimesh, as above
+        PRINT_SIZE_MM,
+        export_mesh,
+        mesh_for,
+        scale_for_print,
+    )
 
     if args.resolution and args.resolution < 3:
         raise ParameterError(f"--resolution {args.resolution} is out of range: must be >= 3"
@@ -109,12 +114,9 @@ def run_shape(args) -> int:
     if args.size_mm is None:
         args.size_mm = PRINT_SIZE_MM
     shape = shape_from_args(args)
-    if args.resolution or not hasattr(shape, "resolution_for"):  # a donut has its own grid
-        mesh = shape.mesh(args.resolution or 64)
-    elif args.output:
-        mesh = shape.mesh(shape.resolution_for("export", print_size_mm=args.size_mm))
-    else:
-        mesh = shape.mesh(shape.resolution_for("render"))
+    # the shape's one mesh (as a run's best/ and its gallery make it), at this print size;
+    # a donut has its own grid
+    mesh = mesh_for(shape, resolution=args.resolution, print_size_mm=args.size_mm)
     shown = scale_for_print(mesh, args.size_mm)
     report = printability(shown, size_mm=None)
     info = {

@@ -59,11 +59,14 @@ class AlgorithmDefaults:
     generations: int
     objectives: tuple[str, ...]
     min_pop: int = 1
+    #: Measure outputs every candidate must pass unless the run says otherwise.
+    require: tuple[str, ...] = ()
 
 
 #: Per-algorithm defaults, keyed by the algorithm's name.
 ALGORITHM_DEFAULTS: dict[str, AlgorithmDefaults] = {
-    "nsga2": AlgorithmDefaults(40, 25, NSGA2_OBJECTIVES, min_pop=4),
+    # makers' default: only shapes that pass the print checks (require=() drops it)
+    "nsga2": AlgorithmDefaults(40, 25, NSGA2_OBJECTIVES, min_pop=4, require=("print_ok",)),
     # paper 001 §III: mu + lambda with mu = 1, lambda = 100, 10 generations, eq. 5
     "ep": AlgorithmDefaults(100, 10, (EP_OBJECTIVE,)),
     # paper 000 §3.2: 200 generations, symmetry and radius differential
@@ -105,8 +108,10 @@ class RunConfig:
     sigma: float = 0.1
     extra_measures: tuple[str, ...] = ()
     #: Measure outputs every candidate must pass (value >= 1, e.g. ``print_ok``): a
-    #: candidate that fails one is infeasible, whatever its objectives.
-    require: tuple[str, ...] = ()
+    #: candidate that fails one is infeasible, whatever its objectives. None takes the
+    #: algorithm's default (nsga2: ``print_ok``; ep and paper-moea: none, as the papers
+    #: ran); ``()`` or ``"none"`` requires nothing.
+    require: tuple[str, ...] | None = None
 
     def __post_init__(self):
         if self.algorithm not in ALGORITHM_DEFAULTS:
@@ -115,9 +120,11 @@ class RunConfig:
         d = ALGORITHM_DEFAULTS[self.algorithm]
         self.objectives = tuple(self.objectives) or d.objectives
         self.extra_measures = tuple(self.extra_measures)
+        if self.require is None:
+            self.require = d.require
         if isinstance(self.require, str):
             self.require = tuple(r.strip() for r in self.require.split(",") if r.strip())
-        self.require = tuple(self.require)
+        self.require = tuple(r for r in self.require if r != "none")
         self.pop = d.pop if self.pop is None else self.pop
         self.generations = d.generations if self.generations is None else self.generations
         self.workers = (os.cpu_count() or 1) if self.workers is None else self.workers
@@ -175,6 +182,7 @@ class RunConfig:
             Field names and values; a field left out takes its default.
         """
         names = {f.name for f in fields(cls)}
+        d = {"require": (), **d}  # a run stored before require had a default required none
         return cls(**{k: v for k, v in d.items() if k in names})
 
     def write(self, path: Path, extra: dict | None = None) -> None:

@@ -19,7 +19,7 @@ import gielis.aesthetics as aesthetics
 from gielis.aesthetics.scoring import VIEW_SET
 from gielis.parallel import Executor, make_executor
 from gielis.shapes.errors import GielisError
-from gielis.shapes.sampling import mesh_for, resolution_for
+from gielis.shapes.sampling import mesh_for, resolution_for, view_mesh_for
 from gielis.shapes.spaces import genome_key
 
 __all__ = ["Evaluation", "EvalContext", "evaluate_genome", "GenomeEvaluator", "genome_key",
@@ -67,8 +67,9 @@ def evaluate_genome(space, genome: dict, measures: tuple[str, ...], resolution: 
     measures : tuple of str
         Registry measure names to compute.
     resolution : int
-        0 meshes each genome on the grid it needs (:func:`gielis.shapes.mesh_for`); N > 0 on
-        a fixed N x N grid (supershapes; a donut has its own).
+        0 meshes each genome as its one mesh (:func:`gielis.shapes.mesh_for`: the mesh its
+        pictures and print files are made of); N > 0 on a fixed N x N grid (supershapes; a
+        donut has its own). The views draw :func:`gielis.shapes.sampling.view_mesh_for`.
     render_size, views : int, str
         Render settings for the measures that need views.
 
@@ -80,16 +81,17 @@ def evaluate_genome(space, genome: dict, measures: tuple[str, ...], resolution: 
     t0 = time.perf_counter()
     try:
         shape = space.shape(genome)
-        # resolution 0: the grid this genome's m and exponents need at this view size
+        # resolution 0: the genome's one mesh, converged to the print tolerance
         if _needs_mesh(tuple(measures)) or not hasattr(shape, "check"):
-            mesh = mesh_for(shape, "render", resolution=resolution, view_size=render_size)
+            mesh = mesh_for(shape, resolution=resolution)
+            view_mesh = view_mesh_for(shape, mesh, resolution=resolution)
         else:  # formula measures only: the same validity, without the mesh (12x cheaper)
-            mesh = None
-            shape.check(resolution or resolution_for(shape, "render", view_size=render_size))
+            mesh = view_mesh = None
+            shape.check(resolution or resolution_for(shape))
     except GielisError as e:
         return Evaluation(genome, False, str(e), seconds=time.perf_counter() - t0)
     try:
-        viewset = aesthetics.render_views(mesh, measures, size=render_size, views=views)
+        viewset = aesthetics.render_views(view_mesh, measures, size=render_size, views=views)
         scores = aesthetics.score(mesh, views=viewset, genome=genome, measures=list(measures),
                                   explain=True)
     except Exception as e:  # noqa: BLE001  (a measure crashing on one odd shape must not end a run)
@@ -208,14 +210,22 @@ class GenomeEvaluator:
                         on_result(i, ev, n > 0)
         return results  # type: ignore[return-value]
 
+    def pool(self) -> Executor:
+        """Return the evaluator's executor (started on first use): the run's worker pool.
+
+        Other work of the run (exporting its final set) runs on the same workers, which
+        already hold a renderer each.
+        """
+        if self.workers == 1:
+            return self._in_process
+        if self._executor is None:
+            # A generation is used whole: no task waits for a slow one before it.
+            self._executor = make_executor(self.workers, window=_WINDOW)
+        return self._executor
+
     def _compute(self, genomes: list[dict]) -> Iterable[Evaluation]:
-        if self.workers == 1 or len(genomes) == 1:
-            ex = self._in_process  # one genome: not worth a round trip to a worker
-        else:
-            if self._executor is None:
-                # A generation is used whole: no task waits for a slow one before it.
-                self._executor = make_executor(self.workers, window=_WINDOW)
-            ex = self._executor
+        # one genome: not worth a round trip to a worker
+        ex = self._in_process if len(genomes) == 1 else self.pool()
         for d in ex.map(self._task, genomes, context=self._context, on_crash=_crashed):
             yield Evaluation(**d)
 

@@ -6,19 +6,18 @@ import csv
 import io
 import json
 import math
+from dataclasses import dataclass
 from pathlib import Path
 
+from gielis.parallel import make_executor
 from gielis.shapes.atomic import atomic_write
 from gielis.shapes.io import export_mesh
 from gielis.shapes.printsize import PRINT_SIZE_MM
 from gielis.shapes.sampling import mesh_for
 
-__all__ = ["export_front", "shape_command", "PRINT_SIZE_MM", "PRINT_RESOLUTION",
+__all__ = ["export_front", "export_shape", "shape_command", "PRINT_SIZE_MM",
            "PICTURE_SIZE", "PICTURE_ELEVATION", "PICTURE_COLORS", "BEST_FILES"]
 
-#: Grid of the exported meshes of a run with a fixed grid (its own where finer); a run
-#: with resolution 0 exports each shape on its own grid (gielis.shapes.mesh_for).
-PRINT_RESOLUTION = 96
 #: The lit view of each shape (best/NN.png, and every gallery thumbnail): pixels, and the
 #: camera's height above the equator in degrees. The gallery reuses these pictures, so
 #: both must draw them alike.
@@ -27,9 +26,8 @@ PICTURE_ELEVATION = 25.0
 #: Palette of the pictures (gielis.render.save_png): a lit view of one material loses
 #: nothing visible in 256 colours, at half the bytes of full colour.
 PICTURE_COLORS = 256
-#: How many of the final set, best first, get STL and 3MF files in best/. A per-genome
-#: print grid makes each up to 6.5 MB (STL) and 1.5 MB (3MF), and a three-objective final
-#: set can hold dozens of shapes; the others are one command away (front.json).
+#: How many of the final set, best first, get STL and 3MF files in best/. A three-objective
+#: final set can hold dozens of shapes; the others are one command away (front.json).
 BEST_FILES = 10
 
 
@@ -73,16 +71,67 @@ def _finite(values: dict) -> dict:
             for k, v in values.items()}
 
 
+@dataclass(frozen=True)
+class _Export:
+    """What every export task of one final set shares (sent once to each worker)."""
+
+    space: object
+    out: str
+    resolution: int
+    picture_size: int
+
+
+def export_shape(ctx: _Export, job: tuple[int, dict, bool]) -> dict:
+    """Write one final-set shape's picture (and print files): a worker task.
+
+    The genome is meshed once (:func:`gielis.shapes.mesh_for`, the mesh it was scored on)
+    and that one mesh is pictured and written to STL and 3MF.
+
+    Parameters
+    ----------
+    ctx : _Export
+        The space, the ``best/`` folder, the grid and the picture size.
+    job : (int, dict, bool)
+        Rank, genome, and whether to write STL and 3MF.
+
+    Returns
+    -------
+    dict
+        ``files`` (extension -> file name).
+    """
+    # OpenGL is loaded only when the final set is exported (not to read a run).
+    from gielis.render import save_png, turntable
+
+    rank, genome, printed = job
+    out = Path(ctx.out)
+    stem = f"{rank:02d}"
+    mesh = mesh_for(ctx.space.shape(genome), resolution=ctx.resolution)
+    made = {"png": f"{stem}.png"}
+    if printed:
+        for ext in ("stl", "3mf"):
+            export_mesh(mesh, out / f"{stem}.{ext}", size_mm=PRINT_SIZE_MM)
+            made[ext] = f"{stem}.{ext}"
+    hero, _ = turntable(mesh, frames=1, size=ctx.picture_size, elevation=PICTURE_ELEVATION)
+    save_png(out / made["png"], hero, colors=PICTURE_COLORS)
+    return {"files": made}
+
+
+def _export_crashed(job, how: str) -> dict:
+    return {"files": {}, "error": f"the worker process crashed while exporting ({how})"}
+
+
 def export_front(run_dir: Path, space, front: list[dict], *, resolution: int = 0,
                  files: int = BEST_FILES, picture_size: int = PICTURE_SIZE,
-                 progress=None) -> Path:
+                 progress=None, workers: int = 1, executor=None) -> Path:
     """Write a run's final set as files for people and printers.
 
     For every shape of the final set ``best/NN.png`` (a lit view); for the first ``files``
     (best first, the order the gallery lists them) also ``best/NN.stl`` and ``best/NN.3mf``
-    (60 mm). ``best/front.json`` holds each shape's rank, genome, objectives, measures,
+    (60 mm). Picture and print files are made from the same mesh, the one each genome was
+    scored on. ``best/front.json`` holds each shape's rank, genome, objectives, measures,
     files and the ``gielis shape`` command that writes its 3MF (the same bytes);
-    ``best/front.csv`` the same numbers as a table.
+    ``best/front.csv`` the same numbers as a table. The shapes are exported by a worker
+    pool, in parallel.
 
     Parameters
     ----------
@@ -93,45 +142,42 @@ def export_front(run_dir: Path, space, front: list[dict], *, resolution: int = 0
     front : list of dict
         The final set (``genome``, ``objectives``, ``measures``), best first.
     resolution : int
-        0 meshes each printed file on the grid whose chords stay within
-        ``gielis.shapes.sampling.EXPORT_TOLERANCE_MM`` of the formula at the print size, and
-        each picture on the render grid (:func:`gielis.shapes.mesh_for`); N > 0 uses N x N
-        for both.
+        0 meshes each genome as its one mesh (:func:`gielis.shapes.mesh_for`, within
+        ``gielis.shapes.sampling.EXPORT_TOLERANCE_MM`` of the formula at the print size);
+        N > 0 on a fixed N x N grid, as the run was scored.
     files : int
         How many shapes, best first, get STL and 3MF files (0: pictures only).
     picture_size : int
         Pixels of the pictures.
     progress : callable(done, total), optional
         Called after each shape.
+    workers : int
+        Processes to export with when no ``executor`` is given (1: this process).
+    executor : gielis.parallel.Executor, optional
+        A pool to export with (the run's evaluation workers, which already hold a renderer).
     """
-    # OpenGL is loaded only when the final set is exported (not to read a run).
-    from gielis.render import save_png, turntable
-
     out = Path(run_dir) / "best"
     out.mkdir(parents=True, exist_ok=True)
+    ctx = _Export(space, str(out), int(resolution), int(picture_size))
+    jobs = [(i, m["genome"], i < files) for i, m in enumerate(front)]
+    own = None
+    if executor is None:
+        own = executor = make_executor(max(1, min(int(workers), len(jobs) or 1)))
+    try:
+        results = list(executor.map(export_shape, jobs, context=ctx, on_crash=_export_crashed,
+                                    progress=progress))
+    finally:
+        if own is not None:
+            own.close()
     rows, doc = [], []
-    for i, member in enumerate(front):
-        shape = space.shape(member["genome"])
-        stem = f"{i:02d}"
-        made = {"png": f"{stem}.png"}
-        if i < files:
-            printed = mesh_for(shape, "export", resolution=resolution,
-                               print_size_mm=PRINT_SIZE_MM)
-            for ext in ("stl", "3mf"):
-                export_mesh(printed, out / f"{stem}.{ext}", size_mm=PRINT_SIZE_MM)
-                made[ext] = f"{stem}.{ext}"
-        mesh = mesh_for(shape, "render", resolution=resolution)  # as evolve and gallery do
-        hero, _ = turntable(mesh, frames=1, size=picture_size, elevation=PICTURE_ELEVATION)
-        save_png(out / made["png"], hero, colors=PICTURE_COLORS)
-        if progress:
-            progress(i + 1, len(front))
+    for i, (member, res) in enumerate(zip(front, results, strict=True)):
         rows.append({"rank": i, **member["genome"],
                      **{f"objective:{k}": v for k, v in member["objectives"].items()},
                      **member["measures"]})
         doc.append({"rank": i, "genome": member["genome"],
                     "objectives": _finite(member["objectives"]),
-                    "measures": _finite(member["measures"]), "files": made,
-                    "command": shape_command(member["genome"], f"{stem}.3mf", kind=space.kind,
+                    "measures": _finite(member["measures"]), "files": res["files"],
+                    "command": shape_command(member["genome"], f"{i:02d}.3mf", kind=space.kind,
                                              resolution=resolution)})
     if rows:
         fields = list(dict.fromkeys(k for r in rows for k in r))

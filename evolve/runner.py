@@ -32,7 +32,7 @@ from .algorithms import build_algorithm
 from .callback import Callback, Checkpoint, Progress
 from .config import IDENTITY, ConfigError, RunConfig
 from .evaluate import Evaluation, GenomeEvaluator
-from .export import BEST_FILES, PRINT_RESOLUTION, export_front
+from .export import BEST_FILES, export_front
 from .invariants import RunInvariantError, check_population, rescore_sample
 from .lineage import parent_keys, record_lineage
 from .objectives import resolve_objectives
@@ -316,12 +316,15 @@ class EvolutionRun:
             say = say or (lambda s: None)
             say(f"exporting the final set to {self.run_dir / 'best'}: pictures of "
                 f"{len(front)} shapes, STL and 3MF of the first {min(best_files, len(front))}")
+            t_export = time.perf_counter()
             export_front(self.run_dir, self.space, front, files=best_files,
-                         resolution=self.config.resolution
-                         and max(self.config.resolution, PRINT_RESOLUTION),
+                         resolution=self.config.resolution, executor=self.evaluator.pool(),
                          progress=partial(_say_every_5, say))
+            export_seconds = time.perf_counter() - t_export
         atomic_write(self.run_dir / "summary.json", json.dumps(
             {"generations": self.generation, "evaluations": n_evals, "invalid": n_invalid,
+             "seconds": time.perf_counter() - self.t_start,
+             "export_seconds": export_seconds if export else 0.0,
              "front": front}, indent=2))
         return RunResult(self.run_dir, self.generation, n_evals, self.evaluator.n_computed,
                          n_invalid, front, time.perf_counter() - self.t_start)

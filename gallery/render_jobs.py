@@ -41,13 +41,13 @@ STRIP_VIEWS = (((0.0, 15.0), "front"), ((90.0, 15.0), "side"), ((30.0, 80.0), "f
                ((45.0, -35.0), "from below"))
 
 
-def _mesh(source: tuple, use: str = "render"):
+def _mesh(source: tuple):
     if source[0] == "genome":
         _, space_name, genome, resolution = source
         shape = shapes.space(space_name).shape(genome)
-        # resolution 0: the grid this genome needs for pictures or for printing, as evolve
-        # and gielis.evolve.export choose it (gielis shape --resolution 0 prints the same)
-        return shapes.mesh_for(shape, use, resolution=resolution)
+        # the genome's one mesh: pictured, shown in 3D, print-checked and downloaded, as
+        # evolve and gielis.evolve.export make it (gielis shape --resolution 0 writes it too)
+        return shapes.mesh_for(shape, resolution=resolution)
     mesh, _, _ = prepare_mesh(source[1], max_triangles=200_000)
     return mesh
 
@@ -104,8 +104,7 @@ def make_assets(job: dict) -> dict:
         todo = [n for n in wanted if not paths[n].is_file()]
         mesh = _mesh(job["source"])
         res["fingerprint"] = fingerprint(mesh.vertices)
-        printed = _mesh(job["source"], "export") if "3mf" in todo else None
-        res.update(_make(mesh, todo, paths, job.get("printability"), printed))
+        res.update(_make(mesh, todo, paths, job.get("printability")))
     except Exception as e:  # noqa: BLE001 one odd shape must not stop a gallery of hundreds
         text = str(e).strip().splitlines()[0][:200] if str(e).strip() else type(e).__name__
         res["error"] = text
@@ -113,7 +112,7 @@ def make_assets(job: dict) -> dict:
     return res
 
 
-def _make(mesh, todo: list[str], paths: dict, want_report: bool, printed=None) -> dict:
+def _make(mesh, todo: list[str], paths: dict, want_report: bool) -> dict:
     # The renderer and the exporters are loaded in the workers only.
     from gielis.render import save_png, turntable
     from gielis.shapes import export_mesh  # trimesh's exporters, in the workers only
@@ -130,7 +129,7 @@ def _make(mesh, todo: list[str], paths: dict, want_report: bool, printed=None) -
         paths["view"].parent.mkdir(parents=True, exist_ok=True)
         atomic_write(paths["view"], view_script(encode(mesh.vertices, mesh.faces)))
     if "3mf" in todo:
-        export_mesh(mesh if printed is None else printed, paths["3mf"], size_mm=PRINT_SIZE_MM)
+        export_mesh(mesh, paths["3mf"], size_mm=PRINT_SIZE_MM)
     if want_report:
         # Only jobs that want the report pay for the measures (scipy, the ray engine).
         from gielis.aesthetics.printability import printability

@@ -22,7 +22,6 @@ import json
 import math
 from pathlib import Path
 
-from gielis.evolve.export import PRINT_RESOLUTION
 from gielis.evolve.store import STORE_NAME, RunStore
 from gielis.shapes.errors import ParameterError
 from gielis.shapes.spaces import genome_key
@@ -120,13 +119,12 @@ def load_run(run_dir: str | Path, *, max_shapes: int = 500, per_objective: int =
 
     entries = []
     best = run_dir / "best"
-    # as the runner exports best/; 0: each shape on its own grid (gielis.shapes.mesh_for)
-    print_res = resolution and max(resolution, PRINT_RESOLUTION)
     slug_of: dict[str, str] = {}
     finals: list[tuple[int, Entry]] = []
     for n, k in enumerate(order):
         r = by_key[k]
-        res = print_res if k in final_keys else resolution and max(resolution, 64)
+        # the run's one mesh per genome, as the runner exported best/ (0: per genome)
+        res = resolution
         e = Entry(slug=slug(f"g{r['generation']}-{r['idx']}", k),
                   title=f"generation {r['generation']} · #{r['idx']}",
                   source=("genome", space_name, r["genome"], res),

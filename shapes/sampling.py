@@ -1,60 +1,61 @@
-"""How finely to sample a supershape: per genome, from its m and exponents, per use.
+"""How a supershape is sampled: one mesh per genome, and the formula measures' 1-D grids.
 
-A superformula factor r(θ) = (|cos(mθ/4)|^n2 + |sin(mθ/4)|^n3)^(-1/n1) has about m lobes
-per turn, and in ``t = mθ/4`` its log radius bends with a curvature of order
-``κ = max(n2, n3) / n1`` (the second derivative of ``-(n/n1)·log cos t``). Sampled with a
-step Δt, the relative radius error between samples is about ``κ·Δt²/8``, so a factor
-needs ``N = (t-range) / Δt`` samples with ``Δt = sqrt(8 ε / κ)`` for a relative error ε.
-A fixed 64 x 64 grid gives a shape with m ≈ 180 about one sample per third lobe: the mesh
-is an aliased polygon, not the formula's shape.
+A supershape is the spherical product r1(θ)·r2(φ), so each profile curve can be sampled on
+its own non-uniform grid, dense where it bends and sparse where it is smooth, and the
+product of the two is still a watertight latitude-longitude mesh with the same topology as
+a uniform one (:func:`gielis.shapes.topology.sphere_faces`). :func:`profile_grid` chooses
+those positions so that every chord stays within a tolerance in millimetres of the curve
+at the print size (0.2 mm at 60 mm: a common FDM layer, half a 0.4 mm nozzle, and under
+half a pixel of a 128 px view of the same shape). That grid gives *the* mesh of a genome
+(:func:`mesh_for`): the one rendered for the measures, print-checked, pictured and written
+to STL/3MF. Only the views draw a reduced mesh (:func:`view_mesh_for`): the same product
+sampled to a pixel of the view, about half the triangles.
 
-Three uses want different grids, so each is chosen separately (:func:`resolution_for`):
-
-``"measure"``
-    Formula measures (radius differential, the papers' fitness) read 1-D grids of each
-    factor, not a mesh: ε = 1e-5, at least 1024 and at most 65536 samples per factor.
-``"render"``
-    The mesh drawn into the views: ε = one pixel of a ``view_size`` view of the unit
-    bounding sphere (1 / view_size), at least 64 (the grid every shape had before) and at
-    most what the view can show: a feature narrower than two pixels does not survive
-    rasterisation, so one sample per two pixels of the outline (π·view_size / 2 around,
-    half that from pole to pole: 202 x 101 at 128 px, 40 000 triangles).
-``"export"``
-    The printed mesh: the smallest grid on a ladder (64 ... 256) whose chords stay within
-    ``tolerance_mm`` of the formula's curves at ``print_size_mm`` (measured on a fine
-    sample of the two profile curves; see :func:`chord_error_mm`). The cap (256 x 256,
-    130 000 triangles, a 6.5 MB STL) wins when nothing on the ladder meets the tolerance:
-    the spikes that need more are thinner than a nozzle and fail the print checks anyway,
-    and a 512 grid made 26 MB files that filled a run's ``best/`` with gigabytes.
+The formula measures (radius differential, the papers' fitness) read 1-D grids of each
+factor, not a mesh (``resolution_for(shape, "measure")``). A superformula factor
+r(θ) = (|cos(mθ/4)|^n2 + |sin(mθ/4)|^n3)^(-1/n1) has about m lobes per turn, and in
+``t = mθ/4`` its log radius bends with a curvature of order ``κ = max(n2, n3) / n1``, so
+with a step Δt the relative radius error between samples is about ``κ·Δt²/8``: a factor
+needs ``N = (t-range) / Δt`` samples with ``Δt = sqrt(8 ε / κ)`` for a relative error ε
+(ε = 1e-5, at least 1024 and at most 65536 samples per factor).
 """
 
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
+from functools import lru_cache
 
 import numpy as np
 
-from .errors import ParameterError
+from .errors import InvalidShape, ParameterError
 from .superformula import log_superformula
 
-__all__ = ["USES", "resolution_for", "mesh_for", "samples_for", "chord_error_mm", "EXPORT_LADDER",
-           "MEASURE_EPS", "MEASURE_CAP", "RENDER_FLOOR", "EXPORT_TOLERANCE_MM"]
+__all__ = ["USES", "resolution_for", "mesh_for", "view_mesh_for", "profile_grid",
+           "ProfileGrid", "samples_for", "chord_error_mm", "FINE_SAMPLES", "MAX_GRID",
+           "VIEW_TOLERANCE_PX", "MEASURE_EPS", "MEASURE_CAP", "EXPORT_TOLERANCE_MM"]
 
-#: The uses a grid is chosen for.
-USES = ("measure", "render", "export")
+#: The uses :func:`resolution_for` answers: 1-D measure grids, or the one mesh's grid
+#: (``"render"`` and ``"export"`` are the same grid, kept as names of what it is used for).
+USES = ("measure", "mesh", "render", "export")
 #: Relative radius error the formula measures' 1-D grids aim for.
 MEASURE_EPS = 1e-5
 #: Fewest and most samples per factor for the formula measures.
 MEASURE_FLOOR, MEASURE_CAP = 1024, 65536
-#: Fewest longitudes/latitudes of a render mesh (the grid every shape had before).
-RENDER_FLOOR = 64
-#: Chord tolerance of :func:`resolution_for`'s ``"export"`` use, at the print size
+#: Chord tolerance of the one mesh at the print size
 #: (:data:`gielis.shapes.printsize.PRINT_SIZE_MM`, the project's one print size): 0.2 mm,
 #: a common FDM layer and half a 0.4 mm nozzle (a printer does not resolve finer).
 EXPORT_TOLERANCE_MM = 0.2
-#: Grid sizes the export search tries, coarse to fine (all divide :data:`_FINE`).
-EXPORT_LADDER = (64, 96, 128, 192, 256)
-_FINE = 12288
+#: Fine samples of each profile curve the one mesh's grid is chosen from
+#: (:func:`profile_grid`).
+FINE_SAMPLES = 6144
+#: Most longitudes and latitude steps of the one mesh: where more would be needed the
+#: spikes are finer than a nozzle (they fail the print checks anyway).
+MAX_GRID = (384, 192)
+#: Evenly spaced points each profile starts from before it is refined.
+GRID_START = (16, 8)
+#: Chord tolerance of the mesh drawn into the views, in pixels (:func:`view_mesh_for`).
+VIEW_TOLERANCE_PX = 1.0
 
 
 def _factor(shape, i: int) -> tuple[float, float, float, float, float, float]:
@@ -95,84 +96,38 @@ def samples_for(m: float, n1: float, n2: float, n3: float, *, span: float, eps: 
     return int(min(max(n, floor), cap))
 
 
-def _render(shape, view_size: int) -> tuple[int, int]:
-    eps = 1.0 / view_size
-    caps = (math.ceil(math.pi * view_size / 2), math.ceil(math.pi * view_size / 4))
-    u = samples_for(*_factor(shape, 1)[:4], span=2 * math.pi, eps=eps, floor=RENDER_FLOOR,
-                    cap=max(caps[0], RENDER_FLOOR))
-    v = samples_for(*_factor(shape, 2)[:4], span=math.pi, eps=eps, floor=RENDER_FLOOR,
-                    cap=max(caps[1], RENDER_FLOOR))
-    return u, v
+def _curves(shape, n: int, *, theta=None, phi=None):
+    """Fine samples of the two profile curves, both scaled as the mesh's worst ring/meridian.
 
-
-def _curves(shape, n: int):
-    """Fine samples of the two profile curves, both scaled as the mesh's worst ring/meridian."""
-    theta = -np.pi + 2.0 * np.pi * np.arange(n) / n
-    phi = -np.pi / 2 + np.pi * np.arange(n + 1) / n
-    lr1 = log_superformula(theta, *_factor(shape, 1))
-    lr2 = log_superformula(phi, *_factor(shape, 2))
-    if not (np.all(np.isfinite(lr1)) and np.all(np.isfinite(lr2))):
-        raise ParameterError(f"{shape.describe()}: a radius is zero or infinite on the fine "
-                             "grid; no export grid can follow it")
-    # divide out the largest radii to keep exp() in range: the scale cancels at print size
-    r1, r2 = np.exp(lr1 - lr1.max()), np.exp(lr2 - lr2.max())
-    ring = np.stack([r1 * np.cos(theta), r1 * np.sin(theta)], axis=1) * (r2 * np.cos(phi)).max()
-    meridian = np.stack([r1.max() * r2 * np.cos(phi), r2 * np.sin(phi)], axis=1)
-    # the largest extent of the solid, on a coarser 2-D grid of its points
-    sub1, sub2 = slice(None, None, max(1, n // 512)), slice(None, None, max(1, n // 256))
-    rc = (r2[sub2] * np.cos(phi[sub2]))[:, None] * r1[sub1][None, :]
-    x, y = rc * np.cos(theta[sub1]), rc * np.sin(theta[sub1])
-    z = r2[sub2] * np.sin(phi[sub2])
-    extent = max(np.ptp(x), np.ptp(y), np.ptp(z))
-    return ring, meridian, float(extent)
-
-
-def _chord(points: np.ndarray, n: int, closed: bool) -> float:
-    """Largest distance of the fine ``points`` from the chords of every ``q``-th one."""
-    m = len(points) - (0 if closed else 1)
-    q = m // n
-    ends = np.concatenate([points, points[:1]]) if closed else points
-    a = ends[0:m:q][:, None, :]
-    b = ends[q:m + 1:q][:, None, :]
-    idx = np.arange(m).reshape(n, q)
-    p = ends[idx]
-    d = b - a
-    length = np.sqrt((d ** 2).sum(-1))
-    cross = np.abs(d[..., 0] * (p[..., 1] - a[..., 1]) - d[..., 1] * (p[..., 0] - a[..., 0]))
-    with np.errstate(invalid="ignore", divide="ignore"):
-        dist = np.where(length > 0, cross / length,
-                        np.sqrt(((p - a) ** 2).sum(-1)))
-    return float(dist.max())
-
-
-def chord_error_mm(shape, u: int, v: int, *, print_size_mm: float | None = None) -> float:
-    """Largest distance (mm) between a U x V grid's chords and the formula's curves.
-
-    Measured on the two profile curves at their largest scale in the solid (the ring
-    r1(θ) at the widest latitude, the meridian r2(φ) stretched by the largest r1), each
-    sampled 12288 times, with the shape scaled so its largest extent is
-    ``print_size_mm``. ``u`` and ``v`` must divide 12288 (the :data:`EXPORT_LADDER` does).
-
-    Parameters
-    ----------
-    shape : Supershape
-        The shape.
-    u, v : int
-        Longitudes and latitude steps of the grid.
-    print_size_mm : float
-        Largest extent of the print.
-
-    Returns
-    -------
-    float
-        Millimetres, ``>= 0``.
+    ``theta``/``phi`` given: the ring/meridian at those angles instead (the scale and the
+    extent still come from the ``n`` fine samples).
     """
-    print_size_mm = _print_size(print_size_mm)
-    if _FINE % u or _FINE % v:
-        raise ParameterError(f"grid {u} x {v}: both must divide {_FINE}")
-    ring, meridian, extent = _curves(shape, _FINE)
-    scale = print_size_mm / extent
-    return scale * max(_chord(ring, u, closed=True), _chord(meridian, v, closed=False))
+    ft = -np.pi + 2.0 * np.pi * np.arange(n) / n
+    fp = -np.pi / 2 + np.pi * np.arange(n + 1) / n
+    lr1 = log_superformula(ft, *_factor(shape, 1))
+    lr2 = log_superformula(fp, *_factor(shape, 2))
+    for name, lr in (("r1", lr1), ("r2", lr2)):
+        if not np.all(np.isfinite(lr)):
+            raise InvalidShape(f"radius {name} is zero or infinite somewhere on the fine grid",
+                               getattr(shape, "genome", None))
+    top1, top2 = lr1.max(), lr2.max()
+    # divide out the largest radii to keep exp() in range: the scale cancels at print size
+    r1, r2 = np.exp(lr1 - top1), np.exp(lr2 - top2)
+    theta, phi = (ft if theta is None else theta), (fp if phi is None else phi)
+    q1 = r1 if theta is ft else np.exp(log_superformula(theta, *_factor(shape, 1)) - top1)
+    q2 = r2 if phi is fp else np.exp(log_superformula(phi, *_factor(shape, 2)) - top2)
+    ring = np.stack([q1 * np.cos(theta), q1 * np.sin(theta)], axis=1) * (r2 * np.cos(fp)).max()
+    meridian = np.stack([r1.max() * q2 * np.cos(phi), q2 * np.sin(phi)], axis=1)
+    theta, phi = ft, fp
+    # The largest extent of the solid. x = (r1 cos θ)(r2 cos φ) is a product of two factors,
+    # the second >= 0, so its extremes are products of the factors' extremes (likewise y);
+    # z = r2 sin φ does not depend on θ.
+    b = r2 * np.cos(phi)
+    extent = float(np.ptp(r2 * np.sin(phi)))
+    for a in (r1 * np.cos(theta), r1 * np.sin(theta)):
+        hi, lo = a.max(), a.min()
+        extent = max(extent, max(hi * b.max(), hi * b.min()) - min(lo * b.max(), lo * b.min()))
+    return ring, meridian, float(extent)
 
 
 def _print_size(size_mm: float | None) -> float:
@@ -184,48 +139,236 @@ def _print_size(size_mm: float | None) -> float:
     return PRINT_SIZE_MM
 
 
-def _export(shape, print_size_mm: float, tolerance_mm: float) -> tuple[int, int]:
-    ring, meridian, extent = _curves(shape, _FINE)
-    limit = tolerance_mm * extent / print_size_mm
-    pick = []
-    for curve, closed in ((ring, True), (meridian, False)):
-        n = EXPORT_LADDER[-1]
-        for cand in EXPORT_LADDER:
-            if _chord(curve, cand, closed) <= limit:
-                n = cand
-                break
-        pick.append(n)
-    return pick[0], pick[1]
+@dataclass(frozen=True, eq=False)
+class ProfileGrid:
+    """A latitude-longitude grid placed along each profile curve: the one mesh's grid.
+
+    ``theta`` holds the U longitudes (ascending, from -π, periodic: no seam duplicate);
+    ``phi`` the V + 1 latitudes from pole to pole (-π/2 ... π/2, both included).
+    :meth:`Supershape.mesh` takes it wherever it takes a resolution.
+
+    Parameters
+    ----------
+    theta, phi : numpy.ndarray
+    tolerance_mm : float, optional
+        The chord tolerance it was chosen for, at the print size.
+    """
+
+    theta: np.ndarray
+    phi: np.ndarray
+    tolerance_mm: float | None = None
+
+    @property
+    def size(self) -> tuple[int, int]:
+        """``(U, V)``: longitudes and latitude steps."""
+        return len(self.theta), len(self.phi) - 1
 
 
-def resolution_for(shape, use: str = "render", *, view_size: int = 128,
-                   print_size_mm: float | None = None,
-                   tolerance_mm: float = EXPORT_TOLERANCE_MM) -> tuple[int, int]:
-    """Return the grid ``(U, V)`` a supershape needs for one use (module docstring).
+def _fine(closed: bool, n: int) -> np.ndarray:
+    if closed:
+        return -np.pi + 2.0 * np.pi * np.arange(n) / n
+    return -np.pi / 2 + np.pi * np.arange(n + 1) / n
+
+
+def _segment_errors(points: np.ndarray, a: np.ndarray, b: np.ndarray
+                    ) -> tuple[np.ndarray, np.ndarray]:
+    """Per segment ``a[k] .. b[k]`` of ``points``: largest chord distance, and where."""
+    n = len(points)
+    lengths = b - a
+    seg = np.repeat(np.arange(len(a)), lengths)
+    starts = np.cumsum(lengths) - lengths
+    j = a[seg] + np.arange(len(seg)) - starts[seg]
+    p = points[j % n]
+    pa, pb = points[a % n][seg], points[b % n][seg]
+    d = pb - pa
+    length = np.hypot(d[:, 0], d[:, 1])
+    cross = np.abs(d[:, 0] * (p[:, 1] - pa[:, 1]) - d[:, 1] * (p[:, 0] - pa[:, 0]))
+    with np.errstate(invalid="ignore", divide="ignore"):
+        dist = np.where(length > 0, cross / length, np.hypot(*(p - pa).T))
+    err = np.maximum.reduceat(dist, starts)
+    pos = np.flatnonzero(dist == err[seg])  # every segment has one: its own start at least
+    _, k = np.unique(seg[pos], return_index=True)
+    return err, j[pos[k]]
+
+
+def _select(points: np.ndarray, closed: bool, limit: float, cap: int, start: int) -> np.ndarray:
+    """Choose the indices of ``points`` whose chords stay within ``limit`` (Douglas-Peucker).
+
+    Starts from ``start`` evenly spaced points and splits every segment whose farthest point
+    lies beyond ``limit`` at that point, all segments of a round at once, until none does or
+    ``cap`` points are chosen (then the worst segments are split first). A segment within
+    the limit is final: only the new halves are measured again.
+    """
+    n = len(points) if closed else len(points) - 1
+    idx = np.unique(np.round(np.linspace(0, n, start + 1)).astype(np.int64))
+    a, b = idx[:-1], idx[1:]
+    chosen = len(idx) - (1 if closed else 0)
+    while len(a) and chosen < cap:
+        err, where = _segment_errors(points, a, b)
+        bad = np.flatnonzero((err > limit) & (where > a))
+        if bad.size > cap - chosen:
+            bad = bad[np.argsort(-err[bad], kind="stable")[:cap - chosen]]
+        chosen += bad.size
+        idx = np.concatenate([idx, where[bad]])
+        a = np.concatenate([a[bad], where[bad]])
+        b = np.concatenate([where[bad], b[bad]])
+    idx = np.unique(idx)
+    return idx[:-1] if closed else idx
+
+
+def _limit_and_curves(shape, print_size_mm, tolerance_mm):
+    print_size_mm = _print_size(print_size_mm)
+    if not (print_size_mm > 0 and tolerance_mm > 0):
+        raise ParameterError(f"print_size_mm={print_size_mm:g} and tolerance_mm="
+                             f"{tolerance_mm:g} must both be > 0")
+    ring, meridian, extent = _fine_curves(shape)
+    return tolerance_mm * extent / print_size_mm, ring, meridian
+
+
+@lru_cache(maxsize=16)
+def _fine_curves(shape):
+    """Return :func:`_curves` at :data:`FINE_SAMPLES`, kept for the last few shapes.
+
+    The one mesh and its reduced view mesh are chosen from the same samples (a shape is
+    frozen, so it is its own key).
+    """
+    out = _curves(shape, FINE_SAMPLES)
+    for a in out[:2]:
+        a.setflags(write=False)
+    return out
+
+
+def _grid(ring, meridian, limit, cap=MAX_GRID) -> ProfileGrid:
+    iu = _select(ring, True, limit, cap[0], GRID_START[0])
+    iv = _select(meridian, False, limit, cap[1] + 1, GRID_START[1])
+    return ProfileGrid(_fine(True, FINE_SAMPLES)[iu], _fine(False, FINE_SAMPLES)[iv])
+
+
+
+def _triangles(grid: ProfileGrid) -> int:
+    u, v = grid.size
+    return 2 * u * (v - 1)
+
+
+def profile_grid(shape, *, print_size_mm: float | None = None,
+                 tolerance_mm: float = EXPORT_TOLERANCE_MM,
+                 max_triangles: int | None = None) -> ProfileGrid:
+    """Place the one mesh's longitudes and latitudes along the shape's two profile curves.
+
+    The ring r1(θ)(cos θ, sin θ) at the widest latitude and the meridian
+    (max r1 · r2(φ) cos φ, r2(φ) sin φ), each scaled so the solid's largest extent is
+    ``print_size_mm``, are sampled :data:`FINE_SAMPLES` times each and thinned by
+    Douglas-Peucker to the fewest points whose chords stay within ``tolerance_mm`` of the
+    fine curve: dense where the curve bends, sparse where it is smooth; at most
+    :data:`MAX_GRID` points per profile. Pure numpy, so equal genomes give equal grids.
 
     Parameters
     ----------
     shape : Supershape
-        The shape (its genes m, n1, n2, n3 per factor decide).
-    use : str
-        ``"measure"`` (1-D samples per factor for the formula measures), ``"render"`` or
-        ``"export"``.
-    view_size : int
-        Pixels of the views the render mesh is drawn into (``"render"``).
-    print_size_mm, tolerance_mm : float
-        Print size (largest extent) and the chord tolerance (``"export"``).
+    print_size_mm : float, optional
+        Largest extent of the print (default :data:`gielis.shapes.PRINT_SIZE_MM`).
+    tolerance_mm : float
+        Largest chord error, mm (default :data:`EXPORT_TOLERANCE_MM`).
+    max_triangles : int, optional
+        A triangle budget: the tolerance is loosened in steps of 1.25 until the mesh has
+        at most this many triangles (the grid then says its tolerance in ``tolerance_mm``).
 
     Returns
     -------
-    tuple of int
-        ``(U, V)``: longitudes and latitude steps; pass it to :meth:`Supershape.mesh`.
+    ProfileGrid
 
     Examples
     --------
     >>> from gielis.shapes import preset
-    >>> fine = resolution_for(preset("range240-run1"), "render")
-    >>> coarse = resolution_for(preset("cube"), "render")
-    >>> fine[1] > coarse[1] == 64
+    >>> profile_grid(preset("sphere")).size < profile_grid(preset("star")).size
+    True
+    """
+    limit, ring, meridian = _limit_and_curves(shape, print_size_mm, tolerance_mm)
+    grid = _grid(ring, meridian, limit)
+    scale = 1.0
+    if max_triangles is not None and _triangles(grid) > max_triangles:
+        # points per profile go as tolerance^-1/2, so triangles as 1/tolerance: jump there
+        scale = _triangles(grid) / max_triangles
+        grid = _grid(ring, meridian, limit * scale)
+    while max_triangles is not None and _triangles(grid) > max_triangles:
+        scale *= 1.25
+        grid = _grid(ring, meridian, limit * scale)
+    return ProfileGrid(grid.theta, grid.phi, tolerance_mm * scale)
+
+
+def chord_error_mm(shape, grid, *, print_size_mm: float | None = None,
+                   between: int = 15) -> float:
+    """Largest distance (mm) between a grid's chords and the formula's two profile curves.
+
+    Measured independently of :func:`profile_grid`'s fine samples: the ring and the
+    meridian (at their largest scale in the solid, the shape scaled so its largest extent
+    is ``print_size_mm``) are evaluated at ``between`` evenly spaced angles inside every
+    interval of the grid, and each point's distance to that interval's chord is taken.
+
+    Parameters
+    ----------
+    shape : Supershape
+    grid : ProfileGrid or int or (int, int)
+        The one mesh's grid, or a uniform U x V one.
+    print_size_mm : float, optional
+        Largest extent of the print.
+    between : int
+        Points measured inside each interval.
+
+    Returns
+    -------
+    float
+        Millimetres, ``>= 0``.
+    """
+    if not isinstance(grid, ProfileGrid):
+        u, v = (grid, grid) if isinstance(grid, int) else grid
+        grid = ProfileGrid(_fine(True, u), _fine(False, v))
+    print_size_mm = _print_size(print_size_mm)
+    extent = _fine_curves(shape)[2]
+    worst = 0.0
+    t = np.arange(between + 2) / (between + 1)
+    for closed, knots in ((True, grid.theta), (False, grid.phi)):
+        ends = np.append(knots, knots[0] + 2 * np.pi) if closed else knots
+        ang = ends[:-1, None] + np.diff(ends)[:, None] * t[None, :]
+        ring, meridian, _ = _curves(shape, FINE_SAMPLES, theta=ang.ravel() if closed else None,
+                                    phi=None if closed else ang.ravel())
+        pts = (ring if closed else meridian).reshape(ang.shape + (2,))
+        a, b, p = pts[:, :1], pts[:, -1:], pts
+        d = b - a
+        length = np.hypot(d[..., 0], d[..., 1])
+        cross = np.abs(d[..., 0] * (p[..., 1] - a[..., 1]) - d[..., 1] * (p[..., 0] - a[..., 0]))
+        worst = max(worst, float((cross / np.maximum(length, 1e-300)).max()))
+    return worst * print_size_mm / extent
+
+
+def resolution_for(shape, use: str = "mesh", *, print_size_mm: float | None = None,
+                   tolerance_mm: float = EXPORT_TOLERANCE_MM, view_size: int | None = None):
+    """Return how a supershape is sampled for one use (module docstring).
+
+    Parameters
+    ----------
+    shape : Supershape
+        The shape (its genes decide).
+    use : str
+        ``"measure"``: ``(U, V)`` samples per factor for the formula measures' 1-D grids;
+        ``"mesh"`` (or ``"render"``, ``"export"``: the same): the one mesh's
+        :class:`ProfileGrid`.
+    print_size_mm, tolerance_mm : float
+        Print size (largest extent) and the chord tolerance of the mesh.
+    view_size : int, optional
+        Accepted for callers that name their view; the mesh does not depend on it.
+
+    Returns
+    -------
+    tuple of int or ProfileGrid
+        Pass a grid to :meth:`Supershape.mesh`.
+
+    Examples
+    --------
+    >>> from gielis.shapes import preset
+    >>> fine = resolution_for(preset("range240-run1"), "measure")
+    >>> coarse = resolution_for(preset("cube"), "measure")
+    >>> fine[0] > coarse[0]
     True
     """
     if use == "measure":
@@ -234,34 +377,27 @@ def resolution_for(shape, use: str = "render", *, view_size: int = 128,
         v = samples_for(*_factor(shape, 2)[:4], span=math.pi, eps=MEASURE_EPS,
                         floor=MEASURE_FLOOR, cap=MEASURE_CAP)
         return u, v
-    if use == "render":
-        if int(view_size) < 8:
-            raise ParameterError(f"view_size={view_size} is out of range: must be >= 8")
-        return _render(shape, int(view_size))
-    if use == "export":
-        print_size_mm = _print_size(print_size_mm)
-        if not (print_size_mm > 0 and tolerance_mm > 0):
-            raise ParameterError(f"print_size_mm={print_size_mm:g} and tolerance_mm="
-                                 f"{tolerance_mm:g} must both be > 0")
-        return _export(shape, float(print_size_mm), float(tolerance_mm))
+    if use in USES:
+        return profile_grid(shape, print_size_mm=print_size_mm, tolerance_mm=tolerance_mm)
     raise ParameterError(f"use={use!r} is not one of {', '.join(USES)}")
 
 
-def mesh_for(shape, use: str = "render", *, resolution=None, **options):
-    """Mesh ``shape`` for ``use`` on the grid :func:`resolution_for` picks for it.
+def mesh_for(shape, use: str = "mesh", *, resolution=None, **options):
+    """Return *the* mesh of ``shape``: what is rendered, print-checked, pictured and printed.
 
     Parameters
     ----------
     shape : Supershape or Donut
-        A donut carries its own grid (its U and V genes) and is meshed as it is.
+        A donut carries its own grid (its U and V genes: paper 000 evolves them and counts
+        them as an objective) and is meshed as it is.
     use : str
-        ``"measure"`` is not a mesh use (the formula measures sample 1-D grids), so
-        ``"render"`` or ``"export"``.
+        ``"mesh"``, ``"render"`` or ``"export"``: the same mesh (one per genome, on
+        :func:`profile_grid`); callers say what they use it for.
     resolution : int or (int, int), optional
-        A fixed grid instead of the per-genome one (0 or None: per genome).
+        A fixed uniform grid instead of the per-genome one (0 or None: per genome).
     **options
-        Passed to :func:`resolution_for` (``view_size``, ``print_size_mm``,
-        ``tolerance_mm``).
+        ``print_size_mm``, ``tolerance_mm`` for :func:`profile_grid` (``view_size`` is
+        accepted and ignored).
 
     Returns
     -------
@@ -272,6 +408,42 @@ def mesh_for(shape, use: str = "render", *, resolution=None, **options):
         return shape.mesh()
     if resolution:
         return shape.mesh(resolution)
-    if use not in ("render", "export"):
-        raise ParameterError(f"use={use!r}: a mesh is for 'render' or 'export'")
-    return shape.mesh(resolution_for(shape, use, **options))
+    if use not in USES[1:]:
+        raise ParameterError(f"use={use!r}: a mesh is for 'mesh', 'render' or 'export'")
+    options.pop("view_size", None)
+    return shape.mesh(profile_grid(shape, **options))
+
+
+def view_mesh_for(shape, mesh, *, resolution=None, view_size: int = 128,
+                  tolerance_px: float = VIEW_TOLERANCE_PX):
+    """Return the mesh the views draw: ``mesh``, or the same product sampled for the pixels.
+
+    The one mesh follows the formula to 0.2 mm at 60 mm, under half a pixel of a 128 px
+    view; the views draw the same product sampled to ``tolerance_px`` pixels instead
+    (:func:`profile_grid` with ``tolerance_mm`` one pixel of the print size's extent: the
+    framed view's pixel is at least that), which has about half the triangles. Its
+    silhouettes and depth against the full mesh's, per view, are tested in
+    ``tests/evolve/test_resolution.py`` and reported by ``benchmarks/bench_mesh.py``. Any
+    other mesh (a donut, a user's file, a fixed grid) is drawn as it is.
+
+    Parameters
+    ----------
+    shape : Supershape or Donut or None
+    mesh : trimesh.Trimesh
+        The shape's one mesh (from :func:`mesh_for`).
+    resolution : int, optional
+        The run's fixed grid, if any (then ``mesh`` is drawn as it is).
+    view_size : int
+        Pixels of the views.
+    tolerance_px : float
+        Chord tolerance in pixels.
+
+    Returns
+    -------
+    trimesh.Trimesh
+    """
+    if shape is None or resolution or not hasattr(shape, "resolution_for"):
+        return mesh
+    size = _print_size(None)
+    grid = profile_grid(shape, print_size_mm=size, tolerance_mm=tolerance_px * size / view_size)
+    return mesh if _triangles(grid) >= len(mesh.faces) else shape.mesh(grid)

@@ -9,7 +9,7 @@ import numpy as np
 
 from ._params import check_genes, number
 from .errors import InvalidShape, ParameterError
-from .sampling import resolution_for
+from .sampling import ProfileGrid, resolution_for
 from .superformula import log_superformula
 from .topology import sphere_faces
 
@@ -31,7 +31,9 @@ MAX_LOG_RADIUS = float(np.log(1e12))
 
 
 def grid_size(resolution) -> tuple[int, int]:
-    """``(U, V)`` from a resolution given as one number (U = V) or a pair."""
+    """``(U, V)`` from a resolution given as one number (U = V), a pair or a ProfileGrid."""
+    if isinstance(resolution, ProfileGrid):
+        return resolution.size
     if isinstance(resolution, (tuple, list)):
         if len(resolution) != 2:
             raise ParameterError(f"resolution={resolution!r}: give N or (U, V)")
@@ -42,6 +44,15 @@ def grid_size(resolution) -> tuple[int, int]:
         raise ParameterError(f"resolution={resolution!r} is out of range: U must be >= 3 "
                              "and V >= 2")
     return u, v
+
+
+def _angles(resolution) -> tuple[np.ndarray, np.ndarray]:
+    """Return the U longitudes and V+1 latitudes (poles included) of a resolution."""
+    if isinstance(resolution, ProfileGrid):
+        return resolution.theta, resolution.phi
+    u, v = grid_size(resolution)
+    return (-np.pi + 2.0 * np.pi * np.arange(u) / u,
+            -np.pi / 2 + np.pi * np.arange(v + 1) / v)
 
 
 @dataclass(frozen=True)
@@ -103,9 +114,7 @@ class Supershape:
     # --- geometry -----------------------------------------------------------------
     def log_radii(self, resolution=64) -> tuple[np.ndarray, np.ndarray]:
         """Log r1 at the U longitudes and log r2 at the V+1 latitudes (poles included)."""
-        u, v = grid_size(resolution)
-        theta = -np.pi + 2.0 * np.pi * np.arange(u) / u
-        phi = -np.pi / 2 + np.pi * np.arange(v + 1) / v
+        theta, phi = _angles(resolution)
         lr1 = log_superformula(theta, self.m1, self.n11, self.n12, self.n13, self.a1, self.b1)
         lr2 = log_superformula(phi, self.m2, self.n21, self.n22, self.n23, self.a2, self.b2)
         return lr1, lr2
@@ -130,11 +139,10 @@ class Supershape:
 
     def vertices(self, resolution=64) -> np.ndarray:
         """Return the ``U(V-1)+2`` vertices of :meth:`mesh` (rings south to north, then poles)."""
-        u, v = grid_size(resolution)
         lr1, lr2 = self._checked_log_radii(resolution)
         r1, r2 = np.exp(lr1), np.exp(lr2)
-        theta = -np.pi + 2.0 * np.pi * np.arange(u) / u
-        phi = -np.pi / 2 + np.pi * np.arange(1, v) / v
+        theta, phi = _angles(resolution)
+        phi = phi[1:-1]
         r2i = r2[1:-1]
         rc = (r2i * np.cos(phi))[:, None] * r1[None, :]
         ring = np.stack([rc * np.cos(theta)[None, :], rc * np.sin(theta)[None, :],

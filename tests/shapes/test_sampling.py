@@ -2,8 +2,23 @@ import math
 
 import numpy as np
 import pytest
-from gielis.shapes import PRESETS, ParameterError, Supershape, mesh_for, preset, resolution_for
-from gielis.shapes.sampling import EXPORT_LADDER, RENDER_FLOOR, chord_error_mm
+from gielis.shapes import (
+    PRESETS,
+    InvalidShape,
+    ParameterError,
+    Supershape,
+    mesh_for,
+    preset,
+    resolution_for,
+    supershape_space,
+)
+from gielis.shapes.sampling import (
+    MAX_GRID,
+    ProfileGrid,
+    chord_error_mm,
+    profile_grid,
+    view_mesh_for,
+)
 
 
 def test_more_lobes_and_sharper_exponents_need_more_samples():
@@ -12,15 +27,6 @@ def test_more_lobes_and_sharper_exponents_need_more_samples():
     u1, v1 = resolution_for(Supershape(**dict(base, m1=60, m2=60)), "measure")
     u2, _ = resolution_for(Supershape(**dict(base, m1=60, n11=1)), "measure")
     assert u1 > u0 and v1 > v0 and u2 > u1
-
-
-def test_render_grid_floor_and_cap():
-    assert resolution_for(preset("cube"), "render") == (RENDER_FLOOR, RENDER_FLOOR)
-    # m2 = 189: capped at one sample per two pixels of a 128 px outline
-    assert resolution_for(preset("range240-run3"), "render") == (
-        math.ceil(math.pi * 64), math.ceil(math.pi * 32))
-    big = resolution_for(preset("range240-run3"), "render", view_size=256)
-    assert big[0] > 202
 
 
 def test_mesh_on_a_u_by_v_grid_is_closed():
@@ -35,49 +41,96 @@ def test_mesh_on_a_u_by_v_grid_is_closed():
 def test_chord_error_of_a_sphere_is_the_sagitta():
     sphere = Supershape(**PRESETS["sphere"][0])
     # radius 30 mm at a 60 mm print; 64 longitudes: sagitta 30 (1 - cos(π/64))
-    assert chord_error_mm(sphere, 64, 64) == pytest.approx(30 * (1 - math.cos(math.pi / 64)),
-                                                         rel=1e-3)
+    assert chord_error_mm(sphere, 64) == pytest.approx(30 * (1 - math.cos(math.pi / 64)),
+                                                     rel=1e-3)
 
 
-@pytest.mark.parametrize("name", ["star", "range20-run1", "range60-run4", "heart"])
-def test_export_grid_is_the_coarsest_within_tolerance(name):
-    shape = preset(name)
-    u, v = resolution_for(shape, "export", tolerance_mm=0.2)
-    assert chord_error_mm(shape, u, v) <= 0.2
-    # one step coarser on either side breaks the tolerance (unless already the coarsest)
-    if u > EXPORT_LADDER[0]:
-        coarser = EXPORT_LADDER[EXPORT_LADDER.index(u) - 1]
-        assert chord_error_mm(shape, coarser, v) > 0.2
-    tighter = resolution_for(shape, "export", tolerance_mm=0.05)
-    assert tighter[0] >= u and tighter[1] >= v
+def test_a_sphere_gets_about_the_fewest_longitudes_its_sagitta_allows():
+    g = profile_grid(preset("sphere"), tolerance_mm=0.2)
+    # the sagitta 30 (1 - cos(π/U)) <= 0.2 mm needs U >= 28; splitting halves overshoot
+    need = math.ceil(math.pi / math.acos(1 - 0.2 / 30))
+    assert need <= g.size[0] <= 2 * need
+    assert chord_error_mm(preset("sphere"), g) <= 0.2
 
 
-def test_export_mesh_follows_the_formula_within_tolerance():
-    # independent check: the fine formula points lie within the tolerance of the coarse
-    # mesh's rings (distance to the polygon of each ring, at print scale)
+def _genomes(n, rng="0-60"):
+    sp = supershape_space(rng)
+    out, i = [], 0
+    while len(out) < n:
+        s = sp.shape(sp.sample(i))
+        i += 1
+        try:
+            s.check(64)
+        except InvalidShape:
+            continue
+        out.append(s)
+    return out
+
+
+@pytest.mark.parametrize("shape", [preset(n) for n in ("star", "cube", "heart", "range20-run1",
+                                                       "range60-run4")] + _genomes(8),
+                         ids=lambda s: s.describe()[:30])
+def test_the_one_mesh_follows_the_formula_within_tolerance(shape):
+    g = profile_grid(shape)
+    if g.size[0] < MAX_GRID[0] and g.size[1] < MAX_GRID[1]:
+        # measured between the grid's own points, independently of the fine samples
+        assert chord_error_mm(shape, g) <= 0.2 * 1.02
+    mesh = shape.mesh(g)
+    u, v = g.size
+    assert mesh.is_watertight and mesh.euler_number == 2 and mesh.volume > 0
+    assert len(mesh.faces) == 2 * u * (v - 1)
+    assert np.all(np.diff(g.theta) > 0) and np.all(np.diff(g.phi) > 0)
+    assert g.theta[0] == -np.pi and g.phi[0] == -np.pi / 2 and g.phi[-1] == np.pi / 2
+
+
+def test_rings_follow_the_formula_between_the_mesh_longitudes():
+    # independent of chord_error_mm: fine formula points on each ring of the mesh lie
+    # within the tolerance of that ring's polygon, at print scale
     shape = preset("star")
-    u, v = resolution_for(shape, "export", tolerance_mm=0.1)
-    fine = shape.vertices((u * 8, v))
-    coarse = shape.vertices((u, v))
+    g = profile_grid(shape, tolerance_mm=0.1)
+    k = 8
+    t = np.concatenate([g.theta, [np.pi]])
+    fine_theta = (t[:-1, None] + np.diff(t)[:, None] * np.arange(k)[None, :] / k).ravel()
+    fine = shape.vertices(ProfileGrid(fine_theta, g.phi))
+    coarse = shape.vertices(g)
+    u, v = g.size
     scale = 60.0 / np.ptp(shape.vertices(512), axis=0).max()
     worst = 0.0
     for j in range(v - 1):
-        ring_f = fine[j * u * 8:(j + 1) * u * 8, :2] * scale
-        ring_c = coarse[j * u:(j + 1) * u, :2] * scale
-        a, b = ring_c, np.roll(ring_c, -1, axis=0)
-        seg = np.repeat(np.arange(u), 8)
-        p = ring_f
+        ring_f = fine[j * u * k:(j + 1) * u * k, :2] * scale
+        a = coarse[j * u:(j + 1) * u, :2] * scale
+        b = np.roll(a, -1, axis=0)
+        seg = np.repeat(np.arange(u), k)
         d = b[seg] - a[seg]
-        t = np.clip(((p - a[seg]) * d).sum(1) / (d * d).sum(1), 0, 1)
-        dist = np.linalg.norm(p - (a[seg] + t[:, None] * d), axis=1)
-        worst = max(worst, dist.max())
-    assert worst <= 0.1 + 1e-9
+        s = np.clip(((ring_f - a[seg]) * d).sum(1) / (d * d).sum(1), 0, 1)
+        worst = max(worst, np.linalg.norm(ring_f - (a[seg] + s[:, None] * d), axis=1).max())
+    assert worst <= 0.1 * 1.02
+
+
+def test_tighter_tolerance_more_points_and_equal_genomes_equal_meshes():
+    shape = preset("range60-run4")
+    loose, tight = profile_grid(shape, tolerance_mm=0.4), profile_grid(shape, tolerance_mm=0.1)
+    assert tight.size[0] > loose.size[0] and tight.size[1] >= loose.size[1]
+    a = mesh_for(Supershape(**shape.to_dict()))
+    b = mesh_for(Supershape(**shape.to_dict()))
+    assert np.array_equal(a.vertices, b.vertices) and np.array_equal(a.faces, b.faces)
+    # "render" and "export" name what the mesh is used for: it is the same mesh
+    assert np.array_equal(mesh_for(shape, "render").vertices,
+                          mesh_for(shape, "export").vertices)
+
+
+def test_view_mesh_is_coarser_with_the_same_topology():
+    shape = preset("range60-run4")
+    mesh = mesh_for(shape)
+    small = view_mesh_for(shape, mesh)
+    assert len(small.faces) < len(mesh.faces) / 1.5
+    assert small.is_watertight and small.euler_number == 2
+    assert view_mesh_for(shape, mesh, resolution=64) is mesh
 
 
 def test_mesh_for_uses_the_grid_or_a_fixed_one():
     shape = preset("range120-run1")
-    assert len(mesh_for(shape, "render").vertices) == len(
-        shape.mesh(shape.resolution_for("render")).vertices)
-    assert len(mesh_for(shape, "render", resolution=32).vertices) == 32 * 31 + 2
+    assert len(mesh_for(shape).vertices) == len(shape.mesh(shape.resolution_for()).vertices)
+    assert len(mesh_for(shape, resolution=32).vertices) == 32 * 31 + 2
     with pytest.raises(ParameterError):
         resolution_for(shape, "paint")

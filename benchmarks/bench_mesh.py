@@ -1,0 +1,144 @@
+"""One mesh per genome: a default evaluation, print checks included, against the fixed grid.
+
+Same process, same genomes (seeded samples of the default 0-60 supershape space, invalid
+ones skipped), candidates evaluated in turn as one worker does:
+
+``baseline``
+    The evaluation before per-genome grids: a 64 x 64 mesh, 42 Fibonacci views at 128 px,
+    the default NSGA-II objectives' measures, no print checks.
+``default``
+    The shipped default evaluation (:func:`gielis.evolve.evaluate.evaluate_genome` with the
+    default NSGA-II run's measures, ``print_checks`` included since it is required).
+
+For each it reports the median milliseconds a candidate and a breakdown (meshing, the
+depth pass with its read-back, the view measures, the print checks), and for the default
+mesh the median and largest triangle counts and the binary STL size at the print size.
+
+Run ``.venv/bin/python benchmarks/bench_mesh.py`` (about two minutes on 2 cores) or
+``--quick``. Record the output in benchmarks/RESULTS.md with the load.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import os
+import platform
+import statistics
+import time
+from datetime import date
+
+for _k in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS", "OPENCV_FOR_THREADS_NUM"):
+    os.environ.setdefault(_k, "1")  # as a worker runs (gielis.render.WORKER_ENV)
+
+import gielis.aesthetics as aesthetics  # noqa: E402
+import gielis.render as render  # noqa: E402  (sets the OpenGL platform first)
+from gielis.evolve.config import RunConfig  # noqa: E402
+from gielis.evolve.evaluate import evaluate_genome  # noqa: E402
+from gielis.evolve.objectives import resolve_objectives  # noqa: E402
+from gielis.evolve.runner import measures_for  # noqa: E402
+from gielis.shapes.errors import GielisError  # noqa: E402
+from gielis.shapes.sampling import mesh_for, view_mesh_for  # noqa: E402
+from gielis.shapes.spaces import supershape_space  # noqa: E402
+
+BASELINE_GRID, BASELINE_VIEWS = 64, "fibonacci-42"
+
+
+def genomes(n: int, seed: int = 0):
+    """``n`` valid genomes of the default space, the same for both paths."""
+    sp = supershape_space("0-60")
+    out, i = [], 0
+    while len(out) < n:
+        g = sp.sample(seed + i)
+        i += 1
+        try:
+            sp.shape(g).check(64)
+        except GielisError:
+            continue
+        out.append(g)
+    return sp, out
+
+
+def _ms(fn) -> tuple[float, object]:
+    t = time.perf_counter()
+    v = fn()
+    return (time.perf_counter() - t) * 1000, v
+
+
+def breakdown(sp, g, measures, *, resolution, views):
+    """Milliseconds of each phase of one evaluation (as evaluate_genome runs them)."""
+    shape = sp.shape(g)
+    t_mesh, mesh = _ms(lambda: mesh_for(shape, resolution=resolution))
+    t_view, vmesh = _ms(lambda: view_mesh_for(shape, mesh, resolution=resolution))
+    t_depth, vs = _ms(lambda: aesthetics.render_views(vmesh, measures, views=views))
+    iou = math.nan
+    if vmesh is not mesh:
+        full = aesthetics.render_views(mesh, measures, views=views)
+        a, b = full.silhouette.astype(bool), vs.silhouette.astype(bool)
+        iou = float(((a & b).sum(axis=(1, 2)) / (a | b).sum(axis=(1, 2))).min())
+    view_measures = [m for m in measures if m != "print_checks"]
+    t_meas, _ = _ms(lambda: aesthetics.score(mesh, views=vs, genome=g, measures=view_measures))
+    t_print = 0.0
+    if "print_checks" in measures:
+        t_print, _ = _ms(lambda: aesthetics.score(mesh, measures=["print_checks"]))
+    return {"mesh": t_mesh + t_view, "depth pass": t_depth, "iou": iou,
+            "view triangles": len(vmesh.faces), "measures": t_meas,
+            "print checks": t_print, "triangles": len(mesh.faces),
+            "stl_mb": (84 + 50 * len(mesh.faces)) / 1e6}
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--quick", action="store_true", help="6 genomes, one pass")
+    ap.add_argument("--genomes", type=int, help="genomes (default 24)")
+    args = ap.parse_args(argv)
+    n = args.genomes or (6 if args.quick else 24)
+    cfg = RunConfig()
+    objectives = resolve_objectives(cfg.objectives)
+    default = tuple(dict.fromkeys(measures_for(cfg, objectives) + ("print_checks",)))
+    base = tuple(m for m in measures_for(RunConfig(require=()), objectives)
+                 if m != "print_checks")
+    sp, gs = genomes(n)
+    print(f"{date.today()} {platform.node()} load {os.getloadavg()[0]:.2f}; {n} genomes of "
+          f"supershape 0-60; require={','.join(cfg.require) or 'none'}")
+    print(f"default measures : {', '.join(default)}  (resolution {cfg.resolution}, "
+          f"{cfg.views})")
+    print(f"baseline measures: {', '.join(base)}  (grid {BASELINE_GRID}, {BASELINE_VIEWS})")
+    for g in gs[:2]:  # warm both renderers and the caches
+        evaluate_genome(sp, g, base, BASELINE_GRID, views=BASELINE_VIEWS)
+        evaluate_genome(sp, g, default, cfg.resolution, views=cfg.views)
+    totals = {"baseline": [], "default": []}
+    for g in gs:  # interleaved, so load changes hit both alike
+        totals["baseline"].append(_ms(lambda g=g: evaluate_genome(
+            sp, g, base, BASELINE_GRID, views=BASELINE_VIEWS))[0])
+        totals["default"].append(_ms(lambda g=g: evaluate_genome(
+            sp, g, default, cfg.resolution, views=cfg.views))[0])
+    b, d = statistics.median(totals["baseline"]), statistics.median(totals["default"])
+    print(f"\nper candidate, median ms: baseline {b:.1f}, default {d:.1f}: "
+          f"{d / b:.2f}x the baseline (target <= 1.5x)")
+    sb, sd = sum(totals["baseline"]), sum(totals["default"])
+    print(f"  sum over {n}: baseline {sb:.0f} ms, default {sd:.0f} ms ({sd / sb:.2f}x)")
+    for name, res, views, ms in (("baseline", BASELINE_GRID, BASELINE_VIEWS, base),
+                                 ("default", cfg.resolution, cfg.views, default)):
+        rows = [breakdown(sp, g, ms, resolution=res, views=views) for g in gs]
+        parts = {k: statistics.median(r[k] for r in rows)
+                 for k in ("mesh", "depth pass", "measures", "print checks")}
+        tri = [r["triangles"] for r in rows]
+        vtri = [r["view triangles"] for r in rows]
+        ious = [r["iou"] for r in rows if not math.isnan(r["iou"])]
+        stl = [r["stl_mb"] for r in rows]
+        print(f"{name:9s} breakdown, median ms: " + ", ".join(f"{k} {v:.1f}"
+                                                              for k, v in parts.items()))
+        print(f"{'':9s} triangles median {statistics.median(tri):.0f} (max {max(tri)}), "
+              f"binary STL median {statistics.median(stl):.2f} MB (max {max(stl):.2f})")
+        print(f"{'':9s} drawn into the views: median {statistics.median(vtri):.0f} triangles "
+              f"(max {max(vtri)}); {len(ious)} reduced, worst view's silhouette IoU against "
+              f"the full mesh: " + (f"median {statistics.median(ious):.4f}, min {min(ious):.4f}"
+                                    if ious else "-"))
+    print(f"renderers: {render.get_renderer.__name__} per process; load after "
+          f"{os.getloadavg()[0]:.2f}")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
