@@ -8,8 +8,9 @@ FORMULA = ("formula_symmetry", "radius_differential")
 @pytest.fixture
 def quick_config():
     def make(**kw):
+        # require=(): without nsga2's default print constraint, so no candidate is meshed
         base = dict(algorithm="nsga2", objectives=FORMULA, pop=12, generations=4, seed=5,
-                    workers=1, resolution=24, range="0-60")
+                    workers=1, resolution=24, range="0-60", require=())
         base.update(kw)
         return RunConfig(**base)
     return make
