@@ -320,11 +320,11 @@ class EvolutionRun:
             export_front(self.run_dir, self.space, front, files=best_files,
                          resolution=self.config.resolution, executor=self.evaluator.pool(),
                          progress=partial(_say_every_5, say))
-            export_seconds = time.perf_counter() - t_export
+            # timings go to the store, not summary.json: a rerun's summary is byte-equal
+            self.store.set_meta("export_seconds", time.perf_counter() - t_export)
+            self.store.set_meta("run_seconds", time.perf_counter() - self.t_start)
         atomic_write(self.run_dir / "summary.json", json.dumps(
             {"generations": self.generation, "evaluations": n_evals, "invalid": n_invalid,
-             "seconds": time.perf_counter() - self.t_start,
-             "export_seconds": export_seconds if export else 0.0,
              "front": front}, indent=2))
         return RunResult(self.run_dir, self.generation, n_evals, self.evaluator.n_computed,
                          n_invalid, front, time.perf_counter() - self.t_start)

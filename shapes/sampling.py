@@ -48,7 +48,7 @@ MEASURE_FLOOR, MEASURE_CAP = 1024, 65536
 EXPORT_TOLERANCE_MM = 0.2
 #: Fine samples of each profile curve the one mesh's grid is chosen from
 #: (:func:`profile_grid`).
-FINE_SAMPLES = 6144
+FINE_SAMPLES = 4096
 #: Most longitudes and latitude steps of the one mesh: where more would be needed the
 #: spikes are finer than a nozzle (they fail the print checks anyway).
 MAX_GRID = (384, 192)

@@ -103,3 +103,18 @@ def test_documented_order_with_star_holds_in_every_pose_at_64_views(shapes):
     import gielis.render as render  # OSMesa: only for the tests that render
     r = render.get_renderer(128, "fibonacci-64")
     assert all(_orders(r, shapes, ["sphere", "ellipsoid", "cube", "star"], range(8)))
+
+
+@pytest.mark.slow
+def test_documented_order_holds_in_every_pose_on_the_meshes_the_views_draw(shapes):
+    # the one mesh per genome, reduced for the views as evaluation draws it
+    import gielis.render as render  # OSMesa: only for the tests that render
+    from gielis.shapes import mesh_for, preset
+    from gielis.shapes.sampling import view_mesh_for
+
+    drawn = dict(shapes)
+    for name in ("sphere", "cube", "star"):
+        s = preset(name)
+        drawn[name] = view_mesh_for(s, mesh_for(s))
+    r = render.get_renderer(128, "fibonacci-64")
+    assert all(_orders(r, drawn, ["sphere", "ellipsoid", "cube", "star"], range(8)))

@@ -13,8 +13,8 @@ def test_shape_preset_exports_and_reports(tmp_path, capsys):
     assert main(["shape", "--preset", "range20-run3", "-o", str(out), "--size-mm", "60"]) == 0
     text = capsys.readouterr().out
     assert "watertight    yes" in text
-    u, v = preset("range20-run3").resolution_for("export", print_size_mm=60)
-    assert f"triangles     {2 * u * (v - 1)}" in text  # the per-shape export grid
+    u, v = preset("range20-run3").resolution_for("export", print_size_mm=60).size
+    assert f"triangles     {2 * u * (v - 1)}" in text  # the shape's one mesh
     assert load_mesh(out).extents.max() == pytest.approx(60, rel=1e-5)
 
 
