@@ -3,7 +3,10 @@
 Every measure is a plain function registered with its name, direction, range and needs
 (:func:`measures`); :func:`score` runs a set of them on a mesh (rendering its views only
 when a measure needs them) and returns a flat ``dict[str, float]``, NaN with a reason
-where a measure does not apply.
+where a measure does not apply. :func:`score_shape` is the one function every scoring
+path calls (evolution, file scoring, interactive runs, galleries): ``score`` under a
+frozen :class:`ScoringPolicy` (:data:`POLICY_CANDIDATE`, :data:`POLICY_FILE`) that holds
+every choice of views, culling, blank views, failure isolation, print size and mesh.
 
 ``DEFAULT`` — the measures cheap enough to run on every candidate of an evolution (a few
 ms given the views): view_complexity, mirror_symmetry, normal_hist, area_hist,
@@ -29,6 +32,7 @@ from .formula import (
 )
 from .histograms import area_differences, area_hist, dihedral_angles, normal_hist
 from .mirror import mirror_symmetry
+from .policy import POLICY_CANDIDATE, POLICY_FILE, ScoringPolicy, score_shape, shape_mesh
 from .printability import print_checks, printability, thinnest_wall
 from .registry import Measure, NotApplicable, get, measures, register
 from .registry import default_names as _default_names
@@ -39,11 +43,13 @@ from .symmetry import axis_symmetry, formula_symmetry
 DEFAULT: tuple[str, ...] = _default_names()
 
 __all__ = [
-    "DEFAULT", "Measure", "NotApplicable", "Scores", "area_differences", "area_hist",
+    "DEFAULT", "Measure", "NotApplicable", "POLICY_CANDIDATE", "POLICY_FILE", "Scores",
+    "ScoringPolicy", "area_differences", "area_hist",
     "axis_symmetry", "dfn",
     "fitness_eq2_p000", "fitness_eq3_p000_log10", "fitness_eq5_p001", "dihedral_angles",
     "faces", "formula_symmetry", "get", "intricacy",
     "measures", "mirror_symmetry", "normal_hist", "normalized_entropy", "paper_fitness",
     "paper_fitness_power", "print_checks", "printability", "radius_differential",
-    "register", "render_views", "score", "thinnest_wall", "view_complexity",
+    "register", "render_views", "score", "score_shape", "shape_mesh", "thinnest_wall",
+    "view_complexity",
 ]

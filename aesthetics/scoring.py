@@ -51,6 +51,16 @@ def _resolve(names) -> list[Measure]:
     return out
 
 
+def _requested(names, options) -> tuple[list[Measure], dict]:
+    """Return the measures asked for and their options, checked to name only those."""
+    chosen = _resolve(names)
+    options = dict(options or {})
+    unknown = [k for k in options if k not in {m.name for m in chosen}]
+    if unknown:
+        raise ValueError(f"options given for measure(s) not requested: {unknown}")
+    return chosen, options
+
+
 def render_views(mesh, measures: Iterable[str] | str | None = None, *, size: int = VIEW_SIZE,
                  views: str = VIEW_SET, cull: bool | str | None = None):
     """Render the views the named measures need, once; ``None`` when none needs views.
@@ -130,11 +140,7 @@ def score(mesh, views=None, genome: Mapping[str, float] | None = None,
     >>> s["axis_symmetry"] > 0.99, math.isnan(s["paper_fitness"]), sorted(s.reasons)
     (True, True, ['paper_fitness'])
     """
-    chosen = _resolve(measures)
-    options = dict(options or {})
-    unknown = [k for k in options if k not in {m.name for m in chosen}]
-    if unknown:
-        raise ValueError(f"options given for measure(s) not requested: {unknown}")
+    chosen, options = _requested(measures, options)
     out = Scores()
     if views is None:
         views = render_views(mesh, [m.name for m in chosen])

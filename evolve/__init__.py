@@ -24,7 +24,7 @@ _EXPORTS = {
     "Callback": "callback", "Checkpoint": "callback", "Progress": "callback",
     "ALGORITHM_DEFAULTS": "config", "ConfigError": "config", "RunConfig": "config",
     "Evaluation": "evaluate", "GenomeEvaluator": "evaluate", "evaluate_genome": "evaluate",
-    "genome_key": "evaluate",
+    "genome_key": "evaluate", "mesh_and_score": "evaluate",
     "RunInvariantError": "invariants",
     "Objective": "objectives", "resolve_objectives": "objectives",
     "ShapeProblem": "problem",

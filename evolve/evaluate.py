@@ -1,8 +1,8 @@
 """Evaluating genomes: mesh, render and measure, in-process or in spawned workers.
 
 Batches run on a :mod:`gielis.parallel` executor started once per evaluator: each worker
-keeps one renderer for its lifetime (:func:`gielis.aesthetics.render_views` uses the
-per-process renderer) and returns plain numbers, never meshes or images (pickling depth
+keeps one renderer for its lifetime (:func:`gielis.aesthetics.score_shape` renders with
+the per-process renderer) and returns plain numbers, never meshes or images (pickling depth
 stacks back costs more than it saves). What every task needs (the parameter space, the
 measures, the render settings) travels once per worker as the map's context; a task is
 one genome. Identical genomes are evaluated once per run: results are cached by genome.
@@ -16,14 +16,15 @@ from collections.abc import Callable, Iterable
 from dataclasses import dataclass, field
 
 import gielis.aesthetics as aesthetics
-from gielis.aesthetics.scoring import VIEW_SET
+from gielis.aesthetics import POLICY_CANDIDATE, ScoringPolicy
+from gielis.aesthetics.scoring import VIEW_SET, VIEW_SIZE
 from gielis.parallel import Executor, make_executor
 from gielis.shapes.errors import GielisError
-from gielis.shapes.sampling import mesh_for, resolution_for
+from gielis.shapes.sampling import resolution_for
 from gielis.shapes.spaces import genome_key
 
-__all__ = ["Evaluation", "EvalContext", "evaluate_genome", "GenomeEvaluator", "genome_key",
-           "CRASH_REASON"]
+__all__ = ["Evaluation", "EvalContext", "evaluate_genome", "mesh_and_score", "GenomeEvaluator",
+           "genome_key", "CRASH_REASON"]
 
 #: Why a genome is infeasible when evaluating it kills its worker twice (a crash in a C
 #: library); how the worker died follows in brackets.
@@ -55,8 +56,14 @@ def _needs_mesh(measures: tuple[str, ...]) -> bool:
 
 
 def evaluate_genome(space, genome: dict, measures: tuple[str, ...], resolution: int = 0,
-                    render_size: int = 128, views: str = VIEW_SET) -> Evaluation:
+                    render_size: int = VIEW_SIZE, views: str = VIEW_SET, *,
+                    policy: ScoringPolicy | None = None) -> Evaluation:
     """Mesh ``genome`` in ``space`` and score it; an invalid shape is a result, not an error.
+
+    The shape is meshed and scored as :data:`gielis.aesthetics.POLICY_CANDIDATE` says
+    (:func:`gielis.aesthetics.shape_mesh`, :func:`gielis.aesthetics.score_shape`): a
+    measure that fails on it is NaN with the reason, and the genome is infeasible only if
+    an objective reads that NaN.
 
     Parameters
     ----------
@@ -70,34 +77,56 @@ def evaluate_genome(space, genome: dict, measures: tuple[str, ...], resolution: 
         0 meshes each genome on the grid it needs (:func:`gielis.shapes.mesh_for`); N > 0 on
         a fixed N x N grid (supershapes; a donut has its own).
     render_size, views : int, str
-        Render settings for the measures that need views.
+        Render settings for the measures that need views (the policy's ``view_size`` and
+        ``view_set``).
+    policy : ScoringPolicy, optional
+        The whole policy instead (``render_size`` and ``views`` are then ignored).
 
     Returns
     -------
     Evaluation
-        ``valid`` False with the reason when the shape cannot be meshed or scored.
+        ``valid`` False with the reason when the shape cannot be meshed.
+    """
+    if policy is None:
+        policy = POLICY_CANDIDATE.replace(view_size=render_size, view_set=views)
+    return mesh_and_score(space, genome, measures, resolution, policy=policy)[0]
+
+
+def mesh_and_score(space, genome: dict, measures: tuple[str, ...], resolution: int = 0, *,
+                   policy: ScoringPolicy = POLICY_CANDIDATE, keep_mesh: bool = False):
+    """:func:`evaluate_genome` under ``policy``, and the mesh it scored (for pictures).
+
+    Parameters
+    ----------
+    space, genome, measures, resolution
+        As for :func:`evaluate_genome`.
+    policy : ScoringPolicy
+        The scoring policy (:data:`gielis.aesthetics.POLICY_CANDIDATE` or a copy).
+    keep_mesh : bool
+        Mesh the shape even when only formula measures are asked for (they need no mesh).
+
+    Returns
+    -------
+    evaluation : Evaluation
+    mesh : trimesh.Trimesh or None
+        None when the genome could not be meshed or no mesh was needed.
     """
     t0 = time.perf_counter()
     try:
         shape = space.shape(genome)
         # resolution 0: the grid this genome's m and exponents need at this view size
-        if _needs_mesh(tuple(measures)) or not hasattr(shape, "check"):
-            mesh = mesh_for(shape, "render", resolution=resolution, view_size=render_size)
+        if keep_mesh or _needs_mesh(tuple(measures)) or not hasattr(shape, "check"):
+            mesh = aesthetics.shape_mesh(shape, policy, resolution)
         else:  # formula measures only: the same validity, without the mesh (12x cheaper)
             mesh = None
-            shape.check(resolution or resolution_for(shape, "render", view_size=render_size))
+            shape.check(resolution or resolution_for(shape, "render",
+                                                     view_size=policy.view_size))
     except GielisError as e:
-        return Evaluation(genome, False, str(e), seconds=time.perf_counter() - t0)
-    try:
-        viewset = aesthetics.render_views(mesh, measures, size=render_size, views=views)
-        scores = aesthetics.score(mesh, views=viewset, genome=genome, measures=list(measures),
-                                  explain=True)
-    except Exception as e:  # noqa: BLE001  (a measure crashing on one odd shape must not end a run)
-        reason = f"scoring failed: {type(e).__name__}: {str(e).splitlines()[0][:160]}"
-        return Evaluation(genome, False, reason, seconds=time.perf_counter() - t0)
+        return Evaluation(genome, False, str(e), seconds=time.perf_counter() - t0), None
+    scores = aesthetics.score_shape(mesh, genome=genome, measures=list(measures), policy=policy)
     values = {k: float(v) for k, v in scores.items()}
-    reasons = dict(getattr(scores, "reasons", {}) or {})
-    return Evaluation(genome, True, None, values, reasons, time.perf_counter() - t0)
+    return Evaluation(genome, True, None, values, dict(scores.reasons),
+                      time.perf_counter() - t0), mesh
 
 
 @dataclass(frozen=True)
@@ -158,7 +187,7 @@ class GenomeEvaluator:
     """
 
     def __init__(self, space, measures, *, workers: int = 1, resolution: int = 0,
-                 render_size: int = 128, views: str = VIEW_SET,
+                 render_size: int = VIEW_SIZE, views: str = VIEW_SET,
                  task: Callable[[EvalContext, dict], dict] | None = None):
         self.space = space
         self.measures = tuple(measures)

@@ -17,6 +17,7 @@ from collections.abc import Callable, Iterable, Iterator
 from pathlib import Path
 
 import numpy as np
+from gielis.aesthetics import POLICY_FILE, ScoringPolicy
 from gielis.parallel import make_executor
 from gielis.shapes import MeshError
 
@@ -101,13 +102,14 @@ def score_file(path: str | Path, measures: Iterable[str] | None = None, *,
         Unused: the printability report measures the wall at every face (kept so older
         callers still work).
     size, views : int, str
-        Render settings for the view-based measures.
+        Render settings for the view-based measures (the file policy's by default,
+        :data:`gielis.aesthetics.POLICY_FILE`).
     scorer : callable, optional
-        Stand-in for the registry scorer, ``scorer(mesh, names, size=, views=)`` ->
+        Stand-in for the registry scorer, ``scorer(mesh, names, policy=)`` ->
         ``(scores, reasons)``; must be picklable when used with workers.
     units : str
         The unit of the file's coordinates (``mm``, ``cm``, ``m``, ``in``): the file is
-        checked for printing at its own size.
+        checked for printing at its own size (the file policy's reading).
     size_mm : float, optional
         Check printing with the longest side at this many mm instead.
 
@@ -124,13 +126,17 @@ def score_file(path: str | Path, measures: Iterable[str] | None = None, *,
     """
     names = file_measures(None if measures is None else tuple(measures))
     return _score_one(Path(path), names=names, max_triangles=max_triangles,
-                      wall_rays=wall_rays, size=size, views=views,
-                      scorer=scorer or registry_scorer, print_size=(size_mm, units))
+                      scorer=scorer or registry_scorer,
+                      policy=_policy(size, views, size_mm, units))
+
+
+def _policy(size: int, views: str, size_mm: float | None, units: str) -> ScoringPolicy:
+    """Return the file policy with a call's render settings and print size."""
+    return POLICY_FILE.replace(view_size=size, view_set=views, size_mm=size_mm, units=units)
 
 
 def _score_one(path: Path, *, names: tuple[str, ...], max_triangles: int | None,
-               wall_rays: int, size: int, views: str, scorer: Scorer,
-               print_size: tuple[float | None, str] = (None, "mm")) -> FileResult:
+               scorer: Scorer, policy: ScoringPolicy = POLICY_FILE) -> FileResult:
     # Heavy (the measures and the ray engine): imported in the worker that scores.
     from gielis.aesthetics.printability import printability, report_scores
 
@@ -148,9 +154,9 @@ def _score_one(path: Path, *, names: tuple[str, ...], max_triangles: int | None,
             mesh, rec.notes, rec.simplified_from = prepare_mesh(path,
                                                                 max_triangles=max_triangles)
             rec.triangles = int(len(mesh.faces))
-            rec.scores, rec.reasons = scorer(mesh, measured, size=size, views=views)
+            rec.scores, rec.reasons = scorer(mesh, measured, policy=policy)
             rec.notes += _blank_note(rec.reasons)
-            report = printability(mesh, size_mm=print_size[0], units=print_size[1])
+            report = printability(mesh, **policy.print_options)
             rec.printability = _plain(report)
             if measured != names:
                 rec.scores.update(report_scores(report))
@@ -222,8 +228,8 @@ def score_files(paths: Iterable[str | Path], measures: Iterable[str] | None = No
         raise ValueError(f"workers={workers} must be >= 1")
     paths = [Path(p) for p in paths]
     job = functools.partial(_score_one, names=names, max_triangles=max_triangles,
-                            wall_rays=wall_rays, size=size, views=views,
-                            scorer=scorer or registry_scorer, print_size=(size_mm, units))
+                            scorer=scorer or registry_scorer,
+                            policy=_policy(size, views, size_mm, units))
     return _scoring(job, paths, 1 if len(paths) <= 1 else int(workers), progress)
 
 

@@ -1,27 +1,25 @@
 """The measure step of file scoring: which measures apply to files, and running them.
 
-A *scorer* is any picklable function ``scorer(mesh, names, **render_opts) -> (scores,
+A *scorer* is any picklable function ``scorer(mesh, names, policy=) -> (scores,
 reasons)``; :func:`gielis.filescore.batch.score_files` takes one so the batch machinery can be
-tested with a stand-in, and the default one below runs the registry's measures with the
-process's cached renderer (one per worker).
+tested with a stand-in, and the default one below is :func:`gielis.aesthetics.score_shape`
+under the file policy (:data:`gielis.aesthetics.POLICY_FILE`), rendering with the process's
+cached renderer (one per worker).
 """
 
 from __future__ import annotations
 
-import math
-
-import gielis.aesthetics as aesthetics
-import numpy as np
 import trimesh
-from gielis.aesthetics import render_views
+from gielis.aesthetics import POLICY_FILE, ScoringPolicy, score_shape
+from gielis.aesthetics.policy import BLANK_VIEWS, MIN_COVERAGE, blank_views_reason, view_coverage
 from gielis.aesthetics.registry import default_names, measures
 
 __all__ = ["file_measures", "output_names", "registry_scorer", "RENDER_SIZE", "RENDER_VIEWS",
            "MIN_COVERAGE", "BLANK_VIEWS", "view_coverage", "blank_views_reason"]
 
-#: Rendering settings for view-based measures: those of aesthetics.score (64 views, 128 px).
-from gielis.aesthetics.scoring import VIEW_SET as RENDER_VIEWS  # noqa: E402
-from gielis.aesthetics.scoring import VIEW_SIZE as RENDER_SIZE  # noqa: E402
+#: Rendering settings for view-based measures: the file policy's (64 views, 128 px).
+RENDER_SIZE = POLICY_FILE.view_size
+RENDER_VIEWS = POLICY_FILE.view_set
 
 
 def file_measures(names: list[str] | tuple[str, ...] | None = None) -> tuple[str, ...]:
@@ -67,104 +65,24 @@ def output_names(names: tuple[str, ...]) -> tuple[str, ...]:
     return tuple(o for n in names for o in reg[n].outputs)
 
 
-#: A mesh whose views cover less than this fraction of their pixels (median of the views)
-#: is "nearly blank": a needle, a flat sliver seen edge-on, or small parts far apart, all
-#: framed to fit the unit sphere. Image measures read such views as featureless (view
-#: complexity 0, mirror symmetry 1, as a perfect sphere would score), so they get NaN with
-#: :data:`BLANK_VIEWS` as the reason. At 128 px and 42 views a sphere covers 77 %, a 100:1
-#: rod 1.4 %, a 300:1 rod 0 % (thinner than a pixel).
-MIN_COVERAGE = 0.005
-
-#: The start of the reason given to view-based scores of nearly blank views.
-BLANK_VIEWS = "views are nearly blank"
-
-
-def view_coverage(silhouette) -> float:
-    """Median fraction of each view's pixels the shape covers, in [0, 1].
-
-    Parameters
-    ----------
-    silhouette : (N, H, W) bool array
-        The views' coverage masks (``ViewSet.silhouette``).
-    """
-    sil = silhouette.reshape(len(silhouette), -1)
-    return float(np.median(sil.mean(axis=1))) if len(sil) else 0.0
-
-
-def blank_views_reason(coverage: float, n_views: int) -> str | None:
-    """Say why views are too blank to measure, or return None when they are fine.
-
-    Parameters
-    ----------
-    coverage : float
-        :func:`view_coverage` of the views.
-    n_views : int
-        How many views there are (for the message).
-    """
-    if coverage >= MIN_COVERAGE:
-        return None
-    return (f"{BLANK_VIEWS}: the shape covers {100 * coverage:.3g} % of a view's pixels "
-            f"(median of {n_views} views; needs {100 * MIN_COVERAGE:.1f} %) - a needle, a "
-            "flat sliver or parts far apart; view-based scores would read nothing as "
-            "perfection")
-
-
 def registry_scorer(mesh: trimesh.Trimesh, names: tuple[str, ...], *,
-                    size: int = RENDER_SIZE, views: str = RENDER_VIEWS
+                    policy: ScoringPolicy = POLICY_FILE
                     ) -> tuple[dict[str, float], dict[str, str]]:
-    """Score ``mesh`` with the named measures through :func:`aesthetics.score`.
+    """Score ``mesh`` with the named measures: :func:`gielis.aesthetics.score_shape`.
 
-    Views are rendered once, only if some measure needs them, with the process's cached
-    renderer (:func:`render.get_renderer`). A measure that does not apply gives NaN with
-    the reason; one that fails on this mesh does too (it is re-run alone to find which), so
-    one odd file never loses the other scores. View-based measures give NaN with a
-    :data:`BLANK_VIEWS` reason when the shape covers too few pixels (:data:`MIN_COVERAGE`).
+    Under :data:`gielis.aesthetics.POLICY_FILE` (or a copy with the call's render settings
+    and print size): views rendered once, only if some measure needs them, back faces
+    culled only when the mesh is closed; a measure that does not apply or fails on this
+    mesh gives NaN with the reason, so one odd file never loses the other scores; nearly
+    blank views give the view-based measures NaN with a :data:`BLANK_VIEWS` reason.
 
     Parameters
     ----------
     mesh : trimesh.Trimesh
     names : tuple of str
         Registry measure names (checked by :func:`file_measures`).
-    size, views : int, str
-        Render settings for the view-based measures.
+    policy : ScoringPolicy
+        The file policy, or a copy of it.
     """
-    reg = measures()
-    scores: dict[str, float] = {}
-    reasons: dict[str, str] = {}
-    # Rendered only if a measure needs views. A user's file may be open or badly wound:
-    # back faces are culled only when it is closed.
-    viewset = render_views(mesh, names, size=size, views=views, cull="if-closed")
-    if viewset is not None:
-        blank = blank_views_reason(view_coverage(viewset.silhouette), viewset.n_views)
-        if blank is not None:
-            for n in names:
-                if "views" in reg[n].needs:
-                    scores.update({o: math.nan for o in reg[n].outputs})
-                    reasons.update({o: blank for o in reg[n].outputs})
-            names = tuple(n for n in names if "views" not in reg[n].needs)
-            viewset = None
-    if not names:
-        return scores, reasons
-    try:
-        s = aesthetics.score(mesh, views=viewset, measures=list(names), explain=True)
-        return {**scores, **s}, {**reasons, **s.reasons}
-    except Exception:  # noqa: BLE001  (isolate the failing measure below)
-        pass
-    for n in names:
-        try:
-            s = aesthetics.score(mesh, views=viewset, measures=[n], explain=True)
-            scores.update(s)
-            reasons.update(s.reasons)
-        except Exception as e:  # noqa: BLE001  (one measure failing must not stop a batch)
-            for o in reg[n].outputs:
-                scores[o] = math.nan
-                reasons[o] = f"{n} failed: {type(e).__name__}: {_one_line(e)}"
-    return scores, reasons
-
-
-
-
-
-def _one_line(e: BaseException) -> str:
-    text = str(e).strip()
-    return text.splitlines()[0][:200] if text else type(e).__name__
+    s = score_shape(mesh, measures=list(names), policy=policy)
+    return dict(s), dict(s.reasons)

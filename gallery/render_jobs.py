@@ -105,7 +105,8 @@ def make_assets(job: dict) -> dict:
         mesh = _mesh(job["source"])
         res["fingerprint"] = fingerprint(mesh.vertices)
         printed = _mesh(job["source"], "export") if "3mf" in todo else None
-        res.update(_make(mesh, todo, paths, job.get("printability"), printed))
+        res.update(_make(mesh, todo, paths, job.get("printability"), printed,
+                         generated=job["source"][0] == "genome"))
     except Exception as e:  # noqa: BLE001 one odd shape must not stop a gallery of hundreds
         text = str(e).strip().splitlines()[0][:200] if str(e).strip() else type(e).__name__
         res["error"] = text
@@ -113,7 +114,8 @@ def make_assets(job: dict) -> dict:
     return res
 
 
-def _make(mesh, todo: list[str], paths: dict, want_report: bool, printed=None) -> dict:
+def _make(mesh, todo: list[str], paths: dict, want_report: bool, printed=None,
+          generated: bool = True) -> dict:
     # The renderer and the exporters are loaded in the workers only.
     from gielis.render import save_png, turntable
     from gielis.shapes import export_mesh  # trimesh's exporters, in the workers only
@@ -133,10 +135,13 @@ def _make(mesh, todo: list[str], paths: dict, want_report: bool, printed=None) -
         export_mesh(mesh if printed is None else printed, paths["3mf"], size_mm=PRINT_SIZE_MM)
     if want_report:
         # Only jobs that want the report pay for the measures (scipy, the ray engine).
+        from gielis.aesthetics import POLICY_CANDIDATE, POLICY_FILE
         from gielis.aesthetics.printability import printability
 
-        # The report holds plain Python values only (bools, floats, text, lists, dicts).
-        res["printability"] = printability(mesh, size_mm=PRINT_SIZE_MM)
+        # The report holds plain Python values only (bools, floats, text, lists, dicts),
+        # at the size the scoring policy checks the shape at (a file: its own).
+        policy = POLICY_CANDIDATE if generated else POLICY_FILE
+        res["printability"] = printability(mesh, **policy.print_options)
     return res
 
 
