@@ -14,7 +14,7 @@ Opt-in (costlier or narrower): fitness_eq3_p000_log10 (-inf when n22 = n23), the
 thinnest_wall, hist_noise, and the aliases paper_fitness (= eq. 2) and paper_fitness_power.
 """
 
-from . import _load  # noqa: F401  (registers the measures)
+from ._load import load_measure_modules
 from .complexity import view_complexity
 from .detail import intricacy
 from .distribution import dfn, normalized_entropy
@@ -30,10 +30,14 @@ from .formula import (
 from .histograms import area_differences, area_hist, dihedral_angles, normal_hist
 from .mirror import mirror_symmetry
 from .printability import print_checks, printability, thinnest_wall
-from .registry import Measure, NotApplicable, get, measures, register
+from .registry import Measure, NotApplicable, get, measures, output_index, register
 from .registry import default_names as _default_names
 from .scoring import Scores, render_views, score
 from .symmetry import axis_symmetry, formula_symmetry
+
+# Last, once every name above is bound: a measure module of another package may import
+# them from gielis.aesthetics while the discovered modules load.
+load_measure_modules()
 
 #: Names of the default measure set (see the module docstring).
 DEFAULT: tuple[str, ...] = _default_names()
@@ -43,7 +47,8 @@ __all__ = [
     "axis_symmetry", "dfn",
     "fitness_eq2_p000", "fitness_eq3_p000_log10", "fitness_eq5_p001", "dihedral_angles",
     "faces", "formula_symmetry", "get", "intricacy",
-    "measures", "mirror_symmetry", "normal_hist", "normalized_entropy", "paper_fitness",
+    "measures", "mirror_symmetry", "normal_hist", "normalized_entropy", "output_index",
+    "paper_fitness",
     "paper_fitness_power", "print_checks", "printability", "radius_differential",
     "register", "render_views", "score", "thinnest_wall", "view_complexity",
 ]

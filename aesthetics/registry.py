@@ -12,8 +12,8 @@ from __future__ import annotations
 from collections.abc import Callable
 from dataclasses import dataclass, field
 
-__all__ = ["Measure", "NotApplicable", "register", "measures", "get", "default_names",
-           "INPUTS", "DIRECTIONS"]
+__all__ = ["Measure", "NotApplicable", "register", "measures", "get", "output_index",
+           "default_names", "INPUTS", "DIRECTIONS"]
 
 #: What a measure may need.
 INPUTS = ("mesh", "views", "genome")
@@ -115,7 +115,7 @@ def register(name: str, *, direction: str, range: tuple[float, float], needs: tu
                          "maximize/minimize direction")
 
     def deco(func: Callable) -> Callable:
-        taken = {o for m in _REGISTRY.values() for o in (m.name, *m.outputs)}
+        taken = set(_REGISTRY) | set(_index(_REGISTRY))
         clash = [o for o in {name, *outs} if o in taken]
         if clash:
             raise ValueError(f"measure name {clash[0]!r} is already registered")
@@ -128,10 +128,25 @@ def register(name: str, *, direction: str, range: tuple[float, float], needs: tu
 
 
 def measures() -> dict[str, Measure]:
-    """All registered measures by name, in registration order."""
-    from . import _load  # noqa: F401  (importing the measure modules registers them)
+    """All registered measures by name, in registration order.
 
+    Importing :mod:`gielis.aesthetics` has already imported every measure module
+    (:mod:`gielis.aesthetics._load` discovers them).
+    """
     return dict(_REGISTRY)
+
+
+def _index(reg: dict[str, Measure]) -> dict[str, Measure]:
+    return {o: m for m in reg.values() for o in m.outputs}
+
+
+def output_index() -> dict[str, Measure]:
+    """Every score name (each output of each measure) -> the measure that yields it.
+
+    The one look-up from a flat score name (``normal_hist_dfn``, ``support_share``) to its
+    measure; read an output's own direction with ``index[o].direction_of(o)``.
+    """
+    return _index(measures())
 
 
 def get(name: str) -> Measure:
@@ -141,11 +156,9 @@ def get(name: str) -> Measure:
     the known ones.
     """
     reg = measures()
-    if name in reg:
-        return reg[name]
-    for m in reg.values():
-        if name in m.outputs:
-            return m
+    found = reg.get(name) or _index(reg).get(name)
+    if found is not None:
+        return found
     raise ValueError(f"unknown measure {name!r}; known: {', '.join(reg)}")
 
 

@@ -230,7 +230,7 @@ class _Saver:
 def run(args) -> int:
     """Score the files; print the table; write the outputs. Returns the exit status."""
     # lazy: the measures' heavy imports (see _resumable)
-    from gielis.aesthetics.registry import measures as registry
+    from gielis.aesthetics.registry import output_index
     from gielis.filescore import WorkersFailing  # lazy, as above
     from gielis.filescore.batch import find_mesh_files, score_files  # lazy, as above
     from gielis.filescore.table import format_table, sort_results  # lazy, as above
@@ -274,8 +274,8 @@ def run(args) -> int:
     bar.close()
     records = [r for r in slots if r is not None]
     if args.sort:
-        m = next(m for m in registry().values() if args.sort in m.outputs)
-        records = sort_results(records, args.sort, m.direction, m.target)
+        m = output_index()[args.sort]
+        records = sort_results(records, args.sort, m.direction_of(args.sort), m.target)
     if args.json or args.csv:
         saver.write(records, complete=True)
     if args.gallery:

@@ -70,10 +70,9 @@ class Objective:
 def known_objectives() -> dict[str, Objective]:
     """Every measure output the registry offers, as an objective."""
     out = {}
-    for m in aesthetics.measures().values():
-        for o in m.outputs:
-            d = m.direction_of(o)
-            out[o] = Objective(o, m.name, d, m.target if d == "target" else None)
+    for o, m in aesthetics.output_index().items():
+        d = m.direction_of(o)
+        out[o] = Objective(o, m.name, d, m.target if d == "target" else None)
     return out
 
 

@@ -14,7 +14,7 @@ import gielis.aesthetics as aesthetics
 import numpy as np
 import trimesh
 from gielis.aesthetics import render_views
-from gielis.aesthetics.registry import default_names, measures
+from gielis.aesthetics.registry import default_names, measures, output_index
 
 __all__ = ["file_measures", "output_names", "registry_scorer", "RENDER_SIZE", "RENDER_VIEWS",
            "MIN_COVERAGE", "BLANK_VIEWS", "view_coverage", "blank_views_reason"]
@@ -42,7 +42,7 @@ def file_measures(names: list[str] | tuple[str, ...] | None = None) -> tuple[str
     out = []
     for n in names:
         # An output name (normal_hist_dfn) stands for the measure that yields it.
-        n = next((m.name for m in reg.values() if n in m.outputs), n) if n not in reg else n
+        n = n if n in reg else getattr(output_index().get(n), "name", n)
         if n not in reg:
             raise ValueError(f"unknown measure {n!r}; for files use one of {', '.join(usable)}")
         if n not in usable:

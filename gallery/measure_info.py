@@ -9,7 +9,8 @@ __all__ = ["describe", "direction_word", "ARROWS"]
 #: How a direction reads in a table header and beside a value.
 ARROWS = {"maximize": "↑", "minimize": "↓", "target": "◎"}
 
-#: Plain words for the outputs whose measure docstring speaks for a group.
+#: Plain words for the outputs whose measure docstring speaks for a group. ``{name}``
+#: fields are filled from the measures' own constants (:func:`_note_values`).
 _OUTPUT_NOTES = {
     "view_complexity": "How much the outline changes from one view to another (Saleem et "
                        "al. 2011), not how much detail the surface has: a flat disc or a "
@@ -30,10 +31,10 @@ _OUTPUT_NOTES = {
     "area_hist_1f": "The same 1/f reading for the neighbouring-face size differences.",
     "print_ok": "1 when the shape passes every print check at its print size (see "
                 "Printability).",
-    "wall_mm": "The thinnest wall at the print size, in mm; under the 0.4 mm nozzle it "
-               "cannot be printed.",
-    "support_share": "The share of the surface that needs supports (overhangs past 45°) "
-                     "in the best orientation on the plate.",
+    "wall_mm": "The thinnest wall at the print size, in mm; under the {nozzle_mm:g} mm "
+               "nozzle it cannot be printed.",
+    "support_share": "The share of the surface that needs supports (overhangs past "
+                     "{overhang_deg:g}°) in the best orientation on the plate.",
     "stable": "1 when the part stands on the plate in that orientation.",
     "parts": "The number of separate bodies; more than 1 comes apart.",
     "printable_basic": "1 when the surface is closed, consistently wound and encloses "
@@ -51,6 +52,14 @@ _OUTPUT_NOTES = {
 }
 
 
+def _note_values() -> dict[str, float]:
+    """Return the constants the notes quote, from the measures that define them."""
+    # the measures are heavy (scipy, OpenCV): loaded only when descriptions are wanted
+    from gielis.aesthetics.printability import NOZZLE_MM, OVERHANG_DEG
+
+    return {"nozzle_mm": NOZZLE_MM, "overhang_deg": OVERHANG_DEG}
+
+
 def _first_paragraph(doc: str) -> str:
     para = doc.strip().split("\n\n", 1)[0]
     text = " ".join(line.strip() for line in para.splitlines())
@@ -59,7 +68,7 @@ def _first_paragraph(doc: str) -> str:
     return re.sub(r"``([^`]*)``", r"\1", text)
 
 
-def describe(measures: dict | None = None) -> dict[str, dict]:
+def describe() -> dict[str, dict]:
     """For every registered score name: ``measure``, ``explanation`` and ``direction``.
 
     The explanation is the measure docstring's first paragraph (its plain summary),
@@ -67,15 +76,15 @@ def describe(measures: dict | None = None) -> dict[str, dict]:
     """
     # The registry loads every measure (scipy, OpenCV): only when descriptions are wanted.
     import gielis.aesthetics as aesthetics
+    values = _note_values()
     out = {}
-    for m in (measures or aesthetics.measures()).values():
-        text = _first_paragraph(m.doc)
-        for o in m.outputs:
-            note = _OUTPUT_NOTES.get(o)
-            d = m.direction_of(o)
-            out[o] = {"measure": m.name, "explanation": note or text, "direction": d,
-                      "target": m.target if d == "target" else None,
-                      "range": tuple(m.range)}
+    for o, m in aesthetics.output_index().items():
+        note = _OUTPUT_NOTES.get(o)
+        d = m.direction_of(o)
+        out[o] = {"measure": m.name,
+                  "explanation": note.format(**values) if note else _first_paragraph(m.doc),
+                  "direction": d, "target": m.target if d == "target" else None,
+                  "range": tuple(m.range)}
     return out
 
 

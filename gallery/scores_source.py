@@ -109,10 +109,8 @@ def load_scores(source: str | Path | Iterable, *, sort: str | None = None,
                              f"{', '.join(names)}")
     sort = sort or (names[0] if names else None)
     if sort is not None:
-        direction, target = "maximize", None
-        for m in aesthetics.measures().values():
-            if sort in m.outputs:
-                direction, target = m.direction_of(sort), m.target
+        m = aesthetics.output_index().get(sort)
+        direction, target = (m.direction_of(sort), m.target) if m else ("maximize", None)
         key = _sort_key(direction, target)
         entries.sort(key=lambda e: key(e, sort))
     for i, e in enumerate(entries):

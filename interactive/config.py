@@ -58,7 +58,7 @@ def parse_objectives(names) -> tuple[Objective, ...]:
     """
     if isinstance(names, str):
         names = [n.strip() for n in names.split(",") if n.strip()]
-    known = {o: m for m in aesthetics.measures().values() for o in m.outputs}
+    known = aesthetics.output_index()
     out = []
     for item in names:
         n, _, way = item.partition(":")
@@ -124,7 +124,7 @@ class SessionConfig:
             raise ParameterError(f"--assist-std {self.assist_std} must be > 0 (rating points)")
         parse_objectives(self.objectives)
         if self.rater is not None:
-            known = {o for m in aesthetics.measures().values() for o in m.outputs}
+            known = aesthetics.output_index()
             if self.rater.partition(":")[0] not in known:
                 raise ParameterError(f"--rater {self.rater!r} is not a measure output; choose "
                                      f"from: {', '.join(known)}")

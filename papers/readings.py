@@ -28,7 +28,7 @@ UNIT_READINGS = {"genome": "genome units (a shape spans about 2 units)",
 
 
 def _outputs() -> dict[str, str]:
-    return {o: m.name for m in aesthetics.measures().values() for o in m.outputs}
+    return {o: m.name for o, m in aesthetics.output_index().items()}
 
 
 def resolve(candidates: tuple[str, ...]) -> str | None:

@@ -317,3 +317,18 @@ def test_spiky_view_meshes_are_reduced_to_the_target():
     assert np.allclose(v.max(0), mesh.vertices.max(0), atol=span * 0.02)
     dist, _ = cKDTree(mesh.vertices).query(v)
     assert dist.max() < span * 0.02
+
+
+def test_measure_notes_quote_the_measures_own_constants(monkeypatch):
+    # the notes are filled from aesthetics.printability's constants, not typed again
+    import sys
+
+    from gielis.gallery.measure_info import describe
+
+    # the module, not the function of the same name gielis.aesthetics exports
+    printability = sys.modules["gielis.aesthetics.printability"]
+    monkeypatch.setattr(printability, "NOZZLE_MM", 0.25)
+    monkeypatch.setattr(printability, "OVERHANG_DEG", 52.5)
+    info = describe()
+    assert "0.25 mm nozzle" in info["wall_mm"]["explanation"]
+    assert "52.5°" in info["support_share"]["explanation"]
