@@ -1,13 +1,15 @@
 """``gielis measures``: the registered measures, and how well each tells genomes apart.
 
 ``gielis measures`` lists the registry: each measure, its outputs, direction, range, needs
-and the first line of its docstring. ``gielis measures --report`` scores seeded random
-genomes of each range (and the donut) with the default measures and prints, per genome
-kind and range, each output's spread (percentiles over the genomes, flagged when it is
-saturated: its middle half spans under 5 % of its range, or nothing at all) and the
-pairs of outputs whose Spearman rank correlation is at least ``--rho`` in size (two such
-objectives rank genomes nearly the same way). It is the evidence the default NSGA-II
-objectives were chosen from (README, benchmarks/RESULTS.md).
+and the first line of its docstring (kept in the user's cache folder while the measures'
+code is unchanged, :mod:`gielis.cli.listing_cache`, so that it answers as fast as
+``--help``). ``gielis measures --report`` scores seeded random genomes of each range (and
+the donut) with the default measures and prints, per genome kind and range, each output's
+spread (percentiles over the genomes, flagged when it is saturated: its middle half spans
+under 5 % of its range, or nothing at all) and the pairs of outputs whose Spearman rank
+correlation is at least ``--rho`` in size (two such objectives rank genomes nearly the
+same way). It is the evidence the default NSGA-II objectives were chosen from (README,
+benchmarks/RESULTS.md).
 """
 
 from __future__ import annotations
@@ -19,6 +21,8 @@ import sys
 
 from gielis.shapes.atomic import atomic_write
 from gielis.shapes.errors import ParameterError
+
+from .listing_cache import cached_text
 
 __all__ = ["add_parser", "run"]
 
@@ -74,17 +78,21 @@ def _print_report(rep: dict, out) -> None:
             print(f"  {a:<26} {b:<26} {r:+.3f}" if b else f"  {a}", file=out)
 
 
-def _list(out) -> None:
+def _listing() -> tuple[str, list[str]]:
+    """Return the registry as text, and the modules it was read from."""
     import gielis.aesthetics as aesthetics  # heavy: the measures load OpenCV
 
+    lines = []
     for name, m in aesthetics.measures().items():
         tag = " [default]" if m.default else ""
         lo, hi = m.range
-        print(f"{name}{tag}  ({m.direction}, range [{lo:g}, {hi:g}], needs "
-              f"{'+'.join(m.needs)})", file=out)
-        print(f"    {m.summary}", file=out)
+        lines.append(f"{name}{tag}  ({m.direction}, range [{lo:g}, {hi:g}], needs "
+                     f"{'+'.join(m.needs)})")
+        lines.append(f"    {m.summary}")
         if m.outputs != (name,):
-            print(f"    outputs: {', '.join(m.outputs)}", file=out)
+            lines.append(f"    outputs: {', '.join(m.outputs)}")
+    modules = {m.func.__module__ for m in aesthetics.measures().values()}
+    return "\n".join(lines) + "\n", sorted(modules | {aesthetics.__name__, __name__})
 
 
 def run(args) -> int:
@@ -100,11 +108,12 @@ def run(args) -> int:
     int
         The exit status: 0.
     """
+    if not args.report:
+        # from the cache while the measures' code is unchanged: a list, not seconds of imports
+        sys.stdout.write(cached_text("measures", _listing))
+        return 0
     import gielis.aesthetics as aesthetics  # heavy: the measures load OpenCV
 
-    if not args.report:
-        _list(sys.stdout)
-        return 0
     kinds = [k.strip() for k in args.kinds.split(",") if k.strip()]
     bad = [k for k in kinds if k not in ("supershape", "donut")]
     if bad or not kinds:

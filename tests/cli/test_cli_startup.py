@@ -29,6 +29,20 @@ def test_help_and_listing_import_no_heavy_library(argv, tmp_path):
     assert _loaded_after(argv, tmp_path) == set()
 
 
+def test_measures_lists_from_the_cache_without_heavy_imports(tmp_path, monkeypatch, capsys):
+    from gielis.cli.main import main
+
+    monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path / "cache"))
+    assert "trimesh" in _loaded_after(["measures"], tmp_path)     # the first run builds it
+    assert _loaded_after(["measures"], tmp_path) == set()
+    code = "from gielis.cli.main import main; main(['measures'])"
+    warm = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                          cwd=tmp_path).stdout
+    monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path / "empty"))
+    assert main(["measures"]) == 0                                 # built here, afresh
+    assert warm == capsys.readouterr().out and "view_complexity [default]" in warm
+
+
 def test_presets_needs_numpy_only(tmp_path):
     assert _loaded_after(["presets"], tmp_path) <= {"numpy"}
 

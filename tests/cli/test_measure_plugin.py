@@ -83,3 +83,15 @@ def test_a_plugin_that_fails_to_import_is_named(tmp_path):
     err = r.stderr.strip().splitlines()
     assert len(err) == 1 and "gielis_test_plugin.elongation" in err[0]
     assert "gielis-test-plugin 0.1" in err[0] and "no_such_module" in err[0]
+
+
+def test_the_cached_listing_follows_an_edited_plugin(tmp_path):
+    site = tmp_path / "site"
+    site.mkdir()
+    _install_plugin(site)
+    assert "over its shortest (a test plug-in)" in _gielis(["measures"], site, tmp_path).stdout
+    module = site / "gielis_test_plugin" / "elongation.py"
+    module.write_text(module.read_text().replace("(a test plug-in)", "(edited)"))
+    again = _gielis(["measures"], site, tmp_path)
+    assert "over its shortest (edited)" in again.stdout
+    assert "(a test plug-in)" not in again.stdout
