@@ -15,7 +15,6 @@ from gielis.parallel import WorkersFailing
 from .batch import (
     CRASH_REASON,
     MAX_TRIANGLES,
-    MESH_EXTENSIONS,
     file_measures,
     find_mesh_files,
     output_names,
@@ -29,7 +28,7 @@ from .scorer import RENDER_SIZE, RENDER_VIEWS
 from .table import format_table, sort_results
 
 __all__ = [
-    "CRASH_REASON", "FileResult", "MAX_TRIANGLES", "MESH_EXTENSIONS", "RENDER_SIZE",
+    "CRASH_REASON", "FileResult", "MAX_TRIANGLES", "RENDER_SIZE",
     "RENDER_VIEWS", "WorkersFailing", "file_key", "file_measures", "find_mesh_files",
     "format_table", "output_names", "prepare_mesh", "read_results", "score_file",
     "score_files", "sort_results", "write_csv", "write_json",

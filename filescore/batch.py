@@ -18,7 +18,7 @@ from pathlib import Path
 
 import numpy as np
 from gielis.parallel import make_executor
-from gielis.shapes import MeshError
+from gielis.shapes import MeshError, reader_extensions
 
 from .load import MAX_TRIANGLES, prepare_mesh
 from .record import FileResult, file_key
@@ -31,19 +31,12 @@ from .scorer import (
     registry_scorer,
 )
 
-__all__ = ["score_file", "score_files", "find_mesh_files", "FileResult", "MESH_EXTENSIONS",
+__all__ = ["score_file", "score_files", "find_mesh_files", "FileResult",
            "MAX_TRIANGLES", "file_measures", "output_names", "CRASH_REASON"]
 
 #: The error of a file whose scoring killed its worker process twice (a crash in a C
 #: library); how the worker died follows in brackets.
 CRASH_REASON = "the worker process crashed while scoring this file"
-
-#: Extensions a folder is searched for: what trimesh loads as meshes or scenes, plus DXF
-#: (gielis reads its 3DFACE entities).
-MESH_EXTENSIONS = frozenset({
-    "stl", "stla", "stlb", "obj", "ply", "off", "3mf", "glb", "gltf", "dae", "zae", "xaml",
-    "3dxml", "step", "stp", "dxf",
-})
 
 Scorer = Callable[..., tuple[dict[str, float], dict[str, str]]]
 
@@ -53,7 +46,8 @@ def find_mesh_files(paths: Iterable[str | Path], *, recursive: bool = False) -> 
 
     A file is kept whatever its extension (the user named it; a bad one is reported when
     scored); a path that does not exist is kept too, so it is reported rather than lost. A
-    folder gives its files with a mesh extension (:data:`MESH_EXTENSIONS`), sorted by name,
+    folder gives its files with an extension a reader is registered for
+    (:func:`gielis.shapes.reader_extensions`), sorted by name,
     and with ``recursive`` those of its subfolders. Each file is listed once.
     """
     out: list[Path] = []
@@ -75,8 +69,9 @@ def find_mesh_files(paths: Iterable[str | Path], *, recursive: bool = False) -> 
         except OSError:  # an unreadable folder is reported as an entry, not a crash
             add(p)
             continue
+        exts = reader_extensions()
         for f in found:
-            if f.suffix.lower().lstrip(".") in MESH_EXTENSIONS and not f.is_dir() \
+            if f.suffix.lower().lstrip(".") in exts and not f.is_dir() \
                     and not f.name.startswith("."):
                 add(f)
     return out

@@ -22,6 +22,8 @@ _EXPORTS = {
     "GielisError": "errors", "InvalidShape": "errors", "MeshError": "errors",
     "ParameterError": "errors",
     "EXPORTERS": "io", "export_mesh": "io", "load_mesh": "io", "scale_for_print": "io",
+    "READERS": "io", "register_exporter": "io", "register_reader": "io",
+    "reader_extensions": "io",
     "PRESETS": "presets", "preset": "presets", "presets": "presets",
     "PRINT_SIZE_MM": "printsize", "UNITS": "printsize", "format_size": "printsize",
     "print_scale": "printsize",
@@ -39,7 +41,8 @@ __all__ = [
     "Gene", "ParameterSpace", "genome_key", "RANGE_PRESETS", "space", "supershape_space",
     "donut_space",
     "PRESETS", "preset", "presets", "resolution_for", "mesh_for",
-    "load_mesh", "export_mesh", "scale_for_print", "EXPORTERS", "atomic_write", "atomic_path",
+    "load_mesh", "export_mesh", "scale_for_print", "EXPORTERS", "register_exporter", "READERS",
+    "register_reader", "reader_extensions", "atomic_write", "atomic_path",
     "PRINT_SIZE_MM", "UNITS", "print_scale", "format_size",
 ]
 

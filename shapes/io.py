@@ -11,6 +11,7 @@ import stat
 import uuid
 import zipfile
 from collections.abc import Callable
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -19,9 +20,10 @@ import trimesh
 from .atomic import atomic_path
 from .dxf import export_dxf, load_dxf
 from .errors import MeshError, ParameterError
-from .readers import check_declared_sizes, read_stl, weld
+from .readers import check_glb, check_off, check_ply, check_zip, read_stl, weld
 
-__all__ = ["load_mesh", "export_mesh", "scale_for_print", "EXPORTERS", "register_exporter"]
+__all__ = ["load_mesh", "export_mesh", "scale_for_print", "EXPORTERS", "register_exporter",
+           "READERS", "Reader", "register_reader", "reader_extensions"]
 
 Exporter = Callable[[trimesh.Trimesh, Path], None]
 #: Exporters keyed by file extension; add one with :func:`register_exporter`.
@@ -110,6 +112,74 @@ EXPORTERS.update({
 register_exporter("dxf")(lambda mesh, path: export_dxf(mesh, path))
 
 
+@dataclass(frozen=True)
+class Reader:
+    """How :func:`load_mesh` reads one format.
+
+    Attributes
+    ----------
+    read : callable
+        ``read(path) -> trimesh.Trimesh | trimesh.Scene``; may raise :class:`MeshError`
+        (passed on as it is) or anything else (reported as "could not be parsed").
+    check : callable or None
+        ``check(path, size)``, run first: refuses, with a :class:`MeshError`, a file whose
+        header declares more than its ``size`` bytes hold (or a zip bomb).
+    scan : bool
+        Whether a folder scan (``gielis score FOLDER``) takes files with this extension.
+    """
+
+    read: Callable[[Path], object]
+    check: Callable[[Path, int], None] | None = None
+    scan: bool = True
+
+
+#: Readers keyed by file extension; add one with :func:`register_reader`. An extension
+#: with no reader is tried with trimesh, which names what it cannot read.
+READERS: dict[str, Reader] = {}
+
+
+def register_reader(*exts: str, check: Callable[[Path, int], None] | None = None,
+                    scan: bool = True):
+    """Register the decorated ``fn(path)`` as the reader for ``exts`` (see :class:`Reader`).
+
+    Parameters
+    ----------
+    *exts : str
+        File extensions, with or without the dot.
+    check : callable, optional
+        ``check(path, size)`` run before the reader.
+    scan : bool
+        Whether folder scans take files with these extensions (default True).
+    """
+    def deco(fn: Callable[[Path], object]) -> Callable[[Path], object]:
+        for e in exts:
+            READERS[e.lower().lstrip(".")] = Reader(fn, check, scan)
+        return fn
+    return deco
+
+
+def reader_extensions() -> frozenset[str]:
+    """Return the extensions a folder scan takes: every reader's with ``scan`` on."""
+    return frozenset(e for e, r in READERS.items() if r.scan)
+
+
+def _read_trimesh(path: Path):
+    return trimesh.load(str(path), force=None, process=False)
+
+
+# The formats trimesh loads as meshes or scenes (its point-cloud and 2-D formats are
+# not meshes to score), with the header checks that refuse a bomb before it is allocated.
+register_reader("stla", "stlb", "obj", "gltf", "dae", "xaml", "3dxml", "step",
+                "stp")(_read_trimesh)
+register_reader("3mf", "zae", check=check_zip)(_read_trimesh)
+register_reader("zip", check=check_zip, scan=False)(_read_trimesh)  # any archive: named only
+register_reader("ply", check=check_ply)(_read_trimesh)
+register_reader("off", check=check_off)(_read_trimesh)
+register_reader("glb", check=check_glb)(_read_trimesh)
+register_reader("stl")(lambda path: read_stl(path, path.read_bytes()))
+register_reader("dxf")(load_dxf)
+
+
 def scale_for_print(mesh: trimesh.Trimesh, size_mm: float) -> trimesh.Trimesh:
     """Return a copy scaled so its longest bounding-box side is ``size_mm``.
 
@@ -185,8 +255,10 @@ def load_mesh(path: str | Path) -> trimesh.Trimesh:
     path = Path(path)
     size = _check_path(path)
     ext = path.suffix.lower().lstrip(".")
-    check_declared_sizes(path, ext, size)
-    obj = _parse(path, ext)
+    reader = READERS.get(ext, Reader(_read_trimesh))
+    if reader.check is not None:
+        reader.check(path, size)
+    obj = _parse(path, ext, reader.read)
     mesh = _flatten(obj, path)
     if len(mesh.faces) == 0:
         raise MeshError(path, "has no faces")
@@ -230,13 +302,9 @@ def _check_path(path: Path) -> int:
     return int(st.st_size)
 
 
-def _parse(path: Path, ext: str):
+def _parse(path: Path, ext: str, read: Callable[[Path], object]):
     try:
-        if ext == "dxf":
-            return load_dxf(path)
-        if ext == "stl":
-            return read_stl(path, path.read_bytes())
-        return trimesh.load(str(path), force=None, process=False)
+        return read(path)
     except MeshError:
         raise
     except MemoryError:

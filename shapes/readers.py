@@ -27,8 +27,7 @@ import trimesh
 from .errors import MeshError
 
 __all__ = ["MAX_UNPACKED_BYTES", "MAX_ZIP_RATIO", "WELD_CELLS", "WELD_TOLERANCE",
-           "check_declared_sizes",
-           "read_stl", "weld"]
+           "check_glb", "check_off", "check_ply", "check_zip", "read_stl", "weld"]
 
 #: The most a zip-packed mesh (3MF, ZAE) may unpack to, bytes: a 3MF of 1.5 million
 #: triangles is about 150 MB of XML.
@@ -124,25 +123,8 @@ def _ascii(path: Path, text: bytes) -> trimesh.Trimesh:
     return trimesh.Trimesh(corners, np.arange(len(corners)).reshape(-1, 3), process=False)
 
 
-def check_declared_sizes(path: Path, ext: str, size: int) -> None:
-    """Refuse files whose headers declare more than the file can hold (or unpack to).
-
-    Raises
-    ------
-    MeshError
-        Naming what was declared and what the file holds.
-    """
-    if ext in ("3mf", "zae", "zip"):
-        _check_zip(path)
-    elif ext == "ply":
-        _check_ply(path, size)
-    elif ext == "off":
-        _check_off(path, size)
-    elif ext == "glb":
-        _check_glb(path, size)
-
-
-def _check_zip(path: Path) -> None:
+def check_zip(path: Path, size: int) -> None:
+    """Refuse a zip container (3MF, ZAE) that is not one or would unpack too far."""
     try:
         with zipfile.ZipFile(path) as z:
             members = z.infolist()
@@ -171,7 +153,8 @@ _PLY_SIZES = {"char": 1, "uchar": 1, "int8": 1, "uint8": 1, "short": 2, "ushort"
               "float": 4, "float32": 4, "double": 8, "float64": 8}
 
 
-def _check_ply(path: Path, size: int) -> None:
+def check_ply(path: Path, size: int) -> None:
+    """Refuse a PLY whose header declares more data than ``size`` bytes hold."""
     lines = _header_lines(path)
     if not lines or lines[0].strip() != b"ply":
         return  # the parser reports it
@@ -204,7 +187,8 @@ def _check_ply(path: Path, size: int) -> None:
                             f"than its {size} bytes can hold (a corrupt or hostile header)")
 
 
-def _check_off(path: Path, size: int) -> None:
+def check_off(path: Path, size: int) -> None:
+    """Refuse an OFF whose counts need more than ``size`` bytes."""
     lines = [x for x in _header_lines(path, 4096) if x.strip() and not x.startswith(b"#")]
     if not lines or not lines[0].strip().upper().endswith(b"OFF"):
         return
@@ -219,7 +203,8 @@ def _check_off(path: Path, size: int) -> None:
                         f"than its {size} bytes can hold (a corrupt or hostile header)")
 
 
-def _check_glb(path: Path, size: int) -> None:
+def check_glb(path: Path, size: int) -> None:
+    """Refuse a GLB whose chunks or accessors claim more than ``size`` bytes."""
     with open(path, "rb") as f:
         head = f.read(20)
     if len(head) < 20 or head[:4] != b"glTF":

@@ -231,3 +231,33 @@ def test_an_output_name_selects_its_measure(folder):
     from gielis.filescore.batch import file_measures
 
     assert file_measures(["normal_hist_dfn", "normal_hist"]) == ("normal_hist",)
+
+
+def test_a_registered_reader_is_taken_by_a_folder_scan_and_scored(tmp_path, monkeypatch):
+    import gielis.shapes.io as io
+
+    # a format of our own: one triangle per line, nine numbers
+    monkeypatch.setattr(io, "READERS", dict(io.READERS))
+    box = trimesh.creation.box(extents=(1.0, 2.0, 3.0))
+    (tmp_path / "box.tri").write_text("\n".join(
+        " ".join(f"{c:.17g}" for c in tri.ravel()) for tri in box.triangles))
+    gielis.export_mesh(box, tmp_path / "box.stl")
+    assert [p.name for p in find_mesh_files([tmp_path])] == ["box.stl"]
+
+    @io.register_reader("tri")
+    def read_tri(path):
+        corners = np.loadtxt(path).reshape(-1, 3, 3)
+        return trimesh.Trimesh(corners.reshape(-1, 3),
+                               np.arange(3 * len(corners)).reshape(-1, 3), process=False)
+
+    assert [p.name for p in find_mesh_files([tmp_path])] == ["box.stl", "box.tri"]
+    tri, stl = score_files(find_mesh_files([tmp_path]), ["axis_symmetry", "print_checks"])
+    assert tri.error is None and tri.scores["watertight"] == 1.0   # welded as any file is
+    for k, v in stl.scores.items():
+        assert math.isclose(tri.scores[k], v, rel_tol=1e-6, abs_tol=1e-9), k
+
+
+def test_every_format_written_is_read_back_and_taken_by_a_folder_scan():
+    from gielis.shapes.io import EXPORTERS, READERS, reader_extensions
+
+    assert set(EXPORTERS) <= set(READERS) and set(EXPORTERS) <= reader_extensions()
