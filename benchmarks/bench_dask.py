@@ -15,7 +15,7 @@ import platform
 import time
 
 import numpy as np
-from gielis.evolve.config import ALGORITHM_DEFAULTS
+from gielis.evolve.algorithms import ALGORITHMS
 from gielis.evolve.evaluate import GenomeEvaluator, evaluate_task
 from gielis.parallel import use_cluster
 from gielis.shapes import space
@@ -37,7 +37,7 @@ def main() -> None:
     a = ap.parse_args()
     sp = space("0-60")
     rng = np.random.default_rng(7)
-    measures = tuple(dict.fromkeys(ALGORITHM_DEFAULTS["nsga2"].objectives))
+    measures = tuple(dict.fromkeys(ALGORITHMS["nsga2"].objectives))
     print(f"{platform.node()}: {a.genomes} genomes of 0-60, measures {', '.join(measures)}")
     rows: dict[str, list[float]] = {"pool-2": [], "dask-1": [], "dask-2": []}
     for r in range(a.rounds):

@@ -8,6 +8,7 @@ import os
 import time
 from pathlib import Path
 
+from gielis.evolve.algorithms import ALGORITHMS  # the registry alone: no pymoo
 from gielis.shapes.errors import ParameterError
 
 from .options import add_dask_option
@@ -33,16 +34,37 @@ its registry direction, or as NAME:max / NAME:min. Exit codes: 0 done, 1 failed,
 2 bad arguments, 130 interrupted (resume it with --resume RUN).
 """
 
-#: What --help says; the values themselves live in gielis.evolve.config (RunConfig and
-#: ALGORITHM_DEFAULTS, which import pymoo), and a test keeps the two in step. The options
-#: are checked by RunConfig when the command runs, so that building the parser stays instant.
-_ALGORITHM_HELP = "nsga2 (default), ep (paper 001), paper-moea (paper 000, exp. 2)"
-_DEFAULTS_HELP = {
-    "objectives": "nsga2 view_complexity,intricacy,fitness_eq5_p001; ep fitness_eq5_p001; "
-                  "paper-moea formula_symmetry,radius_differential",
-    "pop": "nsga2 40; ep 100; paper-moea 100",
-    "generations": "nsga2 25; ep 10; paper-moea 200",
+#: What the operator options mean; which algorithms read each, and its default, come from
+#: the algorithm registry (gielis.evolve.algorithms), as every default in --help does.
+_OPERATOR_HELP = {
+    "crossover_rate": ("crossover rate (paper: 0.5 or 0.9)", None),
+    "crossover_reading": ("pair = the rate is the chance a pair is crossed (uniform "
+                          "exchange); gene = the chance each gene swaps (r and 1 - r then "
+                          "act alike)", "pair|gene"),
+    "mutation_rate": ("per-gene mutation rate (paper: 0.01 or 0.1)", None),
+    "mutation_reading": ("additive = x + N(0, (sigma*range)^2); multiplicative = x * "
+                         "N(1, sigma^2), the paper's 'multiplied by a mutation value'",
+                         "additive|multiplicative"),
+    "sigma": ("Gaussian mutation step (additive: a fraction of each gene's range)", None),
 }
+
+
+def _per_algorithm(field: str) -> str:
+    """``nsga2 40; ep 100; ...``: one registered default per algorithm."""
+    def show(v):
+        return ",".join(v) if isinstance(v, tuple) else str(v)
+    return "; ".join(f"{n} {show(getattr(a, field))}" for n, a in ALGORITHMS.items())
+
+
+def _operator_help(name: str) -> str:
+    """``paper-moea: <meaning>; default 0.5; nsga2, ep refuse it``."""
+    readers = {n: a.options[name] for n, a in ALGORITHMS.items() if name in a.options}
+    defaults = ("; ".join(f"{n} {v}" for n, v in readers.items())
+                if len(set(readers.values())) > 1 else next(iter(readers.values()), "none"))
+    others = [n for n in ALGORITHMS if n not in readers]
+    refused = f"; {', '.join(others)} refuse{'s' if len(others) == 1 else ''} it" \
+        if others else ""
+    return f"{', '.join(readers)}: {_OPERATOR_HELP[name][0]}; default {defaults}{refused}"
 
 #: STL and 3MF files in best/ (gielis.evolve.export.BEST_FILES; a test keeps them equal,
 #: and the parser does not import the exporter).
@@ -67,36 +89,25 @@ def add_parser(sub) -> None:
                        "as objectives; every evaluation is stored in RUN/run.sqlite and a "
                        "checkpoint is written each generation.",
                        epilog=_EXAMPLES, formatter_class=argparse.RawTextHelpFormatter)
-    p.add_argument("--algorithm", default="nsga2", metavar="NAME", help=_ALGORITHM_HELP)
+    p.add_argument("--algorithm", default=next(iter(ALGORITHMS)), metavar="NAME",
+                   help="; ".join(f"{n}: {a.summary}" for n, a in ALGORITHMS.items()))
     p.add_argument("--objectives", metavar="A,B,C", help="measures to optimize (default "
-                   f"per algorithm: {_DEFAULTS_HELP['objectives']})")
+                   f"per algorithm: {_per_algorithm('objectives')})")
     p.add_argument("--genome", choices=("supershape", "donut"),
                    help="genome kind (default supershape)")
     p.add_argument("--range", help="number range: 0-20, 0-40, 0-60 (default), 0-120, 0-240")
     p.add_argument("--pop", type=int, help="population (ep: lambda; default per algorithm: "
-                   f"{_DEFAULTS_HELP['pop']})")
+                   f"{_per_algorithm('pop')})")
     p.add_argument("--generations", type=int, help="rounds of children after the initial "
-                   f"population (default per algorithm: {_DEFAULTS_HELP['generations']}); "
+                   f"population (default per algorithm: {_per_algorithm('generations')}); "
                    "with --resume, a larger number extends the run")
     p.add_argument("--seed", type=int, help="random seed (default 1)")
     add_dask_option(p)
     p.add_argument("--workers", type=int,
                    help=f"evaluation processes (default: all cores, {os.cpu_count()})")
-    p.add_argument("--crossover-rate", type=float,
-                   help="paper-moea: crossover rate (paper: 0.5 or 0.9; default 0.5)")
-    p.add_argument("--crossover-reading", metavar="pair|gene",
-                   help="paper-moea: pair = the rate is the chance a pair is crossed "
-                   "(uniform exchange); gene = the chance each gene swaps (r and 1 - r then "
-                   "act alike); default pair")
-    p.add_argument("--mutation-rate", type=float,
-                   help="paper-moea: per-gene mutation rate (paper: 0.01 or 0.1; default 0.1)")
-    p.add_argument("--mutation-reading", metavar="additive|multiplicative",
-                   help="ep, paper-moea: additive = x + N(0, (sigma*range)^2); "
-                   "multiplicative = x * N(1, sigma^2), the paper's 'multiplied by a "
-                   "mutation value'; default additive")
-    p.add_argument("--sigma", type=float,
-                   help="ep, paper-moea: Gaussian mutation step (additive: a fraction of "
-                   "each gene's range; default 0.1)")
+    for name, (_, metavar) in _OPERATOR_HELP.items():
+        p.add_argument(_flag(name), metavar=metavar, help=_operator_help(name),
+                       type=None if metavar else float)
     p.add_argument("--resolution", type=int,
                    help="mesh grid N x N; default 0: per genome, from its m and exponents")
     p.add_argument("--run", metavar="DIR", help="run folder (default runs/ALGO-DATE-sSEED)")

@@ -19,7 +19,7 @@ import importlib.util
 import sys
 from importlib.metadata import version
 
-from gielis.shapes.errors import GielisError, ParameterError
+from gielis.shapes.errors import GielisError, OptionError, ParameterError
 
 __all__ = ["main", "build_parser"]
 
@@ -152,6 +152,12 @@ def main(argv: list[str] | None = None) -> int:
         return 2
     try:
         return _dispatch(args)
+    except OptionError as e:  # the library names its parameter; the user typed a flag
+        if args.traceback:
+            raise
+        print(f"gielis {args.command}: error: --{e.parameter.replace('_', '-')} {e.problem}",
+              file=sys.stderr)
+        return 2
     except ParameterError as e:
         if args.traceback:
             raise

@@ -22,7 +22,7 @@ _EXPORTS = {
     "ALGORITHMS": "algorithms", "build_algorithm": "algorithms",
     "register_algorithm": "algorithms",
     "Callback": "callback", "Checkpoint": "callback", "Progress": "callback",
-    "ALGORITHM_DEFAULTS": "config", "ConfigError": "config", "RunConfig": "config",
+    "AlgorithmSpec": "algorithms", "ConfigError": "config", "RunConfig": "config",
     "Evaluation": "evaluate", "GenomeEvaluator": "evaluate", "evaluate_genome": "evaluate",
     "genome_key": "evaluate",
     "RunInvariantError": "invariants",

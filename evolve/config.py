@@ -1,8 +1,9 @@
 """A run's configuration and every default of ``gielis evolve``, written to ``config.json``.
 
-This file is the one place defaults live: the per-algorithm population, generations and
-objectives (:data:`ALGORITHM_DEFAULTS`), and every other option as a field default of
-:class:`RunConfig`. Builders, the runner and the CLI read a filled-in ``RunConfig``.
+The per-algorithm defaults (population, generations, objectives, and the operator options
+each algorithm reads) are registered with the algorithm (:mod:`gielis.evolve.algorithms`);
+every other option is a field default of :class:`RunConfig`. Builders, the runner and the
+CLI read a filled-in ``RunConfig``.
 """
 
 from __future__ import annotations
@@ -17,58 +18,29 @@ from pathlib import Path
 
 from gielis.aesthetics.scoring import VIEW_SET
 from gielis.shapes.atomic import atomic_write
-from gielis.shapes.errors import ParameterError
+from gielis.shapes.errors import OptionError
 
-from .crossover import CROSSOVER_READINGS, DEFAULT_CROSSOVER_READING
-from .mutation import DEFAULT_MUTATION_READING, MUTATION_READINGS
+from .algorithms import (
+    ALGORITHMS,
+    EP_OBJECTIVE,
+    NSGA2_OBJECTIVES,
+    OPERATOR_OPTIONS,
+    PAPER_MOEA_OBJECTIVES,
+)
+from .crossover import CROSSOVER_READINGS
+from .mutation import MUTATION_READINGS
 
-__all__ = ["RunConfig", "ConfigError", "AlgorithmDefaults", "ALGORITHM_DEFAULTS",
-           "EP_OBJECTIVE", "NSGA2_OBJECTIVES", "PAPER_MOEA_OBJECTIVES", "IDENTITY",
-           "package_versions"]
-
-#: EP's default objective: paper 001 eq. 5 as printed (with its |n22 - n23| factor).
-EP_OBJECTIVE = "fitness_eq5_p001"
-#: NSGA-II's default mix, chosen from ``gielis measures --report`` (benchmarks/RESULTS.md):
-#: how the outline changes between views, surface detail, and paper 001's eq. 5 as
-#: printed; pairwise |Spearman rho| <= 0.50 over random genomes of every range, none
-#: saturated (mirror_symmetry, the old second objective, has half its values in 0.993-0.999).
-NSGA2_OBJECTIVES = ("view_complexity", "intricacy", "fitness_eq5_p001")
-#: Paper 000 §3.2: "The two fitness functions used in this experiment are the symmetry
-#: evaluation and radius differential."
-PAPER_MOEA_OBJECTIVES = ("formula_symmetry", "radius_differential")
+__all__ = ["RunConfig", "ConfigError", "EP_OBJECTIVE", "NSGA2_OBJECTIVES",
+           "PAPER_MOEA_OBJECTIVES", "IDENTITY", "package_versions"]
 
 
-class ConfigError(ParameterError):
+class ConfigError(OptionError):
     """A run option with a value that is not allowed, named as :class:`RunConfig` names it.
 
     ``parameter`` is the field name (``pop``), ``problem`` the rest of the sentence
     (``3 is too small for nsga2 (needs >= 4)``); the CLI swaps the name for its flag.
     """
 
-    def __init__(self, parameter: str, problem: str):
-        super().__init__(f"{parameter} {problem}")
-        self.parameter = parameter
-        self.problem = problem
-
-
-@dataclass(frozen=True)
-class AlgorithmDefaults:
-    """What an algorithm runs with when a :class:`RunConfig` leaves a value out."""
-
-    pop: int
-    generations: int
-    objectives: tuple[str, ...]
-    min_pop: int = 1
-
-
-#: Per-algorithm defaults, keyed by the algorithm's name.
-ALGORITHM_DEFAULTS: dict[str, AlgorithmDefaults] = {
-    "nsga2": AlgorithmDefaults(40, 25, NSGA2_OBJECTIVES, min_pop=4),
-    # paper 001 §III: mu + lambda with mu = 1, lambda = 100, 10 generations, eq. 5
-    "ep": AlgorithmDefaults(100, 10, (EP_OBJECTIVE,)),
-    # paper 000 §3.2: 200 generations, symmetry and radius differential
-    "paper-moea": AlgorithmDefaults(100, 200, PAPER_MOEA_OBJECTIVES),
-}
 
 #: Fields that make a run what it is; a resumed run must agree on all of them (``workers``
 #: changes speed only, ``generations`` may grow to extend a run).
@@ -81,8 +53,11 @@ IDENTITY = ("algorithm", "objectives", "genome", "range", "pop", "seed", "resolu
 class RunConfig:
     """Options of ``gielis evolve``; the seed and these give the same run again.
 
-    ``pop``, ``generations`` and ``objectives`` left out (None, empty) take the
-    algorithm's :data:`ALGORITHM_DEFAULTS`; ``workers`` left out is every core.
+    ``pop``, ``generations``, ``objectives`` and the operator options
+    (:data:`~gielis.evolve.algorithms.OPERATOR_OPTIONS`) left out (None, empty) take the
+    defaults registered with the algorithm (:data:`~gielis.evolve.algorithms.ALGORITHMS`);
+    an operator option the algorithm does not read is refused, not ignored, and stays None.
+    ``workers`` left out is every core.
     ``generations`` counts rounds of children after the initial population (generation 0),
     as the papers count them. ``workers`` changes speed only, never results.
     """
@@ -98,21 +73,30 @@ class RunConfig:
     resolution: int = 0  # 0: each genome on the grid its m and exponents need
     render_size: int = 128
     views: str = VIEW_SET  # the measures' own view set: see why in aesthetics.scoring
-    crossover_rate: float = 0.5
-    crossover_reading: str = DEFAULT_CROSSOVER_READING
-    mutation_rate: float = 0.1
-    mutation_reading: str = DEFAULT_MUTATION_READING
-    sigma: float = 0.1
+    crossover_rate: float | None = None
+    crossover_reading: str | None = None
+    mutation_rate: float | None = None
+    mutation_reading: str | None = None
+    sigma: float | None = None
     extra_measures: tuple[str, ...] = ()
     #: Measure outputs every candidate must pass (value >= 1, e.g. ``print_ok``): a
     #: candidate that fails one is infeasible, whatever its objectives.
     require: tuple[str, ...] = ()
 
     def __post_init__(self):
-        if self.algorithm not in ALGORITHM_DEFAULTS:
+        if self.algorithm not in ALGORITHMS:
             raise ConfigError("algorithm", f"{self.algorithm!r} is unknown; choose from: "
-                              f"{', '.join(ALGORITHM_DEFAULTS)}")
-        d = ALGORITHM_DEFAULTS[self.algorithm]
+                              f"{', '.join(ALGORITHMS)}")
+        d = ALGORITHMS[self.algorithm]
+        for name in OPERATOR_OPTIONS:
+            v = getattr(self, name)
+            if name in d.options:
+                setattr(self, name, d.options[name] if v is None else v)
+            elif v is not None:
+                reads = (f"reads only {', '.join(d.options)}" if d.options
+                         else "reads no operator option")
+                raise ConfigError(name, f"{v!r} is not used by {self.algorithm}, which "
+                                  f"{reads}: leave it out")
         self.objectives = tuple(self.objectives) or d.objectives
         self.extra_measures = tuple(self.extra_measures)
         if isinstance(self.require, str):
@@ -129,21 +113,21 @@ class RunConfig:
             low = 0 if name in ("generations", "resolution") else 1
             if int(v) != v or v < low:
                 raise ConfigError(name, f"{v} is out of range: a whole number >= {low}")
-        need = ALGORITHM_DEFAULTS[self.algorithm].min_pop
+        need = ALGORITHMS[self.algorithm].min_pop
         if self.pop < need:
             raise ConfigError("pop", f"{self.pop} is too small for {self.algorithm} "
                               f"(needs >= {need})")
         for name in ("crossover_rate", "mutation_rate"):
             v = getattr(self, name)
-            if not 0 <= v <= 1:
+            if v is not None and not 0 <= v <= 1:
                 raise ConfigError(name, f"{v} is out of range [0, 1]")
-        if not 0 < self.sigma <= 1:
+        if self.sigma is not None and not 0 < self.sigma <= 1:
             raise ConfigError("sigma", f"{self.sigma} is out of range (0, 1]")
         if self.genome not in ("supershape", "donut"):
             raise ConfigError("genome", f"{self.genome!r} is unknown: supershape or donut")
         for name, readings in (("crossover_reading", CROSSOVER_READINGS),
                                ("mutation_reading", MUTATION_READINGS)):
-            if getattr(self, name) not in readings:
+            if getattr(self, name) not in (None, *readings):
                 raise ConfigError(name, f"{getattr(self, name)!r} is unknown; choose from: "
                                   f"{', '.join(readings)}")
 
@@ -169,13 +153,18 @@ class RunConfig:
     def from_dict(cls, d: dict) -> RunConfig:
         """Make a config from :meth:`to_dict` output; unknown keys are ignored.
 
+        Operator options the algorithm does not read are dropped: configs written before
+        they were refused hold them (``crossover_rate`` of an nsga2 run), with no effect.
+
         Parameters
         ----------
         d : dict
             Field names and values; a field left out takes its default.
         """
         names = {f.name for f in fields(cls)}
-        return cls(**{k: v for k, v in d.items() if k in names})
+        spec = ALGORITHMS.get(d.get("algorithm", cls.algorithm))
+        unread = set(OPERATOR_OPTIONS) - set(spec.options) if spec else set()
+        return cls(**{k: v for k, v in d.items() if k in names and k not in unread})
 
     def write(self, path: Path, extra: dict | None = None) -> None:
         """Write ``config.json``: the options, package versions, Python and platform.

@@ -26,7 +26,7 @@ from pymoo.core.crossover import Crossover
 from pymoo.operators.crossover.ux import UniformCrossover
 from pymoo.util.misc import crossover_mask
 
-__all__ = ["CROSSOVER_READINGS", "DEFAULT_CROSSOVER_READING", "CloneParent",
+__all__ = ["CROSSOVER_READINGS", "CloneParent",
            "GeneRateUniformCrossover", "PairRateUniformCrossover", "rate_crossover"]
 
 
@@ -71,8 +71,6 @@ CROSSOVER_READINGS: dict[str, Callable[[float], Crossover]] = {
     "pair": PairRateUniformCrossover,
     "gene": GeneRateUniformCrossover,
 }
-#: ``pair``: the one reading under which the paper's 50 % and 90 % differ (module docstring).
-DEFAULT_CROSSOVER_READING = "pair"
 
 
 def rate_crossover(reading: str, rate: float) -> Crossover:

@@ -27,7 +27,7 @@ from gielis.shapes.errors import ParameterError
 from pymoo.core.mutation import Mutation
 from pymoo.operators.repair.bounds_repair import repair_random_init
 
-__all__ = ["MUTATION_READINGS", "DEFAULT_MUTATION_READING", "AdditiveGaussianMutation",
+__all__ = ["MUTATION_READINGS", "AdditiveGaussianMutation",
            "MultiplicativeGaussianMutation", "gaussian_mutation"]
 
 
@@ -93,8 +93,6 @@ MUTATION_READINGS: dict[str, Callable[[float, float], Mutation]] = {
     "additive": AdditiveGaussianMutation,
     "multiplicative": MultiplicativeGaussianMutation,
 }
-#: ``additive``: the usual Gaussian mutation, whose step does not vanish at small genes.
-DEFAULT_MUTATION_READING = "additive"
 
 
 def gaussian_mutation(reading: str, sigma: float, rate: float) -> Mutation:

@@ -15,7 +15,7 @@ from pathlib import Path
 import gielis.aesthetics as aesthetics
 from gielis.filescore.outputs import read_results
 from gielis.filescore.record import FileResult, escape_controls
-from gielis.shapes.errors import ParameterError
+from gielis.shapes.errors import OptionError, ParameterError
 
 from .entries import Entry
 from .names import slug
@@ -27,17 +27,17 @@ def _records(source) -> list:
     if isinstance(source, str | Path):
         path = Path(source)
         if not path.is_file():
-            raise ParameterError(f"{path}: no such scores file (write one with "
-                                 "'gielis score PATH... --json FILE')")
+            raise ParameterError(f"{path}: no such scores file (the JSON of a scored "
+                                 "batch, as gielis.filescore.write_json writes it)")
         if path.suffix.lower() != ".json":
             # The CSV drops the reasons and the printability details pages show.
-            raise ParameterError(f"{path}: a gallery is built from the JSON output of "
-                                 "'gielis score' (--json FILE), not from "
+            raise ParameterError(f"{path}: a gallery is built from a scored batch's JSON "
+                                 "(gielis.filescore.write_json), not from "
                                  f"{path.suffix or 'this file'}")
         try:
             return read_results(path)
         except (ValueError, OSError, KeyError, UnicodeDecodeError) as e:
-            raise ParameterError(f"{path}: not a 'gielis score --json' file ({e})") from None
+            raise ParameterError(f"{path}: not a scored batch's JSON ({e})") from None
     return [r if isinstance(r, FileResult) else FileResult.from_dict(r) for r in source]
 
 
@@ -105,7 +105,7 @@ def load_scores(source: str | Path | Iterable, *, sort: str | None = None,
         entries.append(e)
     names = list(dict.fromkeys(k for e in entries for k in e.measures))
     if sort is not None and entries and sort not in names:
-        raise ParameterError(f"--sort {sort!r} is not a score in this batch; use one of "
+        raise OptionError("sort", f"{sort!r} is not a score in this batch; use one of "
                              f"{', '.join(names)}")
     sort = sort or (names[0] if names else None)
     if sort is not None:

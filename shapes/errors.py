@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-__all__ = ["GielisError", "InvalidShape", "MeshError", "ParameterError"]
+__all__ = ["GielisError", "InvalidShape", "MeshError", "OptionError", "ParameterError"]
 
 
 class GielisError(Exception):
@@ -23,6 +23,21 @@ class InvalidShape(GielisError, ValueError):
 
 class ParameterError(GielisError, ValueError):
     """A parameter value or name a user gave that is not allowed."""
+
+
+class OptionError(ParameterError):
+    """A bad value of one named option, in the library's own name for it.
+
+    ``parameter`` is the keyword or field name (``size_mm``), ``problem`` the rest of the
+    sentence (``-1 is out of range: give a positive length in mm``). Library code names
+    parameters, never command-line flags: the CLI swaps the name for its flag
+    (``--size-mm -1 is out of range ...``).
+    """
+
+    def __init__(self, parameter: str, problem: str):
+        super().__init__(f"{parameter} {problem}")
+        self.parameter = parameter
+        self.problem = problem
 
 
 class MeshError(GielisError, ValueError):

@@ -19,7 +19,7 @@ import trimesh
 
 from .atomic import atomic_path
 from .dxf import export_dxf, load_dxf
-from .errors import MeshError, ParameterError
+from .errors import MeshError, OptionError, ParameterError
 from .readers import check_glb, check_off, check_ply, check_zip, read_stl, weld
 
 __all__ = ["load_mesh", "export_mesh", "scale_for_print", "EXPORTERS", "register_exporter",
@@ -192,7 +192,7 @@ def scale_for_print(mesh: trimesh.Trimesh, size_mm: float) -> trimesh.Trimesh:
         Length of the longest side, millimetres.
     """
     if not (np.isfinite(size_mm) and size_mm > 0):
-        raise ParameterError(f"--size-mm {size_mm} is out of range: give a positive length in mm")
+        raise OptionError("size_mm", f"{size_mm} is out of range: give a positive length in mm")
     out = mesh.copy()
     ext = float(out.extents.max())
     if ext <= 0:

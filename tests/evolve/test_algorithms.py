@@ -1,7 +1,7 @@
 import numpy as np
 import pytest
-from gielis.evolve.algorithms import ALGORITHMS, build_algorithm
-from gielis.evolve.config import ALGORITHM_DEFAULTS, EP_OBJECTIVE, ConfigError, RunConfig
+from gielis.evolve.algorithms import build_algorithm
+from gielis.evolve.config import EP_OBJECTIVE, ConfigError, RunConfig
 from gielis.evolve.crossover import GeneRateUniformCrossover, PairRateUniformCrossover
 from gielis.evolve.mutation import (
     AdditiveGaussianMutation,
@@ -88,8 +88,7 @@ def test_multiplicative_mutation_scales_genes_and_keeps_zero_at_zero():
     assert np.mean(rate[:, 1:] != X[:, 1:]) == pytest.approx(0.1, abs=0.01)
 
 
-def test_defaults_live_in_the_config_and_follow_the_papers():
-    assert set(ALGORITHM_DEFAULTS) == set(ALGORITHMS)
+def test_defaults_are_registered_with_the_algorithm_and_follow_the_papers():
     ep = RunConfig(algorithm="ep")
     assert (ep.pop, ep.generations, ep.objectives) == (100, 10, (EP_OBJECTIVE,))
     moea = RunConfig(algorithm="paper-moea")
@@ -111,8 +110,10 @@ def test_repair_keeps_children_on_the_papers_grid():
 @pytest.mark.parametrize("kw,parameter,needle", [
     ({"algorithm": "foo"}, "algorithm", "'foo' is unknown"),
     ({"pop": 3}, "pop", "3 is too small for nsga2 (needs >= 4)"),
-    ({"crossover_rate": 1.5}, "crossover_rate", "1.5 is out of range [0, 1]"),
-    ({"mutation_reading": "times"}, "mutation_reading", "'times' is unknown"),
+    ({"algorithm": "paper-moea", "crossover_rate": 1.5}, "crossover_rate",
+     "1.5 is out of range [0, 1]"),
+    ({"algorithm": "ep", "mutation_reading": "times"}, "mutation_reading",
+     "'times' is unknown"),
     ({"generations": -1}, "generations", "-1 is out of range"),
 ])
 def test_bad_options_are_named_in_the_librarys_terms(kw, parameter, needle):
@@ -144,3 +145,25 @@ def test_mutation_at_the_bounds_repeats_from_its_seed(reading):
     b = op._do(prob, X, random_state=np.random.default_rng(3))
     assert np.array_equal(a, b)
     assert np.all((a >= 0) & (a <= 10))
+
+
+def test_an_algorithm_refuses_the_operator_options_it_does_not_read():
+    with pytest.raises(ConfigError) as e:
+        RunConfig(algorithm="nsga2", crossover_rate=0.9)
+    assert e.value.parameter == "crossover_rate" and "not used by nsga2" in e.value.problem
+    with pytest.raises(ConfigError, match="reads only mutation_reading, sigma"):
+        RunConfig(algorithm="ep", mutation_rate=0.01)
+    cfg = RunConfig(algorithm="paper-moea", crossover_rate=0.9)
+    assert (cfg.crossover_rate, cfg.mutation_rate) == (0.9, 0.1)   # given, and its default
+    assert RunConfig().crossover_rate is None                        # nsga2 has none
+
+
+def test_a_stored_config_with_options_that_had_no_effect_still_reads():
+    # configs written before the refusal hold every option whatever the algorithm read
+    old = {"algorithm": "nsga2", "pop": 8, "crossover_rate": 0.9, "mutation_rate": 0.1,
+           "sigma": 0.1, "crossover_reading": "pair", "mutation_reading": "additive"}
+    cfg = RunConfig.from_dict(old)
+    assert cfg.pop == 8 and cfg.crossover_rate is None
+    assert RunConfig.from_dict(cfg.to_dict()).identity() == cfg.identity()
+    ep = RunConfig.from_dict({**old, "algorithm": "ep", "sigma": 0.2})
+    assert ep.sigma == 0.2 and ep.crossover_rate is None

@@ -8,9 +8,8 @@ import time
 
 import pytest
 from gielis.cli import main
-from gielis.cli.evolve import _DEFAULTS_HELP
 from gielis.evolve import RunConfig, run_evolution
-from gielis.evolve.config import ALGORITHM_DEFAULTS
+from gielis.evolve.algorithms import ALGORITHMS
 
 FORMULA = ("formula_symmetry", "radius_differential")
 CHEAP = ["--objectives", ",".join(FORMULA), "--resolution", "24", "--workers", "1"]
@@ -24,8 +23,10 @@ CHEAP = ["--objectives", ",".join(FORMULA), "--resolution", "24", "--workers", "
     (["--pop", "0"], "--pop 0 is out of range"),
     (["--pop", "3"], "--pop 3 is too small for nsga2 (needs >= 4)"),
     (["--workers", "0"], "--workers 0 is out of range"),
-    (["--crossover-rate", "2"], "--crossover-rate 2.0 is out of range [0, 1]"),
-    (["--mutation-reading", "times"], "--mutation-reading 'times' is unknown"),
+    (["--algorithm", "paper-moea", "--crossover-rate", "2"],
+     "--crossover-rate 2.0 is out of range [0, 1]"),
+    (["--algorithm", "ep", "--mutation-reading", "times"],
+     "--mutation-reading 'times' is unknown"),
     (["--resume", "nowhere"], "--resume nowhere is not a run folder"),
 ])
 def test_bad_input_is_one_line_exit_2(tmp_path, argv, needle):
@@ -101,11 +102,22 @@ def test_kill_9_mid_generation_then_resume_equals_uninterrupted(tmp_path, table)
     assert (run / "summary.json").read_text() == (full / "summary.json").read_text()
 
 
-def test_help_states_the_defaults_the_config_holds():
-    for name, d in ALGORITHM_DEFAULTS.items():
-        assert f"{name} {d.pop}" in _DEFAULTS_HELP["pop"]
-        assert f"{name} {d.generations}" in _DEFAULTS_HELP["generations"]
-        assert f"{name} {','.join(d.objectives)}" in _DEFAULTS_HELP["objectives"]
+def test_help_states_the_registered_defaults(capsys):
+    with pytest.raises(SystemExit):
+        main(["evolve", "--help"])
+    text = " ".join(capsys.readouterr().out.split())
+    for name, a in ALGORITHMS.items():
+        assert f"{name}: {a.summary}" in text
+        assert f"{name} {a.pop}" in text and f"{name} {a.generations}" in text
+        assert f"{name} {','.join(a.objectives)}" in text
+    assert "--crossover-rate" in text and "default 0.5; nsga2, ep refuse it" in text
+
+
+def test_an_option_the_algorithm_ignores_is_refused_up_front(tmp_path, capsys):
+    assert main(["evolve", "--crossover-rate", "0.9", "--run", str(tmp_path / "r")]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "--crossover-rate 0.9 is not used by nsga2" in err[0]
+    assert not (tmp_path / "r").exists()
 
 
 def test_best_files_default_is_the_exporter_s():

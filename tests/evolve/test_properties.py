@@ -9,7 +9,8 @@ stored evaluations beats that of the same number of uniformly random genomes.
 import numpy as np
 import pytest
 from gielis.evolve import RunConfig, RunStore, run_evolution
-from gielis.evolve.config import ALGORITHM_DEFAULTS, PAPER_MOEA_OBJECTIVES
+from gielis.evolve.algorithms import ALGORITHMS
+from gielis.evolve.config import PAPER_MOEA_OBJECTIVES
 from gielis.evolve.evaluate import evaluate_genome
 from gielis.evolve.objectives import resolve_objectives
 from gielis.evolve.problem import objective_matrix
@@ -21,8 +22,8 @@ from gielis import space
 SEEDS = (1, 2, 3, 4, 5)
 POP, GENERATIONS = 20, 8
 #: nsga2's default objectives need renders; it is judged on paper-moea's formula pair.
-OBJECTIVES = {"nsga2": PAPER_MOEA_OBJECTIVES, "ep": ALGORITHM_DEFAULTS["ep"].objectives,
-              "paper-moea": ALGORITHM_DEFAULTS["paper-moea"].objectives}
+OBJECTIVES = {"nsga2": PAPER_MOEA_OBJECTIVES, "ep": ALGORITHMS["ep"].objectives,
+              "paper-moea": ALGORITHMS["paper-moea"].objectives}
 
 
 def _random_F(objs, seed, n):

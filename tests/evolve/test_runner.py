@@ -3,8 +3,8 @@ import json
 import numpy as np
 import pytest
 from gielis.evolve import Callback, ConfigError, RunStore, run_evolution
-from gielis.evolve.algorithms import ALGORITHMS
-from gielis.evolve.config import ALGORITHM_DEFAULTS, EP_OBJECTIVE, AlgorithmDefaults
+from gielis.evolve.algorithms import ALGORITHMS, AlgorithmSpec
+from gielis.evolve.config import EP_OBJECTIVE
 from gielis.evolve.evaluate import evaluate_genome
 from gielis.evolve.export import BEST_FILES
 from gielis.evolve.invariants import RunInvariantError, rescore_sample
@@ -200,9 +200,8 @@ def test_the_run_time_check_catches_a_parent_mutated_in_place(tmp_path, quick_co
                   survival=MuPlusLambdaSurvival(1), advance_after_initial_infill=True,
                   repair=QuantizeRepair(sp), eliminate_duplicates=False)
 
-    monkeypatch.setitem(ALGORITHMS, "aliased-ep", aliased_ep)
-    monkeypatch.setitem(ALGORITHM_DEFAULTS, "aliased-ep",
-                        AlgorithmDefaults(10, 3, (EP_OBJECTIVE,)))
+    monkeypatch.setitem(ALGORITHMS, "aliased-ep", AlgorithmSpec(
+        "aliased-ep", aliased_ep, "test", pop=10, generations=3, objectives=(EP_OBJECTIVE,)))
     with pytest.raises(RunInvariantError, match="stored with"):
         run_evolution(quick_config(algorithm="aliased-ep", objectives=(EP_OBJECTIVE,)),
                       tmp_path / "r", **QUIET)

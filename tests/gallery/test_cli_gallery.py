@@ -25,7 +25,7 @@ def test_bad_json_exits_2(tmp_path, capsys):
     bad = tmp_path / "bad.json"
     bad.write_text("{not json")
     assert main(["gallery", str(bad), "-o", str(tmp_path / "o")]) == 2
-    assert "not a 'gielis score --json' file" in capsys.readouterr().err
+    assert "not a scored batch's JSON" in capsys.readouterr().err
 
 
 def test_score_gallery_option_builds_a_gallery(tmp_path, capsys):
