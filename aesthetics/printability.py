@@ -7,16 +7,21 @@ reason:
 
 - closed (watertight) and consistently wound, with a positive enclosed volume;
 - fits the printer's build volume (a common 220 × 220 × 250 mm bed by default);
-- thinnest wall against the nozzle width: the wall at each face is the distance along its
-  inward normal to the opposite surface (trimesh's ray engine). A thin region shorter than
-  ``tip_mm`` is a point or an edge the slicer rounds off; a longer one is a wall or a needle
-  the nozzle cannot lay down;
+- walls as the print lays them down: the material behind each face is measured along its
+  inward normal to the opposite surface (trimesh's ray engine); in an orientation on the
+  plate a layer cuts that slab to a width the nozzle must draw (``nozzle_mm``) and along
+  the build axis it must be at least one layer tall (``layer_mm``), so a flat 0.2 mm plate
+  prints and the same plate standing does not. A thin region shorter than ``tip_mm`` is a
+  point or an edge the slicer rounds off; a longer one is a wall, a sheet or a needle;
 - overhangs: the share of the surface tilted more than ``overhang_deg`` from vertical
   (facing down, off the plate), which would need supports, in each of six orientations on
   the plate (each axis up in turn); the best one is kept and named;
 - stability in that orientation: the centre of mass must lie over the convex hull of the
   contact area (the points within ``layer_mm`` of the plate);
-- one part: no loose bodies, none smaller than the nozzle.
+- one part: no loose bodies, none smaller than the nozzle. Closed shells that overlap or
+  lie inside one another are one body, as a slicer unions them;
+- a file checked at its own size that is implausibly small in its unit gets the unit it is
+  likely drawn in (``likely_units``, see :func:`gielis.shapes.likely_units`).
 
 What is ours: the six orientations, the thresholds and the reading of a thin region by its
 length. Self-intersection is not checked (a gielis spherical product is star-shaped and
@@ -30,7 +35,7 @@ import math
 import numpy as np
 import scipy.sparse
 import trimesh
-from gielis.shapes.printsize import PRINT_SIZE_MM, format_size, print_scale
+from gielis.shapes.printsize import PRINT_SIZE_MM, format_size, likely_units, print_scale
 from scipy.sparse.csgraph import connected_components
 from scipy.spatial import ConvexHull, QhullError, cKDTree
 
@@ -39,7 +44,7 @@ from .meshfacts import MeshFacts, facts
 from .registry import NotApplicable, register
 
 __all__ = ["printability", "print_checks", "thinnest_wall", "wall_thickness", "verdict",
-           "report_scores",
+           "report_scores", "as_printed",
            "BUILD_VOLUME_MM", "NOZZLE_MM", "OVERHANG_DEG", "MAX_SUPPORT_SHARE", "LAYER_MM",
            "TIP_MM", "ORIENTATIONS"]
 
@@ -104,26 +109,47 @@ def _extent_per_label(points: np.ndarray, labels: np.ndarray, k: int) -> np.ndar
     return (np.maximum.reduceat(p, starts) - np.minimum.reduceat(p, starts)).max(axis=1)
 
 
-def _walls(mesh, mf: MeshFacts, s: float, nozzle: float, tip: float) -> tuple[float, float]:
-    """(thinnest wall in mm, share of the surface in walls thinner than the nozzle).
+def _walls(mesh, mf: MeshFacts, s: float, nozzle: float, layer: float, tip: float):
+    """Per orientation: (wall in the layer plane, thickness along the build axis, thin share).
 
-    A face thinner than the nozzle counts when it lies further than ``tip / 2`` from any
-    face that is not: deep inside a thin sheet or along a needle, not in the narrow band
-    by a sharp edge or at a point, which the slicer rounds off.
+    The material behind a face is a slab ``t`` deep along its normal (:func:`wall_thickness`).
+    With the build axis ``up`` and the normal's vertical part ``cos`` (horizontal part
+    ``sin``), a layer cuts that slab ``t / sin`` wide, which the nozzle must lay down, and the
+    slab is ``t / |cos|`` tall along the build axis, which must hold a layer: a flat 0.2 mm
+    plate is one layer, a vertical one a wall no 0.4 mm nozzle draws. A face thin either way
+    counts when it lies further than ``tip / 2`` from any face with a nozzle's depth behind
+    it: deep inside a thin sheet or along a needle, not in the narrow band by a sharp edge or
+    at a point, which the slicer rounds off.
+
+    Returns
+    -------
+    wall, thick, share : (6,) float arrays, one per :data:`ORIENTATIONS` (mm, mm, 0-1)
     """
     t = wall_thickness(mesh) * s
-    thin = t < nozzle
-    if thin.any() and not thin.all():
+    n = len(ORIENTATIONS)
+    up = np.array([u for u, _ in ORIENTATIONS], dtype=np.float64).T  # (3, 6)
+    cos = np.abs(mf.normals @ up)
+    sin = np.sqrt(np.clip(1.0 - cos ** 2, 0.0, 1.0))
+    with np.errstate(divide="ignore", invalid="ignore"):
+        w_xy = np.where(sin > 1e-9, t[:, None] / sin, np.inf)
+        w_z = np.where(cos > 1e-9, t[:, None] / cos, np.inf)
+    thin = (w_xy < nozzle) | (w_z < layer * (1 - 1e-9))  # (faces, 6)
+    # A slab at least a nozzle deep along its normal is thick in every orientation (its
+    # layer-plane width and build-axis depth are no smaller, and a layer is no taller than
+    # the nozzle is wide); a thin face near one is a tip or an edge.
+    deep = t >= nozzle
+    tips = np.zeros(len(t), dtype=bool)
+    if deep.any() and not deep.all():
         c = mf.centers * s
-        far, _ = cKDTree(c[~thin]).query(c[thin], distance_upper_bound=tip / 2)
-        tips = np.zeros(len(t), dtype=bool)
-        tips[np.flatnonzero(thin)[~np.isinf(far)]] = True
-        thin &= ~tips
-    else:
-        tips = np.zeros(len(t), dtype=bool)
-    kept = t[~tips & np.isfinite(t)]
-    wall = float(kept.min()) if kept.size else math.nan
-    return wall, float(mf.area[thin].sum() / mf.area.sum())
+        far, _ = cKDTree(c[deep]).query(c[~deep], distance_upper_bound=tip / 2)
+        tips[np.flatnonzero(~deep)[~np.isinf(far)]] = True
+    tips = tips[:, None] & thin
+    thin &= ~tips
+    kept = ~tips & np.isfinite(t)[:, None]
+    wall = np.where(kept, w_xy, np.inf).min(axis=0, initial=np.inf)
+    thick = np.where(kept, w_z, np.inf).min(axis=0, initial=np.inf)
+    share = (mf.area @ thin) / mf.area.sum()
+    return wall, thick, share
 
 
 def _orientations(v: np.ndarray, f: np.ndarray, mf: MeshFacts, overhang_deg: float,
@@ -213,7 +239,9 @@ def printability(mesh: trimesh.Trimesh, *, size_mm: float | None = PRINT_SIZE_MM
     >>> printability(trimesh.creation.box(extents=(20, 20, 20)), size_mm=None)["ok"]
     True
     >>> printability(trimesh.creation.box(extents=(60, 22, 0.1)), size_mm=None)["badges"]
-    ['0.1 mm wall']
+    ['0.1 mm thick']
+    >>> printability(trimesh.creation.box(extents=(60, 22, 0.2)), size_mm=None)["ok"]
+    True
     """
     mesh = check_mesh(mesh)
     bv = np.asarray(build_volume, dtype=np.float64)
@@ -241,18 +269,28 @@ def printability(mesh: trimesh.Trimesh, *, size_mm: float | None = PRINT_SIZE_MM
     r["volume_mm3"] = mf.volume * s ** 3 if mf.watertight else math.nan
     r["volume_positive"] = bool(mf.watertight and r["volume_mm3"] > 0)
     r["fits_build_volume"] = bool(np.all(np.sort(dims) <= np.sort(bv) + 1e-9))
+    r["layer_mm"] = float(layer_mm)
+    if size_mm is None:  # a size the file's unit makes implausible: the unit it may be in
+        r["units"] = units
+        r["likely_units"] = likely_units(float(np.ptp(mesh.vertices, axis=0).max()), units)
     _bodies(r, mesh, mf, v, nozzle_mm)
+    n = len(ORIENTATIONS)
     if closed:
-        r["wall_mm"], r["thin_share"] = _walls(mesh, mf, s, nozzle_mm, tip_mm)
+        walls = _walls(mesh, mf, s, nozzle_mm, layer_mm, tip_mm)
+        thin = (walls[0] < nozzle_mm) | (walls[1] < layer_mm * (1 - 1e-9))
     else:
-        r["wall_mm"], r["thin_share"] = math.nan, math.nan
+        walls = tuple(np.full(n, math.nan) for _ in range(3))
+        thin = np.zeros(n, dtype=bool)
     shares = _orientations(v, f, mf, overhang_deg, layer_mm)
     com = r.pop("_com")
     if not r["volume_positive"]:
         com = v.mean(axis=0)
-    r.update(_best_orientation(v, com, shares, layer_mm, max_support_share))
+    r.update(_best_orientation(v, com, shares, layer_mm, max_support_share, thin))
+    best = [name for _, name in ORIENTATIONS].index(r["orientation"])
+    r["wall_mm"], r["thickness_mm"], r["thin_share"] = (
+        float(x[best]) if np.isfinite(x[best]) else math.nan for x in walls)
     r["badges"], r["reasons"] = _judge(r, closed, layer_mm, tip_mm)
-    r["wall_ok"] = bool(closed and r["wall_mm"] >= nozzle_mm)
+    r["wall_ok"] = bool(closed and not thin[best])
     r["supports_ok"] = bool(r["support_share"] <= max_support_share)
     r["one_part"] = bool(r["parts"] == 1 and not r["tiny_parts"])
     r["ok"] = not r["badges"]
@@ -275,20 +313,78 @@ def _bodies(r: dict, mesh, mf: MeshFacts, v: np.ndarray, nozzle: float) -> None:
     r["_com"] = ((a + b + c) * (tet / (4.0 * total))[:, None]).sum(axis=0) if total > 0 \
         else v.mean(axis=0)
     solid = vol >= 0 if not np.any(vol > 0) else vol > 0
-    r["parts"] = int(np.count_nonzero(solid))
-    r["smallest_part_mm"] = float(ext[solid].min()) if solid.any() else math.nan
-    r["tiny_parts"] = int(np.count_nonzero(solid & (ext < nozzle)))
+    ids = np.flatnonzero(solid)
+    if len(ids) > 1 and mf.watertight:
+        ids, ext = _union_overlapping(mesh, v, lab, ids, ext)
+    r["parts"] = len(ids)
+    r["smallest_part_mm"] = float(ext[ids].min()) if len(ids) else math.nan
+    r["tiny_parts"] = int(np.count_nonzero(ext[ids] < nozzle))
 
 
-def _best_orientation(v, com, shares, layer, max_share) -> dict:
+def _union_overlapping(mesh, v: np.ndarray, lab: np.ndarray, ids: np.ndarray,
+                       ext: np.ndarray):
+    """Join the closed shells ``ids`` that overlap or nest, as a slicer's union does.
+
+    Two shells overlap when an edge of one crosses the other's surface (two triangle
+    surfaces meet exactly when an edge of one pierces the other) or one lies inside the
+    other (a vertex of it is inside). Returns one label per union and ``ext`` with each
+    union's longest side (``v``: the vertices at the print size).
+    """
+    subs = {i: mesh.submesh([np.flatnonzero(lab == i)], append=True) for i in ids}
+    box = {i: subs[i].bounds for i in ids}
+    parent = {i: i for i in ids}
+
+    def root(i):
+        while parent[i] != i:
+            i = parent[i]
+        return i
+
+    for x, i in enumerate(ids):
+        for j in ids[x + 1:]:
+            a, b = box[i], box[j]
+            if np.any(a[1] < b[0]) or np.any(b[1] < a[0]) or root(i) == root(j):
+                continue
+            if _overlap(subs[i], subs[j]):
+                parent[root(j)] = root(i)
+    ext = ext.copy()
+    groups: dict[int, list[int]] = {}
+    for i in ids:
+        groups.setdefault(root(i), []).append(i)
+    f = np.asarray(mesh.faces)
+    for g, members in groups.items():
+        if len(members) > 1:
+            ext[g] = float(np.ptp(v[f[np.isin(lab, members)].ravel()], axis=0).max())
+    return np.array(sorted(groups)), ext
+
+
+def _overlap(a: trimesh.Trimesh, b: trimesh.Trimesh) -> bool:
+    """Whether two closed shells share material: nested, or their surfaces cross."""
+    if b.contains(a.vertices[:1])[0] or a.contains(b.vertices[:1])[0]:
+        return True
+    for p, q in ((a, b), (b, a)):
+        e = p.edges_unique
+        o, d = p.vertices[e[:, 0]], p.vertices[e[:, 1]] - p.vertices[e[:, 0]]
+        length = np.linalg.norm(d, axis=1)
+        ok = length > 0
+        locs, ray, _ = q.ray.intersects_location(o[ok], d[ok] / length[ok, None],
+                                                 multiple_hits=False)
+        if len(ray) and np.any(np.linalg.norm(locs - o[ok][ray], axis=1) <= length[ok][ray]):
+            return True
+    return False
+
+
+def _best_orientation(v, com, shares, layer, max_share, thin) -> dict:
     """Pick the orientation that fails fewest checks, then one that stands, then least support.
+
+    The checks that depend on it: supports, standing, and walls (``thin``: per orientation,
+    some wall too thin in its layer plane or along its build axis).
 
     Ties keep the earlier one (as modelled first).
     """
     margins = np.array([_stability(v, com, np.asarray(u, dtype=np.float64), layer)
                         for u, _ in ORIENTATIONS])
     unstable = (margins < 0).astype(int)
-    fails = (shares > max_share + 1e-12).astype(int) + unstable
+    fails = (shares > max_share + 1e-12).astype(int) + unstable + thin.astype(int)
     # Shares within 0.1 % are a tie (a sphere's differ by tessellation only).
     best = int(np.lexsort((np.arange(len(shares)), np.round(shares, 3), unstable, fails))[0])
     if fails[0] == 0:  # as modelled (and as exported) is good enough: keep it
@@ -320,11 +416,15 @@ def _judge(r: dict, closed: bool, layer: float, tip: float) -> tuple[list[str], 
         bv = r["build_volume_mm"]
         fail("too big", f"{r['checked_at']} does not fit the {format_size(bv)} build volume")
     noz = r["nozzle_mm"]
+    thin = f"({_pct(r['thin_share'])} of the surface is too thin over more than {tip:g} mm)"
     if closed and r["wall_mm"] < noz:
         w = r["wall_mm"]
-        fail(f"{w:.2g} mm wall", f"{w:.2g} mm wall, below the {noz:g} mm nozzle "
-             f"({_pct(r['thin_share'])} of the surface is thinner than the nozzle over more "
-             f"than {tip:g} mm)")
+        fail(f"{w:.2g} mm wall", f"{w:.2g} mm wall, below the {noz:g} mm nozzle, in the "
+             f"layer plane printed {r['orientation']} {thin}")
+    if closed and r["thickness_mm"] < layer * (1 - 1e-9):
+        w = r["thickness_mm"]
+        fail(f"{w:.2g} mm thick", f"{w:.2g} mm thick along the build axis printed "
+             f"{r['orientation']}, below the {layer:g} mm layer {thin}")
     if r["parts"] > 1:
         fail(f"{r['parts']} loose parts", f"{r['parts']} separate bodies: the print comes "
              "apart (join them or print them as separate objects)")
@@ -373,6 +473,41 @@ def verdict(report: dict) -> str:
         return f"passes{turn}{where}"
     badges = report.get("badges") or ["does not pass"]
     return ", ".join(badges) + where
+
+
+def as_printed(mesh: trimesh.Trimesh, report: dict) -> trimesh.Trimesh:
+    """The mesh as the print checks would print it: in mm, their orientation up, on the plate.
+
+    A copy of ``mesh`` scaled by the report's ``scale`` (mm per model unit), turned so the
+    axis of its ``orientation`` points up (+z), and moved to stand on z = 0: what a slicer
+    should be given to judge the same print.
+
+    Parameters
+    ----------
+    mesh : trimesh.Trimesh
+        The mesh the report was made for.
+    report : dict
+        Its :func:`printability` report.
+
+    Examples
+    --------
+    >>> import trimesh
+    >>> plate = trimesh.creation.box(extents=(60, 0.2, 22))  # a standing 0.2 mm plate ...
+    >>> lying = as_printed(plate, printability(plate, size_mm=None))
+    >>> round(float(lying.extents[2]), 3), float(lying.bounds[0, 2])  # ... laid flat
+    (0.2, 0.0)
+    """
+    names = [name for _, name in ORIENTATIONS]
+    if report.get("orientation") not in names:
+        raise ValueError(f"report orientation {report.get('orientation')!r} is not one of "
+                         f"{names}")
+    up = np.asarray(ORIENTATIONS[names.index(report["orientation"])][0], dtype=np.float64)
+    out = mesh.copy()
+    out.apply_scale(float(report["scale"]))
+    if not np.allclose(up, (0, 0, 1)):
+        out.apply_transform(trimesh.geometry.align_vectors(up, [0.0, 0.0, 1.0]))
+    out.apply_translation([0.0, 0.0, -float(out.bounds[0, 2])])
+    return out
 
 
 def report_scores(report: dict) -> dict[str, float]:

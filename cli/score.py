@@ -287,6 +287,8 @@ def run(args) -> int:
     failed = sum(not r.ok for r in records)
     if not args.quiet:
         print(format_table(records, scores))
+        for line in _unit_hints(records):
+            print(line, file=sys.stderr)
         wrote = [o for o in (args.json, args.csv, args.gallery) if o]
         print(f"scored {len(records) - failed} of {len(records)} files"
               + (f" ({failed} failed)" if failed else "")
@@ -294,6 +296,22 @@ def run(args) -> int:
               + f" in {time.perf_counter() - t0:.1f} s"
               + (f"; wrote {', '.join(wrote)}" if wrote else ""), file=sys.stderr)
     return 1 if failed else 0
+
+
+def _unit_hints(records) -> list[str]:
+    """One line per file whose size suggests another unit than the one it was read in."""
+    from gielis.shapes import UNITS, format_size  # lazy, as every import here
+
+    out = []
+    for r in records:
+        pr = r.printability or {}
+        unit = pr.get("likely_units")
+        if unit and pr.get("size_mm"):
+            factor = UNITS[unit] / UNITS[pr.get("units", "mm")]
+            out.append(f"hint: {r.file} is {pr['checked_at']} read in {pr.get('units', 'mm')}; "
+                       f"if it is drawn in {unit} it is "
+                       f"{format_size([x * factor for x in pr['size_mm']])}: try --units {unit}")
+    return out
 
 
 def _progress(total: int, *, quiet: bool, resumed: int):

@@ -24,7 +24,7 @@ _EXPORTS = {
     "EXPORTERS": "io", "export_mesh": "io", "load_mesh": "io", "scale_for_print": "io",
     "PRESETS": "presets", "preset": "presets", "presets": "presets",
     "PRINT_SIZE_MM": "printsize", "UNITS": "printsize", "format_size": "printsize",
-    "print_scale": "printsize",
+    "print_scale": "printsize", "likely_units": "printsize", "PLAUSIBLE_MM": "printsize",
     "RANGE_PRESETS": "spaces", "Gene": "spaces", "ParameterSpace": "spaces",
     "donut_space": "spaces", "genome_key": "spaces", "space": "spaces",
     "supershape_space": "spaces",
@@ -40,7 +40,7 @@ __all__ = [
     "donut_space",
     "PRESETS", "preset", "presets", "resolution_for", "mesh_for",
     "load_mesh", "export_mesh", "scale_for_print", "EXPORTERS", "atomic_write", "atomic_path",
-    "PRINT_SIZE_MM", "UNITS", "print_scale", "format_size",
+    "PRINT_SIZE_MM", "UNITS", "print_scale", "format_size", "likely_units", "PLAUSIBLE_MM",
 ]
 
 

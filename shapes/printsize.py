@@ -13,13 +13,18 @@ import trimesh
 
 from .errors import ParameterError
 
-__all__ = ["PRINT_SIZE_MM", "UNITS", "print_scale", "format_size"]
+__all__ = ["PRINT_SIZE_MM", "UNITS", "PLAUSIBLE_MM", "print_scale", "format_size",
+           "likely_units"]
 
 #: Longest side, mm, of every generated shape as exported, downloaded and checked.
 PRINT_SIZE_MM = 60.0
 
 #: Millimetres per model unit for the units a mesh file may be in.
 UNITS = {"mm": 1.0, "cm": 10.0, "m": 1000.0, "in": 25.4}
+
+#: Longest sides, mm, of the objects people print on a desktop printer: a file whose size
+#: in its stated unit falls below this range is likely drawn in a larger unit.
+PLAUSIBLE_MM = (5.0, 500.0)
 
 
 def print_scale(mesh: trimesh.Trimesh, *, size_mm: float | None = None,
@@ -77,3 +82,44 @@ def format_size(extents_mm) -> str:
         The bounding-box sides in millimetres.
     """
     return " × ".join(f"{float(x):.3g}" for x in extents_mm) + " mm"
+
+
+def likely_units(longest: float, units: str = "mm") -> str | None:
+    """The unit a file is likely drawn in when its size in ``units`` is implausibly small.
+
+    A part whose longest side reads under :data:`PLAUSIBLE_MM` (5 mm) in ``units`` is
+    more likely drawn in a larger unit (a CAD file in metres or inches exported bare).
+    Of the larger units in :data:`UNITS` that bring the longest side into the plausible
+    range, the one nearest 60 mm (on a log scale) is returned.
+
+    Parameters
+    ----------
+    longest : float
+        The longest bounding-box side in the file's own coordinates.
+    units : str
+        The unit those coordinates are read in (one of :data:`UNITS`).
+
+    Returns
+    -------
+    str or None
+        A key of :data:`UNITS`, or None when the size is plausible as it is or no unit
+        makes it so.
+
+    Examples
+    --------
+    >>> likely_units(0.05)
+    'm'
+    >>> likely_units(2.4)
+    'in'
+    >>> likely_units(40.0) is None
+    True
+    """
+    if units not in UNITS:
+        raise ParameterError(f"unknown unit {units!r}: use one of {', '.join(UNITS)}")
+    lo, hi = PLAUSIBLE_MM
+    size = float(longest) * UNITS[units]
+    if not (np.isfinite(size) and 0 < size < lo):
+        return None
+    fits = [(abs(np.log(float(longest) * f / PRINT_SIZE_MM)), u) for u, f in UNITS.items()
+            if f > UNITS[units] and lo <= float(longest) * f <= hi]
+    return min(fits)[1] if fits else None

@@ -82,13 +82,31 @@ def test_the_sphere_needs_supports_under_its_45_degree_cap():
     assert r["support_share"] == pytest.approx((1 - math.cos(math.pi / 4)) / 2, abs=0.005)
 
 
-def test_a_tenth_of_a_millimetre_sheet_fails_on_its_wall():
+def test_a_tenth_of_a_millimetre_sheet_is_thinner_than_a_layer():
+    # Flat, it is thinner than one 0.2 mm layer; stood up, a wall below the nozzle.
     r = printability(box(extents=(60, 22, 0.1)), size_mm=None)
-    assert not r["ok"] and r["badges"] == ["0.1 mm wall"]
-    assert r["wall_mm"] == pytest.approx(0.1, rel=1e-3)
-    assert r["reasons"][0].startswith("0.1 mm wall, below the 0.4 mm nozzle")
+    assert not r["ok"] and r["badges"] == ["0.1 mm thick"]
+    assert r["thickness_mm"] == pytest.approx(0.1, rel=1e-3)
+    assert r["reasons"][0].startswith("0.1 mm thick along the build axis printed +z up")
+    assert "below the 0.2 mm layer" in r["reasons"][0]
     assert r["checked_at"] == "60 × 22 × 0.1 mm"
-    assert r["verdict"] == "0.1 mm wall at 60 × 22 × 0.1 mm"
+    assert r["verdict"] == "0.1 mm thick at 60 × 22 × 0.1 mm"
+
+
+def test_a_flat_fifth_of_a_millimetre_plate_is_one_layer_and_prints():
+    r = printability(box(extents=(60, 22, 0.2)), size_mm=None)
+    assert r["ok"] and r["orientation"] == ORIENTATIONS[0][1]
+    assert r["thickness_mm"] == pytest.approx(0.2, rel=1e-3) and r["wall_mm"] > 0.4
+
+
+def test_a_standing_plate_is_a_wall_below_the_nozzle_so_it_is_laid_flat():
+    # 0.2 mm across in y: standing (as modelled) the nozzle would draw a 0.2 mm wall.
+    r = printability(box(extents=(60, 0.2, 22)), size_mm=None)
+    assert r["ok"] and r["orientation"].startswith(("+y", "-y"))
+    only_up = printability(box(extents=(60, 0.2, 22)), size_mm=None, layer_mm=0.3)
+    # With 0.3 mm layers no orientation holds it: lying it is thinner than a layer, as
+    # modelled (kept on a tie) a wall below the nozzle.
+    assert not only_up["ok"] and only_up["badges"] == ["0.2 mm wall"]
 
 
 def test_a_needle_fails_on_its_diameter():
