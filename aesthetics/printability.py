@@ -126,7 +126,6 @@ def _walls(mesh, mf: MeshFacts, s: float, nozzle: float, layer: float, tip: floa
     wall, thick, share : (6,) float arrays, one per :data:`ORIENTATIONS` (mm, mm, 0-1)
     """
     t = wall_thickness(mesh) * s
-    n = len(ORIENTATIONS)
     up = np.array([u for u, _ in ORIENTATIONS], dtype=np.float64).T  # (3, 6)
     cos = np.abs(mf.normals @ up)
     sin = np.sqrt(np.clip(1.0 - cos ** 2, 0.0, 1.0))
@@ -476,7 +475,7 @@ def verdict(report: dict) -> str:
 
 
 def as_printed(mesh: trimesh.Trimesh, report: dict) -> trimesh.Trimesh:
-    """The mesh as the print checks would print it: in mm, their orientation up, on the plate.
+    """Return the mesh as the print checks would print it: mm, their orientation, on the plate.
 
     A copy of ``mesh`` scaled by the report's ``scale`` (mm per model unit), turned so the
     axis of its ``orientation`` points up (+z), and moved to stand on z = 0: what a slicer

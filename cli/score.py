@@ -287,8 +287,7 @@ def run(args) -> int:
     failed = sum(not r.ok for r in records)
     if not args.quiet:
         print(format_table(records, scores))
-        for line in _unit_hints(records):
-            print(line, file=sys.stderr)
+        _print_unit_hints(records)
         wrote = [o for o in (args.json, args.csv, args.gallery) if o]
         print(f"scored {len(records) - failed} of {len(records)} files"
               + (f" ({failed} failed)" if failed else "")
@@ -298,8 +297,8 @@ def run(args) -> int:
     return 1 if failed else 0
 
 
-def _unit_hints(records) -> list[str]:
-    """One line per file whose size suggests another unit than the one it was read in."""
+def _print_unit_hints(records) -> None:
+    """Print a line for each file whose size suggests another unit than the one it was read in."""
     from gielis.shapes import UNITS, format_size  # lazy, as every import here
 
     out = []
@@ -311,7 +310,8 @@ def _unit_hints(records) -> list[str]:
             out.append(f"hint: {r.file} is {pr['checked_at']} read in {pr.get('units', 'mm')}; "
                        f"if it is drawn in {unit} it is "
                        f"{format_size([x * factor for x in pr['size_mm']])}: try --units {unit}")
-    return out
+    for line in out:
+        print(line, file=sys.stderr)
 
 
 def _progress(total: int, *, quiet: bool, resumed: int):

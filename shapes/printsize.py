@@ -85,7 +85,7 @@ def format_size(extents_mm) -> str:
 
 
 def likely_units(longest: float, units: str = "mm") -> str | None:
-    """The unit a file is likely drawn in when its size in ``units`` is implausibly small.
+    """Return the unit a file is likely drawn in when its size in ``units`` is implausible.
 
     A part whose longest side reads under :data:`PLAUSIBLE_MM` (5 mm) in ``units`` is
     more likely drawn in a larger unit (a CAD file in metres or inches exported bare).
