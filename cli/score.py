@@ -24,6 +24,7 @@ _EXAMPLES = """examples:
   gielis score scan.stl --max-triangles 50000
   gielis score part.stl --units in          # a file drawn in inches
   gielis score shape.stl --size-mm 60       # checked for printing at 60 mm
+  gielis score prints/ --slicer --json s.json  # PrusaSlicer's verdict, time and filament
 
 A folder gives its files with a mesh extension (stl, obj, ply, off, 3mf, glb, gltf, dae,
 zae, step, stp, dxf, ...); --recursive also searches its subfolders. Broken or hostile
@@ -83,6 +84,17 @@ def add_parser(sub) -> None:
     p.add_argument("--size-mm", type=float, default=None, metavar="MM",
                    help="check printing with each file's longest side at MM millimetres "
                    "instead of its own size")
+    p.add_argument("--slicer", action="store_true",
+                   help="also slice each file with PrusaSlicer (Debian's prusa-slicer) as the "
+                   "print checks would print it: its verdict, print time and filament")
+    p.add_argument("--slicer-profile", metavar="INI", default=None,
+                   help="a PrusaSlicer .ini loaded over gielis's profile (0.4 mm nozzle, "
+                   "0.2 mm layers, PLA); implies --slicer")
+    p.add_argument("--slicer-supports", action="store_true",
+                   help="slice with automatic supports and report their volume; implies "
+                   "--slicer")
+    p.add_argument("--slicer-timeout", type=float, default=None, metavar="S",
+                   help="stop a slice after S seconds (default 300); implies --slicer")
     # Kept so older command lines still run: the wall is now measured at every face.
     p.add_argument("--wall-rays", type=int, default=0, help=argparse.SUPPRESS)
     p.add_argument("--save-every", type=int, default=20, metavar="N",
@@ -129,7 +141,30 @@ def _check_args(args):
                              "for no limit")
     if args.resume and not (args.json or args.csv):
         raise ParameterError("--resume needs --json or --csv: the output to resume from")
+    args.slicer_options = _slicer_options(args)
     return measures, scores, (limit or None)
+
+
+def _slicer_options(args) -> dict | None:
+    """Return the options to slice with, or None; a missing slicer stops here (exit 1)."""
+    if not (args.slicer or args.slicer_profile or args.slicer_supports
+            or args.slicer_timeout is not None):
+        return None
+    from gielis.filescore.slicer import find_slicer  # lazy, as every filescore import here
+
+    opts: dict = {"supports": bool(args.slicer_supports)}
+    if args.slicer_profile is not None:
+        if not Path(args.slicer_profile).is_file():
+            raise ParameterError(f"--slicer-profile {args.slicer_profile} is not a file: give "
+                                 "a PrusaSlicer .ini")
+        opts["profile"] = str(Path(args.slicer_profile).resolve())
+    if args.slicer_timeout is not None:
+        if not args.slicer_timeout > 0:
+            raise ParameterError(f"--slicer-timeout {args.slicer_timeout} must be a positive "
+                                 "number of seconds")
+        opts["timeout"] = float(args.slicer_timeout)
+    find_slicer()
+    return opts
 
 
 def _check_outputs(args, paths) -> None:
@@ -255,7 +290,7 @@ def run(args) -> int:
     try:
         results = score_files([paths[i] for i in todo], measures, workers=args.workers,
                               max_triangles=limit, units=args.units,
-                              size_mm=args.size_mm)
+                              size_mm=args.size_mm, slicer=args.slicer_options)
         for i, rec in zip(todo, results, strict=True):
             slots[i] = rec
             bar.update(1)

@@ -30,6 +30,7 @@ from .scorer import (
     output_names,
     registry_scorer,
 )
+from .slicer import card_fields, slice_for_print
 
 __all__ = ["score_file", "score_files", "find_mesh_files", "FileResult", "MESH_EXTENSIONS",
            "MAX_TRIANGLES", "file_measures", "output_names", "CRASH_REASON"]
@@ -86,7 +87,7 @@ def score_file(path: str | Path, measures: Iterable[str] | None = None, *,
                max_triangles: int | None = MAX_TRIANGLES, wall_rays: int = 0,
                size: int = RENDER_SIZE, views: str = RENDER_VIEWS,
                scorer: Scorer | None = None, units: str = "mm",
-               size_mm: float | None = None) -> FileResult:
+               size_mm: float | None = None, slicer: dict | None = None) -> FileResult:
     """Load and score one mesh file; a bad file gives a result with ``error`` set.
 
     Parameters
@@ -110,6 +111,10 @@ def score_file(path: str | Path, measures: Iterable[str] | None = None, *,
         checked for printing at its own size.
     size_mm : float, optional
         Check printing with the longest side at this many mm instead.
+    slicer : dict, optional
+        Also slice the mesh with PrusaSlicer as the print checks would print it, with
+        these options of :func:`gielis.filescore.slicer.slice_mesh` (``{}``: its
+        defaults); the record's ``slicer`` holds the ``slicer_*`` fields.
 
     Returns
     -------
@@ -125,12 +130,14 @@ def score_file(path: str | Path, measures: Iterable[str] | None = None, *,
     names = file_measures(None if measures is None else tuple(measures))
     return _score_one(Path(path), names=names, max_triangles=max_triangles,
                       wall_rays=wall_rays, size=size, views=views,
-                      scorer=scorer or registry_scorer, print_size=(size_mm, units))
+                      scorer=scorer or registry_scorer, print_size=(size_mm, units),
+                      slicer=slicer)
 
 
 def _score_one(path: Path, *, names: tuple[str, ...], max_triangles: int | None,
                wall_rays: int, size: int, views: str, scorer: Scorer,
-               print_size: tuple[float | None, str] = (None, "mm")) -> FileResult:
+               print_size: tuple[float | None, str] = (None, "mm"),
+               slicer: dict | None = None) -> FileResult:
     # Heavy (the measures and the ray engine): imported in the worker that scores.
     from gielis.aesthetics.printability import printability, report_scores
 
@@ -154,6 +161,8 @@ def _score_one(path: Path, *, names: tuple[str, ...], max_triangles: int | None,
             rec.printability = _plain(report)
             if measured != names:
                 rec.scores.update(report_scores(report))
+            if slicer is not None:
+                rec.slicer = card_fields(slice_for_print(mesh, report, **slicer))
     except MeshError as e:
         rec.error = e.fault
     except MemoryError:
@@ -199,7 +208,8 @@ def score_files(paths: Iterable[str | Path], measures: Iterable[str] | None = No
                 max_triangles: int | None = MAX_TRIANGLES, wall_rays: int = 0,
                 size: int = RENDER_SIZE, views: str = RENDER_VIEWS,
                 scorer: Scorer | None = None, units: str = "mm",
-                size_mm: float | None = None) -> Iterator[FileResult]:
+                size_mm: float | None = None, slicer: dict | None = None
+                ) -> Iterator[FileResult]:
     """Score many files; yields one :class:`FileResult` per path, in input order.
 
     ``workers=1`` scores in this process (its renderer is reused across files); more
@@ -223,7 +233,8 @@ def score_files(paths: Iterable[str | Path], measures: Iterable[str] | None = No
     paths = [Path(p) for p in paths]
     job = functools.partial(_score_one, names=names, max_triangles=max_triangles,
                             wall_rays=wall_rays, size=size, views=views,
-                            scorer=scorer or registry_scorer, print_size=(size_mm, units))
+                            scorer=scorer or registry_scorer, print_size=(size_mm, units),
+                            slicer=slicer)
     return _scoring(job, paths, 1 if len(paths) <= 1 else int(workers), progress)
 
 

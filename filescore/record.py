@@ -93,6 +93,9 @@ class FileResult:
     printability : dict or None
         The :func:`aesthetics.printability.printability` report (``ok``, ``reasons``,
         ``watertight``, ...), None when the file was not loaded.
+    slicer : dict or None
+        PrusaSlicer's verdict as ``slicer_*`` fields
+        (:func:`gielis.filescore.slicer.card_fields`), None when it was not asked for.
     error : str or None
         One line saying why the file could not be scored; None when it was.
     triangles : int or None
@@ -112,6 +115,7 @@ class FileResult:
     scores: dict[str, float] = field(default_factory=dict)
     reasons: dict[str, str] = field(default_factory=dict)
     printability: dict | None = None
+    slicer: dict | None = None
     error: str | None = None
     triangles: int | None = None
     simplified_from: int | None = None

@@ -6,8 +6,9 @@ import math
 from collections.abc import Sequence
 
 from .record import FileResult, escape_controls
+from .slicer import card_text
 
-__all__ = ["format_table", "sort_results", "printability_label"]
+__all__ = ["format_table", "sort_results", "printability_label", "slicer_label"]
 
 _FILE_WIDTH = 40
 
@@ -55,13 +56,27 @@ def _short(name: str, width: int = _FILE_WIDTH) -> str:
     return name if len(name) <= width else "…" + name[-(width - 1):]
 
 
+def slicer_label(rec: FileResult) -> str:
+    """``"slicer: ≈ 45 min · 12 g"``, ``"slicer refused: <its message>"``, or ``""``.
+
+    Parameters
+    ----------
+    rec : FileResult
+    """
+    if not rec.slicer:
+        return ""
+    if rec.slicer.get("slicer_ok"):
+        return f"slicer: {card_text(rec.slicer)}"
+    return f"slicer refused: {rec.slicer.get('slicer_message') or 'no reason given'}"
+
+
 def format_table(results: Sequence[FileResult], score_names: Sequence[str]) -> str:
     """Rows of file, every score, printability and a note (the error for failed files)."""
     head = ["file", *score_names, "printability", "note"]
     rows = []
     for r in results:
         if r.ok:
-            note = "; ".join(r.notes)
+            note = "; ".join([*r.notes, *([slicer_label(r)] if r.slicer else [])])
             cells = [_fmt(r.scores.get(n)) for n in score_names]
         else:
             note = f"FAILED: {r.error}"
