@@ -11,12 +11,13 @@ export PYOPENGL_PLATFORM ?= osmesa
 
 setup: sysdeps $(STAMP)
 
-# Debian packages: libosmesa6 for offscreen rendering (always), chromium for browser tests.
+# Debian packages: libosmesa6 for offscreen rendering (always), chromium for browser tests,
+# prusa-slicer for the slicer's tests (gielis score --slicer).
 sysdeps:
 	@scripts/ensure-debs.sh libosmesa6
 
 sysdeps-test:
-	@scripts/ensure-debs.sh libosmesa6 chromium
+	@scripts/ensure-debs.sh libosmesa6 chromium prusa-slicer
 
 $(STAMP): pyproject.toml
 	@test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)

@@ -161,6 +161,46 @@ def test_two_loose_parts():
     assert r["parts"] == 2 and r["badges"] == ["2 loose parts"]
 
 
+def _shifted(mesh, offset):
+    mesh = mesh.copy()
+    mesh.apply_translation(offset)
+    return mesh
+
+
+@pytest.mark.parametrize("shells", [
+    [box(extents=(10, 10, 10)), _shifted(box(extents=(10, 10, 10)), (5, 5, 0))],
+    [box(extents=(30, 4, 4)), box(extents=(4, 30, 4))],  # a cross: no vertex inside the other
+    [box(extents=(20, 20, 20)), box(extents=(5, 5, 5))],  # one inside the other
+    [box(extents=(10, 10, 10)), _shifted(box(extents=(10, 10, 10)), (8, 0, 0)),
+     _shifted(box(extents=(10, 10, 10)), (16, 0, 0))],  # a chain of three
+], ids=["overlapping", "crossing", "nested", "chain"])
+def test_overlapping_closed_shells_are_one_part_as_a_slicer_unions_them(shells):
+    mesh = trimesh.util.concatenate(shells)
+    assert len(mesh.split(only_watertight=True)) == len(shells)
+    r = printability(mesh, size_mm=None)
+    assert r["parts"] == 1 and not any("loose" in b for b in r["badges"])
+    union_extent = float(np.ptp(mesh.vertices, axis=0).max())
+    assert r["smallest_part_mm"] == pytest.approx(union_extent)
+
+
+def test_shells_apart_stay_apart_beside_an_overlapping_pair():
+    pair = [box(extents=(10, 10, 10)), _shifted(box(extents=(10, 10, 10)), (5, 0, 0))]
+    r = printability(trimesh.util.concatenate([*pair, _shifted(box(extents=(4, 4, 4)),
+                                                               (40, 0, 0))]), size_mm=None)
+    assert r["parts"] == 2 and r["smallest_part_mm"] == pytest.approx(4)
+
+
+@pytest.mark.parametrize(("extent", "units", "likely"), [
+    (0.05, "mm", "m"), (50.0, "mm", None), (2.4, "mm", "in"), (0.3, "cm", "m")])
+def test_a_file_too_small_for_its_unit_gets_the_unit_it_is_likely_in(extent, units, likely):
+    r = printability(box(extents=(extent,) * 3), size_mm=None, units=units)
+    assert r["likely_units"] == likely
+    if likely is not None:  # in that unit the part is a desktop print
+        from gielis.shapes import PLAUSIBLE_MM, UNITS
+        assert PLAUSIBLE_MM[0] <= extent * UNITS[likely] <= PLAUSIBLE_MM[1]
+    assert "likely_units" not in printability(box(extents=(extent,) * 3))  # at 60 mm
+
+
 def test_a_300_mm_part_does_not_fit_a_common_printer():
     r = printability(box(extents=(300, 50, 50)), size_mm=None)
     assert r["badges"] == ["too big"] and "220 × 220 × 250 mm" in r["reasons"][0]
@@ -290,12 +330,17 @@ def test_gielis_score_checks_a_file_at_its_own_size_in_its_units(tmp_path, capsy
         js, cs = tmp_path / "s.json", tmp_path / "s.csv"
         assert main(["score", str(f), "--measures", "print_checks", "--json", str(js),
                      "--csv", str(cs), *flags]) == 0
-        table = capsys.readouterr().out
+        said = capsys.readouterr()
+        table = said.out
         pr = json.loads(js.read_text())["files"][0]["printability"]
         row = next(csv.DictReader(cs.open()))
         assert pr["verdict"] in table and row["print_verdict"] == pr["verdict"]
         assert row["print_checked_at"] == pr["checked_at"]
         out[" ".join(flags)] = pr
+        hints = [ln for ln in said.err.splitlines() if ln.startswith("hint:")]
+        # Read in mm the 0.02 mm cube hints at metres, and the command to check it so.
+        assert hints == ([f"hint: {f} is 0.02 × 0.02 × 0.02 mm read in mm; if it is drawn in "
+                          "m it is 20 × 20 × 20 mm: try --units m"] if not flags else [])
     assert out[""]["checked_at"] == "0.02 × 0.02 × 0.02 mm" and not out[""]["ok"]
     assert out["--units m"]["verdict"] == "passes at 20 × 20 × 20 mm"
     assert out["--size-mm 100"]["verdict"] == "passes at 100 × 100 × 100 mm"
