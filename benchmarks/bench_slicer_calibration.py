@@ -137,17 +137,22 @@ def made_shapes():
     return out
 
 
+#: The supershapes' grid: coarse, to keep slicing ~300 shapes within a machine-hour (the
+#: verdicts come from walls of a millimetre and surfaces of 45°, which a 48 x 48 grid of a
+#: 60 mm shape resolves; the spikiest shapes' tips are thinner still at any grid).
+GRID = 48
+
+
 def generated(rng, per_range: int, donuts: int):
     """Random genomes of every range and the donut, and the presets, at 60 mm."""
     out = []
     for name in presets():
-        out.append((f"preset {name}", "preset", mesh_for(preset(name), "render"),
-                    PRINT_SIZE_MM))
+        out.append((f"preset {name}", "preset", preset(name).mesh(GRID), PRINT_SIZE_MM))
     for rname in RANGE_PRESETS:
         sp = space(rname)
         for i in range(per_range):
             try:
-                m = mesh_for(sp.shape(sp.sample(rng)), "render")
+                m = sp.shape(sp.sample(rng)).mesh(GRID)
             except GielisError:
                 continue
             out.append((f"random {rname} #{i}", f"random {rname}", m, PRINT_SIZE_MM))
@@ -218,7 +223,7 @@ def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--quick", action="store_true", help="12 shapes, to check it runs")
     ap.add_argument("-j", "--workers", type=int, default=1)
-    ap.add_argument("--per-range", type=int, default=34, help="random genomes per range")
+    ap.add_argument("--per-range", type=int, default=33, help="random genomes per range")
     ap.add_argument("--donuts", type=int, default=50)
     ap.add_argument("--cache", default="out/slicer-calibration/cache")
     ap.add_argument("--out", default="out/slicer-calibration/results.json")

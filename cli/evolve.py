@@ -110,6 +110,10 @@ def add_parser(sub) -> None:
                    help="measure outputs every candidate must pass (>= 1), as constraints: "
                    "e.g. print_ok keeps only shapes that pass the print checks at the "
                    "60 mm print size")
+    p.add_argument("--slicer", action="store_true",
+                   help="slice the final set's STL files with PrusaSlicer (Debian's "
+                   "prusa-slicer) as the print checks would print them; best/front.json "
+                   "gets its verdict, print time and filament (slicer_* fields)")
     p.add_argument("--list-objectives", action="store_true",
                    help="list the measures usable as objectives and exit")
     p.set_defaults(func=run_evolve)
@@ -143,6 +147,13 @@ def run_evolve(args) -> int:
         return 0
     if args.best_files < 0:
         raise ParameterError(f"--best-files {args.best_files} must be 0 or more")
+    if args.slicer:
+        from gielis.filescore.slicer import find_slicer  # lazy: only with --slicer
+
+        find_slicer()  # a missing slicer is one line before the run, not after it
+        if args.best_files == 0:
+            raise ParameterError("--slicer needs STL files of the final set: drop "
+                                 "--best-files 0")
     try:
         return _evolve(args)
     except ConfigError as e:  # the library names the option; the user typed a flag
@@ -193,8 +204,28 @@ def _evolve(args) -> int:
         except KeyboardInterrupt:
             print(f"Interrupted. Continue with: gielis evolve --resume {run_dir}")
             raise
+    if args.slicer:
+        _slice_final_set(Path(result.run_dir), config.workers)
     _print_result(result.run_dir)
     return 0
+
+
+def _slice_final_set(run_dir: Path, workers: int) -> None:
+    """Add PrusaSlicer's verdict, time and filament to each sliced shape of best/front.json."""
+    from gielis.filescore.slicer import card_fields, card_text, slice_files  # lazy
+    from gielis.shapes.atomic import atomic_write  # lazy, as above
+
+    front = run_dir / "best" / "front.json"
+    doc = json.loads(front.read_text(encoding="utf-8"))
+    todo = [m for m in doc if m.get("files", {}).get("stl")]
+    print(f"Slicing {len(todo)} shapes of the final set with PrusaSlicer")
+    results = slice_files([front.parent / m["files"]["stl"] for m in todo],
+                          workers=max(1, int(workers or 1)))
+    for m, r in zip(todo, results, strict=True):
+        m["slicer"] = card_fields(r)
+        said = card_text(m["slicer"]) or f"refused: {m['slicer']['slicer_message']}"
+        print(f"  {m['files']['stl']}: {said}")
+    atomic_write(front, json.dumps(doc, indent=1, allow_nan=False) + "\n")
 
 
 def _list_objectives(objectives: dict) -> None:

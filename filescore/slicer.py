@@ -46,7 +46,8 @@ from gielis.shapes.atomic import atomic_write
 from gielis.shapes.errors import GielisError, ParameterError
 
 __all__ = ["PROFILE", "SLICER", "DEBIAN_PACKAGE", "TIMEOUT_S", "SlicerMissing", "find_slicer",
-           "slice_mesh", "slice_for_print", "slice_meshes", "cache_dir", "card_fields",
+           "slice_mesh", "slice_for_print", "slice_meshes", "slice_files", "cache_dir",
+           "card_fields",
            "card_text"]
 
 #: The profile shipped with gielis (0.4 mm nozzle, 0.2 mm layers, PLA).
@@ -365,6 +366,42 @@ def slice_meshes(meshes: Iterable[tuple[trimesh.Trimesh, dict | None]], *, worke
         yield from ex.map(_task, items, context=kw,
                           on_crash=lambda item, how: {"ok": False, "cached": False,
                                                       "message": f"the slicing worker {how}"})
+
+
+def _file_task(kw, path):
+    # lazy: the print checks load the ray engine
+    from gielis.aesthetics.printability import printability
+
+    try:
+        mesh = trimesh.load_mesh(path, force="mesh")
+        return slice_for_print(mesh, printability(mesh, size_mm=None), **kw)
+    except SlicerMissing:
+        raise
+    except Exception as e:  # noqa: BLE001  (one file failing must not stop the others)
+        return {"ok": False, "message": f"could not slice {Path(path).name}: "
+                f"{type(e).__name__}: {e}"[:300], "cached": False}
+
+
+def slice_files(paths: Iterable[str | Path], *, workers: int = 1, **kw) -> list[dict]:
+    """Slice mesh files in mm (as exported) as their print checks would print them.
+
+    Parameters
+    ----------
+    paths : iterable of path
+        STL (or other trimesh-readable) files whose coordinates are millimetres.
+    workers : int
+        Processes slicing at once.
+    **kw
+        As for :func:`slice_mesh`.
+
+    Returns
+    -------
+    list of dict
+        One :func:`slice_for_print` result per path, in order.
+    """
+    find_slicer(kw.get("executable"))
+    with make_executor(workers) as ex:
+        return list(ex.map(_file_task, [str(p) for p in paths], context=kw))
 
 
 def card_fields(result: dict | None) -> dict:
