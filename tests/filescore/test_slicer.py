@@ -20,6 +20,7 @@ from gielis.filescore.slicer import (
     find_slicer,
     slice_for_print,
     slice_mesh,
+    slice_meshes,
 )
 from trimesh.creation import box
 
@@ -198,3 +199,32 @@ def test_gielis_score_slicer_writes_the_fields_cards_show(tmp_path):
     s = rec["files"][0]["slicer"]
     assert s["slicer_ok"] is True and s["slicer_minutes"] > 1 and s["slicer_filament_g"] > 1
     assert card_text(s) in p.stdout  # the table's note
+
+
+def test_many_shapes_slice_in_the_worker_pool_in_order(tmp_path, monkeypatch):
+    monkeypatch.setenv("COUNT", str(tmp_path / "count"))
+    exe = _fake_slicer(tmp_path, _WRITES_GCODE)
+    cubes = [box(extents=(10, 10, e)) for e in (10, 12, 14)]
+    got = list(slice_meshes([(m, None) for m in cubes], workers=2, cache=tmp_path / "c",
+                            executable=exe))
+    assert [r["ok"] for r in got] == [True] * 3
+    assert [r["mesh_cm3"] for r in got] == pytest.approx([m.volume / 1000 for m in cubes])
+    assert (tmp_path / "count").read_text().count("run") == 3
+
+
+def test_gielis_evolve_slicer_adds_the_fields_to_the_final_sets_files(tmp_path, monkeypatch):
+    from gielis.cli import main
+
+    monkeypatch.setenv("COUNT", str(tmp_path / "count"))
+    monkeypatch.setenv("GIELIS_SLICER", _fake_slicer(tmp_path, _WRITES_GCODE))
+    monkeypatch.setenv("GIELIS_SLICER_CACHE", str(tmp_path / "cache"))
+    run = tmp_path / "run"
+    assert main(["evolve", "--run", str(run), "--pop", "4", "--generations", "1",
+                 "--objectives", "formula_symmetry,radius_differential", "--resolution",
+                 "24", "--workers", "1", "--best-files", "2", "--slicer"]) == 0
+    doc = json.loads((run / "best" / "front.json").read_text(), parse_constant=pytest.fail)
+    with_files = [m for m in doc if m["files"].get("stl")]
+    assert with_files and all(m["slicer"]["slicer_minutes"] == pytest.approx(62.5)
+                              for m in with_files)
+    assert all("slicer" not in m for m in doc if not m["files"].get("stl"))
+    assert (tmp_path / "count").read_text().count("run") == len(with_files)
