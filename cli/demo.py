@@ -27,6 +27,7 @@ from gielis.shapes.errors import BusyError, GielisError
 from gielis.shapes.io import export_mesh
 from gielis.shapes.presets import PRESETS, preset
 from gielis.shapes.printsize import PRINT_SIZE_MM
+from gielis.shapes.sampling import mesh_for
 
 OUT = Path("out/demo")
 #: The demo run: small enough for a minute or two on 2 cores.
@@ -43,7 +44,7 @@ def write_presets(out: Path) -> Path:
     for i, name in enumerate(names, 1):
         path = folder / f"{name}.stl"
         if not path.is_file():  # written atomically: a file there is whole
-            export_mesh(preset(name).mesh(128), path, size_mm=PRINT_SIZE_MM)
+            export_mesh(mesh_for(preset(name)), path, size_mm=PRINT_SIZE_MM)
             made += 1
         print(f"\r  presets: {i}/{len(names)} STL files", end="", flush=True)
     print(f" ({len(names) - made} kept)" if made < len(names) else "")
@@ -58,7 +59,7 @@ def write_sheets(out: Path) -> Path:
         path = folder / f"{name}.png"
         if not path.is_file():  # written atomically, as above
             r = render.get_renderer(160, "dodecahedron-20", margin=0.06)
-            vs = r.render(preset(name).mesh(96), ("color",))
+            vs = r.render(mesh_for(preset(name)), ("color",))
             render.save_png(path, render.contact_sheet(vs, "color", columns=5))
             made += 1
         print(f"\r  contact sheets: {i}/{len(PRESETS)}", end="", flush=True)
@@ -76,7 +77,7 @@ def run_demo_evolution(out: Path) -> Path:
     resume = (run_dir / STORE_NAME).exists()
     cfg = RunConfig(**{"workers": os.cpu_count() or 1, **DEMO_RUN})
     print(f"  evolution: NSGA-II, pop {cfg.pop}, {cfg.generations} generations, objectives "
-          "view_complexity, intricacy, fitness_eq5_p001"
+          f"{', '.join(cfg.objectives)}, requiring {', '.join(cfg.require) or 'nothing'}"
           + (" (resuming)" if resume else ""))
     run_evolution(cfg, run_dir, resume=resume, progress=lambda s: print("    " + s, flush=True))
     return run_dir

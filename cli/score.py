@@ -27,6 +27,7 @@ _EXAMPLES = """examples:
   gielis score scan.stl --max-triangles 50000
   gielis score part.stl --units in          # a file drawn in inches
   gielis score shape.stl --size-mm 60       # checked for printing at 60 mm
+  gielis score prints/ --slicer --json s.json  # PrusaSlicer's verdict, time and filament
 
 A folder gives its files with a mesh extension (stl, obj, ply, off, 3mf, glb, gltf, dae,
 zae, step, stp, dxf, ...); --recursive also searches its subfolders. Broken or hostile
@@ -86,6 +87,17 @@ def add_parser(sub) -> None:
     p.add_argument("--size-mm", type=float, default=None, metavar="MM",
                    help="check printing with each file's longest side at MM millimetres "
                    "instead of its own size")
+    p.add_argument("--slicer", action="store_true",
+                   help="also slice each file with PrusaSlicer (Debian's prusa-slicer) as the "
+                   "print checks would print it: its verdict, print time and filament")
+    p.add_argument("--slicer-profile", metavar="INI", default=None,
+                   help="a PrusaSlicer .ini loaded over gielis's profile (0.4 mm nozzle, "
+                   "0.2 mm layers, PLA); implies --slicer")
+    p.add_argument("--slicer-supports", action="store_true",
+                   help="slice with automatic supports and report their volume; implies "
+                   "--slicer")
+    p.add_argument("--slicer-timeout", type=float, default=None, metavar="S",
+                   help="stop a slice after S seconds (default 300); implies --slicer")
     # Kept so older command lines still run: the wall is now measured at every face.
     p.add_argument("--wall-rays", type=int, default=0, help=argparse.SUPPRESS)
     p.add_argument("--save-every", type=int, default=20, metavar="N",
@@ -137,6 +149,7 @@ def _check_args(args):
                              "for no limit")
     if args.resume and not (args.json or args.csv):
         raise ParameterError("--resume needs --json or --csv: the output to resume from")
+    args.slicer_options = _slicer_options(args)
     return measures, scores, (limit or None)
 
 
@@ -150,6 +163,29 @@ def _check_gallery_folder(args) -> None:
                  "--force" if (out / "index.html").is_file() else "")
         raise ParameterError(f"--gallery {out} already exists and is not empty: choose "
                              f"another folder or remove it{again}")
+
+
+def _slicer_options(args) -> dict | None:
+    """Return the options to slice with, or None; a missing slicer stops here (exit 1)."""
+    if not (args.slicer or args.slicer_profile or args.slicer_supports
+            or args.slicer_timeout is not None):
+        return None
+    from gielis.filescore.slicer import find_slicer  # lazy, as every filescore import here
+
+    opts: dict = {"supports": bool(args.slicer_supports)}
+    if args.slicer_profile is not None:
+        if not Path(args.slicer_profile).is_file():
+            raise ParameterError(f"--slicer-profile {args.slicer_profile} is not a file: give "
+                                 "a PrusaSlicer .ini")
+        opts["profile"] = str(Path(args.slicer_profile).resolve())
+    if args.slicer_timeout is not None:
+        if not args.slicer_timeout > 0:
+            raise ParameterError(f"--slicer-timeout {args.slicer_timeout} must be a positive "
+                                 "number of seconds")
+        opts["timeout"] = float(args.slicer_timeout)
+    find_slicer()
+    return opts
+
 
 
 def _check_outputs(args, paths) -> None:
@@ -252,6 +288,7 @@ def run(args) -> int:
     # lazy: the measures' heavy imports (see _resumable)
     from gielis.filescore.batch import find_mesh_files  # lazy, as above
 
+
     measures, scores, limit = _check_args(args)
     paths = find_mesh_files(args.paths, recursive=args.recursive)
     if not paths:
@@ -268,7 +305,7 @@ def run(args) -> int:
 
 def _score(args, paths, measures, scores, limit) -> int:
     # lazy: the measures' heavy imports (see _resumable)
-    from gielis.aesthetics.registry import measures as registry
+    from gielis.aesthetics.registry import output_index
     from gielis.filescore import WorkersFailing  # lazy, as above
     from gielis.filescore.batch import score_files  # lazy, as above
     from gielis.filescore.table import fit_columns, format_table, sort_results  # (as above)
@@ -287,7 +324,7 @@ def _score(args, paths, measures, scores, limit) -> int:
     try:
         results = score_files([paths[i] for i in todo], measures, workers=args.workers,
                               max_triangles=limit, units=args.units,
-                              size_mm=args.size_mm)
+                              size_mm=args.size_mm, slicer=args.slicer_options)
         for i, rec in zip(todo, results, strict=True):
             slots[i] = rec
             bar.update(1)
@@ -306,8 +343,8 @@ def _score(args, paths, measures, scores, limit) -> int:
     bar.close()
     records = [r for r in slots if r is not None]
     if args.sort:
-        m = next(m for m in registry().values() if args.sort in m.outputs)
-        records = sort_results(records, args.sort, m.direction, m.target)
+        m = output_index()[args.sort]
+        records = sort_results(records, args.sort, m.direction_of(args.sort), m.target)
     if args.json or args.csv:
         saver.write(records, complete=True)
     if args.gallery:
@@ -328,6 +365,8 @@ def _score(args, paths, measures, scores, limit) -> int:
                   f"{', ...' if len(hidden) > 3 else ''}): --wide shows them all"
                   + ("" if args.json or args.csv else "; --json or --csv keeps them"),
                   file=sys.stderr)
+        _print_unit_hints(records)
+
         wrote = [o for o in (args.json, args.csv, args.gallery) if o]
         print(f"scored {len(records) - failed} of {len(records)} files"
               + (f" ({failed} failed)" if failed else "")
@@ -342,6 +381,24 @@ def _table_width(args) -> int | None:
     if args.wide or not (sys.stdout.isatty() or os.environ.get("COLUMNS")):
         return None
     return max(40, shutil.get_terminal_size().columns)
+
+
+def _print_unit_hints(records) -> None:
+    """Print a line for each file whose size suggests another unit than the one it was read in."""
+    from gielis.shapes import UNITS, format_size  # lazy, as every import here
+
+    out = []
+    for r in records:
+        pr = r.printability or {}
+        unit = pr.get("likely_units")
+        if unit and pr.get("size_mm"):
+            factor = UNITS[unit] / UNITS[pr.get("units", "mm")]
+            out.append(f"hint: {r.file} is {pr['checked_at']} read in {pr.get('units', 'mm')}; "
+                       f"if it is drawn in {unit} it is "
+                       f"{format_size([x * factor for x in pr['size_mm']])}: try --units {unit}")
+    for line in out:
+        print(line, file=sys.stderr)
+
 
 
 def _progress(total: int, *, quiet: bool, resumed: int):

@@ -32,7 +32,7 @@ from .algorithms import build_algorithm
 from .callback import Callback, Checkpoint, Progress
 from .config import IDENTITY, ConfigError, RunConfig
 from .evaluate import Evaluation, GenomeEvaluator
-from .export import BEST_FILES, PRINT_RESOLUTION, export_front
+from .export import BEST_FILES, export_front
 from .invariants import RunInvariantError, check_population, rescore_sample
 from .lineage import parent_keys, record_lineage
 from .objectives import resolve_objectives
@@ -336,10 +336,13 @@ class EvolutionRun:
             say = say or (lambda s: None)
             say(f"exporting the final set to {self.run_dir / 'best'}: pictures of "
                 f"{len(front)} shapes, STL and 3MF of the first {min(best_files, len(front))}")
+            t_export = time.perf_counter()
             export_front(self.run_dir, self.space, front, files=best_files,
-                         resolution=self.config.resolution
-                         and max(self.config.resolution, PRINT_RESOLUTION),
+                         resolution=self.config.resolution, executor=self.evaluator.pool(),
                          progress=partial(_say_every_5, say))
+            # timings go to the store, not summary.json: a rerun's summary is byte-equal
+            self.store.set_meta("export_seconds", time.perf_counter() - t_export)
+            self.store.set_meta("run_seconds", time.perf_counter() - self.t_start)
         write_json(self.run_dir / "summary.json",
                    {"generations": self.generation, "evaluations": n_evals,
                     "invalid": n_invalid, "front": front}, indent=2)

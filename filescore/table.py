@@ -6,8 +6,10 @@ import math
 from collections.abc import Sequence
 
 from .record import FileResult, escape_controls
+from .slicer import card_text
 
-__all__ = ["format_table", "fit_columns", "sort_results", "printability_label"]
+__all__ = ["format_table", "fit_columns", "sort_results", "printability_label",
+           "slicer_label"]
 
 _FILE_WIDTH = 40
 
@@ -55,6 +57,20 @@ def _short(name: str, width: int = _FILE_WIDTH) -> str:
     return name if len(name) <= width else "…" + name[-(width - 1):]
 
 
+def slicer_label(rec: FileResult) -> str:
+    """``"slicer: ≈ 45 min · 12 g"``, ``"slicer refused: <its message>"``, or ``""``.
+
+    Parameters
+    ----------
+    rec : FileResult
+    """
+    if not rec.slicer:
+        return ""
+    if rec.slicer.get("slicer_ok"):
+        return f"slicer: {card_text(rec.slicer)}"
+    return f"slicer refused: {rec.slicer.get('slicer_message') or 'no reason given'}"
+
+
 def _file_width(width: int | None) -> int:
     # In a fitted table the file name gets a quarter of the line (its end: see _short).
     return _FILE_WIDTH if width is None else max(12, min(_FILE_WIDTH, width // 4))
@@ -65,14 +81,14 @@ def _cells(results: Sequence[FileResult], score_names: Sequence[str],
     rows = []
     for r in results:
         if r.ok:
-            note = "; ".join(r.notes)
+            note = "; ".join([*r.notes, *([slicer_label(r)] if r.slicer else [])])
             cells = [_fmt(r.scores.get(n)) for n in score_names]
         else:
             note = f"FAILED: {r.error}"
             cells = ["-"] * len(score_names)
         # Names and parser messages may hold newlines or terminal escapes: never raw.
-        rows.append([_short(escape_controls(r.file), file_width), *cells, printability_label(r),
-                     escape_controls(note)])
+        rows.append([_short(escape_controls(r.file), file_width), *cells,
+                     printability_label(r), escape_controls(note)])
     return rows
 
 

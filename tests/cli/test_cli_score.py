@@ -346,7 +346,7 @@ def test_the_table_fits_an_80_column_terminal_and_wide_shows_every_score(mixed, 
     assert head[0] == "file" and head[1] == "intricacy"  # the sorted score comes first
     assert set(head[1:-2]) < set(doc["scores"])  # chosen columns...
     assert "--wide shows them all" in err
-    for name, phrase in BROKEN.values():  # every file keeps its row, failures say so
+    for name, _ in BROKEN.values():  # every file keeps its row, failures say so
         row = next(ln for ln in lines[1:] if name in ln)
         assert "FAILED" in row
     for f in doc["files"]:  # ...while the JSON keeps every score of every scored file
