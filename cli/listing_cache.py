@@ -19,7 +19,7 @@ import sys
 from collections.abc import Callable, Iterable
 from pathlib import Path
 
-from gielis.shapes.atomic import atomic_write
+from gielis.shapes.jsonfile import write_json
 
 __all__ = ["cached_text", "cache_folder"]
 
@@ -75,7 +75,7 @@ def cached_text(name: str, build: Callable[[], tuple[str, Iterable[str]]]) -> st
         pass  # no cache yet, or one from another version: build the text
     text, modules = build()
     try:
-        atomic_write(path, json.dumps({"stamp": _stamp(_sources(modules)), "text": text}))
+        write_json(path, {"stamp": _stamp(_sources(modules)), "text": text}, indent=None)
     except OSError:
         pass  # a read-only home only costs the next listing its import time
     return text

@@ -44,6 +44,7 @@ import trimesh
 from gielis.parallel import make_executor
 from gielis.shapes.atomic import atomic_write
 from gielis.shapes.errors import GielisError, ParameterError
+from gielis.shapes.jsonfile import dumps
 
 __all__ = ["PROFILE", "SLICER", "DEBIAN_PACKAGE", "TIMEOUT_S", "SlicerMissing", "find_slicer",
            "slice_mesh", "slice_for_print", "slice_meshes", "slice_files", "cache_dir",
@@ -183,7 +184,7 @@ def slice_mesh(mesh: trimesh.Trimesh, *, profile: str | Path | None = None,
     result["supports"] = bool(supports)
     result["profile"] = str(profiles[-1])
     if hit is not None and not result.get("timed_out"):
-        atomic_write(hit, json.dumps(_strict(result), allow_nan=False) + "\n")
+        atomic_write(hit, dumps(_strict(result)) + "\n")
     return {**result, "cached": False}
 
 
