@@ -109,15 +109,28 @@ def run_interactive(args) -> int:
           flush=True)
     server = RatingServer(run_dir, config, resume=resume, port=args.port,
                           workers=args.workers)
+    if server.finished.is_set():  # a finished run: nothing to rate, nothing to serve
+        server.stop()
+        _finished(run_dir, "was already finished")
+        return 0
     print(f"Open {server.url}\nin your browser (Ctrl-C stops; --resume {run_dir} continues)",
           flush=True)
     try:
-        server.serve_forever()
+        server.serve_forever()  # until "Finish" on the page
     except KeyboardInterrupt:
+        if server.finished.is_set():
+            _finished(run_dir, "is finished")
+            return 0
         print(f"\nStopped; every rating is stored. Continue with: gielis interactive "
               f"--resume {run_dir}", file=sys.stderr)
         return 130
+    _finished(run_dir, "is finished; the page's server has stopped")
     return 0
+
+
+def _finished(run_dir: Path, how: str) -> None:
+    print(f"\nThe run {run_dir} {how}. Results: the gallery {run_dir / 'gallery' / 'index.html'}"
+          f" (open it from disk), the final set in {run_dir / 'summary.json'}", flush=True)
 
 
 def _local(run_dir: Path, config, resume: bool, args) -> int:

@@ -25,6 +25,7 @@ from __future__ import annotations
 import json
 import secrets
 import threading
+import time
 from concurrent.futures import ThreadPoolExecutor
 from http import HTTPStatus
 from http.server import BaseHTTPRequestHandler, ThreadingHTTPServer
@@ -41,6 +42,9 @@ __all__ = ["RatingServer", "MAX_BODY", "page_state"]
 
 #: The largest request body accepted (a rating is about 50 bytes).
 MAX_BODY = 4096
+#: Seconds :meth:`RatingServer.serve_forever` keeps serving after "Finish", so the page
+#: gets its last answer and the pictures it shows.
+LINGER = 2.0
 #: File types served from the run folder (pictures and the gallery); the store never is.
 SERVED_TYPES = {".png": "image/png", ".html": "text/html; charset=utf-8",
                 ".css": "text/css; charset=utf-8", ".js": "text/javascript; charset=utf-8",
@@ -118,6 +122,12 @@ class RatingServer:
         self.httpd.daemon_threads = True
         self.port = self.httpd.server_address[1]
         self._serving: threading.Thread | None = None
+        #: Set when the last generation is rated and told: the run is finished.
+        self.finished = threading.Event()
+        if self.call(lambda: self.session.finished):  # the session's own thread reads it
+            self.finished.set()
+        #: True under :meth:`serve_forever`, which ends the server on "Finish".
+        self.ends_on_finish = False
 
     @property
     def url(self) -> str:
@@ -143,11 +153,27 @@ class RatingServer:
         return self
 
     def serve_forever(self) -> None:
-        """Serve until Ctrl-C (KeyboardInterrupt propagates after a clean stop)."""
+        """Serve until the run is finished ("Finish" on the page), then stop.
+
+        The page is told the server ends, so it points at the results on disk. Ctrl-C
+        stops it too (KeyboardInterrupt propagates after a clean stop).
+        """
+        self.ends_on_finish = True
+        self.start()
         try:
-            self.httpd.serve_forever()
+            while not self.finished.wait(0.25):
+                pass
+            time.sleep(LINGER)
         finally:
             self.stop()
+
+    def state(self) -> dict:
+        """Return :func:`page_state` with where the results are and whether the server ends."""
+        doc = page_state(self.session)
+        doc["results"] = {"run": str(self.run_dir),
+                          "gallery": str(self.run_dir / "gallery" / "index.html"),
+                          "server_ends": self.ends_on_finish}
+        return doc
 
     def stop(self) -> None:
         """Stop serving, wait for the session's current step, close it."""
@@ -247,7 +273,7 @@ class _Handler(BaseHTTPRequestHandler):
             self._send(200, page, "text/html; charset=utf-8",
                        {"Content-Security-Policy": _PAGE_CSP})
         elif rest == "api/state":
-            self._json(200, app.call(page_state, app.session))
+            self._json(200, app.call(app.state))
         elif rest.startswith("turntable/"):
             self._turntable(rest.removeprefix("turntable/"))
         elif rest.startswith("file/"):
@@ -316,13 +342,16 @@ class _Handler(BaseHTTPRequestHandler):
                                (f"; unknown keys {sorted(extra)}" if extra else ""))
             app.call(app.session.rate, doc["shape"], doc["rating"],
                      generation=doc["generation"])
-            self._json(200, app.call(page_state, app.session))
+            self._json(200, app.call(app.state))
         elif rest == "api/next":
             doc = self._body()
             if set(doc) - {"generation"} or "generation" not in doc:
                 raise _Refused(HTTPStatus.BAD_REQUEST, "next takes {\"generation\": G}")
             app.call(_advance_from, app.session, doc["generation"])
-            self._json(200, app.call(page_state, app.session))
+            state = app.call(app.state)
+            self._json(200, state)
+            if state["finished"]:
+                app.finished.set()  # serve_forever stops the server after this answer
         else:
             raise _Refused(HTTPStatus.NOT_FOUND, f"no such action: /{rest}")
 
