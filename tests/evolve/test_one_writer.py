@@ -38,7 +38,7 @@ def _writer(run_dir: Path, pause: float) -> subprocess.Popen:
 def test_a_second_writer_exits_2_and_the_first_run_is_undisturbed(tmp_path, capsys, table):
     run_evolution(RunConfig(**CFG), tmp_path / "alone", export=False, progress=lambda s: None)
     run_dir = tmp_path / "run"
-    first = _writer(run_dir, 1.0)
+    first = _writer(run_dir, 2.0)
     try:
         assert first.stdout.readline().startswith("generation 0")
         assert main(["evolve", "--resume", str(run_dir)]) == 2
@@ -48,6 +48,10 @@ def test_a_second_writer_exits_2_and_the_first_run_is_undisturbed(tmp_path, caps
                      "formula_symmetry"]) == 2
         assert f"process {first.pid}" in capsys.readouterr().err
         assert main(["show", str(run_dir)]) == 0  # readers take no lock
+        assert first.poll() is None  # (still going)
+        assert main(["gallery", str(run_dir), "-o", str(tmp_path / "site"), "-q",
+                     "--workers", "1", "--max-shapes", "4", "--turntables", "0"]) == 0
+        assert (tmp_path / "site" / "index.html").is_file()
         capsys.readouterr()
         rest = first.communicate(timeout=300)[0]
     finally:
