@@ -132,7 +132,9 @@ def main() -> int:
         if child.returncode != 0:
             print(f"FAIL: --resume exited {child.returncode}:\n{out}")
             return 1
-        summary = json.loads((run_dir / "summary.json").read_text())
+        from gielis.shapes.jsonfile import read_json
+
+        summary = read_json(run_dir / "summary.json")
         asked = POP * (generations + 1)
         print(f"--resume finished the run in {t_resume:.0f} s: {summary['evaluations']} "
               f"evaluations stored ({asked} asked), final set of {len(summary['front'])}")
@@ -146,7 +148,7 @@ def main() -> int:
 
         ref = Path(tmp) / "ref"
         export_front(ref, space("0-60"), summary["front"], files=4,
-                     resolution=max(SETTINGS["resolution"], 96))
+                     resolution=SETTINGS["resolution"])  # as the run's finish() does
         got, want = _hashes(run_dir / "best"), _hashes(ref / "best")
         same = got == want
         print(f"best/ after the kill and --resume: {len(got)} files, "
