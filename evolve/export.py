@@ -8,7 +8,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from gielis.parallel import make_executor
-from gielis.shapes.atomic import atomic_write
+from gielis.shapes.atomic import atomic_write, remove_leftovers
 from gielis.shapes.io import export_mesh
 from gielis.shapes.jsonfile import write_json
 from gielis.shapes.printsize import PRINT_SIZE_MM
@@ -151,6 +151,7 @@ def export_front(run_dir: Path, space, front: list[dict], *, resolution: int = 0
     """
     out = Path(run_dir) / "best"
     out.mkdir(parents=True, exist_ok=True)
+    remove_leftovers(out)  # of an export killed mid-write (the run lock is held: none live)
     ctx = _Export(space, str(out), int(resolution), int(picture_size))
     jobs = [(i, m["genome"], i < files) for i, m in enumerate(front)]
     own = None

@@ -11,11 +11,12 @@ from __future__ import annotations
 
 import contextlib
 import os
+import re
 import tempfile
 from collections.abc import Callable, Iterator
 from pathlib import Path
 
-__all__ = ["atomic_write", "atomic_path", "umask_mode"]
+__all__ = ["atomic_write", "atomic_path", "umask_mode", "remove_leftovers"]
 
 
 def umask_mode() -> int:
@@ -95,6 +96,36 @@ def atomic_write(path: str | Path, data: str | bytes | Callable[[object], None],
         f.flush()
         os.fsync(f.fileno())
     return path
+
+
+#: The temporary files :func:`atomic_path` makes: ``.NAME.XXXXXXXX.SUFFIX`` (mkstemp's 8).
+_TEMPORARY = re.compile(r"\.(?P<name>.+)\.[a-z0-9_]{8}(?P<suffix>\.[^.]*)?")
+
+
+def remove_leftovers(folder: str | Path) -> list[Path]:
+    """Delete the temporary files of atomic writes a killed process left in ``folder``.
+
+    A process killed (``kill -9``) in the middle of :func:`atomic_write` leaves its
+    temporary file beside the target (the target itself is untouched). Call this only on
+    a folder no other process writes now (a run folder under its lock).
+
+    Parameters
+    ----------
+    folder : str or Path
+        The folder to clean.
+
+    Returns
+    -------
+    list of Path
+        The files removed.
+    """
+    gone = []
+    for p in Path(folder).glob(".*"):
+        m = _TEMPORARY.fullmatch(p.name)
+        if m and p.is_file() and Path(m["name"]).suffix == (m["suffix"] or ""):
+            p.unlink(missing_ok=True)
+            gone.append(p)
+    return gone
 
 
 def _fsync_dir(folder: Path) -> None:

@@ -30,3 +30,29 @@ def test_a_failed_write_leaves_the_old_file_and_no_temporary(tmp_path):
         atomic_write(p, boom)
     assert p.read_text() == "old"
     assert [x.name for x in tmp_path.iterdir()] == ["keep.csv"]
+
+
+def test_leftovers_of_a_killed_atomic_write_are_removed_and_nothing_else(tmp_path):
+    import signal
+    import subprocess
+    import sys
+
+    from gielis.shapes.atomic import remove_leftovers
+
+    code = ("import sys, time\n"
+            "from gielis.shapes.atomic import atomic_path\n"
+            "with atomic_path(sys.argv[1]) as tmp:\n"
+            "    tmp.write_text('half')\n"
+            "    print('writing', flush=True)\n"
+            "    time.sleep(60)\n")
+    p = subprocess.Popen([sys.executable, "-c", code, str(tmp_path / "front.csv")],
+                         stdout=subprocess.PIPE, text=True)
+    assert p.stdout.readline().strip() == "writing"
+    p.send_signal(signal.SIGKILL)
+    p.wait()
+    left = [q.name for q in tmp_path.iterdir()]
+    assert len(left) == 1 and left[0].startswith(".front.csv.")  # what kill -9 leaves
+    (tmp_path / ".keep").write_text("a user's dotfile")
+    (tmp_path / "front.csv").write_text("the real one")
+    assert [q.name for q in remove_leftovers(tmp_path)] == left
+    assert sorted(q.name for q in tmp_path.iterdir()) == [".keep", "front.csv"]
