@@ -13,7 +13,6 @@ from __future__ import annotations
 import argparse
 import os
 import platform
-import sys
 import time
 from datetime import date
 
@@ -23,13 +22,12 @@ from datetime import date
 for _k in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS", "OPENCV_FOR_THREADS_NUM"):
     os.environ.setdefault(_k, "1")
 
+import gielis.aesthetics as aesthetics  # noqa: E402
+import gielis.render as render  # noqa: E402  (sets PYOPENGL_PLATFORM before OpenGL loads)
 import numpy as np  # noqa: E402
-
 import trimesh  # noqa: E402
 from gielis.aesthetics.complexity import view_descriptors  # noqa: E402
 
-import gielis.aesthetics as aesthetics  # noqa: E402
-import gielis.render as render  # noqa: E402  (sets PYOPENGL_PLATFORM before OpenGL loads)
 from gielis import Supershape  # noqa: E402
 
 SHAPES = {

@@ -3,13 +3,14 @@
 from __future__ import annotations
 
 import argparse
-import json
 import os
 import time
 from pathlib import Path
 
 from gielis.evolve.algorithms import ALGORITHMS  # the registry alone: no pymoo
 from gielis.shapes.errors import ParameterError
+from gielis.shapes.jsonfile import read_json
+from gielis.shapes.locks import check_free
 
 from .options import add_dask_option
 from .runs import print_front
@@ -206,6 +207,7 @@ def _evolve(args) -> int:
         run_dir = Path(args.run or f"runs/{args.algorithm}-{time.strftime('%Y%m%d-%H%M%S')}"
                        f"-s{config.seed}")
         if run_dir.exists() and any(run_dir.iterdir()):
+            check_free(run_dir)  # a run going there: say so (exit 2)
             raise ConfigError("run_dir", f"{run_dir} already exists: continue it with "
                               f"--resume {run_dir}, or choose another --run")
         print(f"Run folder {run_dir}  ({args.algorithm}, pop {config.pop}, "
@@ -225,10 +227,10 @@ def _evolve(args) -> int:
 def _slice_final_set(run_dir: Path, workers: int) -> None:
     """Add PrusaSlicer's verdict, time and filament to each sliced shape of best/front.json."""
     from gielis.filescore.slicer import card_fields, card_text, slice_files  # lazy
-    from gielis.shapes.atomic import atomic_write  # lazy, as above
+    from gielis.shapes.jsonfile import write_json  # lazy, as above
 
     front = run_dir / "best" / "front.json"
-    doc = json.loads(front.read_text(encoding="utf-8"))
+    doc = read_json(front)
     todo = [m for m in doc if m.get("files", {}).get("stl")]
     print(f"Slicing {len(todo)} shapes of the final set with PrusaSlicer")
     results = slice_files([front.parent / m["files"]["stl"] for m in todo],
@@ -237,7 +239,7 @@ def _slice_final_set(run_dir: Path, workers: int) -> None:
         m["slicer"] = card_fields(r)
         said = card_text(m["slicer"]) or f"refused: {m['slicer']['slicer_message']}"
         print(f"  {m['files']['stl']}: {said}")
-    atomic_write(front, json.dumps(doc, indent=1, allow_nan=False) + "\n")
+    write_json(front, doc, indent=1)
 
 
 def _list_objectives(objectives: dict) -> None:
@@ -254,7 +256,7 @@ def _list_objectives(objectives: dict) -> None:
 
 
 def _print_result(run_dir: Path) -> None:
-    summary = json.loads((run_dir / "summary.json").read_text())
+    summary = read_json(run_dir / "summary.json")
     print(f"Done: {summary['generations']} generations, {summary['evaluations']} evaluations, "
           f"{summary['invalid']} infeasible.")
     print_front(run_dir, summary["front"])

@@ -19,7 +19,7 @@ import importlib.util
 import sys
 from importlib.metadata import version
 
-from gielis.shapes.errors import GielisError, OptionError, ParameterError
+from gielis.shapes.errors import BusyError, GielisError, OptionError, ParameterError
 
 __all__ = ["main", "build_parser"]
 
@@ -158,7 +158,7 @@ def main(argv: list[str] | None = None) -> int:
         print(f"gielis {args.command}: error: --{e.parameter.replace('_', '-')} {e.problem}",
               file=sys.stderr)
         return 2
-    except ParameterError as e:
+    except (ParameterError, BusyError) as e:  # a bad argument, or a folder already in use
         if args.traceback:
             raise
         print(f"gielis {args.command}: error: {e}", file=sys.stderr)

@@ -3,13 +3,15 @@
 from __future__ import annotations
 
 import argparse
-import json
+import contextlib
 import os
 import sys
 import time
 from pathlib import Path
 
 from gielis.shapes.errors import GielisError, ParameterError
+from gielis.shapes.jsonfile import read_json
+from gielis.shapes.locks import lock_file
 
 from .options import add_dask_option
 
@@ -115,6 +117,7 @@ def _check_args(args):
         except ImportError:
             raise ParameterError("--gallery is not available yet (the gallery package has "
                                  "no scores gallery); use --json or --csv") from None
+        _check_gallery_folder(args)
     names = None
     if args.measures is not None:
         names = [s.strip() for s in args.measures.split(",") if s.strip()]
@@ -165,6 +168,18 @@ def _slicer_options(args) -> dict | None:
         opts["timeout"] = float(args.slicer_timeout)
     find_slicer()
     return opts
+
+
+def _check_gallery_folder(args) -> None:
+    """Refuse a --gallery folder that is not empty before any file is scored (exit 2)."""
+    out = Path(args.gallery)
+    if out.exists() and not out.is_dir():
+        raise ParameterError(f"--gallery {out} is a file; give a folder for the gallery")
+    if out.is_dir() and any(out.iterdir()):
+        again = (f"; or score into --json and rebuild it with: gielis gallery JSON -o {out} "
+                 "--force" if (out / "index.html").is_file() else "")
+        raise ParameterError(f"--gallery {out} already exists and is not empty: choose "
+                             f"another folder or remove it{again}")
 
 
 def _check_outputs(args, paths) -> None:
@@ -232,7 +247,7 @@ def _resumable(args, paths, scores):
 def _score_names(out, records) -> list[str]:
     """Score columns of an earlier output: the JSON's list, else those the records hold."""
     if str(out).lower().endswith(".json"):
-        names = json.loads(Path(out).read_text(encoding="utf-8")).get("scores") or []
+        names = read_json(out).get("scores") or []
         return [str(n) for n in names]
     return list(dict.fromkeys(k for r in records for k in r.scores))
 
@@ -265,10 +280,7 @@ class _Saver:
 def run(args) -> int:
     """Score the files; print the table; write the outputs. Returns the exit status."""
     # lazy: the measures' heavy imports (see _resumable)
-    from gielis.aesthetics.registry import output_index
-    from gielis.filescore import WorkersFailing  # lazy, as above
-    from gielis.filescore.batch import find_mesh_files, score_files  # lazy, as above
-    from gielis.filescore.table import format_table, sort_results  # lazy, as above
+    from gielis.filescore.batch import find_mesh_files  # lazy, as above
 
     measures, scores, limit = _check_args(args)
     paths = find_mesh_files(args.paths, recursive=args.recursive)
@@ -276,6 +288,21 @@ def run(args) -> int:
         raise ParameterError(f"no mesh files found in {', '.join(args.paths)}"
                              + ("" if args.recursive else " (try --recursive)"))
     _check_outputs(args, paths)
+    # One writer per output: a second batch on the same --json/--csv stops here (exit 2).
+    with contextlib.ExitStack() as locks:
+        for out in (args.json, args.csv):
+            if out:
+                locks.enter_context(lock_file(out))
+        return _score(args, paths, measures, scores, limit)
+
+
+def _score(args, paths, measures, scores, limit) -> int:
+    # lazy: the measures' heavy imports (see _resumable)
+    from gielis.aesthetics.registry import output_index
+    from gielis.filescore import WorkersFailing  # lazy, as above
+    from gielis.filescore.batch import score_files  # lazy, as above
+    from gielis.filescore.table import format_table, sort_results  # lazy, as above
+
     slots = [None] * len(paths)
     if args.resume:
         kept, old_names = _resumable(args, paths, scores)

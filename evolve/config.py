@@ -8,7 +8,6 @@ CLI read a filled-in ``RunConfig``.
 
 from __future__ import annotations
 
-import json
 import os
 import platform
 import sys
@@ -17,8 +16,8 @@ from importlib.metadata import PackageNotFoundError, version
 from pathlib import Path
 
 from gielis.aesthetics.scoring import VIEW_SET
-from gielis.shapes.atomic import atomic_write
 from gielis.shapes.errors import OptionError
+from gielis.shapes.jsonfile import read_json, write_json
 
 from .algorithms import (
     ALGORITHMS,
@@ -184,7 +183,7 @@ class RunConfig:
         data = {"config": self.to_dict(), "versions": package_versions(),
                 "python": sys.version.split()[0], "platform": platform.platform()}
         data.update(extra or {})
-        atomic_write(path, json.dumps(data, indent=2))
+        write_json(path, data, indent=2)
 
     @classmethod
     def read(cls, path: Path) -> RunConfig:
@@ -195,7 +194,7 @@ class RunConfig:
         path : Path
             The file :meth:`write` wrote.
         """
-        return cls.from_dict(json.loads(Path(path).read_text())["config"])
+        return cls.from_dict(read_json(path)["config"])
 
 
 def package_versions() -> dict[str, str]:

@@ -11,7 +11,6 @@
 
 from __future__ import annotations
 
-import json
 import time
 from dataclasses import dataclass, replace
 from functools import partial
@@ -19,7 +18,8 @@ from pathlib import Path
 
 import gielis.aesthetics as aesthetics
 import numpy as np
-from gielis.shapes.atomic import atomic_write
+from gielis.shapes.jsonfile import write_json
+from gielis.shapes.locks import WriteLock, check_free, lock_folder
 from gielis.shapes.spaces import genome_key
 from gielis.shapes.spaces import space as make_space
 from pymoo.core.evaluator import Evaluator as PymooEvaluator
@@ -154,6 +154,7 @@ class EvolutionRun:
                                    workers=config.workers, resolution=config.resolution,
                                    render_size=config.render_size, views=config.views)
         self.t_start = time.perf_counter()
+        self.lock: WriteLock | None = None  # the run folder's write lock (set by open)
 
     @classmethod
     def open(cls, config: RunConfig | None, run_dir: str | Path, *,
@@ -180,17 +181,31 @@ class EvolutionRun:
         run_dir = Path(run_dir)
         if resume:
             stored = read_run_config(run_dir)
-            config = _resumed_config(stored, config)
-            run = cls(config, run_dir, RunStore(run_dir / STORE_NAME))
-            run._restore(changed=config.generations != stored.generations)
+            lock = lock_folder(run_dir)  # one writer: a second one stops here (BusyError)
+            try:
+                stored = read_run_config(run_dir)  # as the lock holder left it
+                config = _resumed_config(stored, config)
+                run = cls(config, run_dir, RunStore(run_dir / STORE_NAME))
+                run.lock = lock
+                run._restore(changed=config.generations != stored.generations)
+            except BaseException:
+                lock.release()
+                raise
             return run
         if run_dir.exists() and any(run_dir.iterdir()):
+            check_free(run_dir)  # BusyError while its run is going
             raise ConfigError("run_dir", f"{run_dir} already exists: resume the run there, "
                               "or choose another folder")
         run_dir.mkdir(parents=True, exist_ok=True)
-        run = cls(config or RunConfig(), run_dir, RunStore(run_dir / STORE_NAME))
-        run.config.write(run_dir / "config.json", {"space": run.space.to_dict()})
-        run.store.set_meta("status", "running")
+        lock = lock_folder(run_dir)
+        try:
+            run = cls(config or RunConfig(), run_dir, RunStore(run_dir / STORE_NAME))
+            run.lock = lock
+            run.config.write(run_dir / "config.json", {"space": run.space.to_dict()})
+            run.store.set_meta("status", "running")
+        except BaseException:
+            lock.release()
+            raise
         return run
 
     def _restore(self, changed: bool) -> None:
@@ -208,6 +223,10 @@ class EvolutionRun:
             raise ConfigError("generations", f"{self.config.generations} is fewer than the "
                               f"{self.generation} this run has done")
         self.algorithm.termination = MaximumGenerationTermination(self.config.generations + 1)
+        if ck is not None:
+            # A fresh termination reads "not done" until updated: without this a run killed
+            # after its last generation (in its export) would run one generation more.
+            self.algorithm.termination.update(self.algorithm)
         if changed:
             self.config.write(self.run_dir / "config.json", {"space": self.space.to_dict()})
             self.store.set_meta("status", "running")
@@ -272,6 +291,7 @@ class EvolutionRun:
         else:
             front = NonDominatedSorting().do(F, only_non_dominated_front=True)
         out = [{"genome": rows[keys[i]]["genome"], "measures": rows[keys[i]]["measures"],
+                "reasons": rows[keys[i]]["reasons"],
                 "objectives": {o.name: float(o.from_minimized(f))
                                for o, f in zip(self.objectives, F[i], strict=True)}}
                for i in front]
@@ -323,16 +343,20 @@ class EvolutionRun:
             # timings go to the store, not summary.json: a rerun's summary is byte-equal
             self.store.set_meta("export_seconds", time.perf_counter() - t_export)
             self.store.set_meta("run_seconds", time.perf_counter() - self.t_start)
-        atomic_write(self.run_dir / "summary.json", json.dumps(
-            {"generations": self.generation, "evaluations": n_evals, "invalid": n_invalid,
-             "front": front}, indent=2))
+        write_json(self.run_dir / "summary.json",
+                   {"generations": self.generation, "evaluations": n_evals,
+                    "invalid": n_invalid, "front": front}, indent=2)
         return RunResult(self.run_dir, self.generation, n_evals, self.evaluator.n_computed,
                          n_invalid, front, time.perf_counter() - self.t_start)
 
     def close(self) -> None:
-        """Stop the workers and close the store."""
-        self.evaluator.close()
-        self.store.close()
+        """Stop the workers, close the store and let the next writer in."""
+        try:
+            self.evaluator.close()
+            self.store.close()
+        finally:
+            if self.lock is not None:
+                self.lock.release()
 
 
 def _say_every_5(say, done: int, total: int) -> None:

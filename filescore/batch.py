@@ -160,7 +160,11 @@ def _score_one(path: Path, *, names: tuple[str, ...], max_triangles: int | None,
             report = printability(mesh, **policy.print_options)
             rec.printability = _plain(report)
             if measured != names:
-                rec.scores.update(report_scores(report))
+                checks = report_scores(report)
+                rec.scores.update(checks)
+                why = "; ".join(report.get("reasons") or ()) or "undefined for this input"
+                rec.reasons.update({k: f"print_checks: {why}" for k, v in checks.items()
+                                    if math.isnan(v)})
             if slicer is not None:
                 rec.slicer = card_fields(slice_for_print(mesh, report, **slicer))
     except MeshError as e:

@@ -18,8 +18,10 @@ import types
 #: Public name -> the submodule that defines it.
 _EXPORTS = {
     "atomic_path": "atomic", "atomic_write": "atomic",
+    "read_json": "jsonfile", "write_json": "jsonfile",
     "DONUT_GENES": "donut", "Donut": "donut",
-    "GielisError": "errors", "InvalidShape": "errors", "MeshError": "errors",
+    "BusyError": "errors", "GielisError": "errors", "InvalidShape": "errors",
+    "MeshError": "errors",
     "ParameterError": "errors",
     "EXPORTERS": "io", "export_mesh": "io", "load_mesh": "io", "scale_for_print": "io",
     "READERS": "io", "register_exporter": "io", "register_reader": "io",

@@ -2,7 +2,8 @@
 
 from __future__ import annotations
 
-__all__ = ["GielisError", "InvalidShape", "MeshError", "OptionError", "ParameterError"]
+__all__ = ["BusyError", "GielisError", "InvalidShape", "MeshError", "OptionError",
+           "ParameterError", "escaped"]
 
 
 class GielisError(Exception):
@@ -47,3 +48,43 @@ class MeshError(GielisError, ValueError):
         super().__init__(f"{path}: {fault}")
         self.path = str(path)
         self.fault = fault
+
+
+class BusyError(GielisError):
+    """Another process holds the write lock of ``path``.
+
+    Attributes
+    ----------
+    path : str
+        The folder or file being written.
+    pid : int or None
+        The process holding it (None when it could not be read).
+    command : str
+        Its command line, as it wrote it ("" when unknown).
+    """
+
+    def __init__(self, path, pid: int | None, command: str = ""):
+        who = f"process {pid}" if pid else "another process"
+        what = f" ({command})" if command else ""
+        super().__init__(f"{path} is being written by {who}{what}; wait for it to end, or "
+                         "stop it, then try again")
+        self.path, self.pid, self.command = str(path), pid, command
+
+
+def escaped(text: str) -> str:
+    r"""Return ``text`` with everything but printable ASCII written as ``\xNN``/``\uNNNN``.
+
+    For the bytes a parser quotes from a broken file: escaped, they cannot break a line
+    or repaint a terminal, and the reason shows what they were.
+
+    Parameters
+    ----------
+    text : str
+        Any text.
+
+    Examples
+    --------
+    >>> escaped('Invalid group code "\x1b[31m\x00\xff"')
+    'Invalid group code "\\x1b[31m\\x00\\xff"'
+    """
+    return "".join(c if " " <= c <= "~" else ascii(c)[1:-1] for c in text)
