@@ -8,6 +8,7 @@ import time
 from collections.abc import Callable, Iterable
 from pathlib import Path
 
+import numpy as np
 from gielis.shapes.errors import GielisError
 
 from .entries import Entry
@@ -15,7 +16,7 @@ from .plots import pair_plots
 from .render_jobs import progress_line, run_jobs
 from .run_source import DOWNLOAD_MB, MAX_DOWNLOADS, keep_downloads_within, load_run
 from .scores_source import load_scores
-from .site import write_site
+from .site import axis_labels, write_site
 
 __all__ = ["build_run_gallery", "build_scores_gallery", "BuildReport"]
 
@@ -35,7 +36,8 @@ def _render(entries: list[Entry], out: Path, *, workers: int, downloads: bool,
             progress: Callable[[int, int], None] | None) -> list[str]:
     jobs = [{"slug": e.slug, "source": e.source, "out": str(out), "featured": e.featured,
              "reuse": e.reuse, "printability": e.printability is None,
-             "downloads": downloads and e.download} for e in entries]
+             "downloads": downloads and e.download, "size_mm": e.download_mm}
+            for e in entries]
     by_slug = {e.slug: e for e in entries}
     problems = []
     for res in run_jobs(jobs, workers=workers, progress=progress):
@@ -46,6 +48,9 @@ def _render(entries: list[Entry], out: Path, *, workers: int, downloads: bool,
         if res["printability"] is not None:
             e.printability = res["printability"]
         e.fingerprint = res["fingerprint"]
+        e.look = res.get("look")
+        if e.download_mm is None and (e.printability or {}).get("size_mm"):
+            e.download_mm = max(e.printability["size_mm"])
         if not downloads:
             e.download = False
     _mark_duplicates(entries)
@@ -65,6 +70,56 @@ def _mark_duplicates(entries: list[Entry]) -> None:
         e.same_as = first.setdefault(e.fingerprint, e.slug)
         if e.same_as == e.slug:
             e.same_as = None
+
+
+#: Two shapes whose pictures' small grey copies differ by less than this on average (0-1
+#: of the grey scale) look alike on a card: the later is folded behind the earlier.
+FOLD_TOLERANCE = 0.012
+
+
+def prints(e: Entry) -> bool | None:
+    """Whether the shape passes the print checks (None: not checked)."""
+    return None if not e.printability else bool(e.printability.get("ok"))
+
+
+def fold_near_duplicates(entries: list[Entry], tolerance: float = FOLD_TOLERANCE) -> int:
+    """Fold each shape that looks like an earlier card behind it; returns how many.
+
+    Same surfaces (``same_as``) fold always; others when their pictures' grey copies
+    (``look``) differ by less than ``tolerance`` on average, and both are in the final set
+    or both not, and both print or both do not (a fold never hides a better badge).
+
+    Parameters
+    ----------
+    entries : list of Entry
+        In the order the gallery lists them (the first of a group keeps its card).
+    tolerance : float
+        See :data:`FOLD_TOLERANCE`.
+    """
+    by_slug = {e.slug: e for e in entries}
+    leaders: list[tuple[Entry, np.ndarray]] = []
+    folded = 0
+    for e in entries:
+        e.fold_into, e.folded = None, []
+    for e in entries:
+        look = np.asarray(e.look, dtype=float) if e.look else None
+        target = by_slug.get(e.same_as) if e.same_as else None
+        if target is None and look is not None:
+            for lead, lv in leaders:
+                if (lead.final == e.final and prints(lead) == prints(e)
+                        and lv.shape == look.shape
+                        and float(np.abs(lv - look).mean()) < tolerance):
+                    target = lead
+                    break
+        while target is not None and target.fold_into:
+            target = by_slug[target.fold_into]
+        if target is not None and target is not e:
+            e.fold_into = target.slug
+            target.folded.append(e.slug)
+            folded += 1
+        elif look is not None:
+            leaders.append((e, look))
+    return folded
 
 
 def _prepare_out(out_dir, force: bool) -> Path:
@@ -130,11 +185,16 @@ def build_run_gallery(run_dir: str | Path, out_dir: str | Path, *, workers: int 
     problems = _render(entries, out, workers=workers, downloads=downloads,
                        progress=_stderr_progress() if progress is True else progress or None)
     keep_downloads_within(entries, out / "files", download_mb)
+    # Printable shapes first (a run made without a print constraint holds both); the
+    # order within each stays the run's (final set first, best first).
+    entries.sort(key=lambda e: prints(e) is False)
+    fold_near_duplicates(entries)
     t2 = time.perf_counter()
     cfg = info["config"]
     objectives = [o for o in info["objectives"]]
     measure_names = list(dict.fromkeys(objectives + [k for e in entries for k in e.measures]))
-    plots = pair_plots(entries, objectives) if len(objectives) >= 2 else []
+    plots = (pair_plots(entries, objectives, labels=axis_labels(objectives, info["directions"]))
+             if len(objectives) >= 2 else [])
     t3 = time.perf_counter()
     facts = [("algorithm", cfg.get("algorithm", "?")), ("genome", info["kind"]),
              ("range", cfg.get("range", "—") if info["kind"] != "donut" else "—"),
@@ -150,7 +210,10 @@ def build_run_gallery(run_dir: str | Path, out_dir: str | Path, *, workers: int 
                        columns=measure_names, plots=plots, generations=gens,
                        table_title="Shapes of the run", featured=info["featured"],
                        space_label=None if info["kind"] == "donut" else cfg.get("range"),
-                       objectives=objectives, history=info["history"])
+                       objectives=objectives, history=info["history"],
+                       directions=info["directions"], taste=info.get("taste"),
+                       about=f"{info['shown']} shapes · {cfg.get('algorithm', '?')} · "
+                             f"{info['generations'] or '—'} generations")
     t4 = time.perf_counter()
     return BuildReport(index=index, shapes=len(entries), failed=problems,
                        seconds={"read": t1 - t0, "render": t2 - t1, "plots": t3 - t2,
@@ -178,7 +241,8 @@ def build_scores_gallery(source: str | Path | Iterable, out_dir: str | Path, *,
     turntables : int
         How many of the top-ranked files get the four-view strip.
     downloads : bool
-        Write a 3MF file (60 mm) for every scored file.
+        Write a 3MF file for every scored file, at the size its print check read it at
+        (its own size, in the batch's units).
     force : bool
         Replace the gallery already in ``out_dir`` (else a non-empty folder is refused).
     progress : callable or bool
@@ -188,10 +252,13 @@ def build_scores_gallery(source: str | Path | Iterable, out_dir: str | Path, *,
     entries, failed, info = load_scores(source, sort=sort, turntables=turntables)
     for e in entries:
         e.download = True
+        if e.printability and e.printability.get("size_mm"):
+            e.download_mm = max(e.printability["size_mm"])
     out = _prepare_out(out_dir, force)
     t1 = time.perf_counter()
     problems = _render(entries, out, workers=workers, downloads=downloads,
                        progress=_stderr_progress() if progress is True else progress or None)
+    fold_near_duplicates(entries)
     t2 = time.perf_counter()
     names = list(dict.fromkeys(k for e in entries for k in e.measures))
     sort_name = info["sort"]
@@ -205,6 +272,7 @@ def build_scores_gallery(source: str | Path | Iterable, out_dir: str | Path, *,
             + (f" {info['failed']} files could not be scored; they are listed below."
                if info["failed"] else ""))
     index = write_site(out, entries, title="Scored files", lede=lede, facts=facts,
+                       about=f"{info['scored']} files · ranked by {sort_name or '—'}",
                        columns=names, plots=[], failed=failed, ranked=True,
                        table_title="Ranking", featured=info["featured"])
     t3 = time.perf_counter()

@@ -16,7 +16,12 @@ class Entry:
     slug : str
         Safe, unique name of its page and assets (see :func:`gallery.names.slug`).
     title : str
-        What people read: a file's name or ``generation 3 · #5``. Shown as text, escaped.
+        What people read: a file's name, or a shape's readable name (``Amber Lantern``,
+        :func:`gallery.names.shape_name`, the same for the same genome). Shown as text,
+        escaped.
+    position : str
+        Where it sits in its run or batch, in small print (``final set #2 · generation 5``,
+        ``rank 3``).
     source : tuple
         How to make its mesh in a worker: ``("genome", space_name, genome, resolution)`` or
         ``("file", path)``.
@@ -53,6 +58,18 @@ class Entry:
         recorded lineage).
     notes : list of str
         Repairs made when scoring a file, shown on its page.
+    look : list of float or None
+        A small grey copy of its picture (see :func:`gallery.render_jobs.look_of`), to
+        find near-duplicates.
+    fold_into : str or None
+        The slug of the card it is folded behind (a near-duplicate shown there).
+    folded : list of str
+        Slugs of the near-duplicates folded behind this card.
+    download_mm : float or None
+        The longest side of its download, mm (a scored file keeps its own size).
+    slicer : dict or None
+        The slicer's ``slicer_*`` fields, when the shape's data has them (a scored file's
+        record; see :mod:`gallery.cards`).
     """
 
     slug: str
@@ -74,6 +91,12 @@ class Entry:
     parents: list = field(default_factory=list)
     children: list = field(default_factory=list)
     notes: list = field(default_factory=list)
+    position: str = ""
+    look: list | None = None
+    fold_into: str | None = None
+    folded: list = field(default_factory=list)
+    download_mm: float | None = None
+    slicer: dict | None = None
 
     @property
     def resolution(self) -> int | None:

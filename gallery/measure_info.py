@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import re
 
-__all__ = ["describe", "direction_word", "ARROWS"]
+__all__ = ["describe", "direction_word", "short_label", "ARROWS"]
 
 #: How a direction reads in a table header and beside a value.
 ARROWS = {"maximize": "↑", "minimize": "↓", "target": "◎"}
@@ -49,6 +49,46 @@ _OUTPUT_NOTES = {
     "paper_fitness_power_log10": "Old name of fitness_eq3_p000_log10 (paper 000 eq. 3: "
                                  "the |n22 − n23| term as a power, in log10).",
 }
+
+
+#: A card's label for a score: a few plain words (the score's name stays on its page).
+_SHORT = {
+    "view_complexity": "views differ", "intricacy": "detail", "mirror_symmetry": "mirror",
+    "axis_symmetry": "balance", "axis_symmetry_mean": "balance (mean)",
+    "formula_symmetry": "symmetry", "formula_symmetry_r1": "symmetry (r1)",
+    "formula_symmetry_r2": "symmetry (r2)", "radius_differential": "radius spread",
+    "faces": "faces", "rating": "rating",
+    "fitness_eq5_p001": "fitness", "fitness_eq2_p000": "fitness (eq. 2)",
+    "fitness_eq3_p000_log10": "fitness (log)", "fitness_eq5_p001_print": "fitness, printed",
+    "fitness_eq2_p000_print": "fitness (eq. 2), printed",
+    "fitness_eq3_p000_log10_print": "fitness (log), printed",
+    "paper_fitness": "fitness (old)", "paper_fitness_factor": "fitness (old)",
+    "paper_fitness_power_log10": "fitness (old, log)",
+    "normal_hist_dfn": "fold shape", "normal_hist_entropy": "fold spread",
+    "area_hist_dfn": "size shape", "area_hist_entropy": "size spread",
+    "normal_hist_1f": "fold 1/f", "area_hist_1f": "size 1/f",
+    "print_ok": "prints", "wall_mm": "thinnest wall", "thinnest_wall_mm": "thinnest wall",
+    "support_share": "supports", "stable": "stands", "parts": "parts",
+}
+
+
+def short_label(name: str) -> str:
+    """Return a score's card label, a few plain words (``view_complexity``: ``views differ``).
+
+    Parameters
+    ----------
+    name : str
+        The score's output name (or an objective such as ``taste:RUN``).
+
+    Examples
+    --------
+    >>> short_label("view_complexity"), short_label("some_new_score")
+    ('views differ', 'some new score')
+    """
+    if name in _SHORT:
+        return _SHORT[name]
+    kind, _, _ = name.partition(":")
+    return _SHORT.get(kind, kind.replace("_", " "))
 
 
 def _first_paragraph(doc: str) -> str:

@@ -18,18 +18,20 @@ _OTHER = "#94a3b8"
 
 
 def scatter_svg(entries: list[Entry], x: str, y: str, *, href: str = "shapes/{}.html",
-                prefix: str = "p0") -> str:
-    """One scatter plot of score ``y`` against ``x``; each point links to its page.
+                prefix: str = "p0", labels: dict | None = None) -> str:
+    """Return one scatter plot of score ``y`` against ``x``; each point links to its page.
 
     Returns the ``<svg>`` element alone (no XML header, DOCTYPE or metadata, which name
     outside URLs), ready to be placed in a page. Its ids start with ``prefix`` so that
-    several plots can share one page.
+    several plots can share one page. ``labels`` maps a score to its axis label (the
+    name and which way is better, say).
     """
     # matplotlib (~0.5 s) only for runs with two or more objectives to plot.
     import matplotlib
 
     matplotlib.use("Agg")
     from matplotlib.figure import Figure  # after choosing the Agg backend
+    from matplotlib.lines import Line2D  # with the figure
     from matplotlib.ticker import FuncFormatter, MaxNLocator  # with the figure
 
     pts = [e for e in entries if math.isfinite(e.measures.get(x, math.nan))
@@ -61,20 +63,29 @@ def scatter_svg(entries: list[Entry], x: str, y: str, *, href: str = "shapes/{}.
     ax.yaxis.set_major_locator(MaxNLocator(6))
     ax.xaxis.set_major_formatter(FuncFormatter(_tick))
     ax.yaxis.set_major_formatter(FuncFormatter(_tick))
-    if clipped:
-        ax.text(1.0, 1.02, "hollow: off the scale, drawn at the edge", transform=ax.transAxes,
-                ha="right", va="bottom", fontsize=7, color="#64748b")
-    ax.set_xlabel(x, fontsize=9)
-    ax.set_ylabel(y, fontsize=9)
+    ax.set_xlabel(x if not labels else labels.get(x, x), fontsize=9)
+    ax.set_ylabel(y if not labels else labels.get(y, y), fontsize=9)
     ax.tick_params(labelsize=8, colors="#475569")
     for side in ("top", "right"):
         ax.spines[side].set_visible(False)
     for side in ("left", "bottom"):
         ax.spines[side].set_color("#cbd5e1")
     ax.grid(True, color="#e2e8f0", linewidth=0.6, zorder=0)
-    if any(e.final for e in pts):
-        ax.legend(fontsize=8, frameon=False, loc="best")
-    fig.tight_layout()
+    # The legend sits under the axes, off the data, with filled markers (hollow means off
+    # the scale, as the note says, whatever the first point of a group is).
+    handles = [Line2D([], [], linestyle="", marker="o", markersize=ms, markerfacecolor=c,
+                      markeredgecolor="white", label=label)
+               for c, ms, label, final in ((_OTHER, 5, "other shapes", False),
+                                           (_FINAL, 7, "final set", True))
+               if any(e.final == final for e in pts)]
+    if clipped:
+        handles.append(Line2D([], [], linestyle="", marker="o", markersize=6,
+                              markerfacecolor="white", markeredgecolor="#64748b",
+                              label="off the scale, at the edge"))
+    if handles:
+        fig.legend(handles=handles, fontsize=8, frameon=False, loc="lower center",
+                   ncol=len(handles), handletextpad=0.3, columnspacing=1.2)
+    fig.tight_layout(rect=(0, 0.07 if handles else 0, 1, 1))
     buf = io.StringIO()
     with matplotlib.rc_context({"svg.fonttype": "none", "font.family": "sans-serif"}):
         fig.savefig(buf, format="svg", metadata={"Date": None, "Creator": None,
@@ -120,14 +131,34 @@ def robust_limits(values: list[float], *, fence: float = 3.0) -> tuple[float, fl
 
 
 def _tick(v: float, _pos=None) -> str:
+    """Return a tick label people read: ``0.25``, ``1500``, ``12k``, ``3.4M``, ``2e-05``."""
     a = abs(v)
-    if a and (a >= 1e5 or a < 1e-3):
-        return f"{v:.0e}".replace("e+0", "e").replace("e-0", "e-")
-    return f"{v:.3g}"
+    if a >= 1e4:
+        for scale, suffix in ((1e12, "T"), (1e9, "B"), (1e6, "M"), (1e3, "k")):
+            if a >= scale:
+                return f"{v / scale:.3g}{suffix}"
+    if a and a < 1e-3:
+        return f"{v:.0e}".replace("e-0", "e-")
+    return f"{v:.4g}"
 
 
 def pair_plots(entries: list[Entry], names: list[str], *, limit: int = 6,
-               href: str = "shapes/{}.html") -> list[dict]:
-    """``{"x", "y", "svg"}`` for each pair of ``names`` (at most ``limit`` pairs)."""
-    return [{"x": x, "y": y, "svg": scatter_svg(entries, x, y, href=href, prefix=f"p{i}")}
+               href: str = "shapes/{}.html", labels: dict | None = None) -> list[dict]:
+    """Return ``{"x", "y", "svg"}`` for each pair of ``names`` (at most ``limit`` pairs).
+
+    Parameters
+    ----------
+    entries : list of Entry
+        The shapes.
+    names : list of str
+        The scores to pair.
+    limit : int
+        The most plots.
+    href : str
+        Each point's link, ``{}`` the slug.
+    labels : dict, optional
+        Axis label of each score.
+    """
+    return [{"x": x, "y": y, "svg": scatter_svg(entries, x, y, href=href, prefix=f"p{i}",
+                                                labels=labels)}
             for i, (x, y) in enumerate(list(combinations(names, 2))[:limit])]

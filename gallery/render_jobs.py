@@ -2,7 +2,8 @@
 
 Each job builds one mesh and writes what its page lacks: the lit picture (the same
 size, camera and palette as the run's ``best/NN.png``, which final-set shapes reuse), the
-four-view strip (featured shapes), the 3D view's compact mesh (``meshes/SLUG.js``), the
+four-view strip (featured shapes: four tiles, at one and at two device pixels per CSS
+pixel), the 3D view's compact mesh (``meshes/SLUG.js``), the
 3MF download (final set only; copied from ``best/``) and the printability report.
 Jobs run on a :mod:`gielis.parallel` executor: spawned workers (a process that used OSMesa
 must never fork), each keeping one renderer per picture size through
@@ -27,18 +28,27 @@ from gielis.shapes.atomic import atomic_write
 
 from .viewmesh import encode, fingerprint, view_script
 
-__all__ = ["make_assets", "run_jobs", "progress_line", "CRASH_REASON", "THUMB_SIZE", "STRIP_SIZE",
-           "PRINT_SIZE_MM", "STRIP_VIEWS"]
+__all__ = ["make_assets", "run_jobs", "progress_line", "look_of", "tile_name", "CRASH_REASON",
+           "THUMB_SIZE", "STRIP_SIZE", "STRIP_DENSITIES", "PRINT_SIZE_MM", "STRIP_VIEWS",
+           "LOOK_SIZE"]
 
 #: Longest side of the downloads and of the printability check (one constant for the project).
 PRINT_SIZE_MM = shapes.PRINT_SIZE_MM
 #: The lit picture: the run's own size (gielis.evolve.export), so it is never made twice.
 THUMB_SIZE = PICTURE_SIZE
-STRIP_SIZE = 160
-#: The strip's views, (azimuth, elevation) in degrees, with their captions: four
-#: different sides (no mirrored pairs).
-STRIP_VIEWS = (((0.0, 15.0), "front"), ((90.0, 15.0), "side"), ((30.0, 80.0), "from above"),
-               ((45.0, -35.0), "from below"))
+#: A strip tile's side in CSS pixels: at most the width a tile is shown at (four in a row
+#: in the desktop page's 1175 px, two in a row on a phone), so it is never stretched.
+STRIP_SIZE = 290
+#: Pixel densities written for each tile (``-v0.png`` and ``-v0@2x.png``): the browser
+#: takes the one its screen needs (srcset).
+STRIP_DENSITIES = (1, 2)
+#: The strip's views, (azimuth, elevation) in degrees, with their captions. No two are a
+#: quarter or half turn apart, nor mirror images, so a shape with a 2-, 3-, 4- or 6-fold
+#: symmetry (most supershapes) still shows four different pictures.
+STRIP_VIEWS = (((0.0, 12.0), "front"), ((35.0, 28.0), "turned 35°"),
+               ((20.0, 75.0), "from above"), ((62.0, -38.0), "from below"))
+#: The side of the small grey copy of a picture that near-duplicates are found by.
+LOOK_SIZE = 24
 
 
 def _mesh(source: tuple, use: str = "render"):
@@ -68,6 +78,40 @@ def _renderer(size: int):
     return get_renderer(size, "dodecahedron-20", margin=PICTURE_MARGIN)
 
 
+def tile_name(stem: str, view: int, density: int = 1) -> str:
+    """Return the file name of one strip tile: ``SLUG-v0.png``, ``SLUG-v0@2x.png``.
+
+    Parameters
+    ----------
+    stem : str
+        The shape's slug.
+    view : int
+        Which of :data:`STRIP_VIEWS`.
+    density : int
+        Device pixels per CSS pixel.
+    """
+    return f"{stem}-v{view}{'' if density == 1 else f'@{density}x'}.png"
+
+
+def look_of(picture) -> list[float]:
+    """Return a small grey copy of a picture (``LOOK_SIZE`` squared, 0-1) to compare by.
+
+    Two shapes whose lit pictures (same camera, same light) differ by little on this
+    copy look alike on a card: the gallery folds one behind the other.
+
+    Parameters
+    ----------
+    picture : path
+        A PNG file.
+    """
+    # Pillow is loaded only in the processes that read pictures.
+    from PIL import Image
+
+    with Image.open(picture) as im:
+        small = im.convert("L").resize((LOOK_SIZE, LOOK_SIZE), Image.Resampling.BOX)
+        return [round(x / 255.0, 4) for x in small.getdata()]
+
+
 def make_assets(job: dict) -> dict:
     """Write one shape's missing pictures and files; never raises for a bad shape.
 
@@ -77,20 +121,23 @@ def make_assets(job: dict) -> dict:
         ``slug``, ``source`` (see :class:`gallery.entries.Entry`), ``out`` (the gallery
         folder), ``featured`` (bool: make the strip), ``reuse`` (name -> existing file to
         copy: ``thumb``, ``3mf``), ``printability`` (bool: compute the report),
-        ``downloads`` (bool: write the 3MF when not reused).
+        ``downloads`` (bool: write the 3MF when not reused), ``size_mm`` (the download's
+        longest side; None keeps the mesh's own size; missing: the print size).
 
     Returns
     -------
     dict
         ``slug``, ``error`` (None or one line), ``printability`` (dict or None),
-        ``fingerprint`` (see :func:`gallery.viewmesh.fingerprint`), ``seconds``.
+        ``fingerprint`` (see :func:`gallery.viewmesh.fingerprint`), ``look`` (see
+        :func:`look_of`), ``seconds``.
     """
     t0 = time.perf_counter()
     out = Path(job["out"])
     stem = job["slug"]
-    res = {"slug": stem, "error": None, "printability": None, "fingerprint": None}
+    res = {"slug": stem, "error": None, "printability": None, "fingerprint": None,
+           "look": None}
     paths = {"thumb": out / "img" / f"{stem}.png",
-             "strip": out / "img" / f"{stem}-views.png",
+             "strip": out / "img" / tile_name(stem, len(STRIP_VIEWS) - 1, STRIP_DENSITIES[-1]),
              "view": out / "meshes" / f"{stem}.js",
              "3mf": out / "files" / f"{stem}.3mf"}
     try:
@@ -105,7 +152,9 @@ def make_assets(job: dict) -> dict:
         mesh = _mesh(job["source"])
         res["fingerprint"] = fingerprint(mesh.vertices)
         printed = _mesh(job["source"], "export") if "3mf" in todo else None
-        res.update(_make(mesh, todo, paths, job.get("printability"), printed))
+        size_mm = job.get("size_mm", PRINT_SIZE_MM)
+        res.update(_make(mesh, todo, paths, job.get("printability"), printed, size_mm))
+        res["look"] = look_of(paths["thumb"])
     except Exception as e:  # noqa: BLE001 one odd shape must not stop a gallery of hundreds
         text = str(e).strip().splitlines()[0][:200] if str(e).strip() else type(e).__name__
         res["error"] = text
@@ -113,7 +162,8 @@ def make_assets(job: dict) -> dict:
     return res
 
 
-def _make(mesh, todo: list[str], paths: dict, want_report: bool, printed=None) -> dict:
+def _make(mesh, todo: list[str], paths: dict, want_report: bool, printed=None,
+          size_mm: float | None = PRINT_SIZE_MM) -> dict:
     # The renderer and the exporters are loaded in the workers only.
     from gielis.render import save_png, turntable
     from gielis.shapes import export_mesh  # trimesh's exporters, in the workers only
@@ -123,21 +173,35 @@ def _make(mesh, todo: list[str], paths: dict, want_report: bool, printed=None) -
         hero, _ = turntable(mesh, frames=1, size=THUMB_SIZE, elevation=PICTURE_ELEVATION)
         save_png(paths["thumb"], hero, colors=PICTURE_COLORS)
     if "strip" in todo:
-        d, up = _directions([v for v, _ in STRIP_VIEWS])
-        vs = _renderer(STRIP_SIZE).render(mesh, ("color",), directions=d, up=up)
-        save_png(paths["strip"], np.concatenate(list(vs.color), axis=1), colors=PICTURE_COLORS)
+        _strip(mesh, paths["strip"].parent, paths["thumb"].stem)
     if "view" in todo:
         paths["view"].parent.mkdir(parents=True, exist_ok=True)
         atomic_write(paths["view"], view_script(encode(mesh.vertices, mesh.faces)))
     if "3mf" in todo:
-        export_mesh(mesh if printed is None else printed, paths["3mf"], size_mm=PRINT_SIZE_MM)
+        export_mesh(mesh if printed is None else printed, paths["3mf"], size_mm=size_mm)
     if want_report:
         # Only jobs that want the report pay for the measures (scipy, the ray engine).
         from gielis.aesthetics.printability import printability
 
         # The report holds plain Python values only (bools, floats, text, lists, dicts).
-        res["printability"] = printability(mesh, size_mm=PRINT_SIZE_MM)
+        res["printability"] = printability(mesh, size_mm=size_mm)
     return res
+
+
+def _strip(mesh, folder: Path, stem: str) -> None:
+    """Write the strip's tiles at each density: rendered once at the finest, then reduced."""
+    # The renderer and Pillow are loaded in the workers only.
+    from gielis.render import save_png
+    from PIL import Image
+
+    top = max(STRIP_DENSITIES)
+    d, up = _directions([v for v, _ in STRIP_VIEWS])
+    vs = _renderer(STRIP_SIZE * top).render(mesh, ("color",), directions=d, up=up)
+    for i, picture in enumerate(vs.color):
+        for k in STRIP_DENSITIES:
+            im = picture if k == top else np.asarray(Image.fromarray(picture).resize(
+                (STRIP_SIZE * k, STRIP_SIZE * k), Image.Resampling.LANCZOS))
+            save_png(folder / tile_name(stem, i, k), im, colors=PICTURE_COLORS)
 
 
 #: The error of a shape whose job killed its worker process twice; how it died follows.
@@ -146,7 +210,7 @@ CRASH_REASON = "the worker process crashed while making this shape's pictures an
 
 def _crashed(job: dict, how: str) -> dict:
     return {"slug": job["slug"], "error": f"{CRASH_REASON} ({how})", "printability": None,
-            "fingerprint": None, "seconds": 0.0}
+            "fingerprint": None, "look": None, "seconds": 0.0}
 
 
 def run_jobs(jobs: Iterable[dict], *, workers: int = 2,

@@ -25,12 +25,14 @@ from pathlib import Path
 from gielis.evolve.export import PRINT_RESOLUTION
 from gielis.evolve.store import STORE_NAME, RunStore
 from gielis.shapes.errors import ParameterError
+from gielis.shapes.printsize import PRINT_SIZE_MM
 from gielis.shapes.spaces import genome_key
 
 from .entries import Entry
-from .names import slug
+from .names import shape_names, slug
 
-__all__ = ["load_run", "keep_downloads_within", "RunInfo", "MAX_DOWNLOADS", "DOWNLOAD_MB"]
+__all__ = ["load_run", "keep_downloads_within", "objective_directions", "RunInfo",
+           "MAX_DOWNLOADS", "DOWNLOAD_MB"]
 
 
 class RunInfo(dict):
@@ -83,7 +85,10 @@ def load_run(run_dir: str | Path, *, max_shapes: int = 500, per_objective: int =
         cfg = doc["config"]
     except (ValueError, KeyError) as e:
         raise ParameterError(f"{cfg_path}: not a run config ({e})") from None
-    objectives = list(cfg.get("objectives") or [])
+    # An interactive run keeps the objectives as given (faces:min) in objective_specs; an
+    # evolve run keeps them so in objectives. The gallery reads each direction from them.
+    objectives, directions = objective_directions(cfg.get("objective_specs")
+                                                  or cfg.get("objectives") or [])
     kind = cfg.get("genome", "supershape")
     space_name = "donut" if kind == "donut" else cfg.get("range", "0-60")
     resolution = int(cfg.get("resolution") or 0)  # 0: per genome (gielis.shapes.mesh_for)
@@ -124,16 +129,18 @@ def load_run(run_dir: str | Path, *, max_shapes: int = 500, per_objective: int =
     print_res = resolution and max(resolution, PRINT_RESOLUTION)
     slug_of: dict[str, str] = {}
     finals: list[tuple[int, Entry]] = []
+    names = shape_names(order)
     for n, k in enumerate(order):
         r = by_key[k]
         res = print_res if k in final_keys else resolution and max(resolution, 64)
-        e = Entry(slug=slug(f"g{r['generation']}-{r['idx']}", k),
-                  title=f"generation {r['generation']} · #{r['idx']}",
+        e = Entry(slug=slug(f"g{r['generation']}-{r['idx']}", k), title=names[n],
+                  position=f"generation {r['generation']} · #{r['idx']}",
                   source=("genome", space_name, r["genome"], res),
                   measures={m: (math.nan if v is None else float(v))
                             for m, v in r["measures"].items()},
                   reasons=dict(r["reasons"] or {}), genome=dict(r["genome"]),
-                  genome_kind=kind, generation=r["generation"], featured=n < turntables)
+                  genome_kind=kind, generation=r["generation"], featured=n < turntables,
+                  download_mm=PRINT_SIZE_MM)
         if k in final_keys:
             _mark_final(e, final_keys[k], best)
             finals.append((final_keys[k], e))
@@ -144,20 +151,53 @@ def load_run(run_dir: str | Path, *, max_shapes: int = 500, per_objective: int =
     here = run_dir.resolve()
     # A folder called just "run" (make demo's out/demo/run) reads better with its parent.
     name = f"{here.parent.name}/{here.name}" if here.name in ("run", "runs") else here.name
-    info = RunInfo(name=name, config=cfg, objectives=objectives,
+    info = RunInfo(name=name, config=cfg, objectives=objectives, directions=directions,
                    evaluations=len(rows), distinct=len(by_key) + infeasible,
                    infeasible=infeasible, generations=summary.get("generations"),
                    final=len(final_keys), shown=len(entries),
                    featured=sum(e.featured for e in entries), kind=kind,
+                   taste=summary.get("taste") or None,
                    history=[{"generation": h["generation"], "hv": h.get("hv"),
                              "best": h.get("best") or {}} for h in history])
     return entries, info
 
 
+def objective_directions(specs) -> tuple[list[str], dict[str, str]]:
+    """Return the run's objective names and the direction each was given (``faces:min``).
+
+    Parameters
+    ----------
+    specs : list of str
+        The objectives as the run was told them: a measure output, optionally with
+        ``:max`` or ``:min`` (other ``KIND:ARGUMENT`` objectives keep their whole name).
+
+    Returns
+    -------
+    names : list of str
+        The output names the run's measures are stored under.
+    directions : dict of str to str
+        ``"maximize"`` or ``"minimize"`` for the objectives given a direction.
+
+    Examples
+    --------
+    >>> objective_directions(["rating", "faces:min"])
+    (['rating', 'faces'], {'faces': 'minimize'})
+    """
+    names, directions = [], {}
+    for spec in specs:
+        name, _, way = str(spec).partition(":")
+        if way in ("max", "min"):
+            directions[name] = "maximize" if way == "max" else "minimize"
+        else:
+            name = str(spec)
+        names.append(name)
+    return names, directions
+
+
 def _mark_final(e: Entry, i: int, best: Path) -> None:
-    """Title a final-set entry and reuse its ``best/`` picture."""
+    """Mark a final-set entry (its position says so) and reuse its ``best/`` picture."""
     e.final = True
-    e.title = f"final set #{i} · generation {e.generation}"
+    e.position = f"final set #{i} · generation {e.generation}"
     if (best / f"{i:02d}.png").is_file():
         e.reuse["thumb"] = str(best / f"{i:02d}.png")
 

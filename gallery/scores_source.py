@@ -98,6 +98,7 @@ def load_scores(source: str | Path | Iterable, *, sort: str | None = None,
             failed.append({"title": title, "file": r.file, "error": r.error})
             continue
         e = Entry(slug=slug(Path(r.file).stem, r.path or r.file), title=title,
+                  slicer=getattr(r, "slicer", None),
                   source=("file", r.path or r.file),
                   measures={k: float(v) for k, v in r.scores.items()},
                   reasons=dict(r.reasons), printability=r.printability,
@@ -117,6 +118,7 @@ def load_scores(source: str | Path | Iterable, *, sort: str | None = None,
         entries.sort(key=lambda e: key(e, sort))
     for i, e in enumerate(entries):
         e.rank = i + 1
+        e.position = f"rank {e.rank}"
         e.featured = i < turntables
     info = {"files": len(records), "scored": len(entries), "failed": len(failed),
             "sort": sort, "featured": sum(e.featured for e in entries)}

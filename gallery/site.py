@@ -11,11 +11,13 @@ from pathlib import Path
 from gielis.evolve.export import shape_command as make_command
 from gielis.shapes.atomic import atomic_write
 
+from .cards import card_value, print_badge, size_text, slicer_line
 from .entries import Entry
-from .measure_info import ARROWS, describe, direction_word
-from .render_jobs import PRINT_SIZE_MM, STRIP_VIEWS
+from .measure_info import ARROWS, describe, direction_word, short_label
+from .render_jobs import PRINT_SIZE_MM, STRIP_DENSITIES, STRIP_SIZE, STRIP_VIEWS, tile_name
 
-__all__ = ["environment", "write_site", "fmt", "fmt_short"]
+__all__ = ["environment", "write_site", "axis_labels", "fmt", "fmt_short", "taste_line",
+           "TASTE_MIN_RATINGS"]
 
 _CHECKS = (("watertight (no holes)", "watertight"),
            ("consistent winding", "winding_consistent"),
@@ -70,7 +72,7 @@ def environment():
 
     env = Environment(loader=PackageLoader("gielis.gallery", "templates"), autoescape=True,
                       undefined=StrictUndefined, trim_blocks=True, lstrip_blocks=True)
-    env.globals.update(fmt=fmt, fmt_raw=_fmt_raw, fmt_short=fmt_short)
+    env.globals.update(fmt=fmt, fmt_raw=_fmt_raw, fmt_short=fmt_short, card_value=card_value)
     return env
 
 
@@ -95,24 +97,50 @@ def _copy_static(out: Path) -> None:
     _copy_tree(resources.files("gielis.gallery").joinpath("static"), out / "static")
 
 
-def _columns(names: list[str], info: dict) -> list[dict]:
+def _columns(names: list[str], info: dict, directions: dict | None = None) -> list[dict]:
+    """Each score's column: its direction (the run's own where it gave one), labels, note."""
     cols = []
     for n in names:
-        d = info.get(n, {"direction": "maximize", "explanation": "", "target": None})
+        d = dict(info.get(n, {"direction": "maximize", "explanation": "", "target": None}))
+        if directions and n in directions:
+            d["direction"], d["target"] = directions[n], None
         cols.append({"name": n, "direction": d["direction"], "arrow": ARROWS[d["direction"]],
                      "word": direction_word(d["direction"], d.get("target")),
+                     "label": short_label(n),
                      "explanation": d["explanation"] or "A score."})
     return cols
 
 
-def _measure_rows(e: Entry, info: dict) -> list[dict]:
+def axis_labels(names: list[str], directions: dict | None = None) -> dict[str, str]:
+    """Return each score's chart axis label: ``view_complexity (higher is better)``.
+
+    Parameters
+    ----------
+    names : list of str
+        The scores.
+    directions : dict, optional
+        The run's own direction of an objective (``faces:min``), over the measure's.
+    """
+    return {c["name"]: f"{c['name']} ({c['word']})"
+            for c in _columns(names, describe(), directions)}
+
+
+def _card(e: Entry) -> dict:
+    """Return what the entry's card shows besides its picture (see :mod:`gallery.cards`)."""
+    report = e.printability or {}
+    return {"badge": print_badge(e.printability),
+            "slicer": slicer_line(e.slicer),
+            "slicer_note": (e.slicer or {}).get("slicer_message") or None,
+            "size": size_text(report["size_mm"]) if report.get("size_mm") else None}
+
+
+def _measure_rows(e: Entry, cols: dict) -> list[dict]:
     rows = []
     for n, v in e.measures.items():
-        d = info.get(n, {"direction": "maximize", "explanation": "", "target": None})
-        rows.append({"name": n, "value": fmt(v), "direction": d["direction"],
-                     "arrow": ARROWS[d["direction"]],
-                     "word": direction_word(d["direction"], d.get("target")),
-                     "explanation": d["explanation"], "reason": e.reasons.get(n)})
+        c = cols[n]
+        rows.append({"name": n, "value": fmt(v), "direction": c["direction"],
+                     "arrow": c["arrow"], "word": c["word"],
+                     "explanation": c["explanation"], "reason": e.reasons.get(n)})
     return rows
 
 
@@ -142,11 +170,13 @@ def _data(entries: list[Entry], cols: list[dict], objectives: list[str],
     def num(v):
         return float(v) if isinstance(v, int | float) and math.isfinite(v) else None
 
-    doc = {"measures": [{"name": c["name"], "direction": c["direction"], "word": c["word"]}
-                        for c in cols],
+    doc = {"measures": [{"name": c["name"], "direction": c["direction"], "word": c["word"],
+                         "label": c["label"]} for c in cols],
            "objectives": objectives,
            "shapes": [{"slug": e.slug, "title": e.title, "final": e.final,
-                       "generation": e.generation,
+                       "generation": e.generation, "position": e.position,
+                       "prints": None if not e.printability else bool(e.printability.get("ok")),
+                       "fold_into": e.fold_into,
                        "values": [num(e.measures.get(c["name"])) for c in cols]}
                       for e in entries],
            "history": [{"generation": h["generation"], "hv": num(h.get("hv")),
@@ -160,7 +190,8 @@ def write_site(out: Path, entries: list[Entry], *, title: str, lede: str, facts:
                generations: list[int] | None = None, ranked: bool = False,
                table_title: str = "Shapes", featured: int = 0,
                space_label: str | None = None, objectives: list[str] | None = None,
-               history: list[dict] | None = None) -> Path:
+               history: list[dict] | None = None, directions: dict | None = None,
+               about: str | None = None, taste: list[dict] | None = None) -> Path:
     """Write ``index.html``, ``shapes/*.html`` and ``static/``; return the index path.
 
     Parameters
@@ -189,34 +220,87 @@ def write_site(out: Path, entries: list[Entry], *, title: str, lede: str, facts:
         The run's objectives (the cards show these first).
     history : list of dict, optional
         Per generation ``hv`` and ``best``, for the history chart.
+    directions : dict of str to str, optional
+        The direction the run gave an objective (``faces:min``), over the measure's own.
+    about : str, optional
+        One short line under the title (what the facts say in brief).
+    taste : list of dict, optional
+        An interactive run's learned taste after each generation (``n``, ``spearman``).
     """
     out = Path(out)
     (out / "shapes").mkdir(parents=True, exist_ok=True)
     _copy_static(out)
     env = environment()
     info = describe()
-    cols = _columns(columns, info)
+    cols = _columns(columns, info, directions)
+    by_name = {c["name"]: c for c in cols}
+    for n in {n for e in entries for n in e.measures} - set(by_name):
+        by_name[n] = _columns([n], info, directions)[0]
     card_cols = [c for c in cols if c["name"] in (objectives or [])] or cols[:3]
     by_slug = {e.slug: e for e in entries}
+    cards = {e.slug: _card(e) for e in entries}
     index = env.get_template("index.html").render(
         root="", title=title, lede=lede, facts=facts, columns=cols, entries=entries,
         plots=plots, failed=failed or [], generations=generations or [], ranked=ranked,
-        table_title=table_title, card_cols=card_cols[:3], by_slug=by_slug,
+        table_title=table_title, card_cols=card_cols[:3], by_slug=by_slug, cards=cards,
+        about=about, any_print=any(e.printability for e in entries),
+        taste=taste_line(taste[-1]) if taste else None,
         data=_data(entries, cols, list(objectives or []), list(history or [])),
         has_history=bool(history) and len(history) > 1)
     page = env.get_template("shape.html")
     for i, e in enumerate(entries):
+        size_mm = (e.printability or {}).get("size_mm")
         html = page.render(
-            root="../", title=e.title, gallery_title=title, e=e,
+            root="../", title=e.title, gallery_title=title, e=e, card=cards[e.slug],
             prev=entries[i - 1] if i > 0 else None,
             next=entries[i + 1] if i + 1 < len(entries) else None,
-            total=len(entries), featured=featured, measures=_measure_rows(e, info),
+            total=len(entries), featured=featured, measures=_measure_rows(e, by_name),
             command=shape_command(e, space_label), checks=_CHECKS,
             print_size=fmt(PRINT_SIZE_MM), by_slug=by_slug,
-            strip_captions=[c for _, c in STRIP_VIEWS],
+            download_size=fmt(round(e.download_mm, 1)) if e.download_mm else None,
+            size_mm=" ".join(f"{x:.2f}" for x in size_mm) if size_mm else "",
+            tiles=_tiles(out, e.slug),
             has_3mf=(out / "files" / f"{e.slug}.3mf").is_file(),
-            has_view=(out / "meshes" / f"{e.slug}.js").is_file(),
-            has_strip=(out / "img" / f"{e.slug}-views.png").is_file())
+            has_view=(out / "meshes" / f"{e.slug}.js").is_file())
         _write(out / "shapes" / f"{e.slug}.html", html)
     _write(out / "index.html", index)
     return out / "index.html"
+
+
+#: Fewer ratings than this and the learned taste's rank correlation says nothing yet: from
+#: 15 ratings a correlation of 0.5 is about twice its standard error (1 / sqrt(n - 1)).
+TASTE_MIN_RATINGS = 15
+
+
+def taste_line(last: dict) -> str:
+    """Return what the taste box says about the learned taste's last figures.
+
+    Parameters
+    ----------
+    last : dict
+        ``n`` (ratings it learned from) and ``spearman`` (its cross-validated rank
+        correlation, or None).
+
+    Examples
+    --------
+    >>> taste_line({"n": 6, "spearman": -0.75})
+    'Learned taste: too few ratings to tell (6; it takes 15 or more).'
+    """
+    n, rho = int(last.get("n") or 0), last.get("spearman")
+    if n < TASTE_MIN_RATINGS or rho is None or rho != rho:
+        return (f"Learned taste: too few ratings to tell ({n}; it takes "
+                f"{TASTE_MIN_RATINGS} or more).")
+    return (f"Learned taste: from {n} ratings it orders shapes as the person did with rank "
+            f"correlation {rho:.2f} (cross-validated; 1 = the same order, 0 = chance).")
+
+
+def _tiles(out: Path, stem: str) -> list[dict]:
+    """Return the strip's tiles that exist: ``src``, ``srcset`` (per density), caption."""
+    tiles = []
+    for i, (_, caption) in enumerate(STRIP_VIEWS):
+        names = [(k, tile_name(stem, i, k)) for k in STRIP_DENSITIES]
+        if not all((out / "img" / n).is_file() for _, n in names):
+            return []
+        tiles.append({"src": f"../img/{names[0][1]}", "caption": caption, "size": STRIP_SIZE,
+                      "srcset": ", ".join(f"../img/{n} {k}x" for k, n in names)})
+    return tiles

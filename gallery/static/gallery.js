@@ -1,28 +1,17 @@
-// gielis gallery: cards and table (sort, filter), hover previews, parallel coordinates,
-// the history chart, copying commands. Plain JavaScript and SVG, works from file://.
+// gielis gallery: cards and table (sort, filter, folded near-duplicates, the charts'
+// brushing), the phone layout's toggles, hover previews, copying commands. Plain
+// JavaScript, works from file://. The charts are in charts.js (d3).
 (function () {
   "use strict";
-  var SVG = "http://www.w3.org/2000/svg";
   var DATA = null;
 
-  function el(name, attrs, parent) {
-    var e = document.createElementNS(SVG, name);
-    for (var k in attrs) e.setAttribute(k, attrs[k]);
-    if (parent) parent.appendChild(e);
-    return e;
-  }
-  function fmt(v) {
-    if (v === null || v === undefined || !isFinite(v)) return "—";
-    var a = Math.abs(v);
-    if (a !== 0 && (a >= 1e5 || a < 1e-3)) return v.toExponential(1).replace("e+", "e");
-    return String(Number(v.toPrecision(3)));
-  }
   function better(direction) { return direction === "minimize" ? -1 : 1; }
 
   // --- hover preview --------------------------------------------------------------------
   var preview = null;
   function showPreview(slug, title, ev) {
     if (!preview) return;
+    if (title && typeof title === "object") { ev = title; title = titleOf(slug); }
     preview.querySelector("img").src = (document.body.getAttribute("data-root") || "") + "img/" + slug + ".png";
     preview.querySelector("span").textContent = title || "";
     preview.hidden = false;
@@ -111,10 +100,13 @@
     var text = document.getElementById("f-text"), gen = document.getElementById("f-gen"),
         final = document.getElementById("f-final"), measure = document.getElementById("f-measure"),
         lo = document.getElementById("f-min"), hi = document.getElementById("f-max"),
-        count = document.getElementById("f-count");
+        count = document.getElementById("f-count"), printsOnly = document.getElementById("f-prints");
     var values = {};
     if (DATA) DATA.shapes.forEach(function (s) { values[s.slug] = s.values; });
+    var brushed = null, open = {};   // the charts' selection (a Set of slugs); unfolded groups
     function keep(node) {
+      if (brushed && !brushed.has(node.getAttribute("data-slug"))) return false;
+      if (printsOnly && printsOnly.checked && node.getAttribute("data-prints") !== "1") return false;
       var q = text && text.value.trim().toLowerCase();
       if (q && node.getAttribute("data-name").indexOf(q) < 0) return false;
       if (gen && gen.value !== "" && node.getAttribute("data-gen") !== gen.value) return false;
@@ -127,113 +119,54 @@
       }
       return true;
     }
+    // A folded card (a near-duplicate) shows when its group is unfolded, or when a filter
+    // or a selection is on (then every shape that matches shows, folded or not).
+    function filtering() {
+      return !!(brushed || (printsOnly && printsOnly.checked) || (text && text.value.trim()) ||
+                (gen && gen.value !== "") || (final && final.checked) ||
+                (lo && lo.value !== "") || (hi && hi.value !== ""));
+    }
     function apply() {
-      var shown = 0, total = cards.children.length;
-      Array.prototype.forEach.call(cards.children, function (c) { var ok = keep(c); c.hidden = !ok; if (ok) shown += 1; });
+      var shown = 0, total = cards.children.length, any = filtering();
+      Array.prototype.forEach.call(cards.children, function (c) {
+        var fold = c.getAttribute("data-fold");
+        var ok = keep(c) && (!fold || any || open[fold]);
+        c.hidden = !ok; if (ok) shown += 1;
+      });
       Array.prototype.forEach.call(table.tBodies[0].rows, function (r) { r.hidden = !keep(r); });
+      cards.querySelectorAll("button.fold").forEach(function (b) { b.hidden = any; });
       if (count) count.textContent = shown === total ? total + " shapes" : shown + " of " + total + " shapes";
     }
-    [text, gen, final, measure, lo, hi].forEach(function (e) {
+    [text, gen, final, measure, lo, hi, printsOnly].forEach(function (e) {
       if (e) { e.addEventListener("input", apply); e.addEventListener("change", apply); }
     });
+    cards.querySelectorAll("button.fold").forEach(function (b) {
+      var label = b.textContent;
+      b.addEventListener("click", function () {
+        var g = b.getAttribute("data-group");
+        open[g] = !open[g];
+        b.setAttribute("aria-expanded", String(!!open[g]));
+        b.textContent = open[g] ? "− fold the similar ones" : label;
+        apply();
+      });
+    });
+    var note = document.getElementById("brush-note"), noteText = document.getElementById("brush-text");
+    document.addEventListener("gielis:brush", function (ev) {
+      var slugs = ev.detail && ev.detail.slugs;
+      brushed = slugs ? new Set(slugs) : null;
+      if (note) {
+        note.hidden = !brushed;
+        if (brushed) noteText.textContent = "Showing the " + brushed.size + " shapes inside the chart's selection on " + ev.detail.axes.join(", ") + ".";
+      }
+      apply();
+    });
+    var clear = document.getElementById("brush-clear");
+    if (clear) clear.addEventListener("click", function () { document.dispatchEvent(new CustomEvent("gielis:brush-clear")); });
+    apply();
     table.querySelectorAll("tbody tr").forEach(function (r) {
       r.addEventListener("mousemove", function (ev) { if (!ev.target.closest("td.pic")) showPreview(r.getAttribute("data-slug"), titleOf(r.getAttribute("data-slug")), ev); });
       r.addEventListener("mouseleave", hidePreview);
     });
-  }
-
-  // --- charts ---------------------------------------------------------------------------
-  function quantile(sorted, q) {
-    if (!sorted.length) return 0;
-    var p = (sorted.length - 1) * q, i = Math.floor(p), f = p - i;
-    return i + 1 < sorted.length ? sorted[i] * (1 - f) + sorted[i + 1] * f : sorted[i];
-  }
-  // A robust axis: the 2nd-98th percentile; outliers are clamped to the ends.
-  function robustRange(vals) {
-    var s = vals.filter(function (v) { return v !== null && isFinite(v); }).sort(function (a, b) { return a - b; });
-    if (!s.length) return null;
-    var lo = s.length > 10 ? quantile(s, 0.02) : s[0], hi = s.length > 10 ? quantile(s, 0.98) : s[s.length - 1];
-    if (hi === lo) { hi = lo + (Math.abs(lo) || 1) * 0.5; lo = lo - (Math.abs(lo) || 1) * 0.5; }
-    return [lo, hi];
-  }
-
-  function parallel() {
-    var box = document.getElementById("parallel");
-    if (!box || !DATA || DATA.measures.length < 2) return;
-    var ms = DATA.measures, n = ms.length;
-    var W = Math.max(box.clientWidth, 300), colW = Math.max(110, Math.min(320, (W - 100) / (n - 1)));
-    var width = Math.max(W, colW * (n - 1) + 100), H = 300, top = 44, bottom = 30, h = H - top - bottom;
-    var svg = el("svg", { viewBox: "0 0 " + width + " " + H, width: width, height: H, class: "pc" }, null);
-    var ranges = ms.map(function (m, i) { return robustRange(DATA.shapes.map(function (s) { return s.values[i]; })); });
-    var left = (width - colW * (n - 1)) / 2;
-    function x(i) { return left + i * colW; }
-    function y(i, v) {
-      var r = ranges[i]; if (!r || v === null) return null;
-      var t = (v - r[0]) / (r[1] - r[0]); t = Math.max(0, Math.min(1, t));
-      if (ms[i].direction === "minimize") t = 1 - t;
-      return top + (1 - t) * h;
-    }
-    ms.forEach(function (m, i) {
-      el("line", { x1: x(i), x2: x(i), y1: top, y2: top + h, class: "axis" }, svg);
-      var label = el("text", { x: x(i), y: 16, "text-anchor": "middle", class: "axis-name" }, svg);
-      label.textContent = m.name.length > 20 ? m.name.slice(0, 19) + "…" : m.name;
-      var t = el("title", {}, label); t.textContent = m.name + " (" + m.word + ")";
-      var r = ranges[i]; if (!r) return;
-      var best = ms[i].direction === "minimize" ? r[0] : r[1], worst = ms[i].direction === "minimize" ? r[1] : r[0];
-      el("text", { x: x(i), y: 32, "text-anchor": "middle", class: "tick" }, svg).textContent = "best " + fmt(best);
-      el("text", { x: x(i), y: top + h + 18, "text-anchor": "middle", class: "tick" }, svg).textContent = fmt(worst);
-    });
-    var order = DATA.shapes.slice().sort(function (a, b) { return (a.final ? 1 : 0) - (b.final ? 1 : 0); });
-    order.forEach(function (s) {
-      var pts = [];
-      ms.forEach(function (m, i) { var yy = y(i, s.values[i]); if (yy !== null) pts.push(x(i) + "," + yy.toFixed(1)); });
-      if (pts.length < 2) return;
-      var a = el("a", { href: "shapes/" + s.slug + ".html" }, svg);
-      var line = el("polyline", { points: pts.join(" "), class: s.final ? "line final" : "line", "data-slug": s.slug }, a);
-      line.addEventListener("mousemove", function (ev) { line.classList.add("hot"); showPreview(s.slug, s.title, ev); });
-      line.addEventListener("mouseleave", function () { line.classList.remove("hot"); hidePreview(); });
-    });
-    box.appendChild(svg);
-  }
-
-  function history() {
-    var box = document.getElementById("history");
-    if (!box || !DATA || DATA.history.length < 2) return;
-    var hs = DATA.history, W = Math.max(box.clientWidth, 280), H = 240, L = 48, R = 16, T = 16, B = 34;
-    var svg = el("svg", { viewBox: "0 0 " + W + " " + H, class: "hist" }, box);
-    var g0 = hs[0].generation, g1 = hs[hs.length - 1].generation;
-    function x(g) { return L + (g - g0) / Math.max(1, g1 - g0) * (W - L - R); }
-    function y(t) { return T + (1 - t) * (H - T - B); }
-    el("line", { x1: L, x2: W - R, y1: y(0), y2: y(0), class: "axis" }, svg);
-    el("line", { x1: L, x2: L, y1: y(0), y2: y(1), class: "axis" }, svg);
-    var step = Math.max(1, Math.ceil((g1 - g0) / 8));
-    for (var g = g0; g <= g1; g += step) el("text", { x: x(g), y: H - 14, "text-anchor": "middle", class: "tick" }, svg).textContent = g;
-    el("text", { x: (L + W - R) / 2, y: H - 1, "text-anchor": "middle", class: "tick" }, svg).textContent = "generation";
-    var series = [];
-    var hv = hs.map(function (h) { return h.hv; });
-    if (hv.some(function (v) { return v !== null; })) series.push({ name: "hv", vals: hv, cls: "hv", dir: "maximize" });
-    (DATA.objectives || []).forEach(function (o, k) {
-      var mi = DATA.measures.map(function (m) { return m.name; }).indexOf(o);
-      series.push({ name: "best " + o, vals: hs.map(function (h) { return h.best[o] === undefined ? null : h.best[o]; }),
-                    cls: "obj obj" + (k % 4), dir: mi >= 0 ? DATA.measures[mi].direction : "maximize" });
-    });
-    var legend = document.createElement("p"); legend.className = "legend";
-    series.forEach(function (s) {
-      var v = s.vals.filter(function (a) { return a !== null; }); if (!v.length) return;
-      var lo = Math.min.apply(null, v), hi = Math.max.apply(null, v); if (hi === lo) { hi = lo + 1; }
-      var pts = [];
-      s.vals.forEach(function (a, i) {
-        if (a === null) return;
-        var t = (a - lo) / (hi - lo); if (s.dir === "minimize") t = 1 - t;
-        pts.push(x(hs[i].generation).toFixed(1) + "," + y(t * 0.9 + 0.05).toFixed(1));
-      });
-      el("polyline", { points: pts.join(" "), class: "series " + s.cls }, svg);
-      var last = s.vals[s.vals.length - 1];
-      var item = document.createElement("span"); item.className = "key " + s.cls;
-      item.textContent = s.name + ": " + fmt(v[0]) + " → " + fmt(last);
-      legend.appendChild(item);
-    });
-    box.appendChild(legend);
   }
 
   function setupCopy() {
@@ -255,10 +188,24 @@
     });
   }
 
+  // On a phone the run's facts and the filters wait behind a button each (CSS hides them
+  // below 860 px unless the section is open), so the shapes come first.
+  function setupToggles() {
+    [["about-toggle", "intro"], ["filters-toggle", "shapes-section"]].forEach(function (p) {
+      var b = document.getElementById(p[0]), sec = document.getElementById(p[1]);
+      if (!b || !sec) return;
+      b.addEventListener("click", function () {
+        var isOpen = sec.classList.toggle("open");
+        b.setAttribute("aria-expanded", String(isOpen));
+      });
+    });
+  }
+
+  window.gielis = { showPreview: showPreview, hidePreview: hidePreview };
   document.addEventListener("DOMContentLoaded", function () {
     preview = document.getElementById("preview");
     var d = document.getElementById("gallery-data");
     if (d) { try { DATA = JSON.parse(d.textContent); } catch (e) { DATA = null; } }
-    setupIndex(); setupPlotPreviews(); parallel(); history(); setupCopy();
+    setupToggles(); setupIndex(); setupPlotPreviews(); setupCopy();
   });
 })();

@@ -13,7 +13,6 @@ CHROMIUM = "/usr/bin/chromium"
 CHROMIUM_ARGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic",
                  "--no-first-run", "--disable-background-networking",
                  "--disable-component-update", "--disable-sync"]
-ARTIFACTS = Path(__file__).resolve().parents[2] / "test-artifacts"
 
 
 @pytest.fixture(scope="session")
@@ -86,7 +85,7 @@ def browser():
 @pytest.fixture
 def page(browser):
     """A fresh page that records console errors and failed requests in ``page.problems``."""
-    ctx = browser.new_context(viewport={"width": 1280, "height": 900})
+    ctx = browser.new_context(viewport={"width": 1280, "height": 800})
     p = ctx.new_page()
     p.problems = []
     p.on("console", lambda m: p.problems.append(f"console {m.type}: {m.text}")
@@ -100,11 +99,14 @@ def page(browser):
     ctx.close()
 
 
-def screenshot(page, name: str) -> Path:
-    """Keep a full-page screenshot in test-artifacts/ (git-ignored) for people to look at."""
-    ARTIFACTS.mkdir(exist_ok=True)
-    path = ARTIFACTS / f"gallery-{name}.png"
-    page.screenshot(path=str(path), full_page=True)
+def screenshot(page, name: str, folder: Path, *, full_page: bool = True, element=None) -> Path:
+    """Save a screenshot (the page, or one element) in ``folder`` for people to look at."""
+    folder.mkdir(parents=True, exist_ok=True)
+    path = folder / f"gallery-{name}.png"
+    if element is not None:
+        element.screenshot(path=str(path))
+    else:
+        page.screenshot(path=str(path), full_page=full_page)
     return path
 
 
@@ -115,5 +117,11 @@ def xss_name() -> str:
 
 
 @pytest.fixture(scope="session")
-def shot():
-    return screenshot
+def shot(tmp_path_factory):
+    """``shot(page, name, element=None)``: a screenshot under pytest's temporary folder
+    (``<basetemp>/screenshots``), never in the repository."""
+    folder = tmp_path_factory.getbasetemp() / "screenshots"
+
+    def take(page, name: str, *, full_page: bool = True, element=None) -> Path:
+        return screenshot(page, name, folder, full_page=full_page, element=element)
+    return take

@@ -23,3 +23,28 @@ def test_a_job_that_kills_its_worker_fails_alone_and_the_gallery_goes_on():
     assert out[1]["error"] == f"{CRASH_REASON} (exit code 11)"
     assert all(r["error"] is None for i, r in enumerate(out) if i != 1)
     assert seen == [(d, 5) for d in range(1, 6)]
+
+
+def test_strip_tiles_differ_for_a_symmetric_shape_and_come_at_two_densities(tmp_path):
+    """The cube preset has 4-fold symmetry about its axis: no two tiles may be alike."""
+    import numpy as np
+    from gielis.gallery.render_jobs import (
+        STRIP_DENSITIES,
+        STRIP_SIZE,
+        STRIP_VIEWS,
+        _strip,
+        tile_name,
+    )
+    from PIL import Image
+
+    import gielis
+
+    _strip(gielis.preset("cube").mesh(48), tmp_path, "cube")
+    for k in STRIP_DENSITIES:
+        tiles = [np.asarray(Image.open(tmp_path / tile_name("cube", i, k)).convert("L"),
+                            dtype=float) for i in range(len(STRIP_VIEWS))]
+        assert all(t.shape == (STRIP_SIZE * k, STRIP_SIZE * k) for t in tiles)
+        for i in range(len(tiles)):
+            for j in range(i + 1, len(tiles)):
+                # Pixels that differ by more than a shade: well over a tenth of the picture.
+                assert (np.abs(tiles[i] - tiles[j]) > 8).mean() > 0.1, (i, j)

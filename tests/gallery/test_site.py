@@ -27,6 +27,8 @@ class _Refs(HTMLParser):
                 continue
             if k in _URL_ATTRS:
                 self.refs.append(v)
+            if k == "srcset":  # "a.png 1x, a@2x.png 2x": every density's file
+                self.refs += [c.split()[0] for c in v.split(",") if c.strip()]
             if k == "style":
                 self.refs += _CSS_URL.findall(v)
 
@@ -96,7 +98,7 @@ def test_run_gallery_has_a_page_per_shape_with_downloads(run_gallery, run_dir):
     for page in pages:
         html = page.read_text()
         slug = page.stem
-        final = "<h1>final set #" in html
+        final = '<p class="position">final set #' in html
         # Downloads for the final set only (a light folder); every page has the command.
         assert (run_gallery / "files" / f"{slug}.3mf").is_file() == final
         assert not (run_gallery / "files" / f"{slug}.stl").exists()
@@ -117,7 +119,7 @@ def test_final_set_renders_are_reused_from_the_run(run_gallery, run_dir):
     assert reused and reused <= copied
     # Every picture the gallery drew itself has the run's size: nothing drawn twice, alike.
     for p in (run_gallery / "img").glob("*.png"):
-        if not p.name.endswith("-views.png"):
+        if not re.search(r"-v\d(@\dx)?\.png$", p.name):
             assert Image.open(p).size == (PICTURE_SIZE, PICTURE_SIZE), p.name
 
 

@@ -143,13 +143,14 @@ def _phone(browser, tmp_path):
         page.locator("#shape-0 .stars button", has_text="6").click()
         page.wait_for_function("() => Array.from(document.images).every(i => i.complete "
                                "&& i.naturalWidth > 0)")
-        # nothing wider than the screen; all ten buttons of a card on one row
+        # nothing wider than the screen; the ten buttons of a card in two rows of five,
+        # each at least 44 x 44 px (a finger's size)
         assert page.evaluate("() => document.documentElement.scrollWidth") <= 390
         tops = page.evaluate("""() => Array.from(document.querySelectorAll(
             '#shape-0 .stars button')).map(b => Math.round(b.getBoundingClientRect().top))""")
-        assert len(set(tops)) == 1
+        assert sorted(tops.count(t) for t in set(tops)) == [5, 5]
         box = page.locator("#shape-0 .stars button").first.bounding_box()
-        assert box["width"] >= 28 and box["height"] >= 36  # big enough for a thumb
+        assert box["width"] >= 44 and box["height"] >= 44
         screenshot(page, "rate-phone")
         assert page.problems == []
         ctx.close()
