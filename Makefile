@@ -18,7 +18,7 @@ sysdeps:
 sysdeps-test:
 	@scripts/ensure-debs.sh libosmesa6 chromium
 
-$(STAMP): pyproject.toml
+$(STAMP): pyproject.toml setup.py
 	@test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install --quiet --upgrade pip
 	@# opencv-python-headless (before the contrib wheel) and the contrib wheel both provide cv2
@@ -31,17 +31,17 @@ demo: setup
 
 # The tests, the docstring examples among them (tests/test_doctests.py).
 test: sysdeps-test $(STAMP)
-	$(BIN)/python -m pytest -q --timeout=900 tests $(PYTEST_ARGS)
+	$(BIN)/python -m pytest -q --timeout=900 --no-skips tests $(PYTEST_ARGS)
 
 # The quick loop while developing: everything but the slow tests.
 test-fast: sysdeps-test $(STAMP)
 	$(BIN)/python -m pytest -q -m "not slow" tests $(PYTEST_ARGS)
 
 lint: $(STAMP)
-	$(BIN)/ruff check gielis shapes render parallel aesthetics filescore evolve gallery interactive papers cli benchmarks tests
+	$(BIN)/ruff check .
 
 format: $(STAMP)
-	$(BIN)/ruff format gielis shapes render parallel aesthetics filescore evolve gallery interactive papers cli benchmarks tests
+	$(BIN)/ruff format .
 
 bench: setup
 	@for b in benchmarks/bench_*.py; do echo "== $$b"; $(BIN)/python $$b || exit 1; done

@@ -14,6 +14,11 @@ Opt-in (costlier or narrower): fitness_eq3_p000_log10 (-inf when n22 = n23), the
 thinnest_wall, hist_noise, and the aliases paper_fitness (= eq. 2) and paper_fitness_power.
 """
 
+if not __name__.startswith("gielis."):  # the folder imported by its folder name: refuse
+    from gielis import _folder_import_error
+
+    raise _folder_import_error(__name__)
+
 from . import _load  # noqa: F401  (registers the measures)
 from .complexity import view_complexity
 from .detail import intricacy

@@ -14,6 +14,11 @@ invariants every run checks (:mod:`~gielis.evolve.invariants`), lineage
 
 from __future__ import annotations
 
+if not __name__.startswith("gielis."):  # the folder imported by its folder name: refuse
+    from gielis import _folder_import_error
+
+    raise _folder_import_error(__name__)
+
 import importlib
 
 #: Public name -> its submodule. Loaded on first use (PEP 562): `gielis runs` and `show`

@@ -10,6 +10,11 @@ gallery, which use this public API:
 - :func:`prepare_mesh` — a user's file loaded and welded as the measures see it.
 """
 
+if not __name__.startswith("gielis."):  # the folder imported by its folder name: refuse
+    from gielis import _folder_import_error
+
+    raise _folder_import_error(__name__)
+
 from gielis.parallel import WorkersFailing
 
 from .batch import (

@@ -8,6 +8,11 @@ filterable table, objective-pair plots linking to the shapes), a page per shape 
 printability, STL and 3MF downloads), and every picture and file beside them.
 """
 
+if not __name__.startswith("gielis."):  # the folder imported by its folder name: refuse
+    from gielis import _folder_import_error
+
+    raise _folder_import_error(__name__)
+
 from .build import BuildReport, build_run_gallery, build_scores_gallery
 
 __all__ = ["BuildReport", "build_run_gallery", "build_scores_gallery"]

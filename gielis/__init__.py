@@ -4,9 +4,12 @@ The packages, bottom to top (each imports only those below it):
 
 - :mod:`gielis.shapes` — superformula shapes, parameter spaces, presets, mesh load/export;
 - :mod:`gielis.render` — offscreen multi-view rendering of any mesh;
+- :mod:`gielis.parallel` — the one worker pool (spawned processes or a Dask cluster);
 - :mod:`gielis.aesthetics` — the measures, pure functions behind one ``score`` API;
 - :mod:`gielis.filescore` — scoring folders of user mesh files (pools, resume, JSON/CSV);
 - :mod:`gielis.evolve` and :mod:`gielis.gallery` — evolution runs and HTML galleries;
+- :mod:`gielis.interactive` — a person (or a measure) rating shapes as they evolve;
+- :mod:`gielis.papers` — the papers' experiments rerun;
 - :mod:`gielis.cli` — the ``gielis`` command.
 
 The shapes' public names are re-exported here (``gielis.preset``, ``gielis.Supershape``,
@@ -29,9 +32,38 @@ _SHAPE_NAMES = (
     "PRESETS", "preset", "presets",
     "load_mesh", "export_mesh", "scale_for_print", "EXPORTERS",
 )
-_SUBPACKAGES = ("shapes", "render", "aesthetics", "filescore", "evolve", "gallery", "cli")
+#: The subpackages, each a folder at the repository root installed as ``gielis.<folder>``, and
+#: each one's floor: a package imports only packages on lower floors. The one list of them:
+#: ``setup.py`` installs these folders, the lazy attributes below are these names, and the
+#: tests (the layering, the docstring examples, docs/ARCHITECTURE.md's table) read it.
+FLOORS = {
+    "shapes": 0,
+    "render": 1,
+    "parallel": 2,
+    "aesthetics": 2,
+    "filescore": 3,
+    "evolve": 4,
+    "gallery": 5,
+    "interactive": 6,
+    "papers": 7,
+    "cli": 9,
+}
+_SUBPACKAGES = tuple(FLOORS)
 
-__all__ = [*_SHAPE_NAMES, *_SUBPACKAGES]
+__all__ = ["FLOORS", *_SHAPE_NAMES, *_SUBPACKAGES]
+
+
+def _folder_import_error(name: str) -> ImportError:
+    """Return the error for a subpackage's folder imported by its folder name.
+
+    From the repository root ``import render`` would load the folder as a second copy of
+    ``gielis.render`` (its own renderer cache, its own registries): every subpackage's
+    ``__init__`` raises this first when its ``__name__`` is not under ``gielis``.
+
+    >>> print(_folder_import_error("render"))
+    'render' is the folder of gielis.render: import gielis.render instead
+    """
+    return ImportError(f"{name!r} is the folder of gielis.{name}: import gielis.{name} instead")
 
 
 def __getattr__(name: str):

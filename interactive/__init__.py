@@ -7,6 +7,11 @@ the run folder the moment it is given; :func:`serve` shows it as a local web pag
 the measures, says how well it predicts, and can rate the shapes it is sure of.
 """
 
+if not __name__.startswith("gielis."):  # the folder imported by its folder name: refuse
+    from gielis import _folder_import_error
+
+    raise _folder_import_error(__name__)
+
 from .config import Objective, SessionConfig, parse_objectives
 from .raters import MeasureRater
 from .ratings import RatingStore

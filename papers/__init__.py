@@ -11,6 +11,11 @@ folder and keeps every run in its own run folder under ``runs/``, so it resumes 
 kill and never redoes a finished run.
 """
 
+if not __name__.startswith("gielis."):  # the folder imported by its folder name: refuse
+    from gielis import _folder_import_error
+
+    raise _folder_import_error(__name__)
+
 from .interactive_sim import InteractiveSettings, run_interactive_sim
 from .moea_settings import MoeaSettings, run_moea_settings
 from .range_sweep import SweepSettings, run_range_sweep

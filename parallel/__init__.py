@@ -20,6 +20,11 @@ and below everything that runs batches.
 
 from __future__ import annotations
 
+if not __name__.startswith("gielis."):  # the folder imported by its folder name: refuse
+    from gielis import _folder_import_error
+
+    raise _folder_import_error(__name__)
+
 import contextlib
 import importlib
 from collections.abc import Callable, Iterator

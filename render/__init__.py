@@ -4,6 +4,11 @@ Importing this package chooses the OpenGL platform (``PYOPENGL_PLATFORM=osmesa``
 already set) before anything imports OpenGL, so import ``render`` before ``pyrender``.
 """
 
+if not __name__.startswith("gielis."):  # the folder imported by its folder name: refuse
+    from gielis import _folder_import_error
+
+    raise _folder_import_error(__name__)
+
 from .backend import WORKER_ENV, configure_environment, worker_environment
 
 configure_environment()

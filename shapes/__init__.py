@@ -11,6 +11,11 @@ The names below load on first use (PEP 562), so ``from gielis.shapes.errors impo
 
 from __future__ import annotations
 
+if not __name__.startswith("gielis."):  # the folder imported by its folder name: refuse
+    from gielis import _folder_import_error
+
+    raise _folder_import_error(__name__)
+
 import importlib
 import sys
 import types

@@ -12,8 +12,7 @@ import pytest
 
 import gielis
 
-PACKAGES = ["gielis.shapes", "gielis.render", "gielis.aesthetics", "gielis.filescore",
-            "gielis.evolve", "gielis.gallery", "gielis.papers", "gielis.cli"]
+PACKAGES = [f"gielis.{p}" for p in gielis.FLOORS]  # every subpackage: the one list
 
 
 def _modules():

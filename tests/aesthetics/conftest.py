@@ -6,6 +6,9 @@ import sys
 import pytest
 import trimesh
 
+import gielis.render as render
+from gielis.aesthetics.scoring import VIEW_SET, VIEW_SIZE
+
 # pytest runs with --import-mode=importlib: put this folder on the path for the helpers
 sys.path.insert(0, os.path.dirname(__file__))
 
@@ -28,13 +31,9 @@ def shapes() -> dict[str, trimesh.Trimesh]:
 
 @pytest.fixture(scope="session")
 def renderer():
-    render = pytest.importorskip("render")
-    try:
-        from gielis.aesthetics.scoring import VIEW_SET, VIEW_SIZE
-
-        return render.get_renderer(VIEW_SIZE, VIEW_SET)  # what score() renders with
-    except Exception as exc:  # noqa: BLE001  (no OSMesa here: any failure to start skips)
-        pytest.skip(f"no offscreen renderer: {exc}")
+    # the installed package (never the folder `render`), and no skip: a renderer that fails
+    # to start is a failure of every test that needs it, shown with its error
+    return render.get_renderer(VIEW_SIZE, VIEW_SET)  # what score() renders with
 
 
 @pytest.fixture(scope="session")

@@ -10,21 +10,10 @@ from pathlib import Path
 
 import pytest
 
+from gielis import FLOORS  # each package's floor: the one list
+
 ROOT = Path(__file__).resolve().parents[2]
 
-#: Each package's floor; a package may import only packages on lower floors.
-FLOORS = {
-    "shapes": 0,
-    "render": 1,
-    "parallel": 2,
-    "aesthetics": 2,
-    "filescore": 3,
-    "evolve": 4,
-    "gallery": 5,
-    "interactive": 6,
-    "papers": 7,
-    "cli": 9,
-}
 PACKAGES = [p for p in FLOORS if (ROOT / p / "__init__.py").exists()]
 
 

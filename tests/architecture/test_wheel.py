@@ -12,6 +12,8 @@ from pathlib import Path
 
 import pytest
 
+from gielis import FLOORS
+
 ROOT = Path(__file__).resolve().parents[2]
 
 
@@ -44,7 +46,7 @@ def test_wheel_installs_only_names_under_gielis(tmp_path):
     tops = {t for t in tops if not t.endswith(".dist-info") and t != ".."}  # ../bin: scripts
     assert tops == {"gielis"}, tops
     # the card's folders are there, under gielis
-    for sub in ("shapes", "render", "aesthetics", "filescore", "evolve", "gallery", "cli"):
+    for sub in FLOORS:
         assert (site / "gielis" / sub / "__init__.py").exists(), sub
     assert (site / "gielis" / "gallery" / "templates" / "index.html").exists()
     assert not any((site / n).exists() for n in ("render", "evolve", "gallery", "aesthetics"))
