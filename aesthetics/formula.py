@@ -34,6 +34,7 @@ from functools import lru_cache
 
 import numpy as np
 import trimesh
+
 from gielis.shapes.printsize import PRINT_SIZE_MM
 from gielis.shapes.sampling import resolution_for as _resolution_for
 from gielis.shapes.superformula import log_superformula as log_radius

@@ -16,6 +16,7 @@ from dataclasses import dataclass
 import numpy as np
 import trimesh
 import xxhash
+
 from gielis.shapes.geometry import edge_cross
 
 __all__ = ["MeshFacts", "facts", "dihedral"]

@@ -30,9 +30,10 @@ import math
 import numpy as np
 import scipy.sparse
 import trimesh
-from gielis.shapes.printsize import PRINT_SIZE_MM, format_size, print_scale
 from scipy.sparse.csgraph import connected_components
 from scipy.spatial import ConvexHull, QhullError, cKDTree
+
+from gielis.shapes.printsize import PRINT_SIZE_MM, format_size, print_scale
 
 from ._checks import check_mesh
 from .meshfacts import MeshFacts, facts

@@ -10,6 +10,7 @@ from collections.abc import Mapping
 
 import numpy as np
 import trimesh
+
 from gielis.shapes.superformula import log_superformula as log_radius
 
 from ._checks import check_mesh, gene

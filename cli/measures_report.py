@@ -10,6 +10,7 @@ import math
 import time
 
 import numpy as np
+
 from gielis.shapes.errors import InvalidShape
 from gielis.shapes.spaces import space as make_space
 

@@ -86,6 +86,7 @@ def shape_from_args(args):
     """Build the shape an argument namespace names (preset, params or random)."""
     # numpy and the shapes are imported only to make a shape: `gielis --help` stays instant.
     import numpy as np
+
     from gielis.shapes import Donut, Supershape, preset, space  # numpy, as above
 
     if args.preset:

@@ -21,10 +21,11 @@ from __future__ import annotations
 
 from collections.abc import Callable
 
-from gielis.shapes.errors import ParameterError
 from pymoo.core.crossover import Crossover
 from pymoo.operators.crossover.ux import UniformCrossover
 from pymoo.util.misc import crossover_mask
+
+from gielis.shapes.errors import ParameterError
 
 __all__ = ["CROSSOVER_READINGS", "DEFAULT_CROSSOVER_READING", "CloneParent",
            "GeneRateUniformCrossover", "PairRateUniformCrossover", "rate_crossover"]

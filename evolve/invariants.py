@@ -15,6 +15,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
+
 from gielis.shapes.spaces import genome_key
 
 from .evaluate import CRASH_REASON, evaluate_genome

@@ -10,8 +10,9 @@ child's evaluation. The initial population has no parents.
 from __future__ import annotations
 
 import numpy as np
-from gielis.shapes import genome_key
 from pymoo.core.crossover import Crossover
+
+from gielis.shapes import genome_key
 
 __all__ = ["RecordParents", "record_lineage", "parent_keys"]
 

@@ -23,9 +23,10 @@ from __future__ import annotations
 from collections.abc import Callable
 
 import numpy as np
-from gielis.shapes.errors import ParameterError
 from pymoo.core.mutation import Mutation
 from pymoo.operators.repair.bounds_repair import repair_random_init
+
+from gielis.shapes.errors import ParameterError
 
 __all__ = ["MUTATION_READINGS", "DEFAULT_MUTATION_READING", "AdditiveGaussianMutation",
            "MultiplicativeGaussianMutation", "gaussian_mutation"]

@@ -17,16 +17,17 @@ from dataclasses import dataclass, replace
 from functools import partial
 from pathlib import Path
 
-import gielis.aesthetics as aesthetics
 import numpy as np
-from gielis.shapes.atomic import atomic_write
-from gielis.shapes.spaces import genome_key
-from gielis.shapes.spaces import space as make_space
 from pymoo.core.evaluator import Evaluator as PymooEvaluator
 from pymoo.indicators.hv import HV
 from pymoo.problems.static import StaticProblem
 from pymoo.termination.max_gen import MaximumGenerationTermination
 from pymoo.util.nds.non_dominated_sorting import NonDominatedSorting
+
+import gielis.aesthetics as aesthetics
+from gielis.shapes.atomic import atomic_write
+from gielis.shapes.spaces import genome_key
+from gielis.shapes.spaces import space as make_space
 
 from .algorithms import build_algorithm
 from .callback import Callback, Checkpoint, Progress

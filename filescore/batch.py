@@ -17,6 +17,7 @@ from collections.abc import Callable, Iterable, Iterator
 from pathlib import Path
 
 import numpy as np
+
 from gielis.parallel import make_executor
 from gielis.shapes import MeshError
 

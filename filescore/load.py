@@ -16,6 +16,7 @@ from pathlib import Path
 
 import numpy as np
 import trimesh
+
 from gielis.shapes import MeshError, load_mesh
 
 from .record import is_regular_file

@@ -10,9 +10,10 @@ from __future__ import annotations
 
 import math
 
-import gielis.aesthetics as aesthetics
 import numpy as np
 import trimesh
+
+import gielis.aesthetics as aesthetics
 from gielis.aesthetics import render_views
 from gielis.aesthetics.registry import default_names, measures
 

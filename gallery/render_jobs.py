@@ -18,8 +18,9 @@ import time
 from collections.abc import Callable, Iterable, Iterator
 from pathlib import Path
 
-import gielis.shapes as shapes
 import numpy as np
+
+import gielis.shapes as shapes
 from gielis.evolve.export import PICTURE_COLORS, PICTURE_ELEVATION, PICTURE_SIZE
 from gielis.filescore import prepare_mesh
 from gielis.parallel import make_executor

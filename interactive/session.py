@@ -16,12 +16,7 @@ import time
 from pathlib import Path
 from types import SimpleNamespace
 
-import gielis.gallery as gallery
 import numpy as np
-from gielis.evolve import RunStore
-from gielis.shapes.atomic import atomic_write
-from gielis.shapes.errors import ParameterError
-from gielis.shapes.spaces import space as make_space
 from pymoo.algorithms.moo.nsga2 import NSGA2
 from pymoo.core.evaluator import Evaluator as PymooEvaluator
 from pymoo.core.problem import Problem
@@ -30,6 +25,12 @@ from pymoo.operators.crossover.sbx import SBX
 from pymoo.operators.mutation.pm import PM
 from pymoo.problems.static import StaticProblem
 from pymoo.util.nds.non_dominated_sorting import NonDominatedSorting
+
+import gielis.gallery as gallery
+from gielis.evolve import RunStore
+from gielis.shapes.atomic import atomic_write
+from gielis.shapes.errors import ParameterError
+from gielis.shapes.spaces import space as make_space
 
 from .config import RATING, SessionConfig, parse_objectives
 from .raters import MeasureRater

@@ -26,11 +26,7 @@ import math
 import warnings
 from pathlib import Path
 
-import gielis.aesthetics as aesthetics
 import numpy as np
-from gielis.evolve.objectives import Objective, register_objective_kind
-from gielis.shapes.atomic import atomic_write
-from gielis.shapes.errors import ParameterError
 from scipy.optimize import minimize
 from scipy.stats import spearmanr
 from sklearn.exceptions import ConvergenceWarning
@@ -40,6 +36,11 @@ from sklearn.impute import SimpleImputer
 from sklearn.model_selection import KFold, cross_val_predict
 from sklearn.pipeline import make_pipeline
 from sklearn.preprocessing import StandardScaler
+
+import gielis.aesthetics as aesthetics
+from gielis.evolve.objectives import Objective, register_objective_kind
+from gielis.shapes.atomic import atomic_write
+from gielis.shapes.errors import ParameterError
 
 __all__ = ["TasteModel", "taste_features", "load_taste", "taste_objective", "TASTE_FILE",
            "MIN_RATINGS"]

@@ -13,8 +13,9 @@ import sys
 from pathlib import Path
 
 import numpy as np
-from gielis.shapes.atomic import atomic_path
 from PIL import Image, ImageDraw
+
+from gielis.shapes.atomic import atomic_path
 
 from .session import RatingError, Session
 from .work import thumb_path

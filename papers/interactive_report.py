@@ -13,9 +13,10 @@ import math
 from pathlib import Path
 
 import numpy as np
+from scipy.stats import spearmanr
+
 from gielis.interactive.work import thumb_path
 from gielis.shapes.atomic import atomic_write
-from scipy.stats import spearmanr
 
 from . import report as rep
 from .stats import bootstrap_ci

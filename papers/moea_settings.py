@@ -19,10 +19,11 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
-from gielis.evolve import RunConfig
-from gielis.shapes.atomic import atomic_write
 from pymoo.indicators.hv import HV
 from pymoo.util.nds.non_dominated_sorting import NonDominatedSorting
+
+from gielis.evolve import RunConfig
+from gielis.shapes.atomic import atomic_write
 
 from . import report as rep
 from .runs import RunSpec, evaluations, run_all

@@ -21,8 +21,9 @@ import json
 from dataclasses import dataclass, field
 from pathlib import Path
 
-import gielis.aesthetics as aesthetics
 import numpy as np
+
+import gielis.aesthetics as aesthetics
 from gielis.evolve import RunConfig
 from gielis.shapes import Supershape
 from gielis.shapes.atomic import atomic_write

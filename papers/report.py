@@ -11,6 +11,7 @@ import matplotlib
 
 matplotlib.use("Agg")  # files only: no display on a server or in CI
 import matplotlib.pyplot as plt  # noqa: E402
+
 from gielis.shapes import Supershape  # noqa: E402
 from gielis.shapes.atomic import atomic_path, atomic_write  # noqa: E402
 from gielis.shapes.errors import GielisError  # noqa: E402

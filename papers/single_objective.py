@@ -13,6 +13,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
+
 from gielis.aesthetics import printability
 from gielis.aesthetics.printability import verdict
 from gielis.evolve import RunConfig

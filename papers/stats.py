@@ -23,9 +23,10 @@ from collections.abc import Callable, Sequence
 
 import numpy as np
 import trimesh
+from scipy.spatial.distance import pdist
+
 from gielis.aesthetics import radius_differential
 from gielis.shapes import Supershape
-from scipy.spatial.distance import pdist
 
 __all__ = ["FINE_GRID", "solidity", "log_radius_ratio", "d2_descriptor", "shape_distance",
            "mean_pairwise_distance", "bootstrap_ci", "diversity_ci", "D2_BINS", "diff_ci",

@@ -6,6 +6,7 @@ import math
 from pathlib import Path
 
 import numpy as np
+
 from gielis.shapes.atomic import atomic_write
 
 from . import report as rep

@@ -50,6 +50,7 @@ from typing import Any
 import dask
 from distributed import Client, KilledWorker, LocalCluster
 from distributed.diagnostics.plugin import WorkerPlugin
+
 from gielis.render import WORKER_ENV, worker_environment
 from gielis.shapes.errors import GielisError, ParameterError
 

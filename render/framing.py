@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import numpy as np
+
 from gielis.shapes.geometry import edge_cross
 
 __all__ = ["framing", "check_mesh"]

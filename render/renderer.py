@@ -8,6 +8,7 @@ import os
 
 import cv2
 import numpy as np
+
 from gielis.shapes.geometry import edge_cross
 
 from .backend import load_pyrender

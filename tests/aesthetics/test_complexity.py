@@ -1,6 +1,7 @@
 import numpy as np
 import pytest
 from aesthetics_testshapes import rotated
+
 from gielis.aesthetics import view_complexity
 from gielis.aesthetics.complexity import mds_spread, pairwise_distances
 

@@ -4,6 +4,7 @@ import numpy as np
 import pytest
 import trimesh
 from aesthetics_testshapes import rotated
+
 from gielis.aesthetics import intricacy
 from gielis.aesthetics.detail import angle_deficits
 from gielis.aesthetics.registry import NotApplicable

@@ -1,5 +1,6 @@
 import numpy as np
 import pytest
+
 from gielis.aesthetics import dfn, normalized_entropy
 
 EDGES = np.linspace(-5, 5, 41)

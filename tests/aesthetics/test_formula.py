@@ -1,11 +1,12 @@
 import math
 
-import gielis.aesthetics as aesthetics
-import gielis.aesthetics.formula as formula
 import numpy as np
 import pytest
 import trimesh
 from aesthetics_testshapes import RANGE20_RUN1, SPHERE, STAR, supershape
+
+import gielis.aesthetics as aesthetics
+import gielis.aesthetics.formula as formula
 from gielis.aesthetics import (
     faces,
     fitness_eq2_p000,

@@ -2,9 +2,10 @@ import numpy as np
 import pytest
 import trimesh
 from aesthetics_testshapes import CUBE, supershape
+from scipy.special import ndtr
+
 from gielis.aesthetics import area_differences, area_hist, dihedral_angles, normal_hist
 from gielis.aesthetics.histograms import HIST_BINS, HIST_SPAN, hist_noise, scaled_histogram
-from scipy.special import ndtr
 
 
 def test_box_dihedral_angles_are_90_or_flat():

@@ -9,12 +9,12 @@ fails the test: a new measure must state its tolerances.
 
 import math
 
-import gielis.aesthetics as aesthetics
 import numpy as np
 import pytest
 import trimesh
 from aesthetics_testshapes import CUBE, HEART, STAR, lopsided, rotated
 
+import gielis.aesthetics as aesthetics
 from gielis import Supershape
 
 EXACT = 1e-6

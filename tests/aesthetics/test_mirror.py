@@ -1,5 +1,6 @@
 import numpy as np
 import pytest
+
 from gielis.aesthetics import mirror_symmetry
 from gielis.aesthetics.mirror import view_mirror_symmetry
 

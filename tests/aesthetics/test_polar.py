@@ -1,8 +1,9 @@
 import numpy as np
 import pytest
-from gielis.aesthetics.polar import angular_spectrum, polar_matrix, polar_stack
 from skimage.draw import polygon
 from skimage.transform import rotate
+
+from gielis.aesthetics.polar import angular_spectrum, polar_matrix, polar_stack
 
 
 def _square(size=128, half=30):
@@ -49,8 +50,9 @@ def test_polar_stack_of_silhouettes_equals_that_of_their_float_images():
 
 def test_tilt_map_downsampled_is_what_polar_binning_would_average():
     # view_descriptors asks tilt_map for 2 x 2 averages; polar_stack must see the same values
-    import gielis.render as render
     import trimesh
+
+    import gielis.render as render
     from gielis.aesthetics.features import tilt_map
 
     with render.Renderer(size=128, views="dodecahedron-20") as r:

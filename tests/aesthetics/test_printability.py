@@ -5,12 +5,13 @@ import math
 import numpy as np
 import pytest
 import trimesh
+from skimage.measure import marching_cubes
+from trimesh.creation import box, cylinder, icosphere, revolve
+
 from gielis.aesthetics import print_checks, printability, thinnest_wall
 from gielis.aesthetics.printability import ORIENTATIONS, wall_thickness
 from gielis.shapes import PRINT_SIZE_MM, ParameterError, preset, presets
 from gielis.shapes import space as shapes_space
-from skimage.measure import marching_cubes
-from trimesh.creation import box, cylinder, icosphere, revolve
 
 
 def _solid(sdf, lo, hi, step=0.5):

@@ -1,8 +1,9 @@
 import inspect
 
-import gielis.aesthetics as aesthetics
 import numpy as np
 import pytest
+
+import gielis.aesthetics as aesthetics
 from gielis.aesthetics.registry import DIRECTIONS, INPUTS, register
 
 

@@ -1,9 +1,10 @@
 import math
 
-import gielis.aesthetics as aesthetics
 import pytest
 import trimesh
 from aesthetics_testshapes import STAR, supershape
+
+import gielis.aesthetics as aesthetics
 
 
 def test_default_score_is_flat_floats(views):

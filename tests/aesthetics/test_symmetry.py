@@ -2,6 +2,7 @@ import numpy as np
 import pytest
 import trimesh
 from aesthetics_testshapes import CUBE, HEART, SPHERE, STAR, lopsided, rotated, supershape
+
 from gielis.aesthetics import axis_symmetry, formula_symmetry
 from gielis.aesthetics.registry import NotApplicable
 from gielis.aesthetics.symmetry import mirror_distance

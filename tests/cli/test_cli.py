@@ -3,9 +3,9 @@ import subprocess
 import sys
 
 import pytest
-from gielis.cli import main
 
 from gielis import load_mesh, preset
+from gielis.cli import main
 
 
 def test_shape_preset_exports_and_reports(tmp_path, capsys):

@@ -13,9 +13,9 @@ import time
 from pathlib import Path
 
 import pytest
-from gielis.cli import main
 
 import gielis
+from gielis.cli import main
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "filescore"))
 from _broken_files import BROKEN, GOOD, make_broken, make_good  # noqa: E402

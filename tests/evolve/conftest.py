@@ -1,4 +1,5 @@
 import pytest
+
 from gielis.evolve import Callback, RunConfig
 
 #: Objectives that need no rendering, so runs are quick.

@@ -1,5 +1,10 @@
 import numpy as np
 import pytest
+from pymoo.core.individual import Individual
+from pymoo.core.population import Population
+from pymoo.core.problem import Problem
+
+from gielis import space
 from gielis.evolve.algorithms import ALGORITHMS, build_algorithm
 from gielis.evolve.config import ALGORITHM_DEFAULTS, EP_OBJECTIVE, ConfigError, RunConfig
 from gielis.evolve.crossover import GeneRateUniformCrossover, PairRateUniformCrossover
@@ -9,11 +14,6 @@ from gielis.evolve.mutation import (
     gaussian_mutation,
 )
 from gielis.evolve.repair import QuantizeRepair
-from pymoo.core.individual import Individual
-from pymoo.core.population import Population
-from pymoo.core.problem import Problem
-
-from gielis import space
 
 
 def _cross(op, n=4000, n_var=8, seed=0):

@@ -7,6 +7,7 @@ import sys
 import time
 
 import pytest
+
 from gielis.cli import main
 from gielis.cli.evolve import _DEFAULTS_HELP
 from gielis.evolve import RunConfig, run_evolution

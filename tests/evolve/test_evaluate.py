@@ -1,8 +1,7 @@
 import os
 
-from gielis.evolve.evaluate import CRASH_REASON, GenomeEvaluator, evaluate_task, genome_key
-
 from gielis import space
+from gielis.evolve.evaluate import CRASH_REASON, GenomeEvaluator, evaluate_task, genome_key
 
 
 def crash_on_m1_7(ctx, genome):

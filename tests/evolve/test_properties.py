@@ -8,15 +8,15 @@ stored evaluations beats that of the same number of uniformly random genomes.
 
 import numpy as np
 import pytest
+from pymoo.indicators.hv import HV
+
+from gielis import space
 from gielis.evolve import RunConfig, RunStore, run_evolution
 from gielis.evolve.config import ALGORITHM_DEFAULTS, PAPER_MOEA_OBJECTIVES
 from gielis.evolve.evaluate import evaluate_genome
 from gielis.evolve.objectives import resolve_objectives
 from gielis.evolve.problem import objective_matrix
 from gielis.evolve.store import STORE_NAME
-from pymoo.indicators.hv import HV
-
-from gielis import space
 
 SEEDS = (1, 2, 3, 4, 5)
 POP, GENERATIONS = 20, 8

@@ -1,4 +1,5 @@
 import pytest
+
 from gielis.aesthetics import intricacy
 from gielis.evolve.evaluate import evaluate_genome
 from gielis.shapes import PRESETS, mesh_for, preset, space

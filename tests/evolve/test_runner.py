@@ -2,6 +2,12 @@ import json
 
 import numpy as np
 import pytest
+from pymoo.algorithms.soo.nonconvex.ga import GA
+from pymoo.operators.crossover.nox import NoCrossover
+from pymoo.operators.mutation.gauss import GaussianMutation
+from pymoo.operators.selection.rnd import RandomSelection
+
+from gielis import space
 from gielis.evolve import Callback, ConfigError, RunStore, run_evolution
 from gielis.evolve.algorithms import ALGORITHMS
 from gielis.evolve.config import ALGORITHM_DEFAULTS, EP_OBJECTIVE, AlgorithmDefaults
@@ -13,12 +19,6 @@ from gielis.evolve.repair import QuantizeRepair
 from gielis.evolve.sampling import SpaceSampling
 from gielis.evolve.store import STORE_NAME
 from gielis.evolve.survival import MuPlusLambdaSurvival
-from pymoo.algorithms.soo.nonconvex.ga import GA
-from pymoo.operators.crossover.nox import NoCrossover
-from pymoo.operators.mutation.gauss import GaussianMutation
-from pymoo.operators.selection.rnd import RandomSelection
-
-from gielis import space
 
 QUIET = {"export": False, "progress": lambda s: None}
 #: Each algorithm on cheap objectives (no rendering).

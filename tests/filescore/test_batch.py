@@ -9,11 +9,11 @@ import numpy as np
 import pytest
 import trimesh
 from _broken_files import BROKEN, GOOD, make_broken, make_good
+
+import gielis
 from gielis.filescore import CRASH_REASON
 from gielis.filescore.batch import FileResult, find_mesh_files, score_file, score_files
 from gielis.filescore.outputs import read_results, write_csv, write_json
-
-import gielis
 
 MESH_ONLY = ("normal_hist", "area_hist", "axis_symmetry", "print_checks")
 

@@ -19,6 +19,7 @@ import _corpus
 import numpy as np
 import pytest
 import trimesh
+
 from gielis.cli import main
 from gielis.filescore import format_table, score_file, score_files, write_csv
 from gielis.filescore.scorer import BLANK_VIEWS, MIN_COVERAGE

@@ -2,9 +2,8 @@
 
 import math
 
-from gielis.filescore import score_files
-
 import gielis
+from gielis.filescore import score_files
 
 
 def _same(a: dict, b: dict) -> bool:

@@ -41,10 +41,9 @@ def run_gallery(run_dir, tmp_path_factory) -> Path:
 @pytest.fixture(scope="session")
 def scores_json(tmp_path_factory) -> Path:
     """Scores of three good files (one with a hostile name) and two broken ones."""
+    import gielis
     from gielis.filescore.batch import score_files
     from gielis.filescore.outputs import write_json
-
-    import gielis
 
     d = tmp_path_factory.mktemp("files")
     gielis.export_mesh(gielis.preset("star").mesh(48), d / "star.stl")

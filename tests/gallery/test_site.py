@@ -108,8 +108,9 @@ def test_run_gallery_has_a_page_per_shape_with_downloads(run_gallery, run_dir):
 
 
 def test_final_set_renders_are_reused_from_the_run(run_gallery, run_dir):
-    from gielis.evolve.export import PICTURE_SIZE
     from PIL import Image
+
+    from gielis.evolve.export import PICTURE_SIZE
 
     best = [p for p in (run_dir / "best").glob("[0-9][0-9].png")]
     reused = {p.read_bytes() for p in best}
@@ -209,9 +210,8 @@ def test_genes_that_change_nothing_give_one_fingerprint():
 
 
 def test_view_mesh_round_trips_within_quantisation():
-    from gielis.gallery.viewmesh import decode, encode
-
     import gielis
+    from gielis.gallery.viewmesh import decode, encode
 
     mesh = gielis.preset("star").mesh(32)            # 1984 triangles: not decimated
     v, f = decode(encode(mesh.vertices, mesh.faces))
@@ -272,11 +272,10 @@ def test_downloads_fit_the_budget_best_first(run_dir, tmp_path):
 
 
 def test_downloads_missing_from_best_are_made_and_counted(run_dir, tmp_path):
+    import gielis
     from gielis.evolve.export import export_front
     from gielis.gallery import build_run_gallery
     from gielis.gallery.run_source import load_run
-
-    import gielis
 
     run = _copy_run(run_dir, tmp_path / "run")
     front = json.loads((run / "summary.json").read_text())["front"]
@@ -300,9 +299,10 @@ def test_downloads_missing_from_best_are_made_and_counted(run_dir, tmp_path):
 
 
 def test_spiky_view_meshes_are_reduced_to_the_target():
+    from scipy.spatial import cKDTree
+
     from gielis.gallery.viewmesh import TRIANGLES_SLACK, decode, encode
     from gielis.shapes import Supershape
-    from scipy.spatial import cKDTree
 
     # Needle-thin triangles everywhere: quadric decimation alone kept ~90% of them.
     spiky = {"m1": 33, "n11": 1.8, "n12": 45.2, "n13": 32.3, "m2": 20, "n21": 47.3,

@@ -11,6 +11,7 @@ import threading
 from pathlib import Path
 
 import pytest
+
 from gielis.interactive import SessionConfig
 
 CHROMIUM = "/usr/bin/chromium"

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import pytest
+
 from gielis.interactive import SessionConfig
 from gielis.interactive.server import RatingServer
 

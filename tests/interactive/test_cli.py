@@ -5,6 +5,7 @@ from __future__ import annotations
 import json
 
 import pytest
+
 from gielis.cli.main import main
 
 from .conftest import stored_ratings

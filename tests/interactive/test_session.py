@@ -8,6 +8,7 @@ import sqlite3
 
 import numpy as np
 import pytest
+
 from gielis.interactive import RatingError, Session, SessionConfig
 from gielis.shapes import ParameterError, donut_space
 

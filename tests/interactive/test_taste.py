@@ -7,10 +7,11 @@ import json
 
 import numpy as np
 import pytest
+from scipy.stats import spearmanr
+
 from gielis.evolve.objectives import resolve_objectives
 from gielis.interactive import TasteModel, load_taste, taste_features
 from gielis.shapes import ParameterError
-from scipy.stats import spearmanr
 
 FEATURES = taste_features()
 

@@ -8,6 +8,7 @@ import re
 import numpy as np
 import pytest
 import trimesh
+
 from gielis.cli.main import main
 from gielis.papers.moea_settings import merged_front_counts
 from gielis.papers.stats import (

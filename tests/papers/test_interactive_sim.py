@@ -12,6 +12,7 @@ from types import SimpleNamespace
 
 import numpy as np
 import pytest
+
 from gielis.cli.main import main
 from gielis.interactive import Session, SessionConfig
 from gielis.papers.interactive_report import run_facts

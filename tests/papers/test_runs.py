@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import pytest
+
 from gielis.evolve import RunConfig
 from gielis.papers import runs
 from gielis.shapes.errors import GielisError

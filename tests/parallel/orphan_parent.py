@@ -6,6 +6,7 @@ Usage: python orphan_parent.py FOLDER (each task marks its start there).
 import sys
 
 import parallel_tasks
+
 from gielis.parallel import ProcessExecutor
 
 if __name__ == "__main__":

@@ -13,6 +13,7 @@ from pathlib import Path
 import parallel_tasks as tasks
 import psutil
 import pytest
+
 from gielis.parallel import (
     Crashed,
     Executor,

@@ -2,9 +2,10 @@
 
 from __future__ import annotations
 
-import gielis.render as render
 import pytest
 import trimesh
+
+import gielis.render as render
 
 
 @pytest.fixture(scope="session")

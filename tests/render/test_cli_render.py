@@ -8,8 +8,9 @@ import sys
 
 import pytest
 import trimesh
-from gielis.cli import render as cli_render
 from PIL import Image
+
+from gielis.cli import render as cli_render
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 

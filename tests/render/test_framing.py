@@ -1,8 +1,9 @@
 import numpy as np
 import pytest
 import trimesh
-from gielis.render import framing
 from scipy.spatial.transform import Rotation
+
+from gielis.render import framing
 
 
 def test_framing_moves_with_translation_scaling_and_rotation(star):

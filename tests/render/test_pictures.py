@@ -1,8 +1,9 @@
-import gielis.render as render
 import numpy as np
 import pytest
-from gielis.render.pictures import BACKGROUND
 from PIL import Image
+
+import gielis.render as render
+from gielis.render.pictures import BACKGROUND
 
 
 def test_contact_sheet_lays_out_every_view(renderer, star):

@@ -1,9 +1,10 @@
-import gielis.render as render
 import numpy as np
 import pytest
 import trimesh
-from gielis.render import Renderer, RenderError, ViewSet
 from scipy.spatial.transform import Rotation
+
+import gielis.render as render
+from gielis.render import Renderer, RenderError, ViewSet
 
 
 def _radius_px(sil):

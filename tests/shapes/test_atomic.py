@@ -2,6 +2,7 @@ import os
 import stat
 
 import pytest
+
 from gielis.shapes.atomic import atomic_path, atomic_write
 
 

@@ -4,9 +4,9 @@ import struct
 import numpy as np
 import pytest
 import trimesh
-from gielis.shapes.io import scale_for_print
 
 from gielis import MeshError, ParameterError, export_mesh, load_mesh, preset
+from gielis.shapes.io import scale_for_print
 
 
 @pytest.fixture(scope="module")
@@ -127,6 +127,7 @@ from pathlib import Path  # noqa: E402
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "filescore"))
 import _corpus  # noqa: E402
+
 import gielis.shapes.readers as readers  # noqa: E402
 from gielis.shapes.readers import weld  # noqa: E402
 

@@ -2,6 +2,7 @@ import math
 
 import numpy as np
 import pytest
+
 from gielis.shapes import PRESETS, ParameterError, Supershape, mesh_for, preset, resolution_for
 from gielis.shapes.sampling import EXPORT_LADDER, RENDER_FLOOR, chord_error_mm
 
