@@ -15,6 +15,7 @@ import platform
 import time
 
 import numpy as np
+
 from gielis.evolve.config import ALGORITHM_DEFAULTS
 from gielis.evolve.evaluate import GenomeEvaluator, evaluate_task
 from gielis.parallel import use_cluster
@@ -34,7 +35,10 @@ def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--genomes", type=int, default=120)
     ap.add_argument("--rounds", type=int, default=2)
+    ap.add_argument("--quick", action="store_true", help="12 genomes, one round")
     a = ap.parse_args()
+    if a.quick:
+        a.genomes, a.rounds = 12, 1
     sp = space("0-60")
     rng = np.random.default_rng(7)
     measures = tuple(dict.fromkeys(ALGORITHM_DEFAULTS["nsga2"].objectives))

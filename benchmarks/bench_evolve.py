@@ -32,9 +32,8 @@ def _init():
 def _render_only(args) -> int:
     space_json, genome = args
     import gielis.render as render
-    from gielis.shapes.spaces import ParameterSpace
-
     from gielis import InvalidShape
+    from gielis.shapes.spaces import ParameterSpace
 
     sp = ParameterSpace.from_json(space_json)
     try:
@@ -50,12 +49,14 @@ def main() -> None:
     ap.add_argument("--pop", type=int, default=40)
     ap.add_argument("--generations", type=int, default=6)
     ap.add_argument("--workers", type=int, default=2)
+    ap.add_argument("--quick", action="store_true", help="pop 6 x 2 generations")
     args = ap.parse_args()
+    if args.quick:
+        args.pop, args.generations = 6, 2
 
     import gielis.render as render
-    from gielis.evolve import RunConfig, RunStore, run_evolution
-
     from gielis import space
+    from gielis.evolve import RunConfig, RunStore, run_evolution
 
     print(f"# bench_evolve  {platform.node()}  {os.cpu_count()} cores  "
           f"{time.strftime('%Y-%m-%d')}  pop {args.pop} x {args.generations} gens, "

@@ -17,6 +17,7 @@ import statistics
 import time
 
 import numpy as np
+
 from gielis.evolve import evaluate as ev
 from gielis.shapes import space
 
@@ -40,7 +41,10 @@ def main() -> None:
     ap.add_argument("--genomes", type=int, default=300)
     ap.add_argument("--rounds", type=int, default=3)
     ap.add_argument("--range", default="0-60")
+    ap.add_argument("--quick", action="store_true", help="20 genomes, one round")
     args = ap.parse_args()
+    if args.quick:
+        args.genomes, args.rounds = 20, 1
     sp = space(args.range)
     rng = np.random.default_rng(1)
     genomes = [sp.sample(rng) for _ in range(args.genomes)]

@@ -55,9 +55,8 @@ class _Ev:
 
 def make_run(run_dir: Path, n: int, seed: int = 0) -> None:
     """A run folder with ``n`` distinct feasible random supershapes and made-up scores."""
-    from gielis.evolve.store import RunStore
-
     import gielis
+    from gielis.evolve.store import RunStore
 
     space = gielis.space("0-20")
     rng = np.random.default_rng(seed)

@@ -34,9 +34,10 @@ from pathlib import Path
 
 import numpy as np
 import psutil
+from scipy.stats import spearmanr
+
 from gielis.interactive import Session, SessionConfig
 from gielis.interactive.server import RatingServer
-from scipy.stats import spearmanr
 
 
 def _call(port, method, path, doc=None):

@@ -28,7 +28,10 @@ def main() -> None:
     ap.add_argument("--pop", type=int, default=40)
     ap.add_argument("--generations", type=int, default=6)
     ap.add_argument("--workers", type=int, default=2)
+    ap.add_argument("--quick", action="store_true", help="pop 6 x 2 generations")
     args = ap.parse_args()
+    if args.quick:
+        args.pop, args.generations = 6, 2
 
     class TimeChecks(Callback):
         seconds = 0.0

@@ -22,6 +22,7 @@ from pathlib import Path
 
 import numpy as np
 import trimesh
+
 from gielis.shapes import load_mesh
 
 

@@ -13,7 +13,6 @@ from __future__ import annotations
 import argparse
 import os
 import platform
-import sys
 import time
 from datetime import date
 
@@ -24,16 +23,12 @@ for _k in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS", "OPENCV
     os.environ.setdefault(_k, "1")
 
 import numpy as np  # noqa: E402
-
-ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-sys.path.insert(0, ROOT)  # the editable install may predate some packages' __init__
-
 import trimesh  # noqa: E402
-from gielis.aesthetics.complexity import view_descriptors  # noqa: E402
 
-import aesthetics  # noqa: E402
-import render  # noqa: E402  (sets PYOPENGL_PLATFORM before OpenGL loads)
+import gielis.aesthetics as aesthetics  # noqa: E402
+import gielis.render as render  # noqa: E402  (sets PYOPENGL_PLATFORM before OpenGL loads)
 from gielis import Supershape  # noqa: E402
+from gielis.aesthetics.complexity import view_descriptors  # noqa: E402
 
 SHAPES = {
     "star": dict(m1=6, n11=5, n12=10, n13=10, m2=4, n21=10, n22=10, n23=10),
@@ -104,7 +99,10 @@ def _ssim_all_pairs(views) -> float:
 def main(argv=None) -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--repeat", type=int, default=30)
+    ap.add_argument("--quick", action="store_true", help="2 repeats")
     args = ap.parse_args(argv)
+    if args.quick:
+        args.repeat = 2
 
     r = render.get_renderer(128, "fibonacci-42")
     cases = []

@@ -26,6 +26,7 @@ import time
 os.environ.setdefault("PYOPENGL_PLATFORM", "osmesa")
 
 import numpy as np  # noqa: E402
+
 from gielis.aesthetics.meshfacts import facts  # noqa: E402
 from gielis.shapes import PRINT_SIZE_MM, print_scale, space  # noqa: E402
 

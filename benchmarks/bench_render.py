@@ -104,6 +104,7 @@ def _naive(gs, n: int, q) -> None:
         os.environ.pop("LP_NUM_THREADS", None)
     os.environ.setdefault("PYOPENGL_PLATFORM", "osmesa")
     import pyrender
+
     from gielis.render.camera import look_at_poses
     from gielis.render.viewpoints import viewpoints
 
@@ -143,8 +144,9 @@ def naive(gs, n: int) -> tuple[float, float]:
 # -- memory --------------------------------------------------------------------------------
 def memory(ms, n: int, warmup: int = 50) -> tuple[float, float, float]:
     """(RSS after warm-up, peak RSS after it, growth) in MB over ``n`` candidates."""
-    import gielis.render as render
     import psutil
+
+    import gielis.render as render
     proc = psutil.Process()
     r = render.get_renderer(SIZE, VIEWS)
     for i in range(warmup):
@@ -170,7 +172,7 @@ def main(argv=None) -> int:
     n_mem = args.memory or (200 if args.quick else 1000)
     if "LP_NUM_THREADS" in os.environ:
         os.environ["_BENCH_USER_LP"] = "1"
-    import render  # noqa: F401  (sets the platform before any OpenGL import)
+    import gielis.render  # noqa: F401  (sets the platform before any OpenGL import)
 
     gs = genomes()
     ms = meshes(gs)

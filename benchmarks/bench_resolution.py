@@ -29,10 +29,11 @@ from datetime import date
 for _k in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS", "OPENCV_FOR_THREADS_NUM"):
     os.environ.setdefault(_k, "1")
 
+import numpy as np  # noqa: E402
+
 import gielis.aesthetics as aesthetics  # noqa: E402
 import gielis.aesthetics.formula as formula  # noqa: E402
 import gielis.render as render  # noqa: E402
-import numpy as np  # noqa: E402
 from gielis.shapes import PRESETS, InvalidShape, Supershape, space  # noqa: E402
 from gielis.shapes.spaces import RANGE_PRESETS  # noqa: E402
 
@@ -116,7 +117,10 @@ def main() -> None:
                     help="random genomes per range for the mesh/view measures")
     ap.add_argument("--ref", type=int, default=512, help="reference grid U (V = U/2)")
     ap.add_argument("--formula-only", action="store_true", help="skip the mesh/view part")
+    ap.add_argument("--quick", action="store_true", help="5 genomes a range, 1 mesh")
     args = ap.parse_args()
+    if args.quick:
+        args.n, args.n_mesh, args.ref = 5, 1, 128
     print(f"bench_resolution {date.today()} on {platform.node()} ({os.cpu_count()} CPUs), "
           f"python {platform.python_version()}")
     gs = genomes(args.n)

@@ -5,19 +5,20 @@ one broadcast for the vertices, cached face topology). The baseline builds the s
 vertices point by point with the textbook formula and a Python loop, as a naive
 implementation would, and lets trimesh weld a duplicated seam.
 
-Run: ``.venv/bin/python benchmarks/bench_shapes.py``
+Run: ``.venv/bin/python benchmarks/bench_shapes.py`` (``--quick``: a check that it runs)
 """
 
 from __future__ import annotations
 
+import argparse
 import platform
 import time
 
 import numpy as np
 import trimesh
-from gielis.shapes.topology import sphere_faces
 
 from gielis import preset
+from gielis.shapes.topology import sphere_faces
 
 
 def naive_mesh(genome: dict, res: int) -> trimesh.Trimesh:
@@ -49,14 +50,19 @@ def best_of(fn, repeat: int) -> float:
 
 
 def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("--quick", action="store_true",
+                    help="resolutions 32 and 64, fewer repeats")
+    args = ap.parse_args()
     shape = preset("range60-run4")
     print(f"# bench_shapes  {platform.node()}  {platform.processor() or platform.machine()}  "
           f"{time.strftime('%Y-%m-%d')}")
     print(f"{'resolution':>10} {'triangles':>10} {'fast ms':>9} {'naive ms':>9} {'ratio':>7}")
-    for res in (32, 64, 128, 256):
+    for res in (32, 64) if args.quick else (32, 64, 128, 256):
         shape.mesh(res)  # warm the topology cache once, as a run does
-        fast = best_of(lambda r=res: shape.mesh(r), 20 if res < 256 else 5)
-        naive = best_of(lambda r=res: naive_mesh(shape.genome, r), 3 if res < 256 else 1)
+        fast = best_of(lambda r=res: shape.mesh(r), 3 if args.quick else 20 if res < 256 else 5)
+        naive = best_of(lambda r=res: naive_mesh(shape.genome, r),
+                        1 if args.quick or res == 256 else 3)
         print(f"{res:>10} {2 * res * (res - 1):>10} {fast * 1e3:>9.2f} {naive * 1e3:>9.1f} "
               f"{naive / fast:>6.0f}x")
 

@@ -32,7 +32,10 @@ def main() -> None:
     ap.add_argument("--generations", type=int, default=5)
     ap.add_argument("--seeds", default="1,2,3")
     ap.add_argument("--range", default="0-20")
+    ap.add_argument("--quick", action="store_true", help="pop 6 x 2 generations, one seed")
     args = ap.parse_args()
+    if args.quick:
+        args.pop, args.generations, args.seeds = 6, 2, "1"
     print(f"bench_volume_reading {date.today()}: ep, range {args.range}, lambda {args.pop}, "
           f"{args.generations} generations")
     print(f"{'seed':>4} {'objective':<24} {'best F':>11} {'V̄ genome':>9} {'V̄ @60mm':>9} "
