@@ -78,10 +78,27 @@ def test_rotations_at_162_views(shapes, name):
 
 
 def test_distance_helpers():
-    x = np.random.default_rng(0).normal(size=(10, 4))
+    """Classical MDS of Euclidean distances recovers the points up to a rigid motion: for
+    points in 3-D the spread is their RMS distance from their centroid, and for points in
+    more dimensions it is that of their projection on the top three principal components
+    (recomputed here from an SVD of the centred points).
+
+    Bug guarded: a spread that is merely positive (the sum or mean of the distances, the
+    eigenvalues taken smallest first, the squared distances not double-centred, a missing
+    1/N or square root): each passes "spread > 0" and fails these equalities.
+    """
+    rng = np.random.default_rng(0)
+    x = rng.normal(size=(10, 4)) * [3.0, 2.0, 1.0, 0.5]
     d = pairwise_distances(x)
     assert np.allclose(d, np.linalg.norm(x[:, None] - x[None], axis=-1), atol=1e-6)
-    assert mds_spread(d) > 0 and mds_spread(np.zeros((5, 5))) == 0
+    c = x - x.mean(axis=0)
+    s = np.linalg.svd(c, compute_uv=False)
+    assert mds_spread(d) == pytest.approx(np.sqrt((s[:3] ** 2).sum() / len(x)), rel=1e-9)
+    x3 = rng.normal(size=(12, 3)) + 5.0
+    rms = np.sqrt(((x3 - x3.mean(axis=0)) ** 2).sum(axis=1).mean())
+    assert mds_spread(pairwise_distances(x3)) == pytest.approx(rms, rel=1e-9)
+    assert mds_spread(pairwise_distances(x3), n_components=1) < rms
+    assert mds_spread(np.zeros((5, 5))) == 0
 
 
 def _orders(renderer, shapes, names, seeds):

@@ -8,11 +8,31 @@ import gielis.aesthetics as aesthetics
 
 
 def test_default_score_is_flat_floats(views):
+    """score() is each default measure's own function, called with the inputs it needs, its
+    outputs flattened under their names (each measure called here directly on a fresh mesh).
+
+    Bug guarded: outputs put under each other's names (a multi-output measure's dict read in
+    another order), a measure given the wrong input (another shape's views, no genome), or
+    a cached value of one mesh reused for another; the old test checked names and types.
+    """
     mesh = supershape(STAR)
     s = aesthetics.score(mesh, views=views["star"], genome=STAR)
     outs = [o for n in aesthetics.DEFAULT for o in aesthetics.get(n).outputs]
     assert list(s) == outs
     assert all(isinstance(v, float) and math.isfinite(v) for v in s.values())
+    inputs = {"views": views["star"], "genome": STAR}
+    for name in aesthetics.DEFAULT:
+        m = aesthetics.get(name)
+        got = m.func(**{k: supershape(STAR) if k == "mesh" else inputs[k] for k in m.needs})
+        got = got if isinstance(got, dict) else {name: got}
+        assert set(got) == set(m.outputs), name
+        for out in m.outputs:
+            assert s[out] == pytest.approx(float(got[out]), rel=1e-9, abs=1e-12), (name, out)
+    # the same call on another shape's views gives other numbers where views are needed
+    other = aesthetics.score(mesh, views=views["cube"], genome=STAR)
+    view_outs = [o for n in aesthetics.DEFAULT if "views" in aesthetics.get(n).needs
+                 for o in aesthetics.get(n).outputs]
+    assert view_outs and all(other[o] != s[o] for o in view_outs)
 
 
 def test_not_applicable_gives_nan_and_reason():

@@ -2,16 +2,35 @@ import numpy as np
 import pytest
 import trimesh
 from aesthetics_testshapes import CUBE, HEART, SPHERE, STAR, lopsided, rotated, supershape
+from scipy.stats import wasserstein_distance
 
 from gielis.aesthetics import axis_symmetry, formula_symmetry
 from gielis.aesthetics.registry import NotApplicable
 from gielis.aesthetics.symmetry import mirror_distance
 
 
-@pytest.mark.parametrize("genes", [SPHERE, CUBE, STAR, HEART])
+@pytest.mark.parametrize("genes", [CUBE, STAR])
 def test_axis_symmetry_of_mirror_symmetric_supershapes(genes):
-    # every spherical product is mirror-symmetric about z = 0 and the heart about y = 0
-    assert axis_symmetry(supershape(genes))["axis_symmetry"] > 0.999
+    """Every spherical product is mirror-symmetric about z = 0 (and its m-fold planes), so
+    every supershape scores 1: the old assertion (> 0.999) held for any genome. Here the
+    upper half is stretched 2x along z, which breaks the z = 0 mirror only; the mean over
+    the axes must then lose exactly a third of the z axis's asymmetry, recomputed outside
+    the library from 400 000 points sampled on the surface (SciPy's 1-Wasserstein distance
+    between the heights and their mirror image).
+
+    Bug guarded: the CDF compared with itself rather than its mirror (always 1), a wrong
+    normalisation of W (the loss doubled or halved), the mirror taken about the origin
+    rather than the centroid, or the degenerate xy-plane scored by the z axis.
+    """
+    m = supershape(genes)
+    m.vertices[m.vertices[:, 2] > 0, 2] *= 2.0
+    s = axis_symmetry(m)
+    p, _ = trimesh.sample.sample_surface(m, 400_000, seed=1)
+    t = p[:, 2] - p[:, 2].mean()
+    loss_z = wasserstein_distance(t, -t) / (2 * np.abs(t).mean())
+    assert s["axis_symmetry"] == pytest.approx(1, abs=1e-6)  # the planes through z remain
+    assert 1 - s["axis_symmetry_mean"] == pytest.approx(loss_z / 3, rel=0.1)
+    assert loss_z > 0.005  # the stretch is visible at all
 
 
 def test_axis_symmetry_of_boxes_and_ellipsoids_is_one():

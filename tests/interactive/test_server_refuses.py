@@ -6,6 +6,7 @@ from __future__ import annotations
 import os
 
 import pytest
+
 from gielis.interactive.server import MAX_BODY, RatingServer
 
 from .conftest import Raw, stored_ratings
@@ -143,9 +144,21 @@ def test_next_before_every_shape_is_rated_is_refused(served):
     _nothing_stored(srv)
 
 
-def test_a_good_rating_is_stored_at_once(served):
-    """The control: the same route does store a well-formed rating (last in this module)."""
-    srv, raw, base = served
+def test_a_good_rating_is_stored_at_once(tmp_path):
+    """The control: the same route does store a well-formed rating. On a server of its own:
+    on the shared one, a rating stored there would make the refusals above (which assert
+    nothing is stored, and that "next" waits for ratings) depend on the order they run in."""
+    from gielis.interactive import SessionConfig
+
+    srv = RatingServer(tmp_path / "run", SessionConfig(pop=3, generations=2, seed=2),
+                       workers=2).start()
+    try:
+        _good_rating_is_stored(srv, Raw(srv.port), f"/{srv.token}/")
+    finally:
+        srv.stop()
+
+
+def _good_rating_is_stored(srv, raw, base):
     status, state = raw.post(base + "api/rate", {"generation": 1, "shape": 1, "rating": 7})
     assert status == 200 and state["shapes"][1]["rating"] == 7
     cur, log = stored_ratings(srv.run_dir)
