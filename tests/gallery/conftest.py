@@ -13,7 +13,6 @@ CHROMIUM = "/usr/bin/chromium"
 CHROMIUM_ARGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic",
                  "--no-first-run", "--disable-background-networking",
                  "--disable-component-update", "--disable-sync"]
-ARTIFACTS = Path(__file__).resolve().parents[2] / "test-artifacts"
 
 
 @pytest.fixture(scope="session")
@@ -99,12 +98,18 @@ def page(browser):
     ctx.close()
 
 
-def screenshot(page, name: str) -> Path:
-    """Keep a full-page screenshot in test-artifacts/ (git-ignored) for people to look at."""
-    ARTIFACTS.mkdir(exist_ok=True)
-    path = ARTIFACTS / f"gallery-{name}.png"
+def screenshot(page, name: str, folder: Path) -> Path:
+    """Keep a full-page screenshot in ``folder`` for people to look at."""
+    path = folder / f"gallery-{name}.png"
     page.screenshot(path=str(path), full_page=True)
     return path
+
+
+@pytest.fixture(scope="session")
+def screenshots(tmp_path_factory):
+    """Where the screenshots go: pytest's temporary folder (``pytest-of-USER/pytest-N/``,
+    printed in the header with ``-v``), never the repository."""
+    return tmp_path_factory.mktemp("screenshots")
 
 
 @pytest.fixture(scope="session")
@@ -114,5 +119,5 @@ def xss_name() -> str:
 
 
 @pytest.fixture(scope="session")
-def shot():
-    return screenshot
+def shot(screenshots):
+    return lambda page, name: screenshot(page, name, screenshots)

@@ -18,7 +18,6 @@ CHROMIUM = "/usr/bin/chromium"
 CHROMIUM_ARGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic",
                  "--no-first-run", "--disable-background-networking",
                  "--disable-component-update", "--disable-sync"]
-ARTIFACTS = Path(__file__).resolve().parents[2] / "test-artifacts"
 
 
 @pytest.fixture
@@ -109,9 +108,15 @@ def in_browser():
     return run
 
 
-def screenshot(page, name: str) -> Path:
-    """Keep a full-page screenshot in test-artifacts/ (git-ignored) for people to look at."""
-    ARTIFACTS.mkdir(exist_ok=True)
-    path = ARTIFACTS / f"interactive-{name}.png"
+def screenshot(page, name: str, folder: Path) -> Path:
+    """Keep a full-page screenshot in ``folder`` for people to look at."""
+    path = folder / f"interactive-{name}.png"
     page.screenshot(path=str(path), full_page=True)
     return path
+
+
+@pytest.fixture(scope="session")
+def screenshots(tmp_path_factory):
+    """Where the screenshots go: pytest's temporary folder (``pytest-of-USER/pytest-N/``,
+    printed in the header with ``-v``), never the repository."""
+    return tmp_path_factory.mktemp("screenshots")

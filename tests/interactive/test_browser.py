@@ -30,11 +30,11 @@ def _ratings_shown(page) -> list:
         return b ? Number(b.dataset.value) : null; })""")
 
 
-def test_a_whole_session_by_click_and_keyboard(in_browser, tmp_path):
-    in_browser(lambda b: _whole_session(b, tmp_path / "run"))
+def test_a_whole_session_by_click_and_keyboard(in_browser, tmp_path, screenshots):
+    in_browser(lambda b: _whole_session(b, tmp_path / "run", screenshots))
 
 
-def _whole_session(browser, d):
+def _whole_session(browser, d, screenshots):
     srv = RatingServer(d, SessionConfig(pop=4, generations=2, seed=4), workers=2).start()
     try:
         ctx, page = _page(browser)
@@ -44,7 +44,7 @@ def _whole_session(browser, d):
         assert page.locator("#next").is_disabled()
         page.wait_for_function("() => Array.from(document.images).every(i => i.complete "
                                "&& i.naturalWidth > 0)")
-        screenshot(page, "rate-desktop")
+        screenshot(page, "rate-desktop", screenshots)
         # by mouse
         page.locator("#shape-0 .stars button", has_text="7").click()
         page.locator("#shape-1 .stars button").nth(3).click()
@@ -121,7 +121,7 @@ def _whole_session(browser, d):
         assert page.evaluate("() => Array.from(document.images)"
                              ".filter(i => i.getAttribute('src'))"  # a picture holder waits empty
                              ".filter(i => !(i.naturalWidth > 0)).map(i => i.src)") == []
-        screenshot(page, "gallery")
+        screenshot(page, "gallery", screenshots)
         assert page.problems == []
         ctx.close()
     finally:
@@ -130,11 +130,11 @@ def _whole_session(browser, d):
     assert [r for *_, r, _ in cur] == [8, 4, 3, 10, 5, 9, 2, 6]
 
 
-def test_rating_page_reads_at_phone_width(in_browser, tmp_path):
-    in_browser(lambda b: _phone(b, tmp_path))
+def test_rating_page_reads_at_phone_width(in_browser, tmp_path, screenshots):
+    in_browser(lambda b: _phone(b, tmp_path, screenshots))
 
 
-def _phone(browser, tmp_path):
+def _phone(browser, tmp_path, screenshots):
     srv = RatingServer(tmp_path / "run", SessionConfig(pop=3, generations=2, seed=5),
                        workers=2).start()
     try:
@@ -151,7 +151,7 @@ def _phone(browser, tmp_path):
         assert len(set(tops)) == 1
         box = page.locator("#shape-0 .stars button").first.bounding_box()
         assert box["width"] >= 28 and box["height"] >= 36  # big enough for a thumb
-        screenshot(page, "rate-phone")
+        screenshot(page, "rate-phone", screenshots)
         assert page.problems == []
         ctx.close()
     finally:

@@ -7,6 +7,7 @@ import json
 import pytest
 
 from gielis.cli.main import main
+from gielis.interactive import load_taste
 
 from .conftest import stored_ratings
 
@@ -33,4 +34,15 @@ def test_rater_run_then_evolve_against_its_taste(tmp_path, capsys):
     assert main(["evolve", "--genome", "donut", "--objectives", f"taste:{run},faces:min",
                  "--pop", "6", "--generations", "1", "--workers", "2", "--run", str(ev)]) == 0
     front = json.loads((ev / "summary.json").read_text())["front"]
-    assert front and all(1 - 3 <= m["objectives"][f"taste:{run}"] <= 10 + 3 for m in front)
+    # each member's taste objective is what the saved taste predicts from its own measures
+    # (bug guarded: the objective read from another member, another run's taste, or a
+    # constant; the old check accepted anything in [-2, 13])
+    taste_model = load_taste(run)
+    assert front
+    for m in front:
+        assert m["objectives"][f"taste:{run}"] == pytest.approx(taste_model(m["measures"]),
+                                                                rel=1e-6, abs=1e-6)
+        assert m["objectives"]["faces"] == m["measures"]["faces"]
+    if len(front) > 1:  # a front of two objectives: no member beats another on both
+        pts = [(m["objectives"][f"taste:{run}"], -m["objectives"]["faces"]) for m in front]
+        assert not any(a[0] >= b[0] and a[1] >= b[1] and a != b for a in pts for b in pts)

@@ -61,13 +61,31 @@ def test_it_is_surer_near_what_it_saw():
 
 
 def test_missing_measures_do_not_break_it():
-    X = _shapes(20)
+    """A measure missing (NaN, or absent) counts as the training median of that measure, as
+    the module says, and the taste still ranks like the person.
+
+    Bug guarded: a missing value read as 0 or as the mean, NaN reaching the model (a NaN or
+    constant prediction), or a shape missing a measure dropped from training; the old test
+    only checked that the predictions were finite.
+    """
+    X = _shapes(30)
+    y = [_rating(m) for m in X]
+    gone = sorted(k for k in FEATURES if k != "formula_symmetry")[0]
     for m in X[::3]:
         m["formula_symmetry"] = float("nan")
-        del m[sorted(k for k in m if k != "formula_symmetry")[0]]
-    model = TasteModel().fit(X, [_rating(m) for m in X])
-    pred, std = model.predict(X[:4])
+        del m[gone]
+    model = TasteModel().fit(X, y)
+    median = {f: float(np.nanmedian([m.get(f, np.nan) for m in X])) for f in FEATURES}
+    probe = _shapes(6, seed=5)
+    holed = [{k: v for k, v in m.items() if k != gone} | {"formula_symmetry": float("nan")}
+             for m in probe]
+    filled = [m | {gone: median[gone], "formula_symmetry": median["formula_symmetry"]}
+              for m in probe]
+    pred, std = model.predict(holed)
     assert np.all(np.isfinite(pred)) and np.all(np.isfinite(std))
+    assert np.allclose(pred, model.predict(filled)[0], rtol=1e-9, atol=1e-9)
+    test = _shapes(40, seed=9)
+    assert spearmanr(model.predict(test)[0], [_rating(m) for m in test])[0] > 0.6
 
 
 def test_saved_taste_predicts_the_same_and_evolve_can_name_it(tmp_path):

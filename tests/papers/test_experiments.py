@@ -58,7 +58,20 @@ def test_range_sweep_numbers_are_finite_and_claims_are_judged(sweep):
     paper_row = next(r for r in claims.splitlines() if r.startswith("| paper's tables"))
     numbers = [float(x) for x in re.findall(r"-?\d+\.?\d*(?:e[-+]?\d+)?", paper_row)]
     assert numbers and all(math.isfinite(x) for x in numbers)
-    assert re.search(r"\| (agrees|disagrees|no clear difference) \|", paper_row)
+    # each claim's verdict is the one its interval gives (bug guarded: a verdict that does
+    # not follow from the numbers beside it, e.g. the sign of the radius claim flipped, or
+    # an interval straddling 0 called "agrees"; the old check accepted any of the three)
+    cells = [c.strip() for c in paper_row.strip().strip("|").split("|")][1:]
+    assert len(cells) == 6, cells
+    for (interval, said), positive in zip(zip(cells[::2], cells[1::2], strict=True),
+                                          (True, True, False), strict=True):
+        est, lo, hi = (float(x) for x in re.findall(r"-?\d+\.?\d*(?:e[-+]?\d+)?",
+                                                    interval))
+        assert lo <= est <= hi, interval
+        if not positive:
+            lo, hi = -hi, -lo
+        want = "agrees" if lo > 0 else "disagrees" if hi < 0 else "no clear difference"
+        assert said == want, (interval, said, want)
     ranks = text.split("## The paper's table values against random genomes")[1]
     pct_rows = [r for r in ranks.splitlines() if r.startswith("| 0-")]
     assert len(pct_rows) >= 2 * 2  # each range under at least two fitness readings

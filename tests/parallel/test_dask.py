@@ -4,6 +4,7 @@ import os
 import signal
 import threading
 import time
+from pathlib import Path
 
 import pytest
 
@@ -105,18 +106,47 @@ def test_an_item_that_kills_its_worker_is_reported_and_the_rest_finish(cluster):
     assert isinstance(out[0], Crashed)
 
 
+def _marked(folder, x):
+    """Square ``x`` slowly, leaving a file when it starts and another when it ends."""
+    mark = f"{x}-{os.getpid()}-{time.monotonic_ns()}"
+    (Path(folder) / f"start-{mark}").touch()
+    time.sleep(0.1)
+    (Path(folder) / f"end-{mark}").touch()
+    return x * x, os.getpid()
+
+
 @pytest.mark.slow
-def test_killing_a_worker_mid_map_loses_nothing_and_repeats_nothing():
+def test_killing_a_worker_mid_map_loses_nothing_and_repeats_nothing(tmp_path):
+    """Bug guarded: a worker's death losing its items, or repeating items that had already
+    finished (an item finished twice: its side effects happen twice). The marks each task
+    leaves show that the kill landed (the killed worker had started items and is gone) and
+    that every item finished exactly once, on the worker whose answer came back.
+    """
     with DaskExecutor("local:2", batch=2) as ex:
         pids = sorted(ex._client.run(os.getpid).values())
+        victim = pids[0]
 
         def kill_one():
-            time.sleep(0.4)
-            os.kill(pids[0], signal.SIGKILL)
+            deadline = time.monotonic() + 120
+            while not list(tmp_path.glob(f"end-*-{victim}-*")) and time.monotonic() < deadline:
+                time.sleep(0.02)  # kill it once it has finished an item and is on the next
+            os.kill(victim, signal.SIGKILL)
 
         t = threading.Thread(target=kill_one)
         t.start()
-        out = list(ex.map(_slow_square, range(60)))
+        out = list(ex.map(_marked, range(60), context=str(tmp_path)))
         t.join()
     assert [v for v, _ in out] == [x * x for x in range(60)]  # every item once, in order
     assert len(out) == 60
+    with pytest.raises(ProcessLookupError):
+        os.kill(victim, 0)  # the kill landed
+    started = [f.name.split("-")[1:3] for f in tmp_path.glob("start-*")]
+    ended = [f.name.split("-")[1:3] for f in tmp_path.glob("end-*")]
+    assert any(pid == str(victim) for _, pid in started)  # it was working when it died
+    per_item = {}
+    for x, pid in ended:
+        per_item.setdefault(int(x), []).append(int(pid))
+    assert sorted(per_item) == list(range(60))
+    repeated = {x: pids for x, pids in per_item.items() if len(pids) > 1}
+    assert not repeated, f"items finished more than once: {repeated}"
+    assert all(per_item[x] == [pid] for x, (_, pid) in enumerate(out))
