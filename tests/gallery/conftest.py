@@ -84,7 +84,7 @@ def browser():
 @pytest.fixture
 def page(browser):
     """A fresh page that records console errors and failed requests in ``page.problems``."""
-    ctx = browser.new_context(viewport={"width": 1280, "height": 900})
+    ctx = browser.new_context(viewport={"width": 1280, "height": 800})
     p = ctx.new_page()
     p.problems = []
     p.on("console", lambda m: p.problems.append(f"console {m.type}: {m.text}")
@@ -98,18 +98,15 @@ def page(browser):
     ctx.close()
 
 
-def screenshot(page, name: str, folder: Path) -> Path:
-    """Keep a full-page screenshot in ``folder`` for people to look at."""
+def screenshot(page, name: str, folder: Path, *, full_page: bool = True, element=None) -> Path:
+    """Save a screenshot (the page, or one element) in ``folder`` for people to look at."""
+    folder.mkdir(parents=True, exist_ok=True)
     path = folder / f"gallery-{name}.png"
-    page.screenshot(path=str(path), full_page=True)
+    if element is not None:
+        element.screenshot(path=str(path))
+    else:
+        page.screenshot(path=str(path), full_page=full_page)
     return path
-
-
-@pytest.fixture(scope="session")
-def screenshots(tmp_path_factory):
-    """Where the screenshots go: pytest's temporary folder (``pytest-of-USER/pytest-N/``,
-    printed in the header with ``-v``), never the repository."""
-    return tmp_path_factory.mktemp("screenshots")
 
 
 @pytest.fixture(scope="session")
@@ -119,5 +116,11 @@ def xss_name() -> str:
 
 
 @pytest.fixture(scope="session")
-def shot(screenshots):
-    return lambda page, name: screenshot(page, name, screenshots)
+def shot(tmp_path_factory):
+    """``shot(page, name, element=None)``: a screenshot under pytest's temporary folder
+    (``<basetemp>/screenshots``), never in the repository."""
+    folder = tmp_path_factory.getbasetemp() / "screenshots"
+
+    def take(page, name: str, *, full_page: bool = True, element=None) -> Path:
+        return screenshot(page, name, folder, full_page=full_page, element=element)
+    return take

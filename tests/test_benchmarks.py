@@ -1,0 +1,33 @@
+"""Every benchmark still runs: ``benchmarks/bench_*.py --quick`` ends cleanly and prints its
+figures. Nothing here reads a timing (speed is measured by the benchmarks, never asserted).
+
+Bug guarded: a benchmark rotting unseen (an import that no longer exists, a renamed option,
+a helper it calls changed under it), found only when someone next measures.
+"""
+
+import os
+import re
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+BENCHMARKS = sorted((ROOT / "benchmarks").glob("bench_*.py"))
+#: A figure: a number with a unit or a ratio after it ("12.3 ms", "4.1x", "38 %", "2.0/s").
+FIGURE = re.compile(r"\d(\.\d+)?\s*(x\b|%|ms\b|s\b|/s\b|MB\b|eval/s|cand/s|files/s|evaluations/s)")
+
+
+def test_the_benchmarks_are_found():
+    assert len(BENCHMARKS) >= 14
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("bench", BENCHMARKS, ids=lambda p: p.stem)
+def test_quick_mode_runs_and_prints_its_figures(bench, tmp_path):
+    p = subprocess.run([sys.executable, str(bench), "--quick"], cwd=tmp_path,
+                       capture_output=True, text=True, timeout=300,
+                       env={**os.environ, "PYTHONDONTWRITEBYTECODE": "1"})
+    assert p.returncode == 0, f"{bench.name} --quick failed:\n{p.stdout[-2000:]}{p.stderr[-3000:]}"
+    assert FIGURE.search(p.stdout), f"{bench.name} --quick printed no figure:\n{p.stdout[-2000:]}"
