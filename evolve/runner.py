@@ -16,17 +16,18 @@ from dataclasses import dataclass, replace
 from functools import partial
 from pathlib import Path
 
-import gielis.aesthetics as aesthetics
 import numpy as np
-from gielis.shapes.jsonfile import write_json
-from gielis.shapes.locks import WriteLock, check_free, lock_folder
-from gielis.shapes.spaces import genome_key
-from gielis.shapes.spaces import space as make_space
 from pymoo.core.evaluator import Evaluator as PymooEvaluator
 from pymoo.indicators.hv import HV
 from pymoo.problems.static import StaticProblem
 from pymoo.termination.max_gen import MaximumGenerationTermination
 from pymoo.util.nds.non_dominated_sorting import NonDominatedSorting
+
+import gielis.aesthetics as aesthetics
+from gielis.shapes.jsonfile import write_json
+from gielis.shapes.locks import WriteLock, check_free, lock_folder
+from gielis.shapes.spaces import genome_key
+from gielis.shapes.spaces import space as make_space
 
 from .algorithms import build_algorithm
 from .callback import Callback, Checkpoint, Progress

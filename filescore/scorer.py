@@ -10,6 +10,7 @@ cached renderer (one per worker).
 from __future__ import annotations
 
 import trimesh
+
 from gielis.aesthetics import POLICY_FILE, ScoringPolicy, score_shape
 from gielis.aesthetics.policy import BLANK_VIEWS, MIN_COVERAGE, blank_views_reason, view_coverage
 from gielis.aesthetics.registry import default_names, measures, output_index

@@ -9,6 +9,7 @@ from collections.abc import Callable, Iterable
 from pathlib import Path
 
 import numpy as np
+
 from gielis.shapes.errors import GielisError
 
 from .entries import Entry

@@ -19,8 +19,9 @@ import time
 from collections.abc import Callable, Iterable, Iterator
 from pathlib import Path
 
-import gielis.shapes as shapes
 import numpy as np
+
+import gielis.shapes as shapes
 from gielis.evolve.export import PICTURE_COLORS, PICTURE_ELEVATION, PICTURE_SIZE
 from gielis.filescore import prepare_mesh
 from gielis.parallel import make_executor
@@ -195,8 +196,9 @@ def _make(mesh, todo: list[str], paths: dict, want_report: bool,
 def _strip(mesh, folder: Path, stem: str) -> None:
     """Write the strip's tiles at each density: rendered once at the finest, then reduced."""
     # The renderer and Pillow are loaded in the workers only.
-    from gielis.render import save_png
     from PIL import Image
+
+    from gielis.render import save_png
 
     top = max(STRIP_DENSITIES)
     d, up = _directions([v for v, _ in STRIP_VIEWS])

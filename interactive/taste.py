@@ -25,11 +25,7 @@ import math
 import warnings
 from pathlib import Path
 
-import gielis.aesthetics as aesthetics
 import numpy as np
-from gielis.evolve.objectives import Objective, register_objective_kind
-from gielis.shapes.errors import ParameterError
-from gielis.shapes.jsonfile import read_json, write_json
 from scipy.optimize import minimize
 from scipy.stats import spearmanr
 from sklearn.exceptions import ConvergenceWarning
@@ -39,6 +35,11 @@ from sklearn.impute import SimpleImputer
 from sklearn.model_selection import KFold, cross_val_predict
 from sklearn.pipeline import make_pipeline
 from sklearn.preprocessing import StandardScaler
+
+import gielis.aesthetics as aesthetics
+from gielis.evolve.objectives import Objective, register_objective_kind
+from gielis.shapes.errors import ParameterError
+from gielis.shapes.jsonfile import read_json, write_json
 
 __all__ = ["TasteModel", "taste_features", "load_taste", "taste_objective", "TASTE_FILE",
            "MIN_RATINGS"]

@@ -1,5 +1,6 @@
 import numpy as np
 import pytest
+
 from gielis.aesthetics import intricacy, render_views
 from gielis.evolve.evaluate import evaluate_genome
 from gielis.shapes import PRESETS, InvalidShape, mesh_for, preset, space

@@ -9,6 +9,7 @@ import sys
 import time
 
 import pytest
+
 from gielis.shapes.errors import BusyError
 from gielis.shapes.locks import lock_file, lock_folder
 

@@ -2,6 +2,7 @@ import math
 
 import numpy as np
 import pytest
+
 from gielis.shapes import (
     PRESETS,
     InvalidShape,

@@ -12,6 +12,7 @@ from __future__ import annotations
 import json
 
 import numpy as np
+
 from gielis.cli import main
 from gielis.shapes import load_mesh
 from gielis.shapes.readers import WELD_CELLS, weld
