@@ -118,7 +118,7 @@ def _mesh_facts(mesh: trimesh.Trimesh) -> tuple[float, np.ndarray, float]:
 
 def dividend(mesh: trimesh.Trimesh | None, genome: Mapping[str, float] | None, *,
              units: str = "genome", print_size_mm: float = PRINT_SIZE_MM,
-             grid: str = "formula") -> float:
+             grid: str = "formula", scale: float = 1.0) -> float:
     """D = (200000 - V̄) + σx + σy + σz, the papers' dividend (module docstring).
 
     Parameters
@@ -127,6 +127,10 @@ def dividend(mesh: trimesh.Trimesh | None, genome: Mapping[str, float] | None, *
         As for :func:`fitness_eq2_p000`.
     units, print_size_mm, grid
         As for :func:`fitness_eq2_p000`.
+    scale : float
+        With ``units="genome"``: the coordinates times ``scale`` before V̄ and σ are taken
+        (V̄ · scale³, σ · scale), a fixed unit between the genome's and the print's
+        (paper 001's unit-scale reading, ``gielis experiment unit-scale``).
 
     Returns
     -------
@@ -147,6 +151,10 @@ def dividend(mesh: trimesh.Trimesh | None, genome: Mapping[str, float] | None, *
         vol, sd, extent = _formula_facts(genes)
     else:
         vol, sd, extent = _mesh_facts(mesh)
+    if not scale > 0:
+        raise ValueError(f"scale={scale!r} must be > 0")
+    if units == "genome" and scale != 1.0:
+        vol, sd = vol * scale ** 3, sd * scale
     if units == "print":
         if not extent > 0:
             raise NotApplicable("the shape has no extent to scale to a print size")

@@ -20,7 +20,7 @@ from pathlib import Path
 import gielis.aesthetics as aesthetics
 import numpy as np
 from gielis.shapes.atomic import atomic_write
-from gielis.shapes.spaces import genome_key
+from gielis.shapes.spaces import below_exponent_bound, genome_key
 from gielis.shapes.spaces import space as make_space
 from pymoo.core.evaluator import Evaluator as PymooEvaluator
 from pymoo.indicators.hv import HV
@@ -182,6 +182,12 @@ class EvolutionRun:
             stored = read_run_config(run_dir)
             config = _resumed_config(stored, config)
             run = cls(config, run_dir, RunStore(run_dir / STORE_NAME))
+            old = below_exponent_bound((r["genome"] for r in run.store.evaluations()),
+                                       str(run_dir), then="it cannot be resumed in today's "
+                                       "space; start a new run")
+            if old:  # its population lies outside today's space: continuing would change it
+                run.store.close()
+                raise ConfigError("run_dir", old)
             run._restore(changed=config.generations != stored.generations)
             return run
         if run_dir.exists() and any(run_dir.iterdir()):

@@ -125,6 +125,8 @@ def build_run_gallery(run_dir: str | Path, out_dir: str | Path, *, workers: int 
     entries, info = load_run(run_dir, max_shapes=max_shapes, per_objective=per_objective,
                              turntables=turntables, max_downloads=max_downloads,
                              download_mb=download_mb)
+    for note in info["notes"]:  # an older run's genomes outside today's bounds
+        print(f"gielis gallery: {note}", file=sys.stderr)
     out = _prepare_out(out_dir, force)
     t1 = time.perf_counter()
     problems = _render(entries, out, workers=workers, downloads=downloads,

@@ -25,7 +25,7 @@ from pathlib import Path
 from gielis.evolve.export import PRINT_RESOLUTION
 from gielis.evolve.store import STORE_NAME, RunStore
 from gielis.shapes.errors import ParameterError
-from gielis.shapes.spaces import genome_key
+from gielis.shapes.spaces import below_exponent_bound, genome_key
 
 from .entries import Entry
 from .names import slug
@@ -151,6 +151,8 @@ def load_run(run_dir: str | Path, *, max_shapes: int = 500, per_objective: int =
                    featured=sum(e.featured for e in entries), kind=kind,
                    history=[{"generation": h["generation"], "hv": h.get("hv"),
                              "best": h.get("best") or {}} for h in history])
+    old = below_exponent_bound((r["genome"] for r in rows), str(run_dir))
+    info["notes"] = [old] if old else []
     return entries, info
 
 

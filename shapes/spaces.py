@@ -12,10 +12,20 @@ from .errors import ParameterError
 from .supershape import GENES, Supershape
 
 __all__ = ["Gene", "ParameterSpace", "RANGE_PRESETS", "supershape_space", "donut_space", "space",
-           "genome_key"]
+           "genome_key", "EXPONENT_LOW", "EXPONENTS", "below_exponent_bound"]
 
 #: Paper 001's five number ranges {0-20} ... {0-240}.
 RANGE_PRESETS = ("0-20", "0-40", "0-60", "0-120", "0-240")
+
+#: Lowest value of every exponent gene (n11 ... n23). Paper 001 §II.A: "for n_i and m ∈
+#: R⁺", and its Tables I-V go down to 0.2. At n = 0 the formula changes kind: a factor
+#: |cos|^0 or |sin|^0 is 1 even where the cosine or sine is 0 (0⁰ = 1), so with m1 = 0 and
+#: n13 = 0 the radius is 2^(-1/n11) everywhere instead of 1 (with n11 = 0.1 a 1024:1
+#: needle), and n1 = 0 divides by zero. 0.1 is the smallest positive value of the tables'
+#: one-decimal grid, so every exponent the grid can hold is in R⁺.
+EXPONENT_LOW = 0.1
+#: The exponent genes of a supershape (and of the donut's two profiles).
+EXPONENTS = ("n11", "n12", "n13", "n21", "n22", "n23")
 
 
 @dataclass(frozen=True)
@@ -161,19 +171,20 @@ def _parse_range(name: str) -> float:
 def supershape_space(range_name: str = "0-60") -> ParameterSpace:
     """Return the papers' 8-gene space over one of paper 001's number ranges.
 
-    m1, m2 are whole numbers in 0..HIGH; n12, n13, n22, n23 lie in [0, HIGH] and
-    n11, n21 in [0.1, HIGH] (n1 = 0 divides by zero), all with one decimal as in
-    paper 001's Tables I-V.
+    m1, m2 are whole numbers in 0..HIGH; the six exponents n11 ... n23 lie in
+    [:data:`EXPONENT_LOW`, HIGH] (0.1: paper 001 takes n in R⁺; see the constant), all with
+    one decimal as in paper 001's Tables I-V.
     """
     hi = _parse_range(range_name)
+    if hi < EXPONENT_LOW:
+        raise ParameterError(f"range {range_name!r} is out of range: HIGH must be >= "
+                             f"{EXPONENT_LOW} (the exponents' lower bound)")
     genes = []
     for name in GENES:
         if name.startswith("m"):
             genes.append(Gene(name, 0.0, float(np.floor(hi)), integer=True))
-        elif name in ("n11", "n21"):
-            genes.append(Gene(name, 0.1, hi, decimals=1))
         else:
-            genes.append(Gene(name, 0.0, hi, decimals=1))
+            genes.append(Gene(name, EXPONENT_LOW, hi, decimals=1))
     return ParameterSpace("supershape", tuple(genes), label=range_name)
 
 
@@ -182,18 +193,16 @@ def donut_space() -> ParameterSpace:
 
     The wrap flags are fixed: u_wrap = v_wrap = True.
 
-    Paper 000 gives no bounds, so these are our choice: m in 0..20 whole, n1 in
-    [0.1, 20], n2, n3 in [0, 20], tube offset t in [1, 4], whole twist c in 0..3 (so the
-    torus stays closed), U and V in 8..96 whole, radius R in [0.5, 2].
+    Paper 000 gives no bounds, so these are our choice: m in 0..20 whole, the exponents
+    in [:data:`EXPONENT_LOW`, 20] (as the supershape's), tube offset t in [1, 4], whole twist
+    c in 0..3 (so the torus stays closed), U and V in 8..96 whole, radius R in [0.5, 2].
     """
     genes = []
     for name in DONUT_GENES[:8]:
         if name.startswith("m"):
             genes.append(Gene(name, 0.0, 20.0, integer=True))
-        elif name in ("n11", "n21"):
-            genes.append(Gene(name, 0.1, 20.0, decimals=1))
         else:
-            genes.append(Gene(name, 0.0, 20.0, decimals=1))
+            genes.append(Gene(name, EXPONENT_LOW, 20.0, decimals=1))
     genes += [Gene("t", 1.0, 4.0, decimals=2), Gene("c", 0.0, 3.0, integer=True),
               Gene("U", 8.0, 96.0, integer=True), Gene("V", 8.0, 96.0, integer=True),
               Gene("R", 0.5, 2.0, decimals=2)]
@@ -206,6 +215,43 @@ def space(name: str = "0-60") -> ParameterSpace:
     if name == "donut":
         return donut_space()
     return supershape_space(name)
+
+
+def below_exponent_bound(genomes, where: str, then: str = "shown as stored") -> str | None:
+    """One line naming the exponent genes below :data:`EXPONENT_LOW` in ``genomes``, or None.
+
+    Runs written before the exponents were bounded away from 0 hold genomes with n = 0;
+    they still load and draw as stored, and this line says so where they are read.
+
+    Parameters
+    ----------
+    genomes : iterable of dict
+        Stored genomes (genes missing from one are skipped).
+    where : str
+        What holds them (a run folder), for the message.
+    then : str
+        What is done with them, the message's end.
+
+    Examples
+    --------
+    >>> line = below_exponent_bound([{"m1": 0, "n13": 0.0}, {"n13": 0.0, "n22": 0}], "run/")
+    >>> line.startswith("run/: n13 < 0.1 in 2 genomes, n22 < 0.1 in 1 (")
+    True
+    >>> below_exponent_bound([{"n13": 0.2}], "run/") is None
+    True
+    """
+    counts: dict[str, int] = {}
+    for g in genomes:
+        for name in EXPONENTS:
+            v = g.get(name)
+            if v is not None and float(v) < EXPONENT_LOW:
+                counts[name] = counts.get(name, 0) + 1
+    if not counts:
+        return None
+    parts = [f"{n} < {EXPONENT_LOW:g} in {k} genome{'s' if k != 1 else ''}" if i == 0
+             else f"{n} < {EXPONENT_LOW:g} in {k}" for i, (n, k) in enumerate(counts.items())]
+    return (f"{where}: {', '.join(parts)} (written before exponents were bounded at "
+            f"{EXPONENT_LOW:g}; 0**0 = 1 makes such shapes needles or spheroids): {then}")
 
 
 def genome_key(genome: dict) -> str:
