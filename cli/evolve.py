@@ -84,16 +84,18 @@ def add_parser(sub) -> None:
                    help=f"evaluation processes (default: all cores, {os.cpu_count()})")
     p.add_argument("--crossover-rate", type=float,
                    help="paper-moea: crossover rate (paper: 0.5 or 0.9; default 0.5)")
-    p.add_argument("--crossover-reading", metavar="pair|gene",
+    p.add_argument("--crossover-reading", metavar="pair|gene|literal",
                    help="paper-moea: pair = the rate is the chance a pair is crossed "
                    "(uniform exchange); gene = the chance each gene swaps (r and 1 - r then "
-                   "act alike); default pair")
+                   "act alike); literal = a gene swaps when a draw is greater than the rate "
+                   "(chance 1 - rate), as the sentence reads; default pair")
     p.add_argument("--mutation-rate", type=float,
                    help="paper-moea: per-gene mutation rate (paper: 0.01 or 0.1; default 0.1)")
     p.add_argument("--mutation-reading", metavar="additive|multiplicative",
                    help="ep, paper-moea: additive = x + N(0, (sigma*range)^2); "
                    "multiplicative = x * N(1, sigma^2), the paper's 'multiplied by a "
-                   "mutation value'; default additive")
+                   "mutation value'; literal = multiplicative with chance 1 - rate (the "
+                   "sentence's 'greater than the mutation rate'); default additive")
     p.add_argument("--sigma", type=float,
                    help="ep, paper-moea: Gaussian mutation step (additive: a fraction of "
                    "each gene's range; default 0.1)")

@@ -22,6 +22,9 @@ EXPERIMENTS = {
                         "exported as STL/3MF with their print verdict",
     "moea-settings": "paper 000 experiment 2: crossover 50/90 % x mutation 1/10 %; who "
                      "feeds the merged Pareto front; hypervolume per generation",
+    "unit-scale": "paper 001's units: coordinates x k before V̄ is taken, k swept; the EP's "
+                  "m1 + m2 per range, the tables' percentiles, paper 000 experiment 1's "
+                  "upper region, which k reproduces the tables",
     "interactive-sim": "paper 000 experiment 3: interactive evolution of the donut with a "
                        "measure as the person (faces, view_complexity), with and without "
                        "--assist; the rating over generations, faces, the learned taste",
@@ -58,6 +61,15 @@ def add_parser(sub) -> None:
                    help="a small version (1-2 seeds, 2-3 generations, few children): for tests")
     p.add_argument("--seeds", type=int,
                    help="runs per setting (default 5; --quick 2, interactive-sim 1)")
+    p.add_argument("--crossover-reading", choices=("pair", "gene", "literal"),
+                   help="moea-settings: how the crossover rate is read (default pair; "
+                        "gielis.evolve.crossover quotes each reading's sentence)")
+    p.add_argument("--mutation-reading", choices=("additive", "multiplicative", "literal"),
+                   help="moea-settings: how the mutation rate and step are read (default "
+                        "additive; gielis.evolve.mutation quotes each reading's sentence)")
+    p.add_argument("--faces", choices=("min", "max"),
+                   help="interactive-sim: the faces objective's direction (default min; paper "
+                        "000 does not say which way it points)")
     add_dask_option(p)
     p.add_argument("--workers", type=int, default=os.cpu_count() or 1,
                    help=f"runs at once, one per process (default: all cores, {os.cpu_count()})")
@@ -83,12 +95,20 @@ def run(args) -> int:
     kinds = {"range-sweep": (ex.SweepSettings, ex.run_range_sweep),
              "single-objective": (ex.SingleSettings, ex.run_single_objective),
              "moea-settings": (ex.MoeaSettings, ex.run_moea_settings),
-             "interactive-sim": (ex.InteractiveSettings, ex.run_interactive_sim)}
+             "interactive-sim": (ex.InteractiveSettings, ex.run_interactive_sim),
+             "unit-scale": (ex.UnitScaleSettings, ex.run_unit_scale)}
     settings_cls, runner = kinds[args.name]
+    owner = {"crossover_reading": "moea-settings", "mutation_reading": "moea-settings",
+             "faces": "interactive-sim"}
+    readings = {k: v for k in owner if (v := getattr(args, k, None)) is not None}
+    for k in readings:
+        if owner[k] != args.name:
+            raise ParameterError(f"--{k.replace('_', '-')} is an option of {owner[k]} only, "
+                                 f"not of {args.name}")
     if args.quick:
-        settings = settings_cls.quick(args.seeds)
+        settings = settings_cls.quick(args.seeds, **readings)
     else:
-        settings = settings_cls(seeds=args.seeds) if args.seeds else settings_cls()
+        settings = settings_cls(**({"seeds": args.seeds} if args.seeds else {}), **readings)
     t0 = time.perf_counter()
     report = runner(out, settings=settings, workers=args.workers,
                     say=lambda s: print(f"gielis experiment {args.name}: {s}", file=sys.stderr,

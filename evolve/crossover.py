@@ -11,10 +11,11 @@ with probability 0.9 hands the two children the same genes as swapping with 0.1,
 other order), so the paper's 50 % and 90 % could not differ as it reports (§4: 90 %
 "creating too much randomness"). Under ``pair`` they do: a crossed pair exchanges each gene
 with probability 0.5, an uncrossed pair passes on copies of the parents, so 90 % mixes
-nearly twice as many pairs as 50 %. ``pair`` is therefore the default. (The text's "If the
-probability is greater than the crossover rate, then 2 strings are exchanged" would cross
-with probability 1 - rate; we read it with its following sentences, which say a higher
-rate explores more.)
+nearly twice as many pairs as 50 %. ``pair`` is therefore the default. The text's next
+sentence, "If the probability is greater than the crossover rate, then 2 strings are
+exchanged", read literally, swaps a gene when a uniform draw exceeds the rate, i.e. with
+probability 1 - rate (``literal``): 90 % then swaps 10 % of the genes, the opposite of
+the exploration the following sentences expect of it.
 """
 
 from __future__ import annotations
@@ -27,7 +28,8 @@ from pymoo.operators.crossover.ux import UniformCrossover
 from pymoo.util.misc import crossover_mask
 
 __all__ = ["CROSSOVER_READINGS", "DEFAULT_CROSSOVER_READING", "CloneParent",
-           "GeneRateUniformCrossover", "PairRateUniformCrossover", "rate_crossover"]
+           "GeneRateUniformCrossover", "PairRateUniformCrossover", "LiteralRateUniformCrossover",
+           "rate_crossover"]
 
 
 class GeneRateUniformCrossover(Crossover):
@@ -46,6 +48,24 @@ class GeneRateUniformCrossover(Crossover):
     def _do(self, problem, X, random_state=None, **kwargs):
         _, n_matings, n_var = X.shape
         mask = random_state.random((n_matings, n_var)) < self.rate
+        return crossover_mask(X, mask)
+
+
+class LiteralRateUniformCrossover(GeneRateUniformCrossover):
+    """The ``literal`` reading: every pair is crossed; a gene swaps when a draw exceeds ``rate``.
+
+    "If the probability is greater than the crossover rate, then 2 strings are exchanged":
+    each gene swaps with probability ``1 - rate``.
+
+    Parameters
+    ----------
+    rate : float
+        The crossover rate in [0, 1]; a gene swaps with probability ``1 - rate``.
+    """
+
+    def _do(self, problem, X, random_state=None, **kwargs):
+        _, n_matings, n_var = X.shape
+        mask = random_state.random((n_matings, n_var)) > self.rate
         return crossover_mask(X, mask)
 
 
@@ -70,6 +90,7 @@ class PairRateUniformCrossover(UniformCrossover):
 CROSSOVER_READINGS: dict[str, Callable[[float], Crossover]] = {
     "pair": PairRateUniformCrossover,
     "gene": GeneRateUniformCrossover,
+    "literal": LiteralRateUniformCrossover,
 }
 #: ``pair``: the one reading under which the paper's 50 % and 90 % differ (module docstring).
 DEFAULT_CROSSOVER_READING = "pair"

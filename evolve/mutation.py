@@ -9,7 +9,9 @@ can leave it); the sentence says the gene is *multiplied*, x · v with v ~ N(1, 
 (``multiplicative``: steps proportional to the value, and a gene at 0 stays there). In
 both, a gene is mutated with probability ``mutation_rate`` (the paper's 1 % or 10 %), and
 the text's "greater than" is read as the rate being the probability of a mutation, as
-its next sentences (10 % gives "more variety") say.
+its next sentences (10 % gives "more variety") say. ``literal`` reads both sentences as
+written: a gene is multiplied by v ~ N(1, σ²) when a uniform draw is greater than the
+rate, i.e. with probability 1 - rate (99 % of the genes at the paper's 1 %).
 
 Both operators are ours rather than pymoo's ``GaussianMutation``: pymoo 0.6.2 redraws a
 gene pushed out of its bounds from an unseeded generator (``mut_gauss`` calls
@@ -28,7 +30,7 @@ from pymoo.core.mutation import Mutation
 from pymoo.operators.repair.bounds_repair import repair_random_init
 
 __all__ = ["MUTATION_READINGS", "DEFAULT_MUTATION_READING", "AdditiveGaussianMutation",
-           "MultiplicativeGaussianMutation", "gaussian_mutation"]
+           "MultiplicativeGaussianMutation", "LiteralGaussianMutation", "gaussian_mutation"]
 
 
 class _GaussianMutation(Mutation):
@@ -87,11 +89,30 @@ class MultiplicativeGaussianMutation(_GaussianMutation):
         return x * random_state.normal(1.0, self.sigma, len(x))
 
 
+class LiteralGaussianMutation(MultiplicativeGaussianMutation):
+    """The ``literal`` reading: multiplied by v ~ N(1, σ²) with probability ``1 - rate``.
+
+    "If the probability is greater than the mutation rate, then the chromosome is
+    multiplied by a mutation value."
+
+    Parameters
+    ----------
+    sigma : float
+        Standard deviation of the mutation value around 1.
+    prob_var : float
+        The mutation rate; a gene is mutated with probability ``1 - prob_var``.
+    """
+
+    def __init__(self, sigma: float = 0.1, prob_var: float = 0.1, **kwargs):
+        super().__init__(sigma=sigma, prob_var=1.0 - float(prob_var), **kwargs)
+
+
 #: The readings of paper 000's mutation, by the name ``mutation_reading`` takes; each
 #: builds the operator from ``(sigma, rate)``.
 MUTATION_READINGS: dict[str, Callable[[float, float], Mutation]] = {
     "additive": AdditiveGaussianMutation,
     "multiplicative": MultiplicativeGaussianMutation,
+    "literal": LiteralGaussianMutation,
 }
 #: ``additive``: the usual Gaussian mutation, whose step does not vanish at small genes.
 DEFAULT_MUTATION_READING = "additive"

@@ -3,6 +3,7 @@
 - :func:`run_range_sweep`: paper 001's parameter-range study (Tables I-V).
 - :func:`run_single_objective`: paper 000's Experiment 1 (eq. 2 and eq. 3).
 - :func:`run_moea_settings`: paper 000's Experiment 2 (crossover × mutation settings).
+- :func:`run_unit_scale`: paper 001's units swept (the coordinates times k before V̄).
 - :func:`run_interactive_sim`: paper 000's Experiment 3 (interactive evolution), with a
   measure standing in for the person, with and without the learned taste's assist.
 
@@ -15,7 +16,8 @@ from .interactive_sim import InteractiveSettings, run_interactive_sim
 from .moea_settings import MoeaSettings, run_moea_settings
 from .range_sweep import SweepSettings, run_range_sweep
 from .single_objective import SingleSettings, run_single_objective
+from .unit_scale import UnitScaleSettings, run_unit_scale
 
 __all__ = ["MoeaSettings", "run_moea_settings", "SweepSettings", "run_range_sweep",
            "SingleSettings", "run_single_objective", "InteractiveSettings",
-           "run_interactive_sim"]
+           "run_interactive_sim", "UnitScaleSettings", "run_unit_scale"]

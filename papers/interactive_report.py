@@ -363,7 +363,8 @@ def write_report(out: Path, s, sims, *, missing: list[str] = ()) -> Path:
         "scores to objects with higher number of faces\", so \"a high number of faces tend "
         "to produce 3D objects that were more appealing\". Measured here: Spearman's rho "
         "between the rating and U + V over every shape a session showed, and the faces of "
-        "the generations (the second objective minimizes them).", "",
+        f"the generations (the second objective {'maximizes' if s.faces == 'max' else 'minimizes'}"
+        " them).", "",
         rep.md_table(["setting", "rho(rating, faces)", "faces, generation 1",
                       f"faces, generation {s.generations}", "last − first",
                       "final front size", "front's ratings", "front's faces"], faces), "",
@@ -406,8 +407,13 @@ def _setting_lines(s, n_runs: int, wall: float) -> list[str]:
         "two Boolean wrap flags fixed), genes initialized at random, **10 generations** at "
         "the paper's size (this run: "
         f"{s.generations}), two objectives: the person's **rating** (1-10, maximized) and "
-        "the **number of faces U + V** (eq. 4; minimized, `gielis interactive`'s reading: a "
-        "rating must earn its faces). The paper gives no population size: "
+        + ("the **number of faces U + V** (eq. 4; **maximized**: the reading in which the "
+           "objective agrees with the paper's raters, who \"tended to give higher scores to "
+           "objects with higher number of faces\"; the paper does not say which way it "
+           "points). " if s.faces == "max" else
+           "the **number of faces U + V** (eq. 4; minimized, `gielis interactive`'s reading: a "
+           "rating must earn its faces; the paper does not say which way it points, and "
+           "`--faces max` runs the other). ") + "The paper gives no population size: "
         f"`gielis interactive`'s default 9 (one 3 × 3 page) at the paper's size (this run: "
         f"{s.pop} shapes per generation). NSGA-II as ask and tell "
         "(`gielis.interactive.Session`).", "",

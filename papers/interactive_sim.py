@@ -60,11 +60,19 @@ class InteractiveSettings:
     pop: int = _SESSION.pop
     raters: tuple[str, ...] = RATERS
     assist_min: int = _SESSION.assist_min
+    #: The faces objective's direction. Paper 000 §4.3 says its raters liked more faces but
+    #: not which way the second objective points: ``min`` (a rating must earn its faces,
+    #: `gielis interactive`'s default) or ``max`` (the objective agrees with the raters).
+    faces: str = "min"
+
+    def __post_init__(self):
+        if self.faces not in ("min", "max"):
+            raise ValueError(f"faces={self.faces!r} is not 'min' or 'max'")
 
     @classmethod
-    def quick(cls, seeds: int | None = None) -> InteractiveSettings:
+    def quick(cls, seeds: int | None = None, **kw) -> InteractiveSettings:
         """1 seed × 3 generations × 6 shapes; the taste may assist after 6 ratings (tests)."""
-        return cls(seeds=seeds or 1, generations=3, pop=6, assist_min=6)
+        return cls(seeds=seeds or 1, generations=3, pop=6, assist_min=6, **kw)
 
     @property
     def milestones(self) -> tuple[int, int, int]:
@@ -104,8 +112,10 @@ def _specs(s: InteractiveSettings) -> list[SimSpec]:
         for assist in (False, True):
             for seed in range(1, s.seeds + 1):
                 cfg = SessionConfig(pop=s.pop, generations=s.generations, seed=seed,
-                                    rater=rater, assist=assist, assist_min=s.assist_min)
-                name = f"{rater}-{'assist' if assist else 'plain'}-seed{seed}"
+                                    rater=rater, assist=assist, assist_min=s.assist_min,
+                                    objectives=("rating", f"faces:{s.faces}"))
+                tag = "" if s.faces == "min" else "-facesmax"  # another reading, another run
+                name = f"{rater}-{'assist' if assist else 'plain'}{tag}-seed{seed}"
                 out.append(SimSpec(name, cfg, rater, assist, seed))
     return out
 

@@ -8,6 +8,14 @@ seed the four final sets are merged and the merged Pareto front is counted by se
 counts over seeds give the answer an error bar. The hypervolume of everything a run found
 up to each generation is plotted per setting.
 
+Two countings: the settings' **final populations** (what the paper compares: "the final
+population of each setting") and their **archives** (every genome a run evaluated; the
+runner's final set). Both count **distinct objective vectors**: m1 changes neither
+objective (formula symmetry is the same for m1 = 4 ... 60), so near-duplicate genomes
+would otherwise inflate a setting's share. Seeds pair the settings (seed k of every
+setting is one replicate), so the report gives paired t-tests of 50 % / 10 % against each
+other setting beside the bootstrap intervals.
+
 The paper's finding: 50 % / 10 % contributed most points to the merged front, 90 % / 1 %
 none.
 """
@@ -20,13 +28,15 @@ from pathlib import Path
 
 import numpy as np
 from gielis.evolve import RunConfig
+from gielis.evolve.crossover import DEFAULT_CROSSOVER_READING
+from gielis.evolve.mutation import DEFAULT_MUTATION_READING
 from gielis.shapes.atomic import atomic_write
 from pymoo.indicators.hv import HV
 from pymoo.util.nds.non_dominated_sorting import NonDominatedSorting
 
 from . import report as rep
 from .runs import RunSpec, evaluations, run_all
-from .stats import bootstrap_ci
+from .stats import bootstrap_ci, paired_t, t_ci
 
 __all__ = ["MoeaSettings", "SETTINGS", "OBJECTIVES", "run_moea_settings"]
 
@@ -46,11 +56,13 @@ class MoeaSettings:
     seeds: int = 5
     generations: int = 200
     pop: int = 100
+    crossover_reading: str = DEFAULT_CROSSOVER_READING
+    mutation_reading: str = DEFAULT_MUTATION_READING
 
     @classmethod
-    def quick(cls, seeds: int | None = None) -> MoeaSettings:
+    def quick(cls, seeds: int | None = None, **readings) -> MoeaSettings:
         """Return a run small enough for tests: 2 seeds × 3 generations × 12 children."""
-        return cls(seeds=seeds or 2, generations=3, pop=12)
+        return cls(seeds=seeds or 2, generations=3, pop=12, **readings)
 
 
 def setting_name(cx: float, mut: float) -> str:
@@ -64,8 +76,14 @@ def _specs(s: MoeaSettings) -> list[RunSpec]:
         for cx, mut in SETTINGS:
             cfg = RunConfig(algorithm=ALGORITHM, objectives=OBJECTIVES, range=RANGE, pop=s.pop,
                             generations=s.generations, seed=seed, workers=1,
-                            crossover_rate=cx, mutation_rate=mut)
-            out.append(RunSpec(f"{setting_name(cx, mut)}-seed{seed}", cfg,
+                            crossover_rate=cx, mutation_rate=mut,
+                            crossover_reading=s.crossover_reading,
+                            mutation_reading=s.mutation_reading)
+            # a reading other than the defaults is another run, so it is in the name
+            tag = "".join(f"-{r}" for r, d in ((s.crossover_reading, DEFAULT_CROSSOVER_READING),
+                                               (s.mutation_reading, DEFAULT_MUTATION_READING))
+                          if r != d)
+            out.append(RunSpec(f"{setting_name(cx, mut)}{tag}-seed{seed}", cfg,
                                (("setting", setting_name(cx, mut)), ("seed", seed))))
     return out
 
@@ -77,7 +95,31 @@ def _points(front: list[dict]) -> np.ndarray:
     return np.array(rows, dtype=np.float64).reshape(-1, 2)
 
 
-def merged_front_counts(fronts: dict[str, np.ndarray]) -> dict[str, int]:
+def distinct_vectors(points: np.ndarray, digits: int = 12) -> np.ndarray:
+    """Return the distinct rows of ``points``: vectors equal to ``digits`` digits count once.
+
+    Parameters
+    ----------
+    points : numpy.ndarray
+        (n, k) objective values.
+    digits : int
+        Significant digits two vectors must share to be one.
+
+    Examples
+    --------
+    >>> distinct_vectors(np.array([[1.0, 2.0], [1.0, 2.0 + 1e-15], [0.5, 2.0]])).shape
+    (2, 2)
+    """
+    points = np.asarray(points, dtype=np.float64).reshape(len(points), -1)
+    if not len(points):
+        return points
+    keys = np.array([[float(f"{v:.{digits}g}") for v in row] for row in points])
+    _, idx = np.unique(keys, axis=0, return_index=True)
+    return points[np.sort(idx)]
+
+
+def merged_front_counts(fronts: dict[str, np.ndarray], *, distinct: bool = False
+                        ) -> dict[str, int]:
     """How many points of each setting's final set lie on the merged Pareto front.
 
     Points are maximized; a point shared by two settings counts for both.
@@ -86,7 +128,11 @@ def merged_front_counts(fronts: dict[str, np.ndarray]) -> dict[str, int]:
     ----------
     fronts : dict
         Setting name -> (n, 2) array of maximized objective values.
+    distinct : bool
+        Count each setting's distinct objective vectors once (:func:`distinct_vectors`).
     """
+    if distinct:
+        fronts = {k: distinct_vectors(v) for k, v in fronts.items()}
     names = [k for k, v in fronts.items() if len(v)]
     if not names:
         return dict.fromkeys(fronts, 0)
@@ -97,6 +143,30 @@ def merged_front_counts(fronts: dict[str, np.ndarray]) -> dict[str, int]:
     for i in nd:
         counts[str(owner[i])] += 1
     return counts
+
+
+def final_population(run_dir: Path) -> np.ndarray:
+    """Return the final population's feasible (symmetry, log10 radius differential) rows.
+
+    Read from the run's last checkpoint (the algorithm's population when the run ended).
+
+    Parameters
+    ----------
+    run_dir : path
+        A finished run folder.
+    """
+    from gielis.evolve.store import STORE_NAME, RunStore
+
+    with RunStore(Path(run_dir) / STORE_NAME) as store:
+        ck = store.last_checkpoint()
+    if ck is None:
+        return np.empty((0, 2))
+    pop = ck[1].pop
+    F, G = pop.get("F"), pop.get("G")
+    ok = np.all(G <= 0, axis=1) if G is not None and len(G) else np.ones(len(F), bool)
+    F = F[ok]
+    ok = F[:, 1] < 0  # radius differential >= 1 maximized: stored as its negative
+    return np.column_stack([-F[ok, 0], np.log10(-F[ok, 1])])
 
 
 def _hv_curve(run_dir: Path, scale: float, generations: int) -> np.ndarray:
@@ -150,20 +220,24 @@ def run_moea_settings(out: Path, *, settings: MoeaSettings | None = None, worker
     out = Path(out)
     outcomes = run_all(_specs(s), out, workers=workers, say=say)
     names = [setting_name(cx, m) for cx, m in SETTINGS]
-    per_seed: dict[int, dict[str, int]] = {}
-    sizes: dict[int, int] = {}
-    for seed in range(1, s.seeds + 1):
-        fronts = {o.spec.label("setting"): _points(o.front) for o in outcomes
-                  if o.spec.label("seed") == seed}
-        per_seed[seed] = merged_front_counts(fronts)
-        sizes[seed] = sum(per_seed[seed].values())
+    countings = {}
+    for counting, points in (("final populations", lambda o: final_population(o.run_dir)),
+                             ("archives", lambda o: _points(o.front))):
+        per_seed: dict[int, dict[str, int]] = {}
+        sizes: dict[int, int] = {}
+        for seed in range(1, s.seeds + 1):
+            fronts = {o.spec.label("setting"): points(o) for o in outcomes
+                      if o.spec.label("seed") == seed}
+            per_seed[seed] = merged_front_counts(fronts, distinct=True)
+            sizes[seed] = sum(per_seed[seed].values())
+        countings[counting] = (per_seed, sizes)
     scale = _scale(outcomes)
     curves: dict[str, list[np.ndarray]] = {n: [] for n in names}
     for o in outcomes:
         curves[o.spec.label("setting")].append(_hv_curve(o.run_dir, scale, s.generations))
     _plot_hv(curves, out / "hypervolume.png")
     _gallery(out, [o for o in outcomes if o.spec.label("seed") == 1])
-    text = _report_text(s, outcomes, names, per_seed, sizes, curves, scale)
+    text = _report_text(s, outcomes, names, countings, curves, scale)
     return atomic_write(out / "report.md", text) or out / "report.md"
 
 
@@ -208,47 +282,75 @@ def _plot_hv(curves: dict[str, list[np.ndarray]], path: Path) -> None:
     rep.save_figure(fig, path)
 
 
-def _report_text(s, outcomes, names, per_seed, sizes, curves, scale) -> str:
+def _count_section(counting: str, names, per_seed, sizes, curves) -> tuple[list[str], dict]:
     seeds = sorted(per_seed)
-    count_rows, shares = [], {}
+    count_rows, shares, share_vals = [], {}, {}
     for n in names:
         counts = [per_seed[k][n] for k in seeds]
         share = [per_seed[k][n] / sizes[k] if sizes[k] else np.nan for k in seeds]
+        share_vals[n] = share
         shares[n] = bootstrap_ci(share)
         final_hv = [c[-1] for c in curves[n]]
         count_rows.append([n, " ".join(str(c) for c in counts), rep.ci_text(bootstrap_ci(counts)),
-                           rep.ci_text(shares[n]), rep.ci_text(bootstrap_ci(final_hv))])
+                           rep.ci_text(shares[n]), rep.ci_text(t_ci(share)),
+                           rep.ci_text(bootstrap_ci(final_hv))])
     most = [max(names, key=lambda n, k=k: per_seed[k][n]) for k in seeds]
     tally = {n: most.count(n) for n in names}
     best = max(names, key=lambda n: shares[n][0])
     zero = [n for n in names if all(per_seed[k][n] == 0 for k in seeds)]
+    paired = []
+    for n in names:
+        if n == "cx50-mut10":
+            continue
+        d, lo, hi, p = paired_t(share_vals["cx50-mut10"], share_vals[n])
+        paired.append(f"cx50-mut10 − {n}: {rep.ci_text((d, lo, hi))}, p = {rep.fmt(p, 2)}")
+    lines = [
+        f"### Counting the {counting}",
+        "",
+        rep.md_table(["setting", "distinct vectors on the merged front, per seed",
+                      "mean count [bootstrap]", "share [bootstrap]", "share [95 % t]",
+                      "final hypervolume"], count_rows),
+        "",
+        f"Most points per seed: {', '.join(f'{n} in {c}' for n, c in tally.items() if c)} of "
+        f"{len(seeds)} seeds. Largest mean share: **{best}**. Paired over seeds (share "
+        f"differences, 95 % t-interval, paired t-test): {'; '.join(paired)}.",
+        "",
+        _verdicts(best, zero, shares),
+        _single_run_line(per_seed, tally, seeds),
+        "",
+    ]
+    return lines, {"best": best, "shares": shares, "tally": tally}
+
+
+def _report_text(s, outcomes, names, countings, curves, scale) -> str:
     wall = sum(o.seconds or 0.0 for o in outcomes)
     lines = [
         "# Paper 000, Experiment 2: crossover and mutation settings",
         "",
         f"{len(outcomes)} runs: {len(SETTINGS)} settings × {s.seeds} seeds, algorithm "
-        f"`{ALGORITHM}` (parents = the Pareto front, uniform crossover, Gaussian mutation), "
-        f"{s.generations} generations of {s.pop} children, range {RANGE}, objectives "
-        f"{', '.join(f'`{o}`' for o in OBJECTIVES)} (both maximized). Summed run time "
-        f"{wall:.0f} s (CPU seconds of the runs, on a shared 2-core machine).",
+        f"`{ALGORITHM}` (population {s.pop}; survival: the Pareto front of parents and "
+        f"children, cut to the population size by crowding distance; parents = that "
+        f"front; uniform crossover, Gaussian mutation), {s.generations} generations of "
+        f"{s.pop} children, range {RANGE}, objectives "
+        f"{', '.join(f'`{o}`' for o in OBJECTIVES)} (both maximized). "
+        f"Summed run time {wall:.0f} s (CPU seconds of the runs, on a shared 2-core machine).",
         "",
         "## Who feeds the merged Pareto front",
         "",
-        "For each seed the four settings' final sets are merged and its Pareto front "
-        "(non-dominated points of the merge) is counted by setting. Intervals: 95 % "
-        "bootstrap over seeds.",
+        "For each seed the four settings' sets are merged and its Pareto front "
+        "(non-dominated points of the merge) is counted by setting, by **distinct objective "
+        "vectors** (12 significant digits; a vector two settings share counts for both). Two "
+        "countings: the **final populations** (the paper compares the settings' final "
+        "populations) and the **archives** (every genome a run evaluated). Intervals: 95 % "
+        "over seeds, percentile bootstrap and Student t (with 5 seeds the bootstrap interval "
+        "is about 0.63x as wide as the t-interval: read the t one); seeds pair the settings, "
+        "so 50 % / 10 % is compared with each other setting by a paired t-test.",
         "",
-        rep.md_table(["setting", "points on merged front, per seed", "mean count",
-                      "share of the merged front", "final hypervolume"], count_rows),
-        "",
-        f"Most points per seed: {', '.join(f'{n} in {c}' for n, c in tally.items() if c)} of "
-        f"{len(seeds)} seeds. Largest mean share: **{best}**.",
-        "",
-        "## Against the paper",
-        "",
-        _verdicts(best, zero, shares),
-        _single_run_line(per_seed, tally, seeds),
-        "",
+    ]
+    for counting, (per_seed, sizes) in countings.items():
+        sec, _ = _count_section(counting, names, per_seed, sizes, curves)
+        lines += sec
+    lines += [
         "## Hypervolume over generations",
         "",
         "![hypervolume per setting](hypervolume.png)",
@@ -263,7 +365,9 @@ def _report_text(s, outcomes, names, per_seed, sizes, curves, scale) -> str:
         "",
         f"- Crossover: {_reading(outcomes, 'crossover_reading', _GENE_CX)}; mutation: "
         f"{_reading(outcomes, 'mutation_reading', _GENE_MUT)}. The paper's text allows more "
-        "than one reading of both.",
+        "than one reading of both (`--crossover-reading`, `--mutation-reading` of `gielis "
+        "evolve`; see gielis.evolve.crossover and gielis.evolve.mutation for each reading's "
+        "sentence).",
         "- Radius differential is compared in log10: it spans orders of magnitude.",
         "- Paper 000 names no parameter range for this experiment; 0-60 is used.",
         "",

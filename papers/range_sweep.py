@@ -7,7 +7,8 @@ what the paper judged by eye, for its shapes and ours alike:
 
 - diversity: mean pairwise D2 shape distance between the runs' results
   (:func:`gielis.papers.stats.diversity_ci`);
-- spikiness: solidity (volume / convex-hull volume) and log10 radius ratio on a fine grid;
+- spikiness: solidity (volume / convex-hull volume) and log10 radius ratio on the formula's
+  converged grids (:func:`gielis.papers.stats.formula_solidity`);
 - printability: ``print_ok`` of :func:`gielis.aesthetics.print_checks` at 60 mm.
 
 The paper's claims are tested as group differences (0-20, 0-60, 0-120 against 0-40 and
@@ -32,7 +33,7 @@ from gielis.shapes.spaces import space as make_space
 from . import readings
 from .paper001 import RANGES, paper_table
 from .runs import RunSpec, parallel_map, run_all
-from .stats import FINE_GRID, bootstrap_ci, diff_ci, shape_facts, solidity
+from .stats import FINE_GRID, bootstrap_ci, diff_ci, formula_solidity, shape_facts
 from .sweep_report import write_report
 
 __all__ = ["SweepSettings", "run_range_sweep", "random_baseline"]
@@ -89,9 +90,9 @@ def _facts_task(genome: dict) -> dict:
 
 
 def _solidity_task(genome: dict) -> float:
-    """Solidity of one genome on the fine grid, NaN if it cannot be meshed (a worker task)."""
+    """Solidity of one genome on the formula's converged grids, NaN if undefined (a task)."""
     try:
-        return solidity(Supershape.from_dict(genome).mesh(FINE_GRID))
+        return formula_solidity(genome)
     except (GielisError, ValueError):
         return float("nan")
 
@@ -222,7 +223,7 @@ def run_range_sweep(out: Path, *, settings: SweepSettings | None = None, workers
     papers = {hi: paper_table(hi) for hi in s.ranges}
     ours = [o.front[0]["genome"] if o.front else None for o in outcomes]
     genomes = [g for hi in s.ranges for g in papers[hi]] + [g for g in ours if g]
-    facts = _cached_map(_facts_task, genomes, workers, out / "shape-facts.json")
+    facts = _cached_map(_facts_task, genomes, workers, out / "shape-facts-formula.json")
     by_key = {json.dumps(g, sort_keys=True): f for g, f in zip(genomes, facts, strict=True)}
     paper_fit = {hi: [_fitness(g, list(all_readings.values())) for g in papers[hi]]
                  for hi in s.ranges}
@@ -242,7 +243,7 @@ def run_range_sweep(out: Path, *, settings: SweepSettings | None = None, workers
 def _m_above_120(baseline: dict, s: SweepSettings, workers: int, out: Path) -> dict:
     """Solidity of random 0-240 genomes with max(m1, m2) above and at most 120."""
     path_genomes = [r["genome"] for r in baseline[240]["rows"]][: max(60, s.n_random // 4)]
-    values = _cached_map(_solidity_task, path_genomes, workers, out / "solidity-0-240.json")
+    values = _cached_map(_solidity_task, path_genomes, workers, out / "solidity-formula-0-240.json")
     hi_m, lo_m = [], []
     for g, v in zip(path_genomes, values, strict=True):
         if np.isfinite(v):

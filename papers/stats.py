@@ -1,12 +1,14 @@
 """The numbers the papers eyeballed: spikiness, a shape distance, bootstrap intervals.
 
-- :func:`solidity`: enclosed volume over convex-hull volume of the shape on a fine grid.
-  1 for a convex shape, near 0 for one made of thin spikes (or thin sheets). Lower is
-  spikier. Solidity is a standard shape factor of image analysis (e.g. scikit-image's
-  ``regionprops``: area over convex area), used here in 3D; the threshold-free comparison
-  across ranges is ours.
+- :func:`solidity`: enclosed volume over convex-hull volume of a mesh, and
+  :func:`formula_solidity`, the same of a supershape on the formula's converged 1-D grids
+  (no mesh: a 160² mesh of a high-m shape is an aliased polygon, e.g. paper 001 Table V
+  run 3 has solidity 0.009 on it, 0.016 on 500², 0.038 converged). 1 for a convex shape,
+  near 0 for one made of thin spikes (or thin sheets). Lower is spikier. Solidity is a
+  standard shape factor of image analysis (e.g. scikit-image's ``regionprops``: area over
+  convex area), used here in 3D; the threshold-free comparison across ranges is ours.
 - :func:`log_radius_ratio`: log10 of the largest over the smallest radius of the spherical
-  product on a fine grid (paper 000's "radius differential", in log10 so spikes of
+  product on the formula's converged grid (paper 000's "radius differential", in log10 so spikes of
   different scale are comparable). 0 for a sphere; higher is spikier.
 - :func:`d2_descriptor` / :func:`shape_distance`: the D2 shape distribution of Osada et al.
   (2002, "Shape distributions", ACM TOG 21(4)): the histogram of distances between random
@@ -15,6 +17,10 @@
   (the same distribution) to 1 (disjoint). It needs no genome and no view, so it compares
   shapes as they are, whatever parameters made them.
 - :func:`bootstrap_ci`: percentile bootstrap interval of a statistic over independent runs.
+  With 5 runs it is narrow: the resamples of 5 values spread less than the t-distribution
+  allows for (about 0.63x the width of the 95 % t-interval of the mean for normal data), so
+  reports with few seeds give :func:`t_ci` beside it, and :func:`paired_t` where the seeds
+  pair the settings.
 """
 
 from __future__ import annotations
@@ -29,7 +35,8 @@ from scipy.spatial.distance import pdist
 
 __all__ = ["FINE_GRID", "solidity", "log_radius_ratio", "d2_descriptor", "shape_distance",
            "mean_pairwise_distance", "bootstrap_ci", "diversity_ci", "D2_BINS", "diff_ci",
-           "group_ci", "mean_of", "diversity_stat", "shape_facts"]
+           "group_ci", "mean_of", "diversity_stat", "shape_facts", "t_ci", "paired_t",
+           "formula_solidity", "is_sphere"]
 
 #: The fine grid the spikiness measures sample (vertices per side of the spherical product).
 FINE_GRID = 160
@@ -62,15 +69,108 @@ def solidity(mesh: trimesh.Trimesh) -> float:
     return float(np.clip(abs(mesh.volume) / hull, 0.0, 1.0))
 
 
-def log_radius_ratio(genome: dict, *, grid: int = FINE_GRID) -> float:
-    """log10 of largest over smallest radius on a ``grid`` x ``grid`` sampling; 0 = sphere.
+def _upper_chain(x: np.ndarray, y: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Return the upper convex hull of points (x, y), left to right (monotone chain)."""
+    order = np.lexsort((y, x))
+    hull: list[int] = []
+    for i in order:
+        while len(hull) >= 2:
+            a, b = hull[-2], hull[-1]
+            if (x[b] - x[a]) * (y[i] - y[a]) - (y[b] - y[a]) * (x[i] - x[a]) >= 0:
+                hull.pop()  # b is not above the chord a-i
+            else:
+                break
+        hull.append(int(i))
+    return x[hull], y[hull]
+
+
+def formula_solidity(genome: dict) -> float:
+    """Solidity of a supershape from the formula on its converged 1-D grids (no mesh).
+
+    The enclosed volume is the formula's V̄ (⅓∫r1² dθ · ∫r2³ cos φ dφ, as the papers'
+    fitness reads it). The hull of the spherical product's points (r1 cos θ · b, r1 sin θ ·
+    b, z) with (b, z) = r2(φ)(cos φ, sin φ) is {(b·h, z): h in H1, (b, z) in Q}, H1 the
+    hull of the first profile curve and Q that of the second (each point of the set is a
+    convex combination of grid points, and the set is convex because H1 holds the origin);
+    its cross-section at height z is bmax(z)·H1, so its volume is area(H1) · ∫bmax(z)² dz,
+    bmax the outer chain of Q. Both are exact on the samples of
+    :func:`gielis.shapes.sampling.resolution_for` ``"measure"`` (up to 65536 per factor).
+
+    Parameters
+    ----------
+    genome : dict
+        A supershape genome (a1, b1, a2, b2 default 1).
+
+    Returns
+    -------
+    float
+        In (0, 1]; NaN when a radius is zero or infinite on the grid.
+
+    Examples
+    --------
+    >>> ball = dict(m1=0, n11=1, n12=1, n13=1, m2=0, n21=1, n22=1, n23=1)
+    >>> round(formula_solidity(ball), 4)
+    1.0
+    """
+    from gielis.aesthetics.formula import dividend
+    from gielis.shapes.sampling import resolution_for
+    from scipy.spatial import ConvexHull
+
+    shape = Supershape.from_dict(genome)
+    u, v = resolution_for(shape, "measure")
+    lr1, lr2 = shape.log_radii((u, v))
+    if not (np.all(np.isfinite(lr1)) and np.all(np.isfinite(lr2))):
+        return float("nan")
+    # the formula's V̄: D(1) - D(2) = 7 V̄ - Σσ and D(1) - 200000 = Σσ - V̄
+    d1, d2 = dividend(None, genome) - 200000.0, dividend(None, genome, scale=2.0) - 200000.0
+    vol = (2.0 * d1 - d2) / 6.0
+    r1, r2 = np.exp(lr1), np.exp(lr2)
+    theta = -np.pi + 2.0 * np.pi * np.arange(u) / u
+    phi = -np.pi / 2 + np.pi * np.arange(v + 1) / v
+    area = ConvexHull(np.column_stack([r1 * np.cos(theta), r1 * np.sin(theta)])).volume
+    z, b = _upper_chain(r2 * np.sin(phi), np.maximum(r2 * np.cos(phi), 0.0))
+    b0, b1, dz = b[:-1], b[1:], np.diff(z)
+    hull = area * float(np.sum(dz * (b0 * b0 + b0 * b1 + b1 * b1) / 3.0))
+    if not hull > 0:
+        return float("nan")
+    return float(np.clip(vol / hull, 0.0, 1.0))
+
+
+def is_sphere(genome: dict) -> bool:
+    """Tell whether a supershape genome is a sphere: m1 = m2 = 0, n13 > 0 and a1 = 1.
+
+    With m = 0 a factor is (|cos 0 / a|^n2 + |sin 0 / b|^n3)^(-1/n1), a constant: r1 = 1
+    when n13 > 0 (0^n13 = 0) and a1 = 1, and then x, y, z scale alike by the constant r2,
+    a sphere whatever n21, n22, n23. With n13 = 0, 0⁰ = 1 makes r1 = 2^(-1/n11): x and y
+    shrink against z, a spheroid, a needle for small n11 (runs from before the exponents
+    were bounded at 0.1 hold such genomes).
+
+    Parameters
+    ----------
+    genome : dict
+        A supershape genome (a1 defaults to 1).
+
+    Examples
+    --------
+    >>> g = dict(m1=0, n11=5.3, n12=19.2, n13=0.1, m2=0, n21=3.1, n22=0.1, n23=40)
+    >>> is_sphere(g), is_sphere({**g, "n13": 0.0}), is_sphere({**g, "m2": 1})
+    (True, False, False)
+    """
+    return (genome["m1"] == 0 and genome["m2"] == 0 and float(genome["n13"]) > 0
+            and float(genome["n11"]) != 0 and float(genome["n21"]) != 0
+            and float(genome.get("a1", 1.0)) == 1.0)
+
+
+def log_radius_ratio(genome: dict, *, grid: int | None = None) -> float:
+    """log10 of largest over smallest radius; 0 = sphere.
 
     Parameters
     ----------
     genome : dict
         A supershape genome.
-    grid : int
-        Longitudes and latitudes sampled.
+    grid : int, optional
+        Longitudes and latitudes sampled; default the formula's converged grid
+        (:func:`gielis.aesthetics.radius_differential` with ``resolution=None``).
 
     Examples
     --------
@@ -166,6 +266,64 @@ def bootstrap_ci(values: Sequence[float], stat: Callable = np.mean, *, n_boot: i
     return est, float(np.quantile(boots, a)), float(np.quantile(boots, 1 - a))
 
 
+def t_ci(values: Sequence[float], level: float = 0.95) -> tuple[float, float, float]:
+    """``(mean, low, high)``: the mean and its Student t-interval (NaNs dropped).
+
+    Parameters
+    ----------
+    values : sequence of float
+        One value per independent run.
+    level : float
+        Interval level.
+
+    Examples
+    --------
+    >>> m, lo, hi = t_ci([1.0, 2.0, 3.0, 4.0, 5.0])
+    >>> m, round(lo, 3), round(hi, 3)
+    (3.0, 1.037, 4.963)
+    """
+    from scipy import stats
+
+    x = np.asarray([v for v in values if np.isfinite(v)], dtype=np.float64)
+    if len(x) == 0:
+        return (float("nan"),) * 3
+    m = float(x.mean())
+    if len(x) < 2:
+        return m, float("nan"), float("nan")
+    sd = float(x.std(ddof=1))
+    if sd == 0:
+        return m, m, m
+    h = float(stats.t.ppf(0.5 + level / 2, len(x) - 1)) * sd / np.sqrt(len(x))
+    return m, float(m - h), float(m + h)
+
+
+def paired_t(a: Sequence[float], b: Sequence[float]) -> tuple[float, float, float, float]:
+    """``(mean difference, low, high, p)``: a paired t-test of a − b over the same seeds.
+
+    Parameters
+    ----------
+    a, b : sequence of float
+        One value per seed each, in the same seed order.
+
+    Examples
+    --------
+    >>> d, lo, hi, p = paired_t([3.0, 4.0, 5.0, 6.0], [1.0, 2.5, 3.0, 4.5])
+    >>> float(d), bool(lo > 0), bool(p < 0.01)
+    (1.75, True, True)
+    """
+    from scipy import stats
+
+    a, b = np.asarray(a, float), np.asarray(b, float)
+    if a.shape != b.shape:
+        raise ValueError(f"paired values need one of each per seed: {a.shape} vs {b.shape}")
+    d = a - b
+    m, lo, hi = t_ci(d)
+    if len(d) < 2:
+        return m, lo, hi, float("nan")
+    p = 1.0 if np.all(d == d[0]) and d[0] == 0 else float(stats.ttest_1samp(d, 0.0).pvalue)
+    return m, lo, hi, p
+
+
 def diversity_ci(descriptors: Sequence[np.ndarray], *, n_boot: int = 2000, level: float = 0.95,
                  seed: int = 0) -> tuple[float, float, float]:
     """Mean pairwise shape distance with a bootstrap interval that resamples the runs.
@@ -199,15 +357,19 @@ def diversity_ci(descriptors: Sequence[np.ndarray], *, n_boot: int = 2000, level
 def shape_facts(genome: dict, *, grid: int = FINE_GRID) -> dict:
     """Solidity, log radius ratio and D2 descriptor of one supershape genome.
 
+    Solidity and radius ratio come from the formula's converged grids
+    (:func:`formula_solidity`, :func:`log_radius_ratio`); the D2 descriptor samples the
+    surface of a mesh.
+
     Parameters
     ----------
     genome : dict
         A supershape genome (m1, n11, ... n23).
     grid : int
-        Mesh resolution for solidity and the descriptor.
+        Mesh resolution for the descriptor.
     """
     mesh = Supershape.from_dict(genome).mesh(grid)
-    return {"solidity": solidity(mesh), "log_radius_ratio": log_radius_ratio(genome, grid=grid),
+    return {"solidity": formula_solidity(genome), "log_radius_ratio": log_radius_ratio(genome),
             "d2": d2_descriptor(mesh)}
 
 

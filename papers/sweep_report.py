@@ -11,7 +11,7 @@ from gielis.shapes.atomic import atomic_write
 from . import report as rep
 from .paper001 import DIVERSE, SPIKY, TABLES
 from .readings import UNIT_READINGS
-from .stats import bootstrap_ci, diversity_ci, diversity_stat, group_ci, mean_of
+from .stats import bootstrap_ci, diversity_ci, diversity_stat, group_ci, is_sphere, mean_of
 
 __all__ = ["write_report", "verdict"]
 
@@ -201,16 +201,16 @@ def _units_section(src, outputs, missing) -> list[str]:
         ms = [i["genome"]["m1"] + i["genome"]["m2"] for items in by_range.values()
               for i in items]
         zero = sum(1 for m in ms if m == 0)
+        balls = sum(1 for items in by_range.values() for i in items if is_sphere(i["genome"]))
         sol = [i["solidity"] for items in by_range.values() for i in items]
         lines.append(f"- **{units}** ({desc}): median m1 + m2 of the results "
                      f"{rep.fmt(float(np.median(ms)) if ms else float('nan'))}; {zero} of "
-                     f"{len(ms)} results have m1 = m2 = 0; median solidity "
-                     f"{rep.fmt(float(np.nanmedian(sol)) if sol else float('nan'))}."
-                     + (" Every result is a sphere (m1 = m2 = 0 makes each superformula's "
-                        "radius a constant whatever the n's): the EP found the maximum of this "
-                        "reading, about 200000·max|n22 − n23| / 1, and the ranges cannot "
-                        "differ."
-                        if ms and zero == len(ms) else ""))
+                     f"{len(ms)} results have m1 = m2 = 0, of which {balls} of {len(ms)} "
+                     "results are spheres (every exponent > 0, so each radius is 1); median "
+                     f"solidity {rep.fmt(float(np.nanmedian(sol)) if sol else float('nan'))}."
+                     + (" The EP found the maximum of this reading, about "
+                        "200000·max|n22 − n23| / 1, and the ranges cannot differ."
+                        if ms and balls == len(ms) else ""))
     pm = [i["genome"]["m1"] + i["genome"]["m2"] for items in src["paper"].values()
           for i in items]
     lines += [f"- **paper's tables**: median m1 + m2 {rep.fmt(float(np.median(pm)))}; none "
@@ -274,9 +274,10 @@ def write_report(out: Path, *, s, outputs, missing, outcomes, papers, facts, pap
         "- **diversity**: mean pairwise D2 shape distance between a range's results (Osada "
         "et al. 2002: histogram of distances between random surface points, scaled by their "
         "mean; total variation between histograms, 0 = same, 1 = disjoint).",
-        "- **solidity**: volume / convex-hull volume on a 160 × 160 grid (1 convex, near 0 "
-        "spiky or thin); **log10 radius ratio**: largest over smallest radius on the same "
-        "grid (0 for a sphere, higher spikier).",
+        "- **solidity**: volume / convex-hull volume, both from the formula on its converged "
+        "1-D grids (`gielis.papers.stats.formula_solidity`; 1 convex, near 0 spiky or thin); "
+        "**log10 radius ratio**: largest over smallest radius on the same grids (0 for a "
+        "sphere, higher spikier).",
         "- **printable**: `print_ok` of the print checks at 60 mm (closed, thick enough "
         "walls, supports, stable, one part).",
         "",

@@ -47,9 +47,9 @@ from .runs import parallel_map
 __all__ = ["UnitScaleSettings", "K_VALUES", "EQUATIONS", "scaled_fitness", "run_ep",
            "run_unit_scale", "reproduces", "code_version"]
 
-#: The scales swept: genome units (1), the print reading's order (~30), the sphere whose
-#: volume is 200000 (k ≈ 36), and ten times past it.
-K_VALUES = (1, 10, 30, 36, 40, 50, 100, 300)
+#: The scales swept: genome units (1), the print reading's order (30), the sphere whose
+#: volume is 200000 (k ≈ 36), just past it (40: D < 0 for all but thin shapes), and 100.
+K_VALUES = (1, 30, 36, 40, 100)
 #: The equations, by name: paper 001 eq. 5 as printed, paper 000 eq. 2 and eq. 3 (power,
 #: as log10).
 EQUATIONS = ("eq5", "eq2", "eq3")
