@@ -25,6 +25,8 @@ EXPERIMENTS = {
     "unit-scale": "paper 001's units: coordinates x k before V̄ is taken, k swept; the EP's "
                   "m1 + m2 per range, the tables' percentiles, paper 000 experiment 1's "
                   "upper region, which k reproduces the tables",
+    "print-outcomes": "paper 001: the 7 shapes whose print outcome the paper states, beside "
+                      "gielis's print checks at 60 mm",
     "interactive-sim": "paper 000 experiment 3: interactive evolution of the donut with a "
                        "measure as the person (faces, view_complexity), with and without "
                        "--assist; the rating over generations, faces, the learned taste",
@@ -97,6 +99,11 @@ def run(args) -> int:
              "moea-settings": (ex.MoeaSettings, ex.run_moea_settings),
              "interactive-sim": (ex.InteractiveSettings, ex.run_interactive_sim),
              "unit-scale": (ex.UnitScaleSettings, ex.run_unit_scale)}
+    if args.name == "print-outcomes":  # no settings: the paper's seven shapes
+        report = ex.run_print_outcomes(out, say=lambda s: print(
+            f"gielis experiment {args.name}: {s}", file=sys.stderr, flush=True))
+        print(report)
+        return 0
     settings_cls, runner = kinds[args.name]
     owner = {"crossover_reading": "moea-settings", "mutation_reading": "moea-settings",
              "faces": "interactive-sim"}

@@ -14,10 +14,11 @@ kill and never redoes a finished run.
 
 from .interactive_sim import InteractiveSettings, run_interactive_sim
 from .moea_settings import MoeaSettings, run_moea_settings
+from .print_outcomes import run_print_outcomes
 from .range_sweep import SweepSettings, run_range_sweep
 from .single_objective import SingleSettings, run_single_objective
 from .unit_scale import UnitScaleSettings, run_unit_scale
 
 __all__ = ["MoeaSettings", "run_moea_settings", "SweepSettings", "run_range_sweep",
            "SingleSettings", "run_single_objective", "InteractiveSettings",
-           "run_interactive_sim", "UnitScaleSettings", "run_unit_scale"]
+           "run_interactive_sim", "UnitScaleSettings", "run_unit_scale", "run_print_outcomes"]

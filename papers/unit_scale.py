@@ -261,7 +261,8 @@ def run_all_eps(s: UnitScaleSettings, out: Path, workers: int, say=None) -> list
         done += n
         if say:
             say(f"{done}/{len(todo)} runs done ({time.perf_counter() - t0:.0f} s)")
-    return [json.loads((runs / f"{_run_name(*t[:4])}.json").read_text()) for t in tasks]
+    return [json.loads(p.read_text()) for t in tasks
+            if (p := runs / f"{_run_name(*t[:4])}.json").exists()]
 
 
 # --- random genomes: V̄, Σσ per genome, F_k for every k from them ------------------------------
@@ -382,6 +383,7 @@ def run_unit_scale(out: Path, *, settings: UnitScaleSettings | None = None, work
         say("random genomes' V̄ and Σσ")
     rnd = random_facts(s, out, workers)
     compact = {"experiment": "unit-scale", "settings": asdict(s),
+               "planned_runs": len(_tasks(s)),
                "code_version": code_version(), "runs": results,
                "random": {str(h): [[r["vol"], r["sd"], r["genome"]["m1"] + r["genome"]["m2"],
                                     abs(r["genome"]["n22"] - r["genome"]["n23"])]

@@ -22,7 +22,13 @@ __all__ = ["report_text", "write_report", "summary"]
 PICTURES = "pictures"
 
 
-def _picture_name(k: float, hi: int, seed: int) -> str:
+#: Every sphere looks the same: one picture serves them all.
+SPHERE_PICTURE = f"{PICTURES}/sphere.png"
+
+
+def _picture_name(k: float, hi: int, seed: int, genome: dict | None = None) -> str:
+    if genome is not None and is_sphere(genome):
+        return SPHERE_PICTURE
     return f"{PICTURES}/k{k:g}-0-{hi}-seed{seed}.png"
 
 
@@ -121,7 +127,11 @@ def report_text(results: dict) -> str:
         f"repair and survival of `gielis evolve --algorithm ep`; formula-only fitness), "
         f"{s['generations']} generations, seeds 1-{s['seeds']} per range and k (the same seed "
         f"starts from the same random genomes at every k). Exponents n ≥ 0.1 (n ∈ R⁺). "
-        f"{n_runs} runs, {secs:.0f} s of run time on a shared 2-core machine; code "
+        f"{n_runs} runs"
+        + (f" (of {results['planned_runs']} planned: the sweep was stopped there, see "
+           "the tables for which are missing)" if n_runs < results.get("planned_runs", n_runs)
+           else "")
+        + f", {secs:.0f} s of run time on a shared 2-core machine; code "
         f"{', '.join(versions)}. Every run's seed, settings, final genome and fitness are in "
         f"`results.json`, from which a test rebuilds this report "
         f"(tests/papers/test_results_recompute.py).",
@@ -183,7 +193,8 @@ def report_text(results: dict) -> str:
         for h in ranges:
             cells = [f"0-{h} (Table {TABLES.get(h, '?')})"]
             for r in d["ranges"][h]["runs"]:
-                cells.append(f'<img src="{_picture_name(k, h, r["seed"])}" width="96"><br>'
+                cells.append(f'<img src="{_picture_name(k, h, r["seed"], r["genome"])}" '
+                             'width="96"><br>'
                              f"{rep.genome_text(r['genome'])}")
             rows.append(cells)
         lines += [rep.md_table(header, rows), ""]
@@ -232,8 +243,8 @@ def write_report(out: Path, results: dict, *, say=None) -> Path:
     out = Path(out)
     for r in results["runs"]:
         if r["equation"] == "eq5":
-            rep.picture(r["genome"], out / _picture_name(r["k"], r["range"], r["seed"]),
-                        size=128)
+            rep.picture(r["genome"], out / _picture_name(r["k"], r["range"], r["seed"],
+                                                         r["genome"]), size=128)
     path = out / "report.md"
     atomic_write(path, report_text(results))
     return path

@@ -9,6 +9,7 @@ import numpy as np
 import pytest
 from gielis.aesthetics import score
 from gielis.cli.main import main
+from gielis.papers.stats import is_sphere
 from gielis.papers.unit_scale import _vol_sd, f_from_facts, scaled_fitness
 from gielis.papers.unit_scale_report import report_text
 from gielis.shapes.spaces import space
@@ -63,6 +64,7 @@ def quick(tmp_path_factory):
     return out
 
 
+@pytest.mark.slow
 def test_quick_sweep_writes_strict_results_and_a_report_rebuilt_from_them(quick):
     results = json.loads((quick / "results.json").read_text(),
                          parse_constant=lambda c: pytest.fail(f"{c} in results.json"))
@@ -77,9 +79,12 @@ def test_quick_sweep_writes_strict_results_and_a_report_rebuilt_from_them(quick)
     assert (quick / "report.md").read_text() == report_text(results)
     for r in runs:
         if r["equation"] == "eq5":
-            assert (quick / f"pictures/k{r['k']:g}-0-{r['range']}-seed{r['seed']}.png").is_file()
+            name = ("sphere" if is_sphere(r["genome"])
+                    else f"k{r['k']:g}-0-{r['range']}-seed{r['seed']}")
+            assert (quick / f"pictures/{name}.png").is_file()
 
 
+@pytest.mark.slow
 def test_quick_sweep_resumes_without_redoing_a_run(quick, capsys):
     before = {p.name: p.stat().st_mtime_ns for p in (quick / "runs").glob("*.json")}
     assert main(["experiment", "unit-scale", "--quick", "--workers", "1", "--out",

@@ -1,0 +1,43 @@
+"""Every committed report is rebuilt from its committed results (fast: reads files only).
+
+An experiment folder with ``results.json`` (every run's seed, settings, final genome and
+values, the code version) must hold the ``report.md`` that its report function makes from
+that file, table for table. A report without one must say so at its top.
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import pytest
+from gielis.papers.print_outcomes import report_text as print_outcomes_report
+from gielis.papers.unit_scale_report import report_text as unit_scale_report
+
+ROOT = Path(__file__).resolve().parents[2] / "experiments"
+#: Experiment name (``results.json``'s "experiment") -> its report, from the results alone.
+REPORTS = {"unit-scale": unit_scale_report, "print-outcomes": print_outcomes_report}
+_RESULTS = sorted(ROOT.glob("*/results.json"))
+
+
+@pytest.mark.parametrize("path", _RESULTS, ids=lambda p: p.parent.name)
+def test_report_is_rebuilt_from_the_committed_results(path):
+    results = json.loads(path.read_text(),
+                         parse_constant=lambda c: pytest.fail(f"{path}: {c} is not JSON"))
+    for r in results["runs"]:
+        assert {"seed", "settings", "genome", "code_version"} <= set(r), path
+    text = REPORTS[results["experiment"]](results)
+    assert text == (path.parent / "report.md").read_text()
+
+
+@pytest.mark.parametrize("folder", sorted(p.parent for p in ROOT.glob("*/report.md")),
+                         ids=lambda p: p.name)
+def test_a_report_without_committed_results_says_so(folder):
+    if (folder / "results.json").exists():
+        return
+    head = (folder / "report.md").read_text()[:1500]
+    assert "No committed results" in head, f"{folder}/report.md"
+
+
+def test_unit_scale_results_are_committed():
+    assert (ROOT / "unit-scale" / "results.json") in _RESULTS
