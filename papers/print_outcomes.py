@@ -80,6 +80,33 @@ def run_print_outcomes(out: Path, *, say=None) -> Path:
     return path
 
 
+def why(row: dict) -> str:
+    """One sentence on why the check and the paper agree or not, from the row's facts.
+
+    Parameters
+    ----------
+    row : dict
+        A row of ``results.json``.
+    """
+    v, m = row["verdict"], row["genome"]["m1"] + row["genome"]["m2"]
+    if row["ok"] == row["paper_printed"]:
+        return "both say it prints" if row["ok"] else "both say it does not print"
+    if not row["paper_printed"]:
+        return ("the check rescales the longest side to 60 mm (" + v.split(" at ")[-1] + ", "
+                f"{rep.fmt(row['extent_ratio'])}:1); the paper's program exported it at its own, "
+                "larger size (\"too big ... incomplete\"), a build-volume limit the check "
+                "does not model")
+    parts = []
+    if "wall" in v:
+        parts.append(f"its thinnest wall at 60 mm ({v.split(' wall')[0].split(': ')[-1]}) is "
+                     f"under the check's nozzle minimum (m1 + m2 = {m}); a slicer drops or "
+                     "fuses features that thin, and the paper gives neither its print size "
+                     "nor whether they survived")
+    if "supports" in v:
+        parts.append("it needs supports, which the UP! software adds by default")
+    return "; ".join(parts) or v
+
+
 def report_text(results: dict) -> str:
     """Return the report's Markdown from the parsed ``results.json`` alone.
 
@@ -96,7 +123,7 @@ def report_text(results: dict) -> str:
               "printed" if r["paper_printed"] else "could not be printed",
               ("passes" if r["ok"] else "fails") + f": {r['verdict']}",
               rep.fmt(r["extent_ratio"]),
-              "agree" if r["ok"] == r["paper_printed"] else "**disagree**"]
+              "agree" if r["ok"] == r["paper_printed"] else "**disagree**", why(r)]
              for r in rows]
     lines = [
         "# Paper 001's print outcomes beside gielis's print checks",
@@ -107,18 +134,13 @@ def report_text(results: dict) -> str:
         "figure is in `results.json`, from which a test rebuilds this report.",
         "",
         rep.md_table(["shape", "picture", "parameters", "paper", "gielis at 60 mm",
-                      "longest / shortest side", ""], table),
+                      "longest / shortest side", "", "why"], table),
         "",
-        f"The check agrees with the paper on {agree} of {len(rows)}.",
-        "",
-        "Where they disagree: the paper printed on an UP! printer through its own slicer at a "
-        "size it does not give, and says of Table I run 5 that it was \"too big and becomes "
-        "incomplete due to constrain of the 3D environments\" and \"long instead of big\": "
-        "a scale problem of its printer's volume, not a defect of the shape, which gielis "
-        "rescales to 60 mm before checking. A shape the paper printed that the check fails "
-        "is one whose walls or supports gielis judges at 60 mm with a 0.4 mm nozzle; the "
-        "paper's prints may have been larger, supported by the slicer, or printed with "
-        "defects it does not show.",
+        f"The check agrees with the paper on {agree} of {len(rows)}. The paper printed on an "
+        "UP! printer through its own software at a size it does not give; gielis checks "
+        "every shape at 60 mm on its longest side with a 0.4 mm nozzle, so a disagreement "
+        "is the check's limits (no build volume, one fixed size) or the paper's printer and "
+        "slicer (larger prints, supports, features lost unremarked), as each row says.",
         "",
         "Each row's sentence from the paper:",
         "",

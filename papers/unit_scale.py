@@ -332,11 +332,12 @@ def table_facts() -> dict[int, list[dict]]:
 
 
 def reproduces(ours_mean_ci: dict[int, tuple], tables_mean: dict[int, float],
-               spheres: dict[int, int]) -> bool:
+               spheres: dict[int, int], flat: dict[int, int]) -> bool:
     """Tell whether our runs show the tables' pattern (the test the report applies).
 
     In every range the tables' mean m1 + m2 lies within our runs' t-interval of the mean,
-    and no run of ours ends at a sphere (the tables hold none).
+    no run of ours ends at a sphere and none with n22 = n23 (the tables hold neither: their
+    smallest |n22 − n23| is 0.8).
 
     Parameters
     ----------
@@ -346,8 +347,10 @@ def reproduces(ours_mean_ci: dict[int, tuple], tables_mean: dict[int, float],
         Range -> the tables' mean m1 + m2.
     spheres : dict
         Range -> our runs ending with m1 = m2 = 0.
+    flat : dict
+        Range -> our runs ending with n22 = n23 (F_k = 0).
     """
-    return all(lo <= tables_mean[h] <= hi and spheres[h] == 0
+    return all(lo <= tables_mean[h] <= hi and spheres[h] == 0 and flat[h] == 0
                for h, (_, lo, hi) in ours_mean_ci.items())
 
 

@@ -67,7 +67,9 @@ def summary(results: dict) -> dict:
     tables = {int(h): rows for h, rows in results["tables"].items()}
     tables_mean = {h: float(np.mean([r["genome"]["m1"] + r["genome"]["m2"] for r in tables[h]]))
                    for h in ranges}
-    out = {"tables_mean": tables_mean, "ks": {}}
+    random_mean = {h: float(np.mean([r[2] for r in results["random"][str(h)]]))
+                   for h in ranges}
+    out = {"tables_mean": tables_mean, "random_mean": random_mean, "ks": {}}
     for k in s["ks"]:
         k = float(k)
         per = {}
@@ -76,6 +78,7 @@ def summary(results: dict) -> dict:
                          and r["range"] == h), key=lambda r: r["seed"])
             per[h] = {"m_sum": t_ci([r["m_sum"] for r in rs]),
                       "spheres": sum(is_sphere(r["genome"]) for r in rs),
+                      "flat": sum(r["genome"]["n22"] == r["genome"]["n23"] for r in rs),
                       "runs": rs}
         exp1 = {}
         for eq in ("eq2", "eq3"):
@@ -90,7 +93,8 @@ def summary(results: dict) -> dict:
         pct = {h: _percentile_stats(results["random"][str(h)], tables[h], k, s["best_of"])
                for h in ranges}
         rep_ok = reproduces({h: per[h]["m_sum"] for h in ranges}, tables_mean,
-                            {h: per[h]["spheres"] for h in ranges})
+                            {h: per[h]["spheres"] for h in ranges},
+                            {h: per[h]["flat"] for h in ranges})
         out["ks"][k] = {"ranges": per, "exp1": exp1, "percentiles": pct, "reproduces": rep_ok}
     return out
 
@@ -144,17 +148,24 @@ def report_text(results: dict) -> str:
         "",
         "The paper's tables: mean m1 + m2 "
         + ", ".join(f"0-{h}: {sm['tables_mean'][h]:.1f}" for h in ranges)
-        + "; none is a sphere. A k **reproduces the tables' pattern** when in every range "
-        "the tables' mean lies in our interval and none of our runs ends at a sphere.",
+        + "; none is a sphere and none has n22 = n23 (smallest |n22 − n23|: 0.8). Uniform "
+        "random genomes of the ranges have mean m1 + m2 "
+        + ", ".join(f"{sm['random_mean'][h]:.1f}" for h in ranges)
+        + ". A k **reproduces the tables' pattern** when in every range the tables' mean lies "
+        "in our interval and none of our runs ends at a sphere or with n22 = n23 (where "
+        "D < 0 for every shape, F_k ≤ 0 and its maximum 0 is any genome with n22 = n23).",
         "",
     ]
-    header = ["k"] + [f"0-{h}: mean m1 + m2 [95 % t]" for h in ranges] + ["spheres", "pattern"]
+    header = ["k"] + [f"0-{h}: mean m1 + m2 [95 % t]" for h in ranges] + [
+        "spheres", "n22 = n23", "pattern"]
     rows = []
     for k, d in sm["ks"].items():
         sph = sum(d["ranges"][h]["spheres"] for h in ranges)
+        flat = sum(d["ranges"][h]["flat"] for h in ranges)
         n = sum(len(d["ranges"][h]["runs"]) for h in ranges)
         rows.append([f"{k:g}"] + [_ci(d["ranges"][h]["m_sum"], 3) for h in ranges]
-                    + [f"{sph}/{n}", "reproduced" if d["reproduces"] else "no"])
+                    + [f"{sph}/{n}", f"{flat}/{n}",
+                       "reproduced" if d["reproduces"] else "no"])
     lines += [rep.md_table(header, rows), ""]
     lines += ["## The tables' sets among random genomes, under F_k", "",
               f"{len(results['random'][str(ranges[0])])} random genomes per range (uniform over "

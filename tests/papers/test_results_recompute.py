@@ -24,8 +24,11 @@ _RESULTS = sorted(ROOT.glob("*/results.json"))
 def test_report_is_rebuilt_from_the_committed_results(path):
     results = json.loads(path.read_text(),
                          parse_constant=lambda c: pytest.fail(f"{path}: {c} is not JSON"))
-    for r in results["runs"]:
+    assert results["code_version"]
+    for r in results.get("runs", ()):  # seeded runs: what a reader needs to redo each
         assert {"seed", "settings", "genome", "code_version"} <= set(r), path
+    for r in results.get("rows", ()):  # the paper's own shapes
+        assert {"genome"} <= set(r), path
     text = REPORTS[results["experiment"]](results)
     assert text == (path.parent / "report.md").read_text()
 
