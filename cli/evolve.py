@@ -41,11 +41,15 @@ _OPERATOR_HELP = {
     "crossover_rate": ("crossover rate (paper: 0.5 or 0.9)", None),
     "crossover_reading": ("pair = the rate is the chance a pair is crossed (uniform "
                           "exchange); gene = the chance each gene swaps (r and 1 - r then "
-                          "act alike)", "pair|gene"),
+                          "act alike); literal = a gene swaps when a draw is greater than "
+                          "the rate (chance 1 - rate), as the sentence reads",
+                          "pair|gene|literal"),
     "mutation_rate": ("per-gene mutation rate (paper: 0.01 or 0.1)", None),
     "mutation_reading": ("additive = x + N(0, (sigma*range)^2); multiplicative = x * "
-                         "N(1, sigma^2), the paper's 'multiplied by a mutation value'",
-                         "additive|multiplicative"),
+                         "N(1, sigma^2), the paper's 'multiplied by a mutation value'; "
+                         "literal = multiplicative with chance 1 - rate (the sentence's "
+                         "'greater than the mutation rate')",
+                         "additive|multiplicative|literal"),
     "sigma": ("Gaussian mutation step (additive: a fraction of each gene's range)", None),
 }
 

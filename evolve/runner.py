@@ -26,7 +26,7 @@ from pymoo.util.nds.non_dominated_sorting import NonDominatedSorting
 import gielis.aesthetics as aesthetics
 from gielis.shapes.jsonfile import write_json
 from gielis.shapes.locks import WriteLock, check_free, lock_folder
-from gielis.shapes.spaces import genome_key
+from gielis.shapes.spaces import below_exponent_bound, genome_key
 from gielis.shapes.spaces import space as make_space
 
 from .algorithms import build_algorithm
@@ -181,13 +181,18 @@ class EvolutionRun:
         """
         run_dir = Path(run_dir)
         if resume:
-            stored = read_run_config(run_dir)
             lock = lock_folder(run_dir)  # one writer: a second one stops here (BusyError)
             try:
                 stored = read_run_config(run_dir)  # as the lock holder left it
                 config = _resumed_config(stored, config)
                 run = cls(config, run_dir, RunStore(run_dir / STORE_NAME))
                 run.lock = lock
+                old = below_exponent_bound((r["genome"] for r in run.store.evaluations()),
+                                           str(run_dir), then="it cannot be resumed in today's "
+                                           "space; start a new run")
+                if old:  # its population lies outside today's space: continuing would change it
+                    run.store.close()
+                    raise ConfigError("run_dir", old)
                 run._restore(changed=config.generations != stored.generations)
             except BaseException:
                 lock.release()

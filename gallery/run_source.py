@@ -25,7 +25,7 @@ from gielis.evolve.store import STORE_NAME, RunStore
 from gielis.shapes.errors import ParameterError
 from gielis.shapes.jsonfile import read_json
 from gielis.shapes.printsize import PRINT_SIZE_MM
-from gielis.shapes.spaces import genome_key
+from gielis.shapes.spaces import below_exponent_bound, genome_key
 
 from .entries import Entry
 from .names import shape_names, slug
@@ -157,6 +157,8 @@ def load_run(run_dir: str | Path, *, max_shapes: int = 500, per_objective: int =
                    taste=summary.get("taste") or None,
                    history=[{"generation": h["generation"], "hv": h.get("hv"),
                              "best": h.get("best") or {}} for h in history])
+    old = below_exponent_bound((r["genome"] for r in rows), str(run_dir))
+    info["notes"] = [old] if old else []
     return entries, info
 
 
