@@ -5,6 +5,7 @@ from . import (  # noqa: F401
     detail,
     formula,
     histograms,
+    likeness,
     mirror,
     printability,
     symmetry,

@@ -51,7 +51,7 @@ _BEST_FILES = 10
 #: Options a run is made of: given with --resume they would change the run.
 _RUN_OPTIONS = ("objectives", "genome", "range", "pop", "seed", "resolution",
                 "crossover_rate", "crossover_reading", "mutation_rate", "mutation_reading",
-                "sigma", "require")
+                "sigma", "require", "seed_from", "near_distance")
 
 
 def add_parser(sub) -> None:
@@ -110,6 +110,14 @@ def add_parser(sub) -> None:
                    help="measure outputs every candidate must pass (>= 1), as constraints: "
                    "e.g. print_ok keeps only shapes that pass the print checks at the "
                    "60 mm print size")
+    p.add_argument("--seed-from", metavar="FILE",
+                   help="start from your own object: a fit written by 'gielis fit' (JSON), or "
+                   "a mesh file to fit first (the fit is kept beside it as FILE.fit.json); "
+                   "the first population lies around the fitted genes, and "
+                   "distance_to_original / near_original become measures the run can use")
+    p.add_argument("--near-distance", type=float, metavar="D",
+                   help="with --seed-from: the bound of near_original, as an RMS radius "
+                   "difference relative to the original's (default 0.1)")
     p.add_argument("--list-objectives", action="store_true",
                    help="list the measures usable as objectives and exit")
     p.set_defaults(func=run_evolve)
@@ -173,6 +181,9 @@ def _evolve(args) -> int:
         result = run_evolution(config, run_dir, resume=True, best_files=args.best_files)
     else:
         kw = _given(args)
+        if "seed_from" in kw:
+            kw["seed_from"], fitted_range = _seed_from(kw["seed_from"])
+            kw.setdefault("range", fitted_range)
         if "objectives" in kw:
             resolve_objectives(kw["objectives"])  # one clear line now, not after start-up
             kw["objectives"] = tuple(s.strip() for s in kw["objectives"].split(",")
@@ -195,6 +206,30 @@ def _evolve(args) -> int:
             raise
     _print_result(result.run_dir)
     return 0
+
+
+def _seed_from(path: str) -> tuple[str, str]:
+    """Return the fit to seed a run from: a fit's JSON, or a mesh file fitted (kept beside it)."""
+    from gielis.evolve.fit import Fit  # (scipy)
+
+    src = Path(path)
+    if not src.is_file():
+        raise ParameterError(f"--seed-from {path}: no such file")
+    if src.suffix.lower() == ".json":
+        return str(src), Fit.read(src).range
+    kept = src.with_name(src.name + ".fit.json")
+    if kept.is_file() and kept.stat().st_mtime >= src.stat().st_mtime:
+        print(f"Using the fit of {src} in {kept}")
+        return str(kept), Fit.read(kept).range
+    from gielis.shapes.atomic import atomic_write
+
+    from .fit import fit_file
+
+    fit, _ = fit_file(src)
+    atomic_write(kept, json.dumps(fit.to_dict(), indent=2, allow_nan=False))
+    print(f"Fitted {src} (Chamfer {100 * fit.chamfer_relative:.2f} % of its diagonal) "
+          f"into {kept}")
+    return str(kept), fit.range
 
 
 def _list_objectives(objectives: dict) -> None:

@@ -27,7 +27,8 @@ __all__ = ["main", "build_parser"]
 #: import: no numpy, trimesh, pymoo or OpenGL at module level.
 COMMAND_MODULES = ("gielis.cli.shape", "gielis.cli.render", "gielis.cli.score",
                    "gielis.cli.evolve", "gielis.cli.runs", "gielis.cli.gallery",
-                   "gielis.cli.measures", "gielis.cli.interactive", "gielis.cli.experiment")
+                   "gielis.cli.fit", "gielis.cli.measures", "gielis.cli.interactive",
+                   "gielis.cli.experiment")
 
 _EXAMPLES = """examples:
   gielis presets                          # the named shapes

@@ -22,7 +22,7 @@ from .config import ConfigError, RunConfig
 from .crossover import CloneParent, rate_crossover
 from .mutation import gaussian_mutation
 from .repair import QuantizeRepair
-from .sampling import SpaceSampling
+from .sampling import SEED_SIGMA, SpaceSampling
 from .survival import MuPlusLambdaSurvival, ParetoFrontSurvival
 
 __all__ = ["ALGORITHMS", "register_algorithm", "build_algorithm"]
@@ -66,10 +66,19 @@ def build_algorithm(space, config: RunConfig) -> Algorithm:
     return ALGORITHMS[config.algorithm](space, config)
 
 
+def _sampling(space, cfg: RunConfig, n: int | None = None) -> SpaceSampling:
+    """Uniform first genomes, or around a fit's genes when the run is seeded from one."""
+    if not cfg.seed_from:
+        return SpaceSampling(space, n=n)
+    from .fit import Fit  # scipy's optimisers load only for a seeded run
+
+    return SpaceSampling(space, n=n, around=Fit.read(cfg.seed_from).genome, sigma=SEED_SIGMA)
+
+
 @register_algorithm("nsga2")
 def _nsga2(space, cfg: RunConfig) -> Algorithm:
     """Pymoo NSGA-II with SBX and polynomial mutation, children rounded to the space's grid."""
-    return NSGA2(pop_size=cfg.pop, sampling=SpaceSampling(space),
+    return NSGA2(pop_size=cfg.pop, sampling=_sampling(space, cfg),
                  crossover=SBX(prob=0.9, eta=15), mutation=PM(eta=20),
                  repair=QuantizeRepair(space), eliminate_duplicates=True)
 
@@ -82,7 +91,7 @@ def _ep(space, cfg: RunConfig) -> Algorithm:
     children, each a fresh copy mutated independently (σ = ``sigma``, in the
     ``mutation_reading``), and the best of parent and children survives (elitist).
     """
-    return GA(pop_size=1, n_offsprings=cfg.pop, sampling=SpaceSampling(space, n=cfg.pop),
+    return GA(pop_size=1, n_offsprings=cfg.pop, sampling=_sampling(space, cfg, n=cfg.pop),
               selection=RandomSelection(), crossover=CloneParent(),
               mutation=gaussian_mutation(cfg.mutation_reading, cfg.sigma, 1.0),
               survival=MuPlusLambdaSurvival(1), advance_after_initial_infill=True,
@@ -101,7 +110,7 @@ def _paper_moea(space, cfg: RunConfig) -> Algorithm:
     ``mutation_reading``; see :mod:`gielis.evolve.crossover` and
     :mod:`gielis.evolve.mutation` for the paper's sentences each reading reads.
     """
-    return GA(pop_size=cfg.pop, n_offsprings=cfg.pop, sampling=SpaceSampling(space),
+    return GA(pop_size=cfg.pop, n_offsprings=cfg.pop, sampling=_sampling(space, cfg),
               selection=RandomSelection(),
               crossover=rate_crossover(cfg.crossover_reading, cfg.crossover_rate),
               mutation=gaussian_mutation(cfg.mutation_reading, cfg.sigma, cfg.mutation_rate),

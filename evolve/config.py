@@ -74,7 +74,8 @@ ALGORITHM_DEFAULTS: dict[str, AlgorithmDefaults] = {
 #: changes speed only, ``generations`` may grow to extend a run).
 IDENTITY = ("algorithm", "objectives", "genome", "range", "pop", "seed", "resolution",
             "render_size", "views", "crossover_rate", "crossover_reading", "mutation_rate",
-            "mutation_reading", "sigma", "extra_measures", "require")
+            "mutation_reading", "sigma", "extra_measures", "require", "seed_from",
+            "near_distance")
 
 
 @dataclass
@@ -107,6 +108,12 @@ class RunConfig:
     #: Measure outputs every candidate must pass (value >= 1, e.g. ``print_ok``): a
     #: candidate that fails one is infeasible, whatever its objectives.
     require: tuple[str, ...] = ()
+    #: A fit written by ``gielis fit`` (its JSON file): the first population is drawn
+    #: around the fitted genes (``sigma`` of each gene's range), and the
+    #: ``distance_to_original`` measure compares candidates with the fitted object.
+    seed_from: str = ""
+    #: The bound of ``near_original`` (``distance_to_original`` at most this).
+    near_distance: float = 0.1
 
     def __post_init__(self):
         if self.algorithm not in ALGORITHM_DEFAULTS:
@@ -137,6 +144,8 @@ class RunConfig:
             v = getattr(self, name)
             if not 0 <= v <= 1:
                 raise ConfigError(name, f"{v} is out of range [0, 1]")
+        if not self.near_distance > 0:
+            raise ConfigError("near_distance", f"{self.near_distance} must be positive")
         if not 0 < self.sigma <= 1:
             raise ConfigError("sigma", f"{self.sigma} is out of range (0, 1]")
         if self.genome not in ("supershape", "donut"):

@@ -55,7 +55,8 @@ def _needs_mesh(measures: tuple[str, ...]) -> bool:
 
 
 def evaluate_genome(space, genome: dict, measures: tuple[str, ...], resolution: int = 0,
-                    render_size: int = 128, views: str = VIEW_SET) -> Evaluation:
+                    render_size: int = 128, views: str = VIEW_SET,
+                    options: dict | None = None) -> Evaluation:
     """Mesh ``genome`` in ``space`` and score it; an invalid shape is a result, not an error.
 
     Parameters
@@ -71,6 +72,8 @@ def evaluate_genome(space, genome: dict, measures: tuple[str, ...], resolution: 
         a fixed N x N grid (supershapes; a donut has its own).
     render_size, views : int, str
         Render settings for the measures that need views.
+    options : dict, optional
+        Keyword options per measure (as :func:`gielis.aesthetics.score` takes them).
 
     Returns
     -------
@@ -91,7 +94,7 @@ def evaluate_genome(space, genome: dict, measures: tuple[str, ...], resolution: 
     try:
         viewset = aesthetics.render_views(mesh, measures, size=render_size, views=views)
         scores = aesthetics.score(mesh, views=viewset, genome=genome, measures=list(measures),
-                                  explain=True)
+                                  explain=True, options=options)
     except Exception as e:  # noqa: BLE001  (a measure crashing on one odd shape must not end a run)
         reason = f"scoring failed: {type(e).__name__}: {str(e).splitlines()[0][:160]}"
         return Evaluation(genome, False, reason, seconds=time.perf_counter() - t0)
@@ -110,6 +113,8 @@ class EvalContext:
     measures : tuple of str
     resolution, render_size : int
     views : str
+    options : dict
+        Keyword options per measure.
     """
 
     space: object
@@ -117,6 +122,7 @@ class EvalContext:
     resolution: int
     render_size: int
     views: str
+    options: dict = field(default_factory=dict)
 
 
 def evaluate_task(ctx: EvalContext, genome: dict) -> dict:
@@ -130,7 +136,7 @@ def evaluate_task(ctx: EvalContext, genome: dict) -> dict:
         The genome to evaluate.
     """
     return evaluate_genome(ctx.space, genome, ctx.measures, ctx.resolution, ctx.render_size,
-                           ctx.views).to_dict()
+                           ctx.views, ctx.options).to_dict()
 
 
 def _crashed(genome: dict, how: str) -> dict:
@@ -152,13 +158,15 @@ class GenomeEvaluator:
         use, kept until :meth:`close`.
     resolution, render_size, views
         Mesh and render settings (see :func:`evaluate_genome`).
+    options : dict, optional
+        Keyword options per measure.
     task : callable, optional
         Stand-in for :func:`evaluate_task`, ``task(ctx, genome) -> dict``; module-level, so
         spawned workers can unpickle it.
     """
 
     def __init__(self, space, measures, *, workers: int = 1, resolution: int = 0,
-                 render_size: int = 128, views: str = VIEW_SET,
+                 render_size: int = 128, views: str = VIEW_SET, options: dict | None = None,
                  task: Callable[[EvalContext, dict], dict] | None = None):
         self.space = space
         self.measures = tuple(measures)
@@ -167,8 +175,9 @@ class GenomeEvaluator:
         self.render_size = int(render_size)
         self.views = views
         self.cache: dict[str, Evaluation] = {}
+        self.options = dict(options or {})
         self._context = EvalContext(space, self.measures, self.resolution, self.render_size,
-                                    views)
+                                    views, self.options)
         self._executor: Executor | None = None
         self._in_process = make_executor(1)
         self._task = task or evaluate_task

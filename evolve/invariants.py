@@ -81,7 +81,8 @@ def check_population(population, space, scored: dict[str, list[float] | None],
 
 
 def rescore_sample(rows: list[dict], space, objectives, measures, config, *,
-                   n: int = 3, always: tuple[str, ...] = ()) -> int:
+                   n: int = 3, always: tuple[str, ...] = (),
+                   options: dict | None = None) -> int:
     """Evaluate a few stored genomes again and compare with their stored objectives.
 
     Parameters
@@ -101,6 +102,8 @@ def rescore_sample(rows: list[dict], space, objectives, measures, config, *,
         How many rows to draw (seeded by ``config.seed``), besides ``always``.
     always : tuple of str
         Genome keys to check in any case (the reported best).
+    options : dict, optional
+        The measures' keyword options, as the run evaluates them.
 
     Returns
     -------
@@ -121,7 +124,7 @@ def rescore_sample(rows: list[dict], space, objectives, measures, config, *,
     for k in keys:
         row = by_key[k]
         ev = evaluate_genome(space, row["genome"], tuple(measures), config.resolution,
-                             config.render_size, config.views)
+                             config.render_size, config.views, options)
         F, G, _ = objective_matrix(objectives, [ev], config.require)
         fresh = None if G[0, 0] > 0 else [float(v) for v in F[0]]
         if not same_objectives(fresh, row["objectives"], RESCORE_RTOL):

@@ -39,6 +39,9 @@ from .objectives import resolve_objectives
 from .problem import ShapeProblem, objective_matrix
 from .store import STORE_NAME, RunStore
 
+#: A seeded run's copy of its fit (``gielis fit``'s JSON), beside ``config.json``.
+ORIGINAL_NAME = "original.json"
+
 __all__ = ["run_evolution", "RunResult", "EvolutionRun", "GenerationReport", "measures_for",
            "read_run_config"]
 
@@ -88,7 +91,24 @@ def measures_for(config: RunConfig, objectives) -> tuple[str, ...]:
             names.append(aesthetics.get(r).name)  # the registry's look-up by output name
         except ValueError as e:
             raise ConfigError("require", f"{r!r} is not a measure output ({e})") from e
+    if config.seed_from:
+        names.append("distance_to_original")  # a seeded run records how far it has gone
     return tuple(dict.fromkeys(names + list(config.extra_measures)))
+
+
+def _measure_options(config: RunConfig, run_dir: Path, measures) -> dict:
+    """Keyword options of the run's measures: the original's radii for a seeded run."""
+    if "distance_to_original" not in measures:
+        return {}
+    if not config.seed_from:
+        raise ConfigError("objectives", "distance_to_original needs a run seeded from a fit "
+                          "(seed_from)")
+    from .fit import Fit  # scipy's optimisers load only for a seeded run
+
+    own = run_dir / ORIGINAL_NAME
+    fit = Fit.read(own if own.exists() else config.seed_from)
+    return {"distance_to_original": {"reference": fit.reference,
+                                     "max_distance": config.near_distance}}
 
 
 def read_run_config(run_dir: str | Path) -> RunConfig:
@@ -150,9 +170,11 @@ class EvolutionRun:
         self.generation, self.hv_norm = -1, None
         self.report: GenerationReport | None = None
         self.scored: dict[str, list[float] | None] = {}
-        self.evaluator = GenomeEvaluator(self.space, measures_for(config, self.objectives),
+        measures = measures_for(config, self.objectives)
+        self.evaluator = GenomeEvaluator(self.space, measures,
                                    workers=config.workers, resolution=config.resolution,
-                                   render_size=config.render_size, views=config.views)
+                                   render_size=config.render_size, views=config.views,
+                                   options=_measure_options(config, run_dir, measures))
         self.t_start = time.perf_counter()
 
     @classmethod
@@ -188,6 +210,9 @@ class EvolutionRun:
             raise ConfigError("run_dir", f"{run_dir} already exists: resume the run there, "
                               "or choose another folder")
         run_dir.mkdir(parents=True, exist_ok=True)
+        if config is not None and config.seed_from:
+            # the run keeps its own copy of the fit: it resumes without the original file
+            atomic_write(run_dir / ORIGINAL_NAME, Path(config.seed_from).read_text())
         run = cls(config or RunConfig(), run_dir, RunStore(run_dir / STORE_NAME))
         run.config.write(run_dir / "config.json", {"space": run.space.to_dict()})
         run.store.set_meta("status", "running")
@@ -308,7 +333,8 @@ class EvolutionRun:
         self._check_best(front)
         rescore_sample(self.store.computed(), self.space, self.objectives,
                        self.evaluator.measures, self.config, n=RESCORED,
-                       always=tuple(genome_key(m["genome"]) for m in front[:1]))
+                       always=tuple(genome_key(m["genome"]) for m in front[:1]),
+                       options=self.evaluator.options)
         self.store.set_meta("status", "complete")
         self.store.set_meta("front", front)
         n_evals, n_invalid = self.store.count(), self.store.count_infeasible()

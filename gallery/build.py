@@ -8,6 +8,10 @@ import time
 from collections.abc import Callable, Iterable
 from pathlib import Path
 
+from gielis.evolve.fit import Fit
+from gielis.evolve.runner import ORIGINAL_NAME
+from gielis.filescore.load import prepare_mesh
+from gielis.render.pictures import compare_sheet, save_png
 from gielis.shapes.errors import GielisError
 
 from .entries import Entry
@@ -146,15 +150,39 @@ def build_run_gallery(run_dir: str | Path, out_dir: str | Path, *, workers: int 
             "trade-offs found) comes first; open a shape to turn it in 3D, download it or "
             "make it yourself.")
     gens = sorted({e.generation for e in entries if e.generation is not None})
+    original = _original(Path(run_dir), out)
     index = write_site(out, entries, title=f"Run {info['name']}", lede=lede, facts=facts,
                        columns=measure_names, plots=plots, generations=gens,
                        table_title="Shapes of the run", featured=info["featured"],
                        space_label=None if info["kind"] == "donut" else cfg.get("range"),
-                       objectives=objectives, history=info["history"])
+                       objectives=objectives, history=info["history"], original=original)
     t4 = time.perf_counter()
     return BuildReport(index=index, shapes=len(entries), failed=problems,
                        seconds={"read": t1 - t0, "render": t2 - t1, "plots": t3 - t2,
                                 "pages": t4 - t3, "total": t4 - t0})
+
+
+def _original(run_dir: Path, out: Path) -> dict | None:
+    """Picture a seeded run's object above the shape fitted to it, for the index."""
+    own = run_dir / ORIGINAL_NAME
+    if not own.is_file():
+        return None
+    fit = Fit.read(own)
+    fitted = fit.mesh(128)
+    try:
+        obj, _, _ = prepare_mesh(fit.source)
+        what = f"{Path(fit.source).name} (top row) and the supershape fitted to it"
+    except GielisError:  # the object's file has moved since the fit: show the fit alone
+        obj, what = fitted, f"the supershape fitted to {Path(fit.source).name} (moved since)"
+    image, iou = compare_sheet(obj, fitted, labels=("object", "fit"))
+    save_png(out / "img" / "original.png", image, colors=256)
+    genes = ", ".join(f"{k}={v:g}" for k, v in fit.genome.items())
+    caption = (f"{what}, from the same views: Chamfer distance {fit.chamfer:.3g} "
+               f"({100 * fit.chamfer_relative:.1f} % of the object's diagonal), silhouettes "
+               f"agree by IoU {iou.mean():.2f} on average. The run started around its genes "
+               f"({genes}); distance_to_original says how far each shape has gone.")
+    return {"img": "img/original.png", "caption": caption,
+            "alt": f"{Path(fit.source).name} and its fitted supershape from 12 views"}
 
 
 def build_scores_gallery(source: str | Path | Iterable, out_dir: str | Path, *,

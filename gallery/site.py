@@ -160,7 +160,7 @@ def write_site(out: Path, entries: list[Entry], *, title: str, lede: str, facts:
                generations: list[int] | None = None, ranked: bool = False,
                table_title: str = "Shapes", featured: int = 0,
                space_label: str | None = None, objectives: list[str] | None = None,
-               history: list[dict] | None = None) -> Path:
+               history: list[dict] | None = None, original: dict | None = None) -> Path:
     """Write ``index.html``, ``shapes/*.html`` and ``static/``; return the index path.
 
     Parameters
@@ -189,6 +189,9 @@ def write_site(out: Path, entries: list[Entry], *, title: str, lede: str, facts:
         The run's objectives (the cards show these first).
     history : list of dict, optional
         Per generation ``hv`` and ``best``, for the history chart.
+    original : dict, optional
+        A run seeded from a user's object: ``img`` (the object above its fit, from the
+        same views), ``caption`` and ``alt``.
     """
     out = Path(out)
     (out / "shapes").mkdir(parents=True, exist_ok=True)
@@ -203,7 +206,7 @@ def write_site(out: Path, entries: list[Entry], *, title: str, lede: str, facts:
         plots=plots, failed=failed or [], generations=generations or [], ranked=ranked,
         table_title=table_title, card_cols=card_cols[:3], by_slug=by_slug,
         data=_data(entries, cols, list(objectives or []), list(history or [])),
-        has_history=bool(history) and len(history) > 1)
+        has_history=bool(history) and len(history) > 1, original=original)
     page = env.get_template("shape.html")
     for i, e in enumerate(entries):
         html = page.render(

@@ -7,11 +7,12 @@ from pathlib import Path
 
 import numpy as np
 
+from .framing import framing
 from .renderer import PICTURE_MARGIN, get_renderer
 from .viewpoints import view_captions
 from .viewset import ViewSet
 
-__all__ = ["contact_sheet", "sheet", "turntable", "save_png", "depth_to_rgb",
+__all__ = ["contact_sheet", "compare_sheet", "sheet", "turntable", "save_png", "depth_to_rgb",
            "silhouette_to_rgb"]
 
 #: The sheet's background matches the colour renders' background, so tiles do not show seams.
@@ -105,6 +106,58 @@ def contact_sheet(
     if font:
         _draw_captions(sheet, texts, font, cols, (w, h, strip, gap))
     return sheet
+
+
+def compare_sheet(
+    first,
+    second,
+    *,
+    size: int = 160,
+    views: str = "distinct-12",
+    labels: tuple[str, str] = ("object", "fit"),
+    cull: bool = False,
+) -> tuple[np.ndarray, np.ndarray]:
+    """Two meshes from the same views at one scale, a row each, and their silhouettes' IoU.
+
+    Both are framed on the first mesh's centre and bounding radius (grown to hold the
+    second), so a difference in size shows as one.
+
+    Parameters
+    ----------
+    first, second : trimesh.Trimesh
+        The meshes, in the same coordinates (an object and the shape fitted to it).
+    size : int
+        Pixels on a side of each view.
+    views : str
+        A viewpoint set name.
+    labels : (str, str)
+        What each row is, written under its views.
+    cull : bool
+        Back-face culling (off by default: a user's file may be open or badly wound).
+
+    Returns
+    -------
+    sheet : (H, W, 3) uint8
+        The first mesh's views above the second's; captions give the view and, on the
+        second row, the silhouettes' intersection over union in that view.
+    iou : ndarray (n_views,)
+        Intersection over union of the two silhouettes per view (1: the same outline).
+    """
+    c1, r1 = framing(np.asarray(first.vertices, float), np.asarray(first.faces))
+    r2 = float(np.linalg.norm(np.asarray(second.vertices, float) - c1, axis=1).max())
+    frame = (c1, max(r1, r2))
+    r = get_renderer(size, views, margin=PICTURE_MARGIN)
+    a = r.render(first, ("silhouette", "depth", "color"), cull=cull, frame=frame)
+    b = r.render(second, ("silhouette", "depth", "color"), cull=cull, frame=frame)
+    inter = np.logical_and(a.silhouette, b.silhouette).sum(axis=(1, 2))
+    union = np.logical_or(a.silhouette, b.silhouette).sum(axis=(1, 2))
+    iou = np.where(union > 0, inter / np.maximum(union, 1), 1.0)
+    where = view_captions(a.directions)
+    top = contact_sheet(a, "color", columns=6,
+                        captions=[f"{labels[0]} · {w.split(':')[0]}" for w in where])
+    low = contact_sheet(b, "color", columns=6,
+                        captions=[f"{labels[1]} · IoU {v:.2f}" for v in iou])
+    return np.concatenate([top, low], axis=0), iou
 
 
 def _caption_font(texts: list[str], width: int):

@@ -122,11 +122,14 @@ class Renderer:
         half = math.atan(math.tan(math.asin(1.0 / CAMERA_DISTANCE)) * (1.0 + self.margin))
         return pr.PerspectiveCamera(yfov=2 * half, aspectRatio=1.0, znear=_ZNEAR, zfar=_ZFAR)
 
-    def _set_mesh(self, mesh) -> tuple[np.ndarray, float]:
+    def _set_mesh(self, mesh, frame=None) -> tuple[np.ndarray, float]:
         """Frame ``mesh`` and hand it to the depth pass; the colour pass takes it on demand."""
         vertices = np.asarray(mesh.vertices, dtype=np.float64)
         faces = np.asarray(mesh.faces, dtype=np.int64)
-        centre, radius = framing(vertices, faces)
+        if frame is None:
+            centre, radius = framing(vertices, faces)
+        else:
+            centre, radius = np.asarray(frame[0], dtype=np.float64), float(frame[1])
         self._v = ((vertices - centre) / radius).astype(np.float32)
         self._f = faces.astype(np.uint32)
         self._ctx.make_current()
@@ -207,6 +210,7 @@ class Renderer:
         directions: np.ndarray | None = None,
         up: np.ndarray | None = None,
         cull: bool | None = None,
+        frame: tuple | None = None,
     ) -> ViewSet:
         """Render one mesh from every viewpoint.
 
@@ -222,6 +226,9 @@ class Renderer:
             Views other than the renderer's own for this call (turntables, close-ups).
         cull : bool, optional
             Override the renderer's back-face culling for this call.
+        frame : (centre, radius), optional
+            Frame the mesh on this centre and radius instead of its own, so that two meshes
+            (an object and its fit) are drawn at one scale; the views' ``meta`` says which.
 
         Returns
         -------
@@ -247,7 +254,7 @@ class Renderer:
             ups = poses[:, :3, 1].copy()
             mvps = self._mvps(poses)
         want_color = "color" in channels
-        centre, radius = self._set_mesh(mesh)
+        centre, radius = self._set_mesh(mesh, frame)
 
         cull = self.cull if cull is None else bool(cull)
         depth = self._window_to_distance(self._draw_depth(mvps, cull))

@@ -7,24 +7,31 @@ import numpy as np
 __all__ = ["superformula", "log_superformula"]
 
 
-def _log_abs_pow(x: np.ndarray, n: float) -> np.ndarray:
-    """log(|x| ** n) with 0 ** 0 = 1 and 0 ** n = 0 for n > 0, without overflow."""
+def _log_abs_pow(x: np.ndarray, n) -> np.ndarray:
+    """log(|x| ** n) with 0 ** 0 = 1 and 0 ** n = 0 for n > 0, without overflow.
+
+    ``n`` may be an array broadcasting against ``x`` (many genomes at once).
+    """
     ax = np.abs(x)
-    if n == 0:
+    if np.ndim(n) == 0 and n == 0:
         return np.zeros_like(ax)
-    with np.errstate(divide="ignore"):
-        return n * np.log(ax)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        out = n * np.log(ax)
+    if np.ndim(n) == 0:
+        return out
+    return np.where(np.broadcast_to(n, out.shape) == 0, 0.0, out)
 
 
 def log_superformula(theta, m: float, n1: float, n2: float, n3: float, a: float = 1.0,
                      b: float = 1.0) -> np.ndarray:
     """Natural log of the superformula radius; see :func:`superformula`.
 
+    The genes may be arrays that broadcast against ``theta`` (one row per genome).
     Working in log space keeps ``|cos|^n2 + |sin|^n3`` from overflowing or underflowing
     for the large exponents of paper 001's ``0-240`` range; only the final radius can be
     out of range, and that is the caller's to judge.
     """
-    if n1 == 0:
+    if np.any(np.asarray(n1) == 0):
         raise ValueError(f"n1={n1} makes the superformula undefined (exponent -1/n1)")
     theta = np.asarray(theta, dtype=np.float64)
     t = m * theta / 4.0
