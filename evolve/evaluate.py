@@ -57,7 +57,8 @@ def _needs_mesh(measures: tuple[str, ...]) -> bool:
 
 def evaluate_genome(space, genome: dict, measures: tuple[str, ...], resolution: int = 0,
                     render_size: int = VIEW_SIZE, views: str = VIEW_SET, *,
-                    policy: ScoringPolicy | None = None) -> Evaluation:
+                    policy: ScoringPolicy | None = None,
+                    options: dict | None = None) -> Evaluation:
     """Mesh ``genome`` in ``space`` and score it; an invalid shape is a result, not an error.
 
     The shape is meshed and scored as :data:`gielis.aesthetics.POLICY_CANDIDATE` says
@@ -82,6 +83,8 @@ def evaluate_genome(space, genome: dict, measures: tuple[str, ...], resolution: 
         ``view_set``).
     policy : ScoringPolicy, optional
         The whole policy instead (``render_size`` and ``views`` are then ignored).
+    options : dict, optional
+        Keyword options per measure (as :func:`gielis.aesthetics.score_shape` takes them).
 
     Returns
     -------
@@ -90,11 +93,13 @@ def evaluate_genome(space, genome: dict, measures: tuple[str, ...], resolution: 
     """
     if policy is None:
         policy = POLICY_CANDIDATE.replace(view_size=render_size, view_set=views)
-    return mesh_and_score(space, genome, measures, resolution, policy=policy)[0]
+    return mesh_and_score(space, genome, measures, resolution, policy=policy,
+                          options=options)[0]
 
 
 def mesh_and_score(space, genome: dict, measures: tuple[str, ...], resolution: int = 0, *,
-                   policy: ScoringPolicy = POLICY_CANDIDATE, keep_mesh: bool = False):
+                   policy: ScoringPolicy = POLICY_CANDIDATE, keep_mesh: bool = False,
+                   options: dict | None = None):
     """:func:`evaluate_genome` under ``policy``, and the mesh it scored (for pictures).
 
     Parameters
@@ -105,6 +110,8 @@ def mesh_and_score(space, genome: dict, measures: tuple[str, ...], resolution: i
         The scoring policy (:data:`gielis.aesthetics.POLICY_CANDIDATE` or a copy).
     keep_mesh : bool
         Mesh the shape even when only formula measures are asked for (they need no mesh).
+    options : dict, optional
+        Keyword options per measure.
 
     Returns
     -------
@@ -128,7 +135,7 @@ def mesh_and_score(space, genome: dict, measures: tuple[str, ...], resolution: i
     except GielisError as e:
         return Evaluation(genome, False, str(e), seconds=time.perf_counter() - t0), None
     scores = aesthetics.score_shape(mesh, genome=genome, measures=list(measures), policy=policy,
-                                    view_mesh=view_mesh)
+                                    view_mesh=view_mesh, options=options)
     values = {k: float(v) for k, v in scores.items()}
     return Evaluation(genome, True, None, values, dict(scores.reasons),
                       time.perf_counter() - t0), mesh
@@ -144,6 +151,8 @@ class EvalContext:
     measures : tuple of str
     resolution, render_size : int
     views : str
+    options : dict
+        Keyword options per measure.
     """
 
     space: object
@@ -151,6 +160,7 @@ class EvalContext:
     resolution: int
     render_size: int
     views: str
+    options: dict = field(default_factory=dict)
 
 
 def evaluate_task(ctx: EvalContext, genome: dict) -> dict:
@@ -164,7 +174,7 @@ def evaluate_task(ctx: EvalContext, genome: dict) -> dict:
         The genome to evaluate.
     """
     return evaluate_genome(ctx.space, genome, ctx.measures, ctx.resolution, ctx.render_size,
-                           ctx.views).to_dict()
+                           ctx.views, options=ctx.options).to_dict()
 
 
 def _crashed(genome: dict, how: str) -> dict:
@@ -186,13 +196,15 @@ class GenomeEvaluator:
         use, kept until :meth:`close`.
     resolution, render_size, views
         Mesh and render settings (see :func:`evaluate_genome`).
+    options : dict, optional
+        Keyword options per measure.
     task : callable, optional
         Stand-in for :func:`evaluate_task`, ``task(ctx, genome) -> dict``; module-level, so
         spawned workers can unpickle it.
     """
 
     def __init__(self, space, measures, *, workers: int = 1, resolution: int = 0,
-                 render_size: int = VIEW_SIZE, views: str = VIEW_SET,
+                 render_size: int = VIEW_SIZE, views: str = VIEW_SET, options: dict | None = None,
                  task: Callable[[EvalContext, dict], dict] | None = None):
         self.space = space
         self.measures = tuple(measures)
@@ -201,8 +213,9 @@ class GenomeEvaluator:
         self.render_size = int(render_size)
         self.views = views
         self.cache: dict[str, Evaluation] = {}
+        self.options = dict(options or {})
         self._context = EvalContext(space, self.measures, self.resolution, self.render_size,
-                                    views)
+                                    views, self.options)
         self._executor: Executor | None = None
         self._in_process = make_executor(1)
         self._task = task or evaluate_task
