@@ -44,6 +44,8 @@ os.environ.setdefault("PYOPENGL_PLATFORM", "osmesa")
 
 import numpy as np  # noqa: E402
 import trimesh  # noqa: E402
+from trimesh.creation import box, cone, cylinder, icosphere, revolve  # noqa: E402
+
 from gielis.aesthetics.printability import printability  # noqa: E402
 from gielis.filescore.slicer import find_slicer, slice_for_print  # noqa: E402
 from gielis.parallel import make_executor  # noqa: E402
@@ -56,7 +58,6 @@ from gielis.shapes import (  # noqa: E402
     presets,
     space,
 )
-from trimesh.creation import box, cone, cylinder, icosphere, revolve  # noqa: E402
 
 #: Supports over this share of the part's volume: the slicer says it needs them.
 SUPPORT_LIMIT = 0.05

@@ -41,11 +41,15 @@ _OPERATOR_HELP = {
     "crossover_rate": ("crossover rate (paper: 0.5 or 0.9)", None),
     "crossover_reading": ("pair = the rate is the chance a pair is crossed (uniform "
                           "exchange); gene = the chance each gene swaps (r and 1 - r then "
-                          "act alike)", "pair|gene"),
+                          "act alike); literal = a gene swaps when a draw is greater than "
+                          "the rate (chance 1 - rate), as the sentence reads",
+                          "pair|gene|literal"),
     "mutation_rate": ("per-gene mutation rate (paper: 0.01 or 0.1)", None),
     "mutation_reading": ("additive = x + N(0, (sigma*range)^2); multiplicative = x * "
-                         "N(1, sigma^2), the paper's 'multiplied by a mutation value'",
-                         "additive|multiplicative"),
+                         "N(1, sigma^2), the paper's 'multiplied by a mutation value'; "
+                         "literal = multiplicative with chance 1 - rate (the sentence's "
+                         "'greater than the mutation rate')",
+                         "additive|multiplicative|literal"),
     "sigma": ("Gaussian mutation step (additive: a fraction of each gene's range)", None),
 }
 
@@ -74,7 +78,7 @@ _BEST_FILES = 10
 #: Options a run is made of: given with --resume they would change the run.
 _RUN_OPTIONS = ("objectives", "genome", "range", "pop", "seed", "resolution",
                 "crossover_rate", "crossover_reading", "mutation_rate", "mutation_reading",
-                "sigma", "require")
+                "sigma", "require", "seed_from", "near_distance")
 
 
 def add_parser(sub) -> None:
@@ -127,6 +131,14 @@ def add_parser(sub) -> None:
                    help="slice the final set's STL files with PrusaSlicer (Debian's "
                    "prusa-slicer) as the print checks would print them; best/front.json "
                    "gets its verdict, print time and filament (slicer_* fields)")
+    p.add_argument("--seed-from", metavar="FILE",
+                   help="start from your own object: a fit written by 'gielis fit' (JSON), or "
+                   "a mesh file to fit first (the fit is kept beside it as FILE.fit.json); "
+                   "the first population lies around the fitted genes, and "
+                   "distance_to_original / near_original become measures the run can use")
+    p.add_argument("--near-distance", type=float, metavar="D",
+                   help="with --seed-from: the bound of near_original, as an RMS radius "
+                   "difference relative to the original's (default 0.1)")
     p.add_argument("--list-objectives", action="store_true",
                    help="list the measures usable as objectives and exit")
     p.set_defaults(func=run_evolve)
@@ -197,6 +209,9 @@ def _evolve(args) -> int:
         result = run_evolution(config, run_dir, resume=True, best_files=args.best_files)
     else:
         kw = _given(args)
+        if "seed_from" in kw:
+            kw["seed_from"], fitted_range = _seed_from(kw["seed_from"])
+            kw.setdefault("range", fitted_range)
         if "objectives" in kw:
             resolve_objectives(kw["objectives"])  # one clear line now, not after start-up
             kw["objectives"] = tuple(s.strip() for s in kw["objectives"].split(",")
@@ -238,6 +253,30 @@ def _slice_final_set(run_dir: Path, workers: int) -> None:
         said = card_text(m["slicer"]) or f"refused: {m['slicer']['slicer_message']}"
         print(f"  {m['files']['stl']}: {said}")
     write_json(front, doc, indent=1)
+
+
+def _seed_from(path: str) -> tuple[str, str]:
+    """Return the fit to seed a run from: a fit's JSON, or a mesh file fitted (kept beside it)."""
+    from gielis.evolve.fit import Fit  # (scipy)
+
+    src = Path(path)
+    if not src.is_file():
+        raise ParameterError(f"--seed-from {path}: no such file")
+    if src.suffix.lower() == ".json":
+        return str(src), Fit.read(src).range
+    kept = src.with_name(src.name + ".fit.json")
+    if kept.is_file() and kept.stat().st_mtime >= src.stat().st_mtime:
+        print(f"Using the fit of {src} in {kept}")
+        return str(kept), Fit.read(kept).range
+    from gielis.shapes.jsonfile import write_json
+
+    from .fit import fit_file
+
+    fit, _ = fit_file(src)
+    write_json(kept, fit.to_dict(), indent=2)
+    print(f"Fitted {src} (Chamfer {100 * fit.chamfer_relative:.2f} % of its diagonal) "
+          f"into {kept}")
+    return str(kept), fit.range
 
 
 def _list_objectives(objectives: dict) -> None:

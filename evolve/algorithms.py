@@ -139,6 +139,18 @@ def build_algorithm(space, config):
     return ALGORITHMS[config.algorithm].build(space, config)
 
 
+def _sampling(space, cfg, n: int | None = None):
+    """Uniform first genomes, or around a fit's genes when the run is seeded from one."""
+    from . import _parts as p  # pymoo, as in the builders
+
+    if not cfg.seed_from:
+        return p.SpaceSampling(space, n=n)
+    from .fit import Fit  # scipy's optimisers load only for a seeded run
+    from .sampling import SEED_SIGMA  # (pymoo, as _parts)
+
+    return p.SpaceSampling(space, n=n, around=Fit.read(cfg.seed_from).genome, sigma=SEED_SIGMA)
+
+
 @register_algorithm("nsga2", summary="default; pymoo NSGA-II, any mix of measures",
                     pop=40, generations=25, objectives=NSGA2_OBJECTIVES, min_pop=4,
                     # makers' default: only shapes that pass the print checks (require=()
@@ -149,7 +161,7 @@ def _nsga2(space, cfg):
     # pymoo loads when a run builds its algorithm, not when --help reads this registry
     from . import _parts as p
 
-    return p.NSGA2(pop_size=cfg.pop, sampling=p.SpaceSampling(space),
+    return p.NSGA2(pop_size=cfg.pop, sampling=_sampling(space, cfg),
                    crossover=p.SBX(prob=0.9, eta=15), mutation=p.PM(eta=20),
                    repair=p.QuantizeRepair(space), eliminate_duplicates=True)
 
@@ -168,7 +180,7 @@ def _ep(space, cfg):
     # pymoo loads when a run builds its algorithm, not when --help reads this registry
     from . import _parts as p
 
-    return p.GA(pop_size=1, n_offsprings=cfg.pop, sampling=p.SpaceSampling(space, n=cfg.pop),
+    return p.GA(pop_size=1, n_offsprings=cfg.pop, sampling=_sampling(space, cfg, n=cfg.pop),
                 selection=p.RandomSelection(), crossover=p.CloneParent(),
                 mutation=p.gaussian_mutation(cfg.mutation_reading, cfg.sigma, 1.0),
                 survival=p.MuPlusLambdaSurvival(1), advance_after_initial_infill=True,

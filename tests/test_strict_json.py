@@ -16,6 +16,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 import trimesh
+
 from gielis.shapes.jsonfile import dumps, loads, read_json, write_json
 
 ROOT = Path(__file__).resolve().parents[1]

@@ -9,8 +9,9 @@ from __future__ import annotations
 import os
 import re
 
-import gielis.cli.demo as demo
 import pytest
+
+import gielis.cli.demo as demo
 from gielis.cli.main import build_parser
 from gielis.shapes.presets import PRESETS
 
@@ -61,9 +62,8 @@ def _flags_of(command: str) -> set[str]:
 
 
 def test_score_into_a_gallery_folder_names_only_score_s_flags(tmp_path, capsys):
-    from gielis.cli import main
-
     import gielis
+    from gielis.cli import main
 
     gielis.export_mesh(gielis.preset("cube").mesh(16), tmp_path / "c.stl")
     site = tmp_path / "site"

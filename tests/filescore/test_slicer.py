@@ -12,6 +12,8 @@ import time
 import numpy as np
 import pytest
 import trimesh
+from trimesh.creation import box
+
 from gielis.filescore.slicer import (
     PROFILE,
     SlicerMissing,
@@ -22,7 +24,6 @@ from gielis.filescore.slicer import (
     slice_mesh,
     slice_meshes,
 )
-from trimesh.creation import box
 
 needs_slicer = pytest.mark.skipif(
     shutil.which("prusa-slicer") is None,

@@ -6,6 +6,7 @@ import http.client
 import threading
 
 import pytest
+
 from gielis.cli import main
 from gielis.interactive.server import RatingServer
 

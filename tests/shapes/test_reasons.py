@@ -6,6 +6,7 @@ import json
 
 import pytest
 import trimesh
+
 from gielis.cli import main
 from gielis.shapes import MeshError, load_mesh
 
