@@ -3,12 +3,12 @@
 from __future__ import annotations
 
 import argparse
-import json
 import sys
 import time
 from pathlib import Path
 
 from gielis.shapes.errors import ParameterError
+from gielis.shapes.jsonfile import dumps, write_json
 
 __all__ = ["add_parser", "fit_file"]
 
@@ -112,7 +112,6 @@ def run_fit(args) -> int:
                              "--genome supershape")
     from gielis.evolve.fit import UPS  # (scipy)
     from gielis.render.pictures import compare_sheet, save_png  # (OpenGL)
-    from gielis.shapes.atomic import atomic_write
 
     if args.up not in UPS:
         raise ParameterError(f"--up {args.up!r} is not one of {', '.join(UPS)}")
@@ -123,10 +122,10 @@ def run_fit(args) -> int:
     data = fit.to_dict()
     data["silhouette_iou"] = [round(float(v), 4) for v in iou]
     data["sheet"] = str(sheet_path)
-    atomic_write(out, json.dumps(data, indent=2, allow_nan=False))
+    write_json(out, data, indent=2)
     save_png(sheet_path, image)
     if args.json:
-        print(json.dumps(data, indent=2, allow_nan=False))
+        print(dumps(data, indent=2))
         return 0
     print(f"Fitted {args.file} in {fit.seconds:.1f} s (poles along its {fit.up} axis):")
     print("  genes    " + ", ".join(f"{k}={v:g}" for k, v in fit.genome.items()))
