@@ -204,6 +204,7 @@ class EvolutionRun:
         """
         run_dir = Path(run_dir)
         if resume:
+            read_run_config(run_dir)  # not a run folder: say so, before making a lock file
             lock = lock_folder(run_dir)  # one writer: a second one stops here (BusyError)
             try:
                 stored = read_run_config(run_dir)  # as the lock holder left it
