@@ -21,7 +21,7 @@ VIEW_SIZE = 128
 # and the star, so their documented order held in only 5 of 8 poses; at 64 the deviations
 # are 0.4-2.0 % and sphere < ellipsoid < cube < star holds in every pose tested, for 1.5 x
 # the rendering (benchmarks/RESULTS.md).
-VIEW_SET = "fibonacci-64"
+VIEW_SET = render.DEFAULT_VIEWS
 CHANNELS = ("silhouette", "depth")
 
 

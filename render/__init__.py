@@ -13,6 +13,7 @@ from .framing import framing  # noqa: E402
 from .pictures import contact_sheet, save_png, sheet, turntable  # noqa: E402
 from .renderer import CHANNELS, PICTURE_MARGIN, PROJECTIONS, Renderer, get_renderer  # noqa: E402
 from .viewpoints import (  # noqa: E402
+    DEFAULT_VIEWS,
     DISTINCT_12,
     VIEWPOINT_SETS,
     azimuth_elevation,
@@ -25,6 +26,7 @@ from .viewset import ViewSet  # noqa: E402
 
 __all__ = [
     "CHANNELS",
+    "DEFAULT_VIEWS",
     "DISTINCT_12",
     "PICTURE_MARGIN",
     "PROJECTIONS",

@@ -18,9 +18,10 @@ from .glpass import MeshPass
 __all__ = ["DepthPass"]
 
 #: Views drawn between flushes. llvmpipe bins a flush's triangles, then rasterises them: with
-#: a rasteriser thread it does so while the calling thread bins the next views, so 42 views
-#: in three flushes ran 1.35x one flush on 2 cores; single-threaded, 2-3 flushes are 3 % faster
-#: than one (the bins stay nearer the cache) and a flush per view 12 % slower.
+#: a rasteriser thread it does so while the calling thread bins the next views, so a few
+#: flushes per candidate beat one (1.35x on 2 cores, measured at 42 views); single-threaded,
+#: 2-3 flushes are 3 % faster than one (the bins stay nearer the cache) and a flush per view
+#: 12 % slower.
 _FLUSH_EVERY = 14
 
 _VERTEX = """#version 330 core
@@ -73,7 +74,8 @@ class DepthPass(MeshPass):
         (GL.glEnable if cull else GL.glDisable)(GL.GL_CULL_FACE)
         GL.glCullFace(GL.GL_BACK)
         GL.glFrontFace(GL.GL_CCW)
-        # One clear of the whole buffer: 42 scissored ones cost 2-3 ms more per candidate.
+        # One clear of the whole buffer: one scissored clear per view cost 2-3 ms more per
+        # candidate (measured at 42 views).
         GL.glDisable(GL.GL_SCISSOR_TEST)
         GL.glClear(GL.GL_DEPTH_BUFFER_BIT)
         # The scissor keeps each view inside its tile whatever the mesh does.

@@ -16,7 +16,7 @@ from .colorpass import ColorPass, Light
 from .errors import RenderError
 from .framing import framing
 from .tiled import TileContext
-from .viewpoints import viewpoints
+from .viewpoints import DEFAULT_VIEWS, viewpoints
 from .viewset import ViewSet
 
 __all__ = ["Renderer", "get_renderer", "CHANNELS", "PROJECTIONS", "PICTURE_MARGIN"]
@@ -81,7 +81,7 @@ class Renderer:
     def __init__(
         self,
         size: int = 128,
-        views: str | np.ndarray = "icosphere-42",
+        views: str | np.ndarray = DEFAULT_VIEWS,
         projection: str = "orthographic",
         *,
         margin: float = 0.0,
@@ -311,7 +311,7 @@ _CACHE_PID: int | None = None
 
 
 def get_renderer(
-    size: int = 128, views: str = "icosphere-42", projection: str = "orthographic",
+    size: int = 128, views: str = DEFAULT_VIEWS, projection: str = "orthographic",
     *, margin: float = 0.0,
 ) -> Renderer:
     """Return the process's renderer for these settings, created on first use and kept.

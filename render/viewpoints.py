@@ -8,8 +8,14 @@ from collections.abc import Callable
 import numpy as np
 import trimesh
 
-__all__ = ["viewpoints", "VIEWPOINT_SETS", "register_viewpoints", "DISTINCT_12",
+__all__ = ["viewpoints", "VIEWPOINT_SETS", "DEFAULT_VIEWS", "register_viewpoints", "DISTINCT_12",
            "from_azimuth_elevation", "azimuth_elevation", "view_captions"]
+
+#: The view set a renderer uses when none is named, and the one the measures render with
+#: (``gielis.aesthetics.scoring.VIEW_SET`` says why 64). Fibonacci directions, not an
+#: icosphere's: those come in antipodal pairs, and an orthographic view from -d is the
+#: mirror image of the one from d, so the icosphere's 42 hold only 21 distinct outlines.
+DEFAULT_VIEWS = "fibonacci-64"
 
 #: name -> function returning (N, 3) unit vectors; add a set with :func:`register_viewpoints`.
 VIEWPOINT_SETS: dict[str, Callable[[], np.ndarray]] = {}
@@ -122,15 +128,15 @@ def fibonacci(n: int) -> np.ndarray:
     return _unit(np.column_stack([r * np.cos(theta), r * np.sin(theta), z]))
 
 
-def viewpoints(name: str = "icosphere-42") -> np.ndarray:
+def viewpoints(name: str = DEFAULT_VIEWS) -> np.ndarray:
     """Return the unit camera directions of a named viewpoint set.
 
     Parameters
     ----------
     name : str
-        ``"icosphere-42"`` (default), ``"icosphere-162"``, ``"dodecahedron-20"``,
-        ``"distinct-12"`` (:data:`DISTINCT_12`, for pictures) or ``"fibonacci-N"`` for any
-        whole N >= 1.
+        ``"fibonacci-N"`` for any whole N >= 1 (default :data:`DEFAULT_VIEWS`),
+        ``"icosphere-42"``, ``"icosphere-162"``, ``"dodecahedron-20"`` or ``"distinct-12"``
+        (:data:`DISTINCT_12`, for pictures).
 
     Returns
     -------

@@ -124,7 +124,7 @@ def test_rotating_a_shape_rotates_its_framing(renderer, lump):
 def test_same_mesh_gives_identical_arrays_every_run(renderer, star):
     a = renderer.render(star, ("depth", "color"))
     b = renderer.render(star, ("depth", "color"))
-    with Renderer(size=64) as fresh:
+    with Renderer(size=64, views="icosphere-42") as fresh:   # the fixture's settings
         c = fresh.render(star, ("depth", "color"))
     for x in (b, c):
         assert np.array_equal(a.silhouette, x.silhouette)

@@ -17,8 +17,10 @@ def test_sets_are_unit_vectors_of_the_named_size(name, n):
     assert np.array_equal(d, viewpoints(name))  # deterministic
 
 
-def test_default_is_icosphere_42():
-    assert np.array_equal(viewpoints(), viewpoints("icosphere-42"))
+def test_default_is_the_measures_view_set():
+    from gielis.aesthetics.scoring import VIEW_SET
+
+    assert np.array_equal(viewpoints(), viewpoints(VIEW_SET))
 
 
 @pytest.mark.parametrize("name", ["icosphere-42", "icosphere-162", "dodecahedron-20"])
