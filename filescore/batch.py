@@ -79,7 +79,7 @@ def find_mesh_files(paths: Iterable[str | Path], *, recursive: bool = False) -> 
 
 
 def score_file(path: str | Path, measures: Iterable[str] | None = None, *,
-               max_triangles: int | None = MAX_TRIANGLES, wall_rays: int = 0,
+               max_triangles: int | None = MAX_TRIANGLES,
                size: int = RENDER_SIZE, views: str = RENDER_VIEWS,
                scorer: Scorer | None = None, units: str = "mm",
                size_mm: float | None = None) -> FileResult:
@@ -93,9 +93,6 @@ def score_file(path: str | Path, measures: Iterable[str] | None = None, *,
         :func:`file_measures`).
     max_triangles : int or None
         Meshes with more triangles are simplified to this many (None: never).
-    wall_rays : int
-        Unused: the printability report measures the wall at every face (kept so older
-        callers still work).
     size, views : int, str
         Render settings for the view-based measures (the file policy's by default,
         :data:`gielis.aesthetics.POLICY_FILE`).
@@ -197,7 +194,7 @@ def _crashed(path: Path, how: str) -> FileResult:
 
 def score_files(paths: Iterable[str | Path], measures: Iterable[str] | None = None, *,
                 workers: int = 1, progress: Callable[[FileResult], None] | None = None,
-                max_triangles: int | None = MAX_TRIANGLES, wall_rays: int = 0,
+                max_triangles: int | None = MAX_TRIANGLES,
                 size: int = RENDER_SIZE, views: str = RENDER_VIEWS,
                 scorer: Scorer | None = None, units: str = "mm",
                 size_mm: float | None = None) -> Iterator[FileResult]:
