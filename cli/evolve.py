@@ -3,13 +3,14 @@
 from __future__ import annotations
 
 import argparse
-import json
 import os
 import time
 from pathlib import Path
 
 from gielis.evolve.algorithms import ALGORITHMS  # the registry alone: no pymoo
 from gielis.shapes.errors import ParameterError
+from gielis.shapes.jsonfile import read_json
+from gielis.shapes.locks import check_free
 
 from .options import add_dask_option
 from .runs import print_front
@@ -40,11 +41,15 @@ _OPERATOR_HELP = {
     "crossover_rate": ("crossover rate (paper: 0.5 or 0.9)", None),
     "crossover_reading": ("pair = the rate is the chance a pair is crossed (uniform "
                           "exchange); gene = the chance each gene swaps (r and 1 - r then "
-                          "act alike)", "pair|gene"),
+                          "act alike); literal = a gene swaps when a draw is greater than "
+                          "the rate (chance 1 - rate), as the sentence reads",
+                          "pair|gene|literal"),
     "mutation_rate": ("per-gene mutation rate (paper: 0.01 or 0.1)", None),
     "mutation_reading": ("additive = x + N(0, (sigma*range)^2); multiplicative = x * "
-                         "N(1, sigma^2), the paper's 'multiplied by a mutation value'",
-                         "additive|multiplicative"),
+                         "N(1, sigma^2), the paper's 'multiplied by a mutation value'; "
+                         "literal = multiplicative with chance 1 - rate (the sentence's "
+                         "'greater than the mutation rate')",
+                         "additive|multiplicative|literal"),
     "sigma": ("Gaussian mutation step (additive: a fraction of each gene's range)", None),
 }
 
@@ -73,7 +78,7 @@ _BEST_FILES = 10
 #: Options a run is made of: given with --resume they would change the run.
 _RUN_OPTIONS = ("objectives", "genome", "range", "pop", "seed", "resolution",
                 "crossover_rate", "crossover_reading", "mutation_rate", "mutation_reading",
-                "sigma", "require")
+                "sigma", "require", "seed_from", "near_distance")
 
 
 def add_parser(sub) -> None:
@@ -118,9 +123,22 @@ def add_parser(sub) -> None:
                    f"best first (default {_BEST_FILES}); every shape of it gets a picture and its "
                    "genome and command in best/front.json")
     p.add_argument("--require", metavar="A,B",
-                   help="measure outputs every candidate must pass (>= 1), as constraints: "
-                   "e.g. print_ok keeps only shapes that pass the print checks at the "
-                   "60 mm print size")
+                   help="measure outputs every candidate must pass (>= 1), as constraints; "
+                   "default for nsga2: print_ok (only shapes that pass the print checks at "
+                   "the 60 mm print size), for ep and paper-moea none (as the papers ran); "
+                   "'none' requires nothing")
+    p.add_argument("--slicer", action="store_true",
+                   help="slice the final set's STL files with PrusaSlicer (Debian's "
+                   "prusa-slicer) as the print checks would print them; best/front.json "
+                   "gets its verdict, print time and filament (slicer_* fields)")
+    p.add_argument("--seed-from", metavar="FILE",
+                   help="start from your own object: a fit written by 'gielis fit' (JSON), or "
+                   "a mesh file to fit first (the fit is kept beside it as FILE.fit.json); "
+                   "the first population lies around the fitted genes, and "
+                   "distance_to_original / near_original become measures the run can use")
+    p.add_argument("--near-distance", type=float, metavar="D",
+                   help="with --seed-from: the bound of near_original, as an RMS radius "
+                   "difference relative to the original's (default 0.1)")
     p.add_argument("--list-objectives", action="store_true",
                    help="list the measures usable as objectives and exit")
     p.set_defaults(func=run_evolve)
@@ -154,6 +172,13 @@ def run_evolve(args) -> int:
         return 0
     if args.best_files < 0:
         raise ParameterError(f"--best-files {args.best_files} must be 0 or more")
+    if args.slicer:
+        from gielis.filescore.slicer import find_slicer  # lazy: only with --slicer
+
+        find_slicer()  # a missing slicer is one line before the run, not after it
+        if args.best_files == 0:
+            raise ParameterError("--slicer needs STL files of the final set: drop "
+                                 "--best-files 0")
     try:
         return _evolve(args)
     except ConfigError as e:  # the library names the option; the user typed a flag
@@ -184,6 +209,9 @@ def _evolve(args) -> int:
         result = run_evolution(config, run_dir, resume=True, best_files=args.best_files)
     else:
         kw = _given(args)
+        if "seed_from" in kw:
+            kw["seed_from"], fitted_range = _seed_from(kw["seed_from"])
+            kw.setdefault("range", fitted_range)
         if "objectives" in kw:
             resolve_objectives(kw["objectives"])  # one clear line now, not after start-up
             kw["objectives"] = tuple(s.strip() for s in kw["objectives"].split(",")
@@ -194,6 +222,7 @@ def _evolve(args) -> int:
         run_dir = Path(args.run or f"runs/{args.algorithm}-{time.strftime('%Y%m%d-%H%M%S')}"
                        f"-s{config.seed}")
         if run_dir.exists() and any(run_dir.iterdir()):
+            check_free(run_dir)  # a run going there: say so (exit 2)
             raise ConfigError("run_dir", f"{run_dir} already exists: continue it with "
                               f"--resume {run_dir}, or choose another --run")
         print(f"Run folder {run_dir}  ({args.algorithm}, pop {config.pop}, "
@@ -204,8 +233,52 @@ def _evolve(args) -> int:
         except KeyboardInterrupt:
             print(f"Interrupted. Continue with: gielis evolve --resume {run_dir}")
             raise
+    if args.slicer:
+        _slice_final_set(Path(result.run_dir), config.workers)
     _print_result(result.run_dir)
     return 0
+
+
+def _slice_final_set(run_dir: Path, workers: int) -> None:
+    """Add PrusaSlicer's verdict, time and filament to each sliced shape of best/front.json."""
+    from gielis.filescore.slicer import card_fields, card_text, slice_files  # lazy
+    from gielis.shapes.jsonfile import write_json  # lazy, as above
+
+    front = run_dir / "best" / "front.json"
+    doc = read_json(front)
+    todo = [m for m in doc if m.get("files", {}).get("stl")]
+    print(f"Slicing {len(todo)} shapes of the final set with PrusaSlicer")
+    results = slice_files([front.parent / m["files"]["stl"] for m in todo],
+                          workers=max(1, int(workers or 1)))
+    for m, r in zip(todo, results, strict=True):
+        m["slicer"] = card_fields(r)
+        said = card_text(m["slicer"]) or f"refused: {m['slicer']['slicer_message']}"
+        print(f"  {m['files']['stl']}: {said}")
+    write_json(front, doc, indent=1)
+
+
+def _seed_from(path: str) -> tuple[str, str]:
+    """Return the fit to seed a run from: a fit's JSON, or a mesh file fitted (kept beside it)."""
+    from gielis.evolve.fit import Fit  # (scipy)
+
+    src = Path(path)
+    if not src.is_file():
+        raise ParameterError(f"--seed-from {path}: no such file")
+    if src.suffix.lower() == ".json":
+        return str(src), Fit.read(src).range
+    kept = src.with_name(src.name + ".fit.json")
+    if kept.is_file() and kept.stat().st_mtime >= src.stat().st_mtime:
+        print(f"Using the fit of {src} in {kept}")
+        return str(kept), Fit.read(kept).range
+    from gielis.shapes.jsonfile import write_json
+
+    from .fit import fit_file
+
+    fit, _ = fit_file(src)
+    write_json(kept, fit.to_dict(), indent=2)
+    print(f"Fitted {src} (Chamfer {100 * fit.chamfer_relative:.2f} % of its diagonal) "
+          f"into {kept}")
+    return str(kept), fit.range
 
 
 def _list_objectives(objectives: dict) -> None:
@@ -222,7 +295,7 @@ def _list_objectives(objectives: dict) -> None:
 
 
 def _print_result(run_dir: Path) -> None:
-    summary = json.loads((run_dir / "summary.json").read_text())
+    summary = read_json(run_dir / "summary.json")
     print(f"Done: {summary['generations']} generations, {summary['evaluations']} evaluations, "
           f"{summary['invalid']} infeasible.")
     print_front(run_dir, summary["front"])

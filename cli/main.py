@@ -19,7 +19,7 @@ import importlib.util
 import sys
 from importlib.metadata import version
 
-from gielis.shapes.errors import GielisError, OptionError, ParameterError
+from gielis.shapes.errors import BusyError, GielisError, OptionError, ParameterError
 
 __all__ = ["main", "build_parser"]
 
@@ -27,7 +27,8 @@ __all__ = ["main", "build_parser"]
 #: import: no numpy, trimesh, pymoo or OpenGL at module level.
 COMMAND_MODULES = ("gielis.cli.shape", "gielis.cli.render", "gielis.cli.score",
                    "gielis.cli.evolve", "gielis.cli.runs", "gielis.cli.gallery",
-                   "gielis.cli.measures", "gielis.cli.interactive", "gielis.cli.experiment")
+                   "gielis.cli.fit", "gielis.cli.measures", "gielis.cli.interactive",
+                   "gielis.cli.experiment")
 
 _EXAMPLES = """examples:
   gielis presets                          # the named shapes
@@ -158,7 +159,7 @@ def main(argv: list[str] | None = None) -> int:
         print(f"gielis {args.command}: error: --{e.parameter.replace('_', '-')} {e.problem}",
               file=sys.stderr)
         return 2
-    except ParameterError as e:
+    except (ParameterError, BusyError) as e:  # a bad argument, or a folder already in use
         if args.traceback:
             raise
         print(f"gielis {args.command}: error: {e}", file=sys.stderr)

@@ -66,6 +66,8 @@ class AlgorithmSpec:
         The smallest population it can run.
     options : mapping
         The operator options (of :data:`OPERATOR_OPTIONS`) it reads, with their defaults.
+    require : tuple of str
+        Measure outputs every candidate must pass unless the run says otherwise.
     """
 
     name: str
@@ -76,6 +78,7 @@ class AlgorithmSpec:
     objectives: tuple[str, ...]
     min_pop: int = 1
     options: Mapping[str, object] = field(default_factory=dict)
+    require: tuple[str, ...] = ()
 
 
 ALGORITHMS: dict[str, AlgorithmSpec] = {}
@@ -83,8 +86,8 @@ ALGORITHMS: dict[str, AlgorithmSpec] = {}
 
 def register_algorithm(name: str, *, summary: str, pop: int, generations: int,
                        objectives: tuple[str, ...], min_pop: int = 1,
-                       options: Mapping[str, object] | None = None
-                       ) -> Callable[[Builder], Builder]:
+                       options: Mapping[str, object] | None = None,
+                       require: tuple[str, ...] = ()) -> Callable[[Builder], Builder]:
     """Register a builder ``(space, config) -> pymoo Algorithm`` with its defaults.
 
     Parameters
@@ -102,6 +105,8 @@ def register_algorithm(name: str, *, summary: str, pop: int, generations: int,
     options : mapping, optional
         The operator options it reads (names from :data:`OPERATOR_OPTIONS`) and their
         defaults; every other operator option is refused for it.
+    require : tuple of str
+        Measure outputs its candidates must pass by default (a run's ``require`` overrides).
 
     Raises
     ------
@@ -116,7 +121,7 @@ def register_algorithm(name: str, *, summary: str, pop: int, generations: int,
     def deco(fn: Builder) -> Builder:
         ALGORITHMS[name] = AlgorithmSpec(name, fn, summary, int(pop), int(generations),
                                          tuple(objectives), int(min_pop),
-                                         MappingProxyType(opts))
+                                         MappingProxyType(opts), tuple(require))
         return fn
     return deco
 
@@ -134,14 +139,29 @@ def build_algorithm(space, config):
     return ALGORITHMS[config.algorithm].build(space, config)
 
 
+def _sampling(space, cfg, n: int | None = None):
+    """Uniform first genomes, or around a fit's genes when the run is seeded from one."""
+    from . import _parts as p  # pymoo, as in the builders
+
+    if not cfg.seed_from:
+        return p.SpaceSampling(space, n=n)
+    from .fit import Fit  # scipy's optimisers load only for a seeded run
+    from .sampling import SEED_SIGMA  # (pymoo, as _parts)
+
+    return p.SpaceSampling(space, n=n, around=Fit.read(cfg.seed_from).genome, sigma=SEED_SIGMA)
+
+
 @register_algorithm("nsga2", summary="default; pymoo NSGA-II, any mix of measures",
-                    pop=40, generations=25, objectives=NSGA2_OBJECTIVES, min_pop=4)
+                    pop=40, generations=25, objectives=NSGA2_OBJECTIVES, min_pop=4,
+                    # makers' default: only shapes that pass the print checks (require=()
+                    # or "none" drops it); the papers' algorithms keep the papers' settings
+                    require=("print_ok",))
 def _nsga2(space, cfg):
     """Pymoo NSGA-II with SBX and polynomial mutation, children rounded to the space's grid."""
     # pymoo loads when a run builds its algorithm, not when --help reads this registry
     from . import _parts as p
 
-    return p.NSGA2(pop_size=cfg.pop, sampling=p.SpaceSampling(space),
+    return p.NSGA2(pop_size=cfg.pop, sampling=_sampling(space, cfg),
                    crossover=p.SBX(prob=0.9, eta=15), mutation=p.PM(eta=20),
                    repair=p.QuantizeRepair(space), eliminate_duplicates=True)
 
@@ -160,7 +180,7 @@ def _ep(space, cfg):
     # pymoo loads when a run builds its algorithm, not when --help reads this registry
     from . import _parts as p
 
-    return p.GA(pop_size=1, n_offsprings=cfg.pop, sampling=p.SpaceSampling(space, n=cfg.pop),
+    return p.GA(pop_size=1, n_offsprings=cfg.pop, sampling=_sampling(space, cfg, n=cfg.pop),
                 selection=p.RandomSelection(), crossover=p.CloneParent(),
                 mutation=p.gaussian_mutation(cfg.mutation_reading, cfg.sigma, 1.0),
                 survival=p.MuPlusLambdaSurvival(1), advance_after_initial_infill=True,

@@ -8,7 +8,6 @@ CLI read a filled-in ``RunConfig``.
 
 from __future__ import annotations
 
-import json
 import os
 import platform
 import sys
@@ -17,8 +16,8 @@ from importlib.metadata import PackageNotFoundError, version
 from pathlib import Path
 
 from gielis.aesthetics.scoring import VIEW_SET
-from gielis.shapes.atomic import atomic_write
 from gielis.shapes.errors import OptionError
+from gielis.shapes.jsonfile import read_json, write_json
 
 from .algorithms import (
     ALGORITHMS,
@@ -46,7 +45,8 @@ class ConfigError(OptionError):
 #: changes speed only, ``generations`` may grow to extend a run).
 IDENTITY = ("algorithm", "objectives", "genome", "range", "pop", "seed", "resolution",
             "render_size", "views", "crossover_rate", "crossover_reading", "mutation_rate",
-            "mutation_reading", "sigma", "extra_measures", "require")
+            "mutation_reading", "sigma", "extra_measures", "require", "seed_from",
+            "near_distance")
 
 
 @dataclass
@@ -80,8 +80,16 @@ class RunConfig:
     sigma: float | None = None
     extra_measures: tuple[str, ...] = ()
     #: Measure outputs every candidate must pass (value >= 1, e.g. ``print_ok``): a
-    #: candidate that fails one is infeasible, whatever its objectives.
-    require: tuple[str, ...] = ()
+    #: candidate that fails one is infeasible, whatever its objectives. None takes the
+    #: algorithm's default (nsga2: ``print_ok``; ep and paper-moea: none, as the papers
+    #: ran); ``()`` or ``"none"`` requires nothing.
+    require: tuple[str, ...] | None = None
+    #: A fit written by ``gielis fit`` (its JSON file): the first population is drawn
+    #: around the fitted genes (``sigma`` of each gene's range), and the
+    #: ``distance_to_original`` measure compares candidates with the fitted object.
+    seed_from: str = ""
+    #: The bound of ``near_original`` (``distance_to_original`` at most this).
+    near_distance: float = 0.1
 
     def __post_init__(self):
         if self.algorithm not in ALGORITHMS:
@@ -99,9 +107,11 @@ class RunConfig:
                                   f"{reads}: leave it out")
         self.objectives = tuple(self.objectives) or d.objectives
         self.extra_measures = tuple(self.extra_measures)
+        if self.require is None:
+            self.require = d.require
         if isinstance(self.require, str):
             self.require = tuple(r.strip() for r in self.require.split(",") if r.strip())
-        self.require = tuple(self.require)
+        self.require = tuple(r for r in self.require if r != "none")
         self.pop = d.pop if self.pop is None else self.pop
         self.generations = d.generations if self.generations is None else self.generations
         self.workers = (os.cpu_count() or 1) if self.workers is None else self.workers
@@ -121,6 +131,8 @@ class RunConfig:
             v = getattr(self, name)
             if v is not None and not 0 <= v <= 1:
                 raise ConfigError(name, f"{v} is out of range [0, 1]")
+        if not self.near_distance > 0:
+            raise ConfigError("near_distance", f"{self.near_distance} must be positive")
         if self.sigma is not None and not 0 < self.sigma <= 1:
             raise ConfigError("sigma", f"{self.sigma} is out of range (0, 1]")
         if self.genome not in ("supershape", "donut"):
@@ -164,6 +176,7 @@ class RunConfig:
         names = {f.name for f in fields(cls)}
         spec = ALGORITHMS.get(d.get("algorithm", cls.algorithm))
         unread = set(OPERATOR_OPTIONS) - set(spec.options) if spec else set()
+        d = {"require": (), **d}  # a run stored before require had a default required none
         return cls(**{k: v for k, v in d.items() if k in names and k not in unread})
 
     def write(self, path: Path, extra: dict | None = None) -> None:
@@ -179,7 +192,7 @@ class RunConfig:
         data = {"config": self.to_dict(), "versions": package_versions(),
                 "python": sys.version.split()[0], "platform": platform.platform()}
         data.update(extra or {})
-        atomic_write(path, json.dumps(data, indent=2))
+        write_json(path, data, indent=2)
 
     @classmethod
     def read(cls, path: Path) -> RunConfig:
@@ -190,7 +203,7 @@ class RunConfig:
         path : Path
             The file :meth:`write` wrote.
         """
-        return cls.from_dict(json.loads(Path(path).read_text())["config"])
+        return cls.from_dict(read_json(path)["config"])
 
 
 def package_versions() -> dict[str, str]:

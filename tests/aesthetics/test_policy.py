@@ -13,10 +13,11 @@ import json
 import math
 from pathlib import Path
 
-import gielis.aesthetics as aesthetics
 import numpy as np
 import pytest
 import trimesh
+
+import gielis.aesthetics as aesthetics
 from gielis.aesthetics import POLICY_CANDIDATE, POLICY_FILE, ScoringPolicy, score_shape
 from gielis.aesthetics import registry as reg
 from gielis.aesthetics.policy import BLANK_VIEWS

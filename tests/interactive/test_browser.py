@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import pytest
+
 from gielis.interactive import SessionConfig
 from gielis.interactive.server import RatingServer
 
@@ -29,11 +30,11 @@ def _ratings_shown(page) -> list:
         return b ? Number(b.dataset.value) : null; })""")
 
 
-def test_a_whole_session_by_click_and_keyboard(in_browser, tmp_path):
-    in_browser(lambda b: _whole_session(b, tmp_path / "run"))
+def test_a_whole_session_by_click_and_keyboard(in_browser, tmp_path, screenshots):
+    in_browser(lambda b: _whole_session(b, tmp_path / "run", screenshots))
 
 
-def _whole_session(browser, d):
+def _whole_session(browser, d, screenshots):
     srv = RatingServer(d, SessionConfig(pop=4, generations=2, seed=4), workers=2).start()
     try:
         ctx, page = _page(browser)
@@ -43,7 +44,7 @@ def _whole_session(browser, d):
         assert page.locator("#next").is_disabled()
         page.wait_for_function("() => Array.from(document.images).every(i => i.complete "
                                "&& i.naturalWidth > 0)")
-        screenshot(page, "rate-desktop")
+        screenshot(page, "rate-desktop", screenshots)
         # by mouse
         page.locator("#shape-0 .stars button", has_text="7").click()
         page.locator("#shape-1 .stars button").nth(3).click()
@@ -120,7 +121,7 @@ def _whole_session(browser, d):
         assert page.evaluate("() => Array.from(document.images)"
                              ".filter(i => i.getAttribute('src'))"  # a picture holder waits empty
                              ".filter(i => !(i.naturalWidth > 0)).map(i => i.src)") == []
-        screenshot(page, "gallery")
+        screenshot(page, "gallery", screenshots)
         assert page.problems == []
         ctx.close()
     finally:
@@ -129,11 +130,11 @@ def _whole_session(browser, d):
     assert [r for *_, r, _ in cur] == [8, 4, 3, 10, 5, 9, 2, 6]
 
 
-def test_rating_page_reads_at_phone_width(in_browser, tmp_path):
-    in_browser(lambda b: _phone(b, tmp_path))
+def test_rating_page_reads_at_phone_width(in_browser, tmp_path, screenshots):
+    in_browser(lambda b: _phone(b, tmp_path, screenshots))
 
 
-def _phone(browser, tmp_path):
+def _phone(browser, tmp_path, screenshots):
     srv = RatingServer(tmp_path / "run", SessionConfig(pop=3, generations=2, seed=5),
                        workers=2).start()
     try:
@@ -143,14 +144,15 @@ def _phone(browser, tmp_path):
         page.locator("#shape-0 .stars button", has_text="6").click()
         page.wait_for_function("() => Array.from(document.images).every(i => i.complete "
                                "&& i.naturalWidth > 0)")
-        # nothing wider than the screen; all ten buttons of a card on one row
+        # nothing wider than the screen; the ten buttons of a card in two rows of five,
+        # each at least 44 x 44 px (a finger's size)
         assert page.evaluate("() => document.documentElement.scrollWidth") <= 390
         tops = page.evaluate("""() => Array.from(document.querySelectorAll(
             '#shape-0 .stars button')).map(b => Math.round(b.getBoundingClientRect().top))""")
-        assert len(set(tops)) == 1
+        assert sorted(tops.count(t) for t in set(tops)) == [5, 5]
         box = page.locator("#shape-0 .stars button").first.bounding_box()
-        assert box["width"] >= 28 and box["height"] >= 36  # big enough for a thumb
-        screenshot(page, "rate-phone")
+        assert box["width"] >= 44 and box["height"] >= 44
+        screenshot(page, "rate-phone", screenshots)
         assert page.problems == []
         ctx.close()
     finally:
