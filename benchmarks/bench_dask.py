@@ -1,8 +1,9 @@
 """Dask backend: 1 -> 2 worker scaling, overhead against the local pool, bytes per evaluation.
 
-The work is what `gielis evolve` sends: N random genomes of one range, each meshed, rendered
-(42 views, 128 px) and scored with the default NSGA-II objectives' measures in a worker;
-only numbers come back. Every figure comes from this one process, alternating backends:
+The work is what `gielis evolve` sends: N random genomes of one range, each meshed,
+rendered (the measures' views, 64 at 128 px) and scored with the default NSGA-II
+objectives' measures in a worker; only numbers come back. Every figure comes from this
+one process, alternating backends:
 
     python benchmarks/bench_dask.py [--genomes 120] [--rounds 2]
 """

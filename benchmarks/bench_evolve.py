@@ -1,7 +1,8 @@
 """End-to-end NSGA-II evaluations/s against rendering alone, same candidates, same run.
 
 The fast path is ``gielis evolve``'s loop: NSGA-II with the default objectives
-(view_complexity, mirror_symmetry, paper_fitness), 42 views at 128 px, 2 spawned workers
+(view_complexity, mirror_symmetry, paper_fitness), the measures' views
+(``gielis.aesthetics.scoring.VIEW_SET`` at ``VIEW_SIZE``: 64 at 128 px), 2 spawned workers
 that mesh, render and measure and return numbers, the SQLite store and a checkpoint per
 generation. The baseline is the floor under it: the same distinct genomes meshed and
 rendered (silhouette + depth) by 2 spawned workers of a plain ``ProcessPoolExecutor`` (not
@@ -33,6 +34,7 @@ def _render_only(args) -> int:
     space_json, genome = args
     import gielis.render as render
     from gielis import InvalidShape
+    from gielis.aesthetics.scoring import VIEW_SET, VIEW_SIZE  # the views the loop renders
     from gielis.shapes.spaces import ParameterSpace
 
     sp = ParameterSpace.from_json(space_json)
@@ -40,7 +42,7 @@ def _render_only(args) -> int:
         mesh = sp.shape(genome).mesh(64)
     except InvalidShape:
         return 0
-    vs = render.get_renderer(128, "fibonacci-42").render(mesh, ("silhouette", "depth"))
+    vs = render.get_renderer(VIEW_SIZE, VIEW_SET).render(mesh, ("silhouette", "depth"))
     return int(vs.silhouette.sum())
 
 
@@ -56,11 +58,12 @@ def main() -> None:
 
     import gielis.render as render
     from gielis import space
+    from gielis.aesthetics.scoring import VIEW_SET, VIEW_SIZE
     from gielis.evolve import RunConfig, RunStore, run_evolution
 
     print(f"# bench_evolve  {platform.node()}  {os.cpu_count()} cores  "
           f"{time.strftime('%Y-%m-%d')}  pop {args.pop} x {args.generations} gens, "
-          f"{args.workers} workers, 42 views @ 128 px")
+          f"{args.workers} workers, {VIEW_SET} @ {VIEW_SIZE} px")
     with tempfile.TemporaryDirectory() as tmp:
         run_dir = Path(tmp) / "run"
         lines = []

@@ -1,10 +1,10 @@
-"""Cost of the default measure set per candidate, given 42 precomputed views at 128 px.
+"""Cost of the default measure set per candidate, given the measures' precomputed views.
 
 Run: ``.venv/bin/python benchmarks/bench_measures.py`` (``--repeat N``). The views are
 rendered once per shape beforehand; each timed call gets a fresh mesh (trimesh's cached
 adjacency cold, as for a new candidate), its views and genome. Next to it, in the same
 process, the baselines the measures replace: view complexity with a Python loop over the
-861 view pairs, and scikit-image SSIM over all pairs (DESIGN.md: ≈ 0.8 s a candidate).
+view pairs (2016 for 64 views), and scikit-image SSIM over all pairs.
 Like the workers, it runs with one BLAS and one OpenCV thread (the environment overrides).
 """
 
@@ -29,6 +29,7 @@ import gielis.aesthetics as aesthetics  # noqa: E402
 import gielis.render as render  # noqa: E402  (sets PYOPENGL_PLATFORM before OpenGL loads)
 from gielis import Supershape  # noqa: E402
 from gielis.aesthetics.complexity import view_descriptors  # noqa: E402
+from gielis.aesthetics.scoring import VIEW_SET, VIEW_SIZE  # noqa: E402
 
 SHAPES = {
     "star": dict(m1=6, n11=5, n12=10, n13=10, m2=4, n21=10, n22=10, n23=10),
@@ -104,7 +105,7 @@ def main(argv=None) -> None:
     if args.quick:
         args.repeat = 2
 
-    r = render.get_renderer(128, "fibonacci-42")
+    r = render.get_renderer(VIEW_SIZE, VIEW_SET)
     cases = []
     for name, g in SHAPES.items():
         mesh = Supershape(**g).mesh(64)
@@ -112,7 +113,7 @@ def main(argv=None) -> None:
 
     print(f"bench_measures: {date.today()}, {platform.node()}, {os.cpu_count()} CPUs, "
           f"{platform.processor() or platform.machine()}, Python {platform.python_version()}")
-    print(f"42 views at 128 px precomputed; mesh 64x64 grid (8064 triangles); "
+    print(f"{VIEW_SET} at {VIEW_SIZE} px precomputed; mesh 64x64 grid (8064 triangles); "
           f"median of {args.repeat}")
     print(f"default set: {', '.join(aesthetics.DEFAULT)}\n")
 
@@ -154,7 +155,8 @@ def main(argv=None) -> None:
     med, _ = _best(lambda: _loop_complexity(vs), max(3, args.repeat // 10))
     print(f"  view_complexity, Python pair loop    {med:8.2f} ms")
     med, _ = _best(lambda: _ssim_all_pairs(vs), 1)
-    print(f"  1 - SSIM over all 861 pairs (skimage) {med:7.0f} ms")
+    pairs = len(vs.silhouette) * (len(vs.silhouette) - 1) // 2
+    print(f"  {f'1 - SSIM over all {pairs} pairs (skimage)':38s} {med:7.0f} ms")
 
 
 if __name__ == "__main__":

@@ -4,7 +4,7 @@ Each check of :func:`gielis.aesthetics.printability` is timed alone on fresh mes
 random genomes (8064 triangles, the evolution's resolution 64), so trimesh's caches and
 the ray engine's scene are cold as they are for a new candidate. In the same process:
 
-- the render of the same candidates (42 views, 128 px, silhouette and depth), the budget
+- the render of the same candidates (the measures' views, silhouette and depth), the budget
   the default checks must stay under;
 - the baseline: the thinnest-wall estimate the project had before, 512 area-weighted
   rays against all triangles by a vectorized Möller-Trumbore in numpy.
@@ -107,7 +107,8 @@ def main() -> None:
         pr._bodies({}, m, facts(m), v, pr.NOZZLE_MM)
 
     def walls(m):
-        pr._walls(m, facts(m), print_scale(m, size_mm=PRINT_SIZE_MM), pr.NOZZLE_MM, pr.TIP_MM)
+        pr._walls(m, facts(m), print_scale(m, size_mm=PRINT_SIZE_MM), pr.NOZZLE_MM,
+                  pr.LAYER_MM, pr.TIP_MM)
 
     rows = [("closed, wound, volume (edge facts)", lambda m: facts(m)),
             ("parts and their sizes", bodies),
@@ -121,13 +122,14 @@ def main() -> None:
         print(f"  {name:40s} {timed(fn, meshes):8.2f} ms")
 
     import gielis.render as render  # noqa: E402  (OpenGL only for the budget figure)
+    from gielis.aesthetics.scoring import VIEW_SET, VIEW_SIZE  # noqa: E402  (as above)
 
-    r = render.get_renderer(128, "fibonacci-42")
+    r = render.get_renderer(VIEW_SIZE, VIEW_SET)
     r.render(meshes[0], channels=("silhouette", "depth"))
     rt = timed(lambda m: r.render(m, channels=("silhouette", "depth")), meshes)
     full = timed(lambda m: pr.printability(m), meshes)
     old = timed(old_thinnest_wall, meshes)
-    print(f"  {'render, 42 views 128 px (the budget)':40s} {rt:8.2f} ms")
+    print(f"  {f'render, {VIEW_SET} {VIEW_SIZE} px (the budget)':40s} {rt:8.2f} ms")
     print(f"  {'baseline: old 512-ray wall estimate':40s} {old:8.2f} ms")
     print(f"all checks / render = {full / rt:.2f}; old wall estimate / all checks = "
           f"{old / full:.1f}x")
