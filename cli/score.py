@@ -112,11 +112,6 @@ def _check_args(args):
     from gielis.filescore.batch import MAX_TRIANGLES, file_measures, output_names
 
     if args.gallery:
-        try:
-            from gielis.gallery import build_scores_gallery  # noqa: F401  (lazy: optional)
-        except ImportError:
-            raise ParameterError("--gallery is not available yet (the gallery package has "
-                                 "no scores gallery); use --json or --csv") from None
         _check_gallery_folder(args)
     names = None
     if args.measures is not None:
