@@ -43,7 +43,7 @@ def test_size_mm_scales_the_longest_side_and_sits_on_the_plate(tmp_path, star):
     back = load_mesh(export_mesh(star, tmp_path / "s.3mf", size_mm=80))
     assert back.extents.max() == pytest.approx(80, rel=1e-6)
     assert back.bounds[0, 2] == pytest.approx(0, abs=1e-6)
-    with pytest.raises(ParameterError, match="size-mm"):
+    with pytest.raises(ParameterError, match="size_mm"):
         export_mesh(star, tmp_path / "x.stl", size_mm=-1)
 
 
