@@ -46,7 +46,7 @@ from .registry import NotApplicable, register
 __all__ = ["printability", "print_checks", "thinnest_wall", "wall_thickness", "verdict",
            "report_scores", "as_printed",
            "BUILD_VOLUME_MM", "NOZZLE_MM", "OVERHANG_DEG", "MAX_SUPPORT_SHARE", "LAYER_MM",
-           "TIP_MM", "ORIENTATIONS"]
+           "TIP_MM", "ORIENTATIONS", "MAX_SUPPORT_VOLUME"]
 
 #: A common bed-slinger's build volume (Ender-3 class), mm.
 BUILD_VOLUME_MM = (220.0, 220.0, 250.0)
@@ -57,6 +57,10 @@ OVERHANG_DEG = 45.0
 #: The share of the surface that may need supports before the part does not pass. A sphere
 #: needs them under 14.6 % of its surface (its cap within 45° of straight down).
 MAX_SUPPORT_SHARE = 0.2
+#: The largest support volume, as a share of the part's volume, that passes. A sphere's
+#: columns take 5.2 % (PrusaSlicer's supports 6.4 % on a 30 mm sphere); calibrated against
+#: PrusaSlicer in benchmarks/bench_slicer_calibration.py.
+MAX_SUPPORT_VOLUME = 0.1
 #: Layer height, mm: what lies this close to the plate touches it.
 LAYER_MM = 0.2
 #: A thin region shorter than this (mm) is a tip or an edge, not a wall.
@@ -152,15 +156,23 @@ def _walls(mesh, mf: MeshFacts, s: float, nozzle: float, layer: float, tip: floa
 
 
 def _orientations(v: np.ndarray, f: np.ndarray, mf: MeshFacts, overhang_deg: float,
-                  layer: float) -> np.ndarray:
-    """Share of the surface needing supports for each of :data:`ORIENTATIONS` (v in mm)."""
+                  layer: float) -> tuple[np.ndarray, np.ndarray]:
+    """Per orientation (v in mm): surface share needing supports, and the columns under it.
+
+    For each of :data:`ORIENTATIONS`, the share of the surface that overhangs, and the
+    volume (mm³) of the columns under it down to the plate: what a slicer's supports fill,
+    each overhanging face's area seen from below times its height over the plate (an
+    overestimate where the part itself is below).
+    """
     up = np.array([u for u, _ in ORIENTATIONS], dtype=np.float64).T  # (3, 6)
     h = v @ up  # vertex heights per orientation
     base = h.min(axis=0)
     top_of_face = np.maximum(np.maximum(h[f[:, 0]], h[f[:, 1]]), h[f[:, 2]])
     down = -(mf.normals @ up)  # how much each face faces the plate
     over = (down > math.sin(math.radians(overhang_deg))) & (top_of_face > base + layer)
-    return (mf.area @ over) / mf.area.sum()
+    height = h[f].mean(axis=1) - base
+    columns = ((mf.area[:, None] * down * height) * over).sum(axis=0)
+    return (mf.area @ over) / mf.area.sum(), columns
 
 
 def _stability(v: np.ndarray, com: np.ndarray, up: np.ndarray, layer: float) -> float:
@@ -191,7 +203,8 @@ def printability(mesh: trimesh.Trimesh, *, size_mm: float | None = PRINT_SIZE_MM
                  units: str = "mm", build_volume: tuple[float, float, float] = BUILD_VOLUME_MM,
                  nozzle_mm: float = NOZZLE_MM, overhang_deg: float = OVERHANG_DEG,
                  max_support_share: float = MAX_SUPPORT_SHARE, layer_mm: float = LAYER_MM,
-                 tip_mm: float = TIP_MM) -> dict:
+                 tip_mm: float = TIP_MM,
+                 max_support_volume: float = MAX_SUPPORT_VOLUME) -> dict:
     """Whether ``mesh`` prints at its print size, with a number and a reason per check.
 
     Parameters
@@ -217,6 +230,10 @@ def printability(mesh: trimesh.Trimesh, *, size_mm: float | None = PRINT_SIZE_MM
     tip_mm : float
         A region thinner than the nozzle but shorter than this is a tip or an edge the
         slicer rounds off, not a failing wall.
+    max_support_volume : float
+        The largest volume the supports may take, as a share of the part's (the columns
+        under the overhanging faces down to the plate), and still pass: a small overhang
+        high over the plate (a mushroom's cap) needs supports a surface share misses.
 
     Returns
     -------
@@ -280,17 +297,25 @@ def printability(mesh: trimesh.Trimesh, *, size_mm: float | None = PRINT_SIZE_MM
     else:
         walls = tuple(np.full(n, math.nan) for _ in range(3))
         thin = np.zeros(n, dtype=bool)
-    shares = _orientations(v, f, mf, overhang_deg, layer_mm)
+    shares, columns = _orientations(v, f, mf, overhang_deg, layer_mm)
+    vol = r["volume_mm3"] if r["volume_positive"] else math.nan
+    with np.errstate(invalid="ignore", divide="ignore"):
+        col_share = columns / vol if vol > 0 else np.zeros_like(columns)
+    supported = (shares > max_support_share + 1e-12) | (col_share > max_support_volume + 1e-12)
     com = r.pop("_com")
     if not r["volume_positive"]:
         com = v.mean(axis=0)
-    r.update(_best_orientation(v, com, shares, layer_mm, max_support_share, thin))
+    r.update(_best_orientation(v, com, shares, layer_mm, supported, thin))
+    r["support_volume_share"] = float(col_share[[name for _, name in ORIENTATIONS].index(
+        r["orientation"])])
+    r["max_support_volume"] = float(max_support_volume)
     best = [name for _, name in ORIENTATIONS].index(r["orientation"])
     r["wall_mm"], r["thickness_mm"], r["thin_share"] = (
         float(x[best]) if np.isfinite(x[best]) else math.nan for x in walls)
     r["badges"], r["reasons"] = _judge(r, closed, layer_mm, tip_mm)
     r["wall_ok"] = bool(closed and not thin[best])
-    r["supports_ok"] = bool(r["support_share"] <= max_support_share)
+    r["supports_ok"] = bool(r["support_share"] <= max_support_share
+                            and r["support_volume_share"] <= max_support_volume + 1e-12)
     r["one_part"] = bool(r["parts"] == 1 and not r["tiny_parts"])
     r["ok"] = not r["badges"]
     r["verdict"] = verdict(r)
@@ -372,7 +397,7 @@ def _overlap(a: trimesh.Trimesh, b: trimesh.Trimesh) -> bool:
     return False
 
 
-def _best_orientation(v, com, shares, layer, max_share, thin) -> dict:
+def _best_orientation(v, com, shares, layer, supported, thin) -> dict:
     """Pick the orientation that fails fewest checks, then one that stands, then least support.
 
     The checks that depend on it: supports, standing, and walls (``thin``: per orientation,
@@ -383,7 +408,7 @@ def _best_orientation(v, com, shares, layer, max_share, thin) -> dict:
     margins = np.array([_stability(v, com, np.asarray(u, dtype=np.float64), layer)
                         for u, _ in ORIENTATIONS])
     unstable = (margins < 0).astype(int)
-    fails = (shares > max_share + 1e-12).astype(int) + unstable + thin.astype(int)
+    fails = supported.astype(int) + unstable + thin.astype(int)
     # Shares within 0.1 % are a tie (a sphere's differ by tessellation only).
     best = int(np.lexsort((np.arange(len(shares)), np.round(shares, 3), unstable, fails))[0])
     if fails[0] == 0:  # as modelled (and as exported) is good enough: keep it
@@ -430,17 +455,30 @@ def _judge(r: dict, closed: bool, layer: float, tip: float) -> tuple[list[str], 
     if r["tiny_parts"]:
         fail("part below nozzle", f"a part {r['smallest_part_mm']:.2g} mm across, smaller "
              f"than the {noz:g} mm nozzle")
-    share = r["support_share"]
-    if share > r["max_support_share"]:
-        pct = _pct(share, r["max_support_share"])
-        fail(f"needs supports on {pct}",
-             f"{pct} of the surface overhangs more than {r['overhang_deg']:g}° "
-             f"and needs supports even in the best orientation ({r['orientation']}); at most "
-             f"{_pct(r['max_support_share'])} passes")
+    for badge, reason in _supports(r):
+        fail(badge, reason)
     if not r["stable"]:
         fail("falls over", f"printed {r['orientation']} its centre of mass is not over the "
              f"area it stands on (within {layer:g} mm of the plate): it falls over")
     return badges, reasons
+
+
+def _supports(r: dict) -> list[tuple[str, str]]:
+    """Return the supports check's badge and reason if it fails (surface share, then volume)."""
+    share = r["support_share"]
+    if share > r["max_support_share"]:
+        pct = _pct(share, r["max_support_share"])
+        return [(f"needs supports on {pct}",
+                 f"{pct} of the surface overhangs more than {r['overhang_deg']:g}° "
+                 f"and needs supports even in the best orientation ({r['orientation']}); at "
+                 f"most {_pct(r['max_support_share'])} passes")]
+    if r["support_volume_share"] > r["max_support_volume"] + 1e-12:
+        pct = _pct(r["support_volume_share"], r["max_support_volume"])
+        return [(f"needs supports of {pct} its volume",
+                 f"supports under its overhangs would take {pct} of the part's volume even "
+                 f"in the best orientation ({r['orientation']}): the overhangs are small but "
+                 f"high over the plate; at most {_pct(r['max_support_volume'])} passes")]
+    return []
 
 
 def _pct(x: float, limit: float | None = None) -> str:

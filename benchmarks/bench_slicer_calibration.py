@@ -32,6 +32,7 @@ Usage::
 from __future__ import annotations
 
 import argparse
+import itertools
 import json
 import math
 import os
@@ -42,9 +43,10 @@ from pathlib import Path
 
 os.environ.setdefault("PYOPENGL_PLATFORM", "osmesa")
 
+import gielis.filescore.slicer as slicer_module  # noqa: E402
 import numpy as np  # noqa: E402
 import trimesh  # noqa: E402
-from gielis.aesthetics.printability import printability  # noqa: E402
+from gielis.aesthetics.printability import as_printed, printability  # noqa: E402
 from gielis.filescore.slicer import find_slicer, slice_for_print  # noqa: E402
 from gielis.parallel import make_executor  # noqa: E402
 from gielis.shapes import (  # noqa: E402
@@ -85,9 +87,8 @@ def made_shapes():
     for d in (0.2, 0.3, 0.5, 0.8, 1.2, 2.0):
         out.append((f"needle {d} mm", "spike", cylinder(radius=d / 2, height=20, sections=24),
                     None))
-        spiky = trimesh.util.concatenate([box(extents=(20, 20, 5)),
-                                          _apart(box(extents=(0.01, 0.01, 0.01)),
-                                                 cylinder(radius=d / 2, height=15), (0, 0, 10))])
+        spiky = _apart(box(extents=(20, 20, 5)), cylinder(radius=d / 2, height=15, sections=24),
+                       (0, 0, 9.9))  # the post sunk 0.1 mm into the block: one part
         out.append((f"post {d} mm on a block", "spike", spiky, None))
     for h in (5, 10, 20):
         out.append((f"cone tip {h} mm", "spike", cone(radius=h / 2, height=h, sections=48),
@@ -96,9 +97,7 @@ def made_shapes():
         slab = _turn(box(extents=(4, 20, 30)), deg)
         out.append((f"slab tilted {deg} deg", "overhang", slab, None))
     for w in (10, 20, 40):
-        tee = trimesh.util.concatenate([box(extents=(6, 6, 20)),
-                                        _apart(box(extents=(0.01,) * 3),
-                                               box(extents=(w, 6, 4)), (0, 0, 12))])
+        tee = _apart(box(extents=(6, 6, 20)), box(extents=(w, 6, 4)), (0, 0, 11.9))
         out.append((f"T {w} mm", "overhang", tee, None))
     for r in (10, 20, 30):
         dome = [(r * np.cos(a), 20 + 8 * np.sin(a)) for a in np.linspace(0, np.pi / 2, 10)]
@@ -166,7 +165,14 @@ def generated(rng, per_range: int, donuts: int):
     return out
 
 
-def _task(cache, item):
+def _not_sliced(*_args, **_kw):
+    raise LookupError("not in the cache")
+
+
+def _task(context, item):
+    cache, cached_only = context
+    if cached_only:  # read what an earlier (interrupted) run sliced; slice nothing new
+        slicer_module._run = _not_sliced
     name, kind, vertices, faces, size_mm = item
     mesh = trimesh.Trimesh(vertices, faces, process=False)
     t0 = time.perf_counter()
@@ -175,21 +181,40 @@ def _task(cache, item):
     except GielisError as e:
         return {"name": name, "kind": kind, "error": str(e)}
     fast_s = time.perf_counter() - t0
-    solid = slice_for_print(mesh, rep, infill=1.0, supports=True, cache=cache)
+    try:
+        solid = slice_for_print(mesh, rep, infill=1.0, supports=True, cache=cache)
+    except LookupError:
+        return {"name": name, "kind": kind, "error": "not sliced"}
     sup = solid if solid["ok"] else None
+    shells = len(mesh.split(only_watertight=False)) if rep["watertight"] else 1
+    union = union_cm3(as_printed(mesh, rep)) if shells > 1 else None
     return {"name": name, "kind": kind, "fast_s": fast_s, "triangles": len(faces),
+            "union_cm3": union,
             "fast": {k: rep[k] for k in ("ok", "badges", "wall_ok", "supports_ok",
                                          "support_share", "orientation", "wall_mm",
                                          "thickness_mm", "parts", "stable")},
             "solid": solid, "supports": sup}
 
 
+def union_cm3(mesh, n=40000, seed=0) -> float:
+    """Volume of the union of a mesh's closed shells, cm³ (sampled: overlaps counted once)."""
+    shells = mesh.split(only_watertight=False)
+    lo, hi = mesh.bounds
+    p = np.random.default_rng(seed).uniform(lo, hi, size=(n, 3))
+    inside = np.zeros(n, dtype=bool)
+    for sh in shells:
+        inside |= sh.contains(p)
+    return float(inside.mean() * np.prod(hi - lo)) / 1000.0
+
+
 def slicer_verdicts(r: dict) -> dict:
     """The slicer's three verdicts for one result of :func:`_task`."""
     s, sup = r["solid"], r["supports"]
-    vol = s.get("mesh_cm3") or math.nan
+    vol = r.get("union_cm3") or s.get("mesh_cm3") or math.nan
     ratio = s.get("extruded_ratio", math.nan)
     ratio = math.nan if ratio is None else ratio
+    if r.get("union_cm3") and s["ok"]:  # shells overlap: against the union's volume
+        ratio = (s["filament_cm3"] - s["support_cm3"]) / r["union_cm3"]
     floating = "Empty layer" in (s.get("message") or "")
     support = (sup["support_cm3"] / vol) if sup and sup.get("ok") and vol > 0 else math.nan
     thin = (not s["ok"] and "No layers" in (s.get("message") or "")) or \
@@ -227,18 +252,26 @@ def main() -> int:
     ap.add_argument("--donuts", type=int, default=50)
     ap.add_argument("--cache", default="out/slicer-calibration/cache")
     ap.add_argument("--out", default="out/slicer-calibration/results.json")
+    ap.add_argument("--cached-only", action="store_true",
+                    help="use only shapes an earlier run sliced (in --cache)")
     args = ap.parse_args()
     find_slicer()
     rng = np.random.default_rng(2026)
     if args.quick:
         shapes = made_shapes()[::12][:8] + generated(rng, 1, 1)[-4:]
     else:
-        shapes = made_shapes() + generated(rng, args.per_range, args.donuts)
+        gen = generated(rng, args.per_range, args.donuts)
+        by_kind: dict[str, list] = {}
+        for g in gen:
+            by_kind.setdefault(g[1], []).append(g)
+        # round robin over the kinds, so an interrupted run has some of each
+        gen = [g for row in itertools.zip_longest(*by_kind.values()) for g in row if g]
+        shapes = made_shapes() + gen
     items = [(n, k, np.asarray(m.vertices), np.asarray(m.faces), s) for n, k, m, s in shapes]
     t0 = time.perf_counter()
     rows = []
     with make_executor(args.workers) as ex:
-        for i, r in enumerate(ex.map(_task, items, context=args.cache), 1):
+        for i, r in enumerate(ex.map(_task, items, context=(args.cache, args.cached_only)), 1):
             if "error" not in r:
                 r["fastv"], r["slicerv"] = fast_verdicts(r), slicer_verdicts(r)
                 rows.append(r)
@@ -251,7 +284,8 @@ def main() -> int:
     fast = [r["fast_s"] for r in rows]
     print(f"# slicer calibration, {time.strftime('%Y-%m-%d')}, {platform.node()}, "
           f"load {os.getloadavg()[0]:.1f}, {args.workers} worker(s), "
-          f"{len(rows)} shapes ({len(items) - len(rows)} not meshable), {wall:.0f} s")
+          f"{len(rows)} shapes ({len(items) - len(rows)} not meshable or not sliced), "
+          f"{wall:.0f} s")
     print(f"kinds: {dict(Counter(r['kind'] for r in rows))}")
     if sliced:
         print(f"slice time (new slices, s): median {np.median(sliced):.2f}, "

@@ -76,6 +76,15 @@ def test_a_cube_a_sphere_and_a_cylinder_pass_as_modelled(mesh):
     assert r["parts"] == 1 and r["stable"] and r["wall_mm"] > 19
 
 
+def test_the_columns_under_a_spheres_cap_are_its_support_volume():
+    # Under the cap within 45° of straight down the columns hold
+    # 2π ∫_0^{R/√2} r (R - √(R² - r²)) dr = 2π R³ (1/4 + 1/(6√2) - 1/3) of the sphere's 4/3 π R³.
+    r = printability(icosphere(5, radius=30), size_mm=None)
+    frac = 2 * (0.25 + 1 / (6 * math.sqrt(2)) - 1 / 3) / (4 / 3)
+    assert r["support_volume_share"] == pytest.approx(frac, rel=0.03)
+    assert r["ok"]  # 5.2 %: under the 10 % a sphere prints with (PrusaSlicer: 6.4 %)
+
+
 def test_the_sphere_needs_supports_under_its_45_degree_cap():
     # The cap within 45° of straight down is (1 - cos 45°) / 2 of a sphere's surface.
     r = printability(icosphere(5, radius=30), size_mm=None)
@@ -229,9 +238,15 @@ def test_the_print_size_scales_every_length():
 
 def test_thresholds_are_options():
     sheet = box(extents=(60, 22, 0.1))
-    assert printability(sheet, size_mm=None, nozzle_mm=0.05)["ok"]
+    assert printability(sheet, size_mm=None, nozzle_mm=0.05, layer_mm=0.05)["ok"]
+    # Thinner than a 0.2 mm layer flat, so a 0.05 mm nozzle prints it standing.
+    assert not printability(sheet, size_mm=None, nozzle_mm=0.05)["orientation"].startswith("+z")
     m = mushroom()
-    assert printability(m, size_mm=None, max_support_share=0.5)["ok"]
+    wide = printability(m, size_mm=None, max_support_share=0.5)
+    # Its cap's surface share passes then, but the columns under it do not.
+    assert wide["badges"][0].startswith("needs supports of")
+    assert wide["support_volume_share"] > wide["max_support_volume"]
+    assert printability(m, size_mm=None, max_support_share=0.5, max_support_volume=10)["ok"]
     assert printability(m, size_mm=None, overhang_deg=80)["ok"]
 
 
