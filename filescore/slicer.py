@@ -261,19 +261,29 @@ def _read_gcode(text: str) -> dict:
         return m.group(1).strip() if m else None
 
     cm3 = value("filament used [cm3]")
+    length = value("filament used [mm]")
     g = value("filament used [g]")
     t = value("estimated printing time (normal mode)")
+    dia = value("filament_diameter")
+    area = math.pi * (float(dia.split(",")[0]) if dia else _FILAMENT_MM) ** 2 / 4
     grams = float(g) if g else math.nan
-    return {"filament_cm3": float(cm3) if cm3 else math.nan,
+    # The header rounds cm³ to 0.01 (a 1 mm part reads 0.00); its length has 0.01 mm.
+    if length:
+        exact = float(length) * area / 1000.0
+        rho = value("filament_density")
+        density = float(rho.split(",")[0]) if rho else math.nan
+        cm3, grams = exact, exact * density if density > 0 else grams
+    return {"filament_cm3": float(cm3) if cm3 is not None else math.nan,
+            "filament_mm": float(length) if length else math.nan,
             "filament_g": grams if grams > 0 else math.nan,  # a profile without a density
             "minutes": _minutes(t) if t else math.nan,
-            "support_cm3": _support_cm3(text, value("use_relative_e_distances") == "1")}
+            "support_cm3": _support_cm3(text, value("use_relative_e_distances") == "1", area)}
 
 
 _MOVE_E = re.compile(r"^G[01]\b[^;]*?\bE(-?[\d.]+)", re.MULTILINE)
 
 
-def _support_cm3(text: str, relative: bool) -> float:
+def _support_cm3(text: str, relative: bool, area: float) -> float:
     """Filament laid under ``;TYPE:Support material…`` (mm of filament → cm³)."""
     total, e, support = 0.0, 0.0, False
     for line in text.splitlines():
@@ -293,7 +303,7 @@ def _support_cm3(text: str, relative: bool) -> float:
         e = e + v if relative else v
         if support and step > 0:
             total += step
-    return total * math.pi * (_FILAMENT_MM / 2) ** 2 / 1000.0
+    return total * area / 1000.0
 
 
 def _strict(d: dict) -> dict:

@@ -65,12 +65,20 @@ G1 X4 Y1 E-0.8
 G1 X4 Y2 E3.2
 ;TYPE:Perimeter
 G1 X5 Y1 E4.0
-; filament used [mm] = 10.0
+; filament used [mm] = 1039.38
 ; filament used [cm3] = 2.50
 ; filament used [g] = 3.10
+; filament_density = 1.24
 ; estimated printing time (normal mode) = 1h 2m 30s
 G
 """
+
+
+@needs_slicer
+def test_a_millimetre_cube_is_measured_to_its_own_volume():
+    # The G-code header rounds cm³ to 0.01: a 1 mm cube (0.001 cm³) would read 0.
+    r = slice_mesh(box(extents=(1, 1, 1)), infill=1.0, cache=False)
+    assert r["ok"] and r["filament_cm3"] == pytest.approx(0.001, rel=0.25)
 
 
 @needs_slicer
@@ -121,11 +129,13 @@ def test_support_filament_and_time_are_read_from_the_gcode(tmp_path, monkeypatch
     exe = _fake_slicer(tmp_path, _WRITES_GCODE)
     r = slice_mesh(box(extents=(10, 10, 10)), supports=True, cache=False, executable=exe)
     assert r["ok"] and r["minutes"] == pytest.approx(62.5)
-    assert (r["filament_cm3"], r["filament_g"]) == (2.5, 3.1)
+    # cm³ from the filament's length (the header rounds cm³ to 0.01), g from the density
     area = math.pi * (float(_profile_value("filament_diameter")) / 2) ** 2
+    assert r["filament_cm3"] == pytest.approx(1039.38 * area / 1000)
+    assert r["filament_g"] == pytest.approx(r["filament_cm3"] * 1.24)
     # support: E 5 -> 9, then after G92 E0 a retraction (-0.8) and 4 mm more (to 3.2)
     assert r["support_cm3"] == pytest.approx((4.0 + 4.0) * area / 1000)
-    assert r["extruded_ratio"] == pytest.approx((2.5 - r["support_cm3"]) / 1.0)
+    assert r["extruded_ratio"] == pytest.approx((r["filament_cm3"] - r["support_cm3"]) / 1.0)
     f = card_fields(r)
     assert f["slicer_support_cm3"] == r["support_cm3"]
     assert card_text(f) == "≈ 1 h 2 min · 3 g"  # 62.5 min rounds to even: 62
