@@ -3,7 +3,10 @@
 Every measure is a plain function registered with its name, direction, range and needs
 (:func:`measures`); :func:`score` runs a set of them on a mesh (rendering its views only
 when a measure needs them) and returns a flat ``dict[str, float]``, NaN with a reason
-where a measure does not apply.
+where a measure does not apply. :func:`score_shape` is the one function every scoring
+path calls (evolution, file scoring, interactive runs, galleries): ``score`` under a
+frozen :class:`ScoringPolicy` (:data:`POLICY_CANDIDATE`, :data:`POLICY_FILE`) that holds
+every choice of views, culling, blank views, failure isolation, print size and mesh.
 
 ``DEFAULT`` — the measures cheap enough to run on every candidate of an evolution (a few
 ms given the views): view_complexity, mirror_symmetry, normal_hist, area_hist,
@@ -14,7 +17,12 @@ Opt-in (costlier or narrower): fitness_eq3_p000_log10 (-inf when n22 = n23), the
 thinnest_wall, hist_noise, and the aliases paper_fitness (= eq. 2) and paper_fitness_power.
 """
 
-from . import _load  # noqa: F401  (registers the measures)
+if not __name__.startswith("gielis."):  # the folder imported by its folder name: refuse
+    from gielis import _folder_import_error
+
+    raise _folder_import_error(__name__)
+
+from ._load import load_measure_modules
 from .complexity import view_complexity
 from .detail import intricacy
 from .distribution import dfn, normalized_entropy
@@ -29,21 +37,29 @@ from .formula import (
 )
 from .histograms import area_differences, area_hist, dihedral_angles, normal_hist
 from .mirror import mirror_symmetry
+from .policy import POLICY_CANDIDATE, POLICY_FILE, ScoringPolicy, score_shape, shape_mesh
 from .printability import print_checks, printability, thinnest_wall
-from .registry import Measure, NotApplicable, get, measures, register
+from .registry import Measure, NotApplicable, get, measures, output_index, register
 from .registry import default_names as _default_names
 from .scoring import Scores, render_views, score
 from .symmetry import axis_symmetry, formula_symmetry
+
+# Last, once every name above is bound: a measure module of another package may import
+# them from gielis.aesthetics while the discovered modules load.
+load_measure_modules()
 
 #: Names of the default measure set (see the module docstring).
 DEFAULT: tuple[str, ...] = _default_names()
 
 __all__ = [
-    "DEFAULT", "Measure", "NotApplicable", "Scores", "area_differences", "area_hist",
+    "DEFAULT", "Measure", "NotApplicable", "POLICY_CANDIDATE", "POLICY_FILE", "Scores",
+    "ScoringPolicy", "area_differences", "area_hist",
     "axis_symmetry", "dfn",
     "fitness_eq2_p000", "fitness_eq3_p000_log10", "fitness_eq5_p001", "dihedral_angles",
     "faces", "formula_symmetry", "get", "intricacy",
-    "measures", "mirror_symmetry", "normal_hist", "normalized_entropy", "paper_fitness",
+    "measures", "mirror_symmetry", "normal_hist", "normalized_entropy", "output_index",
+    "paper_fitness",
     "paper_fitness_power", "print_checks", "printability", "radius_differential",
-    "register", "render_views", "score", "thinnest_wall", "view_complexity",
+    "register", "render_views", "score", "score_shape", "shape_mesh", "thinnest_wall",
+    "view_complexity",
 ]

@@ -43,9 +43,11 @@ from pathlib import Path
 
 os.environ.setdefault("PYOPENGL_PLATFORM", "osmesa")
 
-import gielis.filescore.slicer as slicer_module  # noqa: E402
 import numpy as np  # noqa: E402
 import trimesh  # noqa: E402
+from trimesh.creation import box, cone, cylinder, icosphere, revolve  # noqa: E402
+
+import gielis.filescore.slicer as slicer_module  # noqa: E402
 from gielis.aesthetics.printability import as_printed, printability  # noqa: E402
 from gielis.filescore.slicer import find_slicer, slice_for_print  # noqa: E402
 from gielis.parallel import make_executor  # noqa: E402
@@ -58,10 +60,10 @@ from gielis.shapes import (  # noqa: E402
     presets,
     space,
 )
-from trimesh.creation import box, cone, cylinder, icosphere, revolve  # noqa: E402
 
-#: Supports over this share of the part's volume: the slicer says it needs them.
-SUPPORT_LIMIT = 0.05
+#: Supports over this share of the part's volume: the slicer says it needs them. A sphere
+#: takes 6.4 % (30 mm), and the fast checks pass a sphere by design (MAX_SUPPORT_VOLUME).
+SUPPORT_LIMIT = 0.10
 #: Solid filament within this of the mesh's volume: the slicer drops nothing.
 VOLUME_TOLERANCE = 0.05
 

@@ -41,6 +41,7 @@ from pathlib import Path
 
 import numpy as np
 import trimesh
+
 from gielis.parallel import make_executor
 from gielis.shapes.atomic import atomic_write
 from gielis.shapes.errors import GielisError, ParameterError

@@ -1,6 +1,7 @@
 import numpy as np
 import pytest
 from aesthetics_testshapes import rotated
+
 from gielis.aesthetics import view_complexity
 from gielis.aesthetics.complexity import mds_spread, pairwise_distances
 
@@ -77,10 +78,27 @@ def test_rotations_at_162_views(shapes, name):
 
 
 def test_distance_helpers():
-    x = np.random.default_rng(0).normal(size=(10, 4))
+    """Classical MDS of Euclidean distances recovers the points up to a rigid motion: for
+    points in 3-D the spread is their RMS distance from their centroid, and for points in
+    more dimensions it is that of their projection on the top three principal components
+    (recomputed here from an SVD of the centred points).
+
+    Bug guarded: a spread that is merely positive (the sum or mean of the distances, the
+    eigenvalues taken smallest first, the squared distances not double-centred, a missing
+    1/N or square root): each passes "spread > 0" and fails these equalities.
+    """
+    rng = np.random.default_rng(0)
+    x = rng.normal(size=(10, 4)) * [3.0, 2.0, 1.0, 0.5]
     d = pairwise_distances(x)
     assert np.allclose(d, np.linalg.norm(x[:, None] - x[None], axis=-1), atol=1e-6)
-    assert mds_spread(d) > 0 and mds_spread(np.zeros((5, 5))) == 0
+    c = x - x.mean(axis=0)
+    s = np.linalg.svd(c, compute_uv=False)
+    assert mds_spread(d) == pytest.approx(np.sqrt((s[:3] ** 2).sum() / len(x)), rel=1e-9)
+    x3 = rng.normal(size=(12, 3)) + 5.0
+    rms = np.sqrt(((x3 - x3.mean(axis=0)) ** 2).sum(axis=1).mean())
+    assert mds_spread(pairwise_distances(x3)) == pytest.approx(rms, rel=1e-9)
+    assert mds_spread(pairwise_distances(x3), n_components=1) < rms
+    assert mds_spread(np.zeros((5, 5))) == 0
 
 
 def _orders(renderer, shapes, names, seeds):
@@ -103,3 +121,18 @@ def test_documented_order_with_star_holds_in_every_pose_at_64_views(shapes):
     import gielis.render as render  # OSMesa: only for the tests that render
     r = render.get_renderer(128, "fibonacci-64")
     assert all(_orders(r, shapes, ["sphere", "ellipsoid", "cube", "star"], range(8)))
+
+
+@pytest.mark.slow
+def test_documented_order_holds_in_every_pose_on_the_meshes_the_views_draw(shapes):
+    # the one mesh per genome, reduced for the views as evaluation draws it
+    import gielis.render as render  # OSMesa: only for the tests that render
+    from gielis.shapes import mesh_for, preset
+    from gielis.shapes.sampling import view_mesh_for
+
+    drawn = dict(shapes)
+    for name in ("sphere", "cube", "star"):
+        s = preset(name)
+        drawn[name] = view_mesh_for(s, mesh_for(s))
+    r = render.get_renderer(128, "fibonacci-64")
+    assert all(_orders(r, drawn, ["sphere", "ellipsoid", "cube", "star"], range(8)))
