@@ -17,7 +17,7 @@ reason:
   (facing down, off the plate), which would need supports, in each of six orientations on
   the plate (each axis up in turn); the best one is kept and named;
 - stability in that orientation: the centre of mass must lie over the convex hull of the
-  contact area (the points within ``layer_mm`` of the plate);
+  contact area (the section ``layer_mm`` over the plate, at least a nozzle wide);
 - one part: no loose bodies, none smaller than the nozzle. Closed shells that overlap or
   lie inside one another are one body, as a slicer unions them;
 - a file checked at its own size that is implausibly small in its unit gets the unit it is
@@ -176,15 +176,25 @@ def _orientations(v: np.ndarray, f: np.ndarray, mf: MeshFacts, overhang_deg: flo
     return (mf.area @ over) / mf.area.sum(), columns
 
 
-def _stability(v: np.ndarray, com: np.ndarray, up: np.ndarray, layer: float) -> float:
+def _stability(v: np.ndarray, com: np.ndarray, up: np.ndarray, layer: float,
+               edges: np.ndarray, nozzle: float) -> float:
     """Distance, mm, of the centre of mass inside the contact hull (negative: it tips over).
 
-    The contact area is the convex hull of the vertices within ``layer`` of the plate. A
-    part touching at a point or along a line has no area to stand on: it gives minus the
-    distance to the nearest contact point, and at most -0 (it does not stand).
+    The contact area is the convex hull of the part's section one layer over the plate
+    (the vertices below it and the points where edges cross it): what the first layer
+    lays down, so a coarse mesh resting on one vertex still stands on the disc a layer
+    cuts. A section that holds no nozzle-wide square (a point, a line, a speck a slicer
+    lays nothing in) gives minus the distance to the nearest contact point, and at most
+    -0 (it does not stand).
     """
     h = v @ up
-    foot = v[h <= h.min() + layer]
+    cut = h.min() + layer
+    foot = v[h <= cut]
+    ha, hb = h[edges[:, 0]], h[edges[:, 1]]
+    x = (ha - cut) * (hb - cut) < 0
+    if x.any():
+        t = ((cut - ha[x]) / (hb[x] - ha[x]))[:, None]
+        foot = np.vstack([foot, v[edges[x, 0]] + t * (v[edges[x, 1]] - v[edges[x, 0]])])
     # an orthonormal basis of the plate
     a = np.eye(3)[int(np.argmin(np.abs(up)))]
     e1 = np.cross(up, a)
@@ -195,6 +205,8 @@ def _stability(v: np.ndarray, com: np.ndarray, up: np.ndarray, layer: float) -> 
     try:
         hull = ConvexHull(pts)
     except (QhullError, ValueError):  # fewer than three points, or all on one line
+        return -max(float(np.sqrt(((pts - c) ** 2).sum(axis=1)).min()), 1e-9)
+    if hull.volume < nozzle ** 2:  # (a 2-D hull's volume is its area)
         return -max(float(np.sqrt(((pts - c) ** 2).sum(axis=1)).min()), 1e-9)
     # hull.equations: n·x + d <= 0 inside, n unit
     return float(-(hull.equations[:, :2] @ c + hull.equations[:, 2]).max())
@@ -306,7 +318,8 @@ def printability(mesh: trimesh.Trimesh, *, size_mm: float | None = PRINT_SIZE_MM
     com = r.pop("_com")
     if not r["volume_positive"]:
         com = v.mean(axis=0)
-    r.update(_best_orientation(v, com, shares, layer_mm, supported, thin))
+    r.update(_best_orientation(v, com, shares, layer_mm, supported, thin,
+                               np.asarray(mesh.edges_unique), nozzle_mm))
     r["support_volume_share"] = float(col_share[[name for _, name in ORIENTATIONS].index(
         r["orientation"])])
     r["max_support_volume"] = float(max_support_volume)
@@ -398,7 +411,7 @@ def _overlap(a: trimesh.Trimesh, b: trimesh.Trimesh) -> bool:
     return False
 
 
-def _best_orientation(v, com, shares, layer, supported, thin) -> dict:
+def _best_orientation(v, com, shares, layer, supported, thin, edges, nozzle) -> dict:
     """Pick the orientation that fails fewest checks, then one that stands, then least support.
 
     The checks that depend on it: supports, standing, and walls (``thin``: per orientation,
@@ -406,8 +419,8 @@ def _best_orientation(v, com, shares, layer, supported, thin) -> dict:
 
     Ties keep the earlier one (as modelled first).
     """
-    margins = np.array([_stability(v, com, np.asarray(u, dtype=np.float64), layer)
-                        for u, _ in ORIENTATIONS])
+    margins = np.array([_stability(v, com, np.asarray(u, dtype=np.float64), layer, edges,
+                                   nozzle) for u, _ in ORIENTATIONS])
     unstable = (margins < 0).astype(int)
     fails = supported.astype(int) + unstable + thin.astype(int)
     # Shares within 0.1 % are a tie (a sphere's differ by tessellation only).

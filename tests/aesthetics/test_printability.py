@@ -122,8 +122,9 @@ def test_a_standing_plate_is_a_wall_below_the_nozzle_so_it_is_laid_flat():
 def test_a_needle_fails_on_its_diameter():
     needle = cylinder(radius=0.15, height=20, sections=32).subdivide_to_size(0.5)
     r = printability(needle, size_mm=None)
-    # The ray from a side face's centroid crosses the 32-gon at 2 r cos(pi/32).
-    assert r["wall_mm"] == pytest.approx(0.3 * math.cos(math.pi / 32), rel=1e-3)
+    # The ray from a side face's centroid crosses the 32-gon at 2 r cos(pi/32) standing;
+    # lying (its 0.07 mm² end holds no nozzle-wide footing) a layer cuts it 2 r wide.
+    assert 0.3 * math.cos(math.pi / 32) * (1 - 1e-3) <= r["wall_mm"] <= 0.3 * (1 + 1e-3)
     assert r["badges"] == ["0.3 mm wall"]
 
 
@@ -158,6 +159,21 @@ def test_a_top_heavy_shape_falls_over_as_modelled():
     assert not r["as_modelled"]["stable"]
     assert r["as_modelled"]["stability_mm"] == pytest.approx(-(15 - 3 - com[0]), abs=1.0)
     assert not r["ok"] and r["orientation"] != ORIENTATIONS[0][1]
+
+
+def test_a_coarse_sphere_on_a_vertex_stands_on_the_disc_its_first_layer_cuts():
+    # icosphere(3) rests on one vertex; one 0.2 mm layer up it is a disc of radius
+    # sqrt(2 R h - h^2) ~ 2.8 mm, which holds its centre of mass.
+    r = printability(icosphere(3, radius=20), size_mm=None)
+    assert r["stable"] and r["ok"] and r["stability_mm"] > 2.0
+
+
+def test_a_shape_on_a_point_does_not_stand():
+    # An octahedron on a vertex: its first layer is a 0.28 mm square, no nozzle-wide footing.
+    o = trimesh.convex.convex_hull(np.array([[0, 0, -10], [0, 0, 10], [10, 0, 0],
+                                             [-10, 0, 0], [0, 10, 0], [0, -10, 0]], float))
+    r = printability(o, size_mm=None)
+    assert not r["stable"] and "falls over" in r["badges"]
 
 
 def test_a_tilted_egg_falls_over_in_every_orientation():
