@@ -21,11 +21,14 @@ def test_print_badge_reads_the_report_in_plain_words():
     cube = trimesh.creation.box(extents=(20, 20, 20))
     good = print_badge(printability(cube, size_mm=None))
     assert good["ok"] and good["text"] == "prints · 20 × 20 × 20 mm"
-    plate = trimesh.creation.box(extents=(60, 22, 0.1))
+    plate = trimesh.creation.box(extents=(60, 22, 0.1))  # thinner than a 0.2 mm layer
     report = printability(plate, size_mm=None)
     bad = print_badge(report)
-    assert not bad["ok"] and "walls too thin" in bad["text"].split(" · ")
-    assert "mm wall" not in bad["text"]                       # the number is in the detail
+    assert not bad["ok"] and "thinner than a layer" in bad["text"].split(" · ")
+    assert "mm thick" not in bad["text"]                      # the number is in the detail
+    standing = print_badge(printability(trimesh.creation.box(extents=(60, 0.1, 22)),
+                                        size_mm=None, layer_mm=0.3))  # no orientation holds it
+    assert "walls too thin" in standing["text"].split(" · ")
     assert bad["size"] == "60 × 22 × 0.1 mm"
     assert print_badge(None) is None
 
