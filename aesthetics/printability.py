@@ -114,7 +114,8 @@ def _extent_per_label(points: np.ndarray, labels: np.ndarray, k: int) -> np.ndar
     return (np.maximum.reduceat(p, starts) - np.minimum.reduceat(p, starts)).max(axis=1)
 
 
-def _walls(mesh, mf: MeshFacts, s: float, nozzle: float, layer: float, tip: float):
+def _walls(mesh, mf: MeshFacts, s: float, nozzle: float, layer: float, tip: float,
+           buried: np.ndarray | None = None):
     """Per orientation: (wall in the layer plane, thickness along the build axis, thin share).
 
     The material behind a face is a slab ``t`` deep along its normal (:func:`wall_thickness`).
@@ -148,6 +149,8 @@ def _walls(mesh, mf: MeshFacts, s: float, nozzle: float, layer: float, tip: floa
         far, _ = cKDTree(c[deep]).query(c[~deep], distance_upper_bound=tip / 2)
         tips[np.flatnonzero(~deep)[~np.isinf(far)]] = True
     tips = tips[:, None] & thin
+    if buried is not None:  # inside another shell of a union: its ray meets that shell
+        tips |= buried[:, None]
     thin &= ~tips
     kept = ~tips & np.isfinite(t)[:, None]
     wall = np.where(kept, w_xy, np.inf).min(axis=0, initial=np.inf)
@@ -305,9 +308,10 @@ def printability(mesh: trimesh.Trimesh, *, size_mm: float | None = PRINT_SIZE_MM
     _bodies(r, mesh, mf, v, nozzle_mm)
     n = len(ORIENTATIONS)
     if closed:
-        walls = _walls(mesh, mf, s, nozzle_mm, layer_mm, tip_mm)
+        walls = _walls(mesh, mf, s, nozzle_mm, layer_mm, tip_mm, r.pop("_buried", None))
         thin = (walls[0] < nozzle_mm) | (walls[1] < layer_mm * (1 - 1e-9))
     else:
+        r.pop("_buried", None)
         walls = tuple(np.full(n, math.nan) for _ in range(3))
         thin = np.zeros(n, dtype=bool)
     shares, columns = _orientations(v, f, mf, overhang_deg, layer_mm)
@@ -353,7 +357,7 @@ def _bodies(r: dict, mesh, mf: MeshFacts, v: np.ndarray, nozzle: float) -> None:
     solid = vol >= 0 if not np.any(vol > 0) else vol > 0
     ids = np.flatnonzero(solid)
     if len(ids) > 1 and mf.watertight:
-        ids, ext = _union_overlapping(mesh, v, lab, ids, ext)
+        ids, ext, r["_buried"] = _union_overlapping(mesh, v, lab, ids, ext)
     r["parts"] = len(ids)
     r["smallest_part_mm"] = float(ext[ids].min()) if len(ids) else math.nan
     r["tiny_parts"] = int(np.count_nonzero(ext[ids] < nozzle))
@@ -365,8 +369,9 @@ def _union_overlapping(mesh, v: np.ndarray, lab: np.ndarray, ids: np.ndarray,
 
     Two shells overlap when an edge of one crosses the other's surface (two triangle
     surfaces meet exactly when an edge of one pierces the other) or one lies inside the
-    other (a vertex of it is inside). Returns one label per union and ``ext`` with each
-    union's longest side (``v``: the vertices at the print size).
+    other (a vertex of it is inside). Returns one label per union, ``ext`` with each
+    union's longest side (``v``: the vertices at the print size), and which faces lie
+    inside another shell of their union (not its surface: no wall is measured there).
     """
     subs = {i: mesh.submesh([np.flatnonzero(lab == i)], append=True) for i in ids}
     box = {i: subs[i].bounds for i in ids}
@@ -389,10 +394,24 @@ def _union_overlapping(mesh, v: np.ndarray, lab: np.ndarray, ids: np.ndarray,
     for i in ids:
         groups.setdefault(root(i), []).append(i)
     f = np.asarray(mesh.faces)
+    inside = np.zeros(len(f), dtype=bool)
     for g, members in groups.items():
         if len(members) > 1:
             ext[g] = float(np.ptp(v[f[np.isin(lab, members)].ravel()], axis=0).max())
-    return np.array(sorted(groups)), ext
+            inside |= _buried(mesh, lab, members, subs)
+    return np.array(sorted(groups)), ext, inside
+
+
+def _buried(mesh, lab: np.ndarray, members: list, subs: dict) -> np.ndarray:
+    """Faces of one shell of a union that lie inside another of its shells."""
+    out = np.zeros(len(mesh.faces), dtype=bool)
+    centers = mesh.triangles_center
+    for i in members:
+        mine = np.flatnonzero(lab == i)
+        for j in members:
+            if i != j:
+                out[mine] |= subs[j].contains(centers[mine])
+    return out
 
 
 def _overlap(a: trimesh.Trimesh, b: trimesh.Trimesh) -> bool:

@@ -209,6 +209,15 @@ def test_overlapping_closed_shells_are_one_part_as_a_slicer_unions_them(shells):
     assert r["smallest_part_mm"] == pytest.approx(union_extent)
 
 
+def test_a_post_sunk_into_a_block_has_no_wall_where_the_shells_meet():
+    # The post's end lies 0.1 mm under the block's top: a ray from it meets the block's
+    # face, which is inside the union, not a 0.1 mm sheet (PrusaSlicer lays the full volume).
+    post = _shifted(cylinder(radius=0.4, height=15, sections=24), (0, 0, 9.9))
+    r = printability(trimesh.util.concatenate([box(extents=(20, 20, 5)), post]), size_mm=None)
+    assert r["ok"] and r["parts"] == 1 and r["thickness_mm"] > 4
+    assert r["wall_mm"] == pytest.approx(0.8 * math.cos(math.pi / 24), rel=1e-3)
+
+
 def test_shells_apart_stay_apart_beside_an_overlapping_pair():
     pair = [box(extents=(10, 10, 10)), _shifted(box(extents=(10, 10, 10)), (5, 0, 0))]
     r = printability(trimesh.util.concatenate([*pair, _shifted(box(extents=(4, 4, 4)),
