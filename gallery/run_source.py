@@ -18,6 +18,7 @@ store recorded each child's parents, pages link parents and children.
 
 from __future__ import annotations
 
+import json
 import math
 from pathlib import Path
 
@@ -144,6 +145,9 @@ def load_run(run_dir: str | Path, *, max_shapes: int = 500, per_objective: int =
             finals.append((final_keys[k], e))
         entries.append(e)
         slug_of[k] = e.slug
+    sliced = _sliced(best)
+    for rank, e in finals:  # gielis evolve --slicer wrote PrusaSlicer's fields there
+        e.slicer = sliced.get(rank) or e.slicer
     _choose_downloads(finals, best, max_downloads, download_mb * 1e6)
     _link_lineage(entries, rows, slug_of)
     here = run_dir.resolve()
@@ -267,3 +271,13 @@ def _link_lineage(entries: list[Entry], rows: list[dict], slug_of: dict) -> None
                     entry_of[child].parents.append(parent)
                 if child not in entry_of[parent].children:
                     entry_of[parent].children.append(child)
+
+
+def _sliced(best: Path) -> dict[int, dict]:
+    """Return the ``slicer_*`` fields of best/front.json by rank (``gielis evolve --slicer``)."""
+    try:
+        doc = json.loads((best / "front.json").read_text(encoding="utf-8"))
+    except (OSError, ValueError):
+        return {}
+    return {int(m["rank"]): m["slicer"] for m in doc
+            if isinstance(m, dict) and m.get("slicer") and "rank" in m}
