@@ -77,6 +77,15 @@ def test_a_cube_a_sphere_and_a_cylinder_pass_as_modelled(mesh):
     assert r["parts"] == 1 and r["stable"] and r["wall_mm"] > 19
 
 
+def test_the_columns_under_a_spheres_cap_are_its_support_volume():
+    # Under the cap within 45° of straight down the columns hold
+    # 2π ∫_0^{R/√2} r (R - √(R² - r²)) dr = 2π R³ (1/4 + 1/(6√2) - 1/3) of the sphere's 4/3 π R³.
+    r = printability(icosphere(5, radius=30), size_mm=None)
+    frac = 2 * (0.25 + 1 / (6 * math.sqrt(2)) - 1 / 3) / (4 / 3)
+    assert r["support_volume_share"] == pytest.approx(frac, rel=0.03)
+    assert r["ok"]  # 5.2 %: under the 10 % a sphere prints with (PrusaSlicer: 6.4 %)
+
+
 def test_the_sphere_needs_supports_under_its_45_degree_cap():
     # The cap within 45° of straight down is (1 - cos 45°) / 2 of a sphere's surface.
     r = printability(icosphere(5, radius=30), size_mm=None)
@@ -113,8 +122,9 @@ def test_a_standing_plate_is_a_wall_below_the_nozzle_so_it_is_laid_flat():
 def test_a_needle_fails_on_its_diameter():
     needle = cylinder(radius=0.15, height=20, sections=32).subdivide_to_size(0.5)
     r = printability(needle, size_mm=None)
-    # The ray from a side face's centroid crosses the 32-gon at 2 r cos(pi/32).
-    assert r["wall_mm"] == pytest.approx(0.3 * math.cos(math.pi / 32), rel=1e-3)
+    # The ray from a side face's centroid crosses the 32-gon at 2 r cos(pi/32) standing;
+    # lying (its 0.07 mm² end holds no nozzle-wide footing) a layer cuts it 2 r wide.
+    assert 0.3 * math.cos(math.pi / 32) * (1 - 1e-3) <= r["wall_mm"] <= 0.3 * (1 + 1e-3)
     assert r["badges"] == ["0.3 mm wall"]
 
 
@@ -151,6 +161,21 @@ def test_a_top_heavy_shape_falls_over_as_modelled():
     assert not r["ok"] and r["orientation"] != ORIENTATIONS[0][1]
 
 
+def test_a_coarse_sphere_on_a_vertex_stands_on_the_disc_its_first_layer_cuts():
+    # icosphere(3) rests on one vertex; one 0.2 mm layer up it is a disc of radius
+    # sqrt(2 R h - h^2) ~ 2.8 mm, which holds its centre of mass.
+    r = printability(icosphere(3, radius=20), size_mm=None)
+    assert r["stable"] and r["ok"] and r["stability_mm"] > 2.0
+
+
+def test_a_shape_on_a_point_does_not_stand():
+    # An octahedron on a vertex: its first layer is a 0.28 mm square, no nozzle-wide footing.
+    o = trimesh.convex.convex_hull(np.array([[0, 0, -10], [0, 0, 10], [10, 0, 0],
+                                             [-10, 0, 0], [0, 10, 0], [0, -10, 0]], float))
+    r = printability(o, size_mm=None)
+    assert not r["stable"] and "falls over" in r["badges"]
+
+
 def test_a_tilted_egg_falls_over_in_every_orientation():
     r = printability(egg(), size_mm=None)
     assert not r["ok"] and "falls over" in r["badges"] and r["stability_mm"] < -1
@@ -182,6 +207,15 @@ def test_overlapping_closed_shells_are_one_part_as_a_slicer_unions_them(shells):
     assert r["parts"] == 1 and not any("loose" in b for b in r["badges"])
     union_extent = float(np.ptp(mesh.vertices, axis=0).max())
     assert r["smallest_part_mm"] == pytest.approx(union_extent)
+
+
+def test_a_post_sunk_into_a_block_has_no_wall_where_the_shells_meet():
+    # The post's end lies 0.1 mm under the block's top: a ray from it meets the block's
+    # face, which is inside the union, not a 0.1 mm sheet (PrusaSlicer lays the full volume).
+    post = _shifted(cylinder(radius=0.4, height=15, sections=24), (0, 0, 9.9))
+    r = printability(trimesh.util.concatenate([box(extents=(20, 20, 5)), post]), size_mm=None)
+    assert r["ok"] and r["parts"] == 1 and r["thickness_mm"] > 4
+    assert r["wall_mm"] == pytest.approx(0.8 * math.cos(math.pi / 24), rel=1e-3)
 
 
 def test_shells_apart_stay_apart_beside_an_overlapping_pair():
@@ -230,9 +264,15 @@ def test_the_print_size_scales_every_length():
 
 def test_thresholds_are_options():
     sheet = box(extents=(60, 22, 0.1))
-    assert printability(sheet, size_mm=None, nozzle_mm=0.05)["ok"]
+    assert printability(sheet, size_mm=None, nozzle_mm=0.05, layer_mm=0.05)["ok"]
+    # Thinner than a 0.2 mm layer flat, so a 0.05 mm nozzle prints it standing.
+    assert not printability(sheet, size_mm=None, nozzle_mm=0.05)["orientation"].startswith("+z")
     m = mushroom()
-    assert printability(m, size_mm=None, max_support_share=0.5)["ok"]
+    wide = printability(m, size_mm=None, max_support_share=0.5)
+    # Its cap's surface share passes then, but the columns under it do not.
+    assert wide["badges"][0].startswith("needs supports of")
+    assert wide["support_volume_share"] > wide["max_support_volume"]
+    assert printability(m, size_mm=None, max_support_share=0.5, max_support_volume=10)["ok"]
     assert printability(m, size_mm=None, overhang_deg=80)["ok"]
 
 
