@@ -15,7 +15,7 @@ the median and 90th percentile of the relative error |value - converged| / |conv
   ``resolution_for(shape, "measure")``), converged a 2**18-sample grid per factor (radius
   differential) or a 2048 x 2048 grid (the fitness);
 - mesh and view measures (the rest of the default set): "before" the 64 x 64 mesh,
-  "after" ``resolution_for(shape, "render")``, converged the ``--ref`` grid (U = 2V).
+  "after" ``resolution_for(shape, "mesh")`` (the one mesh), converged the ``--ref`` grid (U = 2V).
 """
 
 from __future__ import annotations
@@ -149,7 +149,7 @@ def main() -> None:
     for r in RANGE_PRESETS:
         mg += [x for x in gs if x[0] == r][:args.n_mesh]
     renderer = render.get_renderer(aesthetics.scoring.VIEW_SIZE, aesthetics.scoring.VIEW_SET)
-    grids = {"before": 64, "after": lambda s: s.resolution_for("render"),
+    grids = {"before": 64, "after": lambda s: s.resolution_for("mesh"),
              "converged": (args.ref, args.ref // 2)}
     print(f"\n## mesh and view measures: {len(mg)} genomes (25 presets + {args.n_mesh} per "
           f"range), converged = {args.ref} x {args.ref // 2}")
@@ -163,7 +163,7 @@ def main() -> None:
         if (i + 1) % 25 == 0:
             print(f"  {i + 1}/{len(mg)} genomes", flush=True)
     _table(rows, ("before", "after"), "converged")
-    tri = [2 * u * (v - 1) for u, v in (Supershape(**g).resolution_for("render")
+    tri = [2 * u * (v - 1) for u, v in (Supershape(**g).resolution_for("mesh").size
                                          for _, g in mg)]
     print(f"per-genome render grids: median {np.median(tri):.0f} triangles, "
           f"{np.mean(np.asarray(tri) > 8064):.0%} finer than 64 x 64")

@@ -151,12 +151,13 @@ class Supershape:
         poles = np.array([[0.0, 0.0, -r2[0]], [0.0, 0.0, r2[-1]]])
         return np.concatenate([ring.reshape(-1, 3), poles])
 
-    def resolution_for(self, use: str = "render", **options) -> tuple[int, int]:
-        """Return the grid ``(U, V)`` this shape needs for ``use``.
+    def resolution_for(self, use: str = "mesh", **options):
+        """Return how this shape is sampled for ``use``.
 
-        ``use`` is ``"measure"``, ``"render"`` or ``"export"``; the grid is chosen from
-        the shape's m and exponents (see :func:`gielis.shapes.sampling.resolution_for`
-        for the rules and ``options``).
+        ``"measure"``: ``(U, V)`` samples per factor for the formula measures' 1-D grids;
+        ``"mesh"`` (``"render"``, ``"export"``: the same) the one mesh's
+        :class:`~gielis.shapes.sampling.ProfileGrid` (see
+        :func:`gielis.shapes.sampling.resolution_for` for the rules and ``options``).
         """
         return resolution_for(self, use, **options)
 
