@@ -338,3 +338,16 @@ def test_paper_moea_parents_are_the_pareto_front_from_the_first_generation(tmp_p
         assert len(kept) <= 16
         for k in kept:  # no parent is dominated by another parent
             assert not any(_dominates(pool[o], pool[k]) for o in kept)
+
+
+def test_nsga2_requires_print_ok_by_default_and_the_papers_algorithms_do_not():
+    from gielis.evolve import RunConfig
+    from gielis.evolve.runner import measures_for
+
+    cfg = RunConfig()
+    assert cfg.require == ("print_ok",)
+    assert "print_checks" in measures_for(cfg, resolve_objectives(cfg.objectives))
+    assert RunConfig(require="none").require == () == RunConfig(require=()).require
+    assert RunConfig(algorithm="ep").require == () == RunConfig(algorithm="paper-moea").require
+    # a run stored before the default existed required nothing, and resumes so
+    assert RunConfig.from_dict({"algorithm": "nsga2"}).require == ()
