@@ -35,6 +35,7 @@ from dataclasses import dataclass
 
 import numpy as np
 import trimesh
+
 from gielis.shapes.errors import ParameterError
 from gielis.shapes.io import scale_for_print
 from gielis.shapes.printsize import PRINT_SIZE_MM, UNITS

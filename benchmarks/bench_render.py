@@ -104,6 +104,7 @@ def _naive(gs, n: int, q) -> None:
         os.environ.pop("LP_NUM_THREADS", None)
     os.environ.setdefault("PYOPENGL_PLATFORM", "osmesa")
     import pyrender
+
     from gielis.render.camera import look_at_poses
     from gielis.render.viewpoints import viewpoints
 
@@ -143,8 +144,9 @@ def naive(gs, n: int) -> tuple[float, float]:
 # -- memory --------------------------------------------------------------------------------
 def memory(ms, n: int, warmup: int = 50) -> tuple[float, float, float]:
     """(RSS after warm-up, peak RSS after it, growth) in MB over ``n`` candidates."""
-    import gielis.render as render
     import psutil
+
+    import gielis.render as render
     proc = psutil.Process()
     r = render.get_renderer(SIZE, VIEWS)
     for i in range(warmup):

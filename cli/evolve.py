@@ -3,12 +3,14 @@
 from __future__ import annotations
 
 import argparse
-import json
 import os
 import time
 from pathlib import Path
 
+from gielis.evolve.algorithms import ALGORITHMS  # the registry alone: no pymoo
 from gielis.shapes.errors import ParameterError
+from gielis.shapes.jsonfile import read_json
+from gielis.shapes.locks import check_free
 
 from .options import add_dask_option
 from .runs import print_front
@@ -33,16 +35,41 @@ its registry direction, or as NAME:max / NAME:min. Exit codes: 0 done, 1 failed,
 2 bad arguments, 130 interrupted (resume it with --resume RUN).
 """
 
-#: What --help says; the values themselves live in gielis.evolve.config (RunConfig and
-#: ALGORITHM_DEFAULTS, which import pymoo), and a test keeps the two in step. The options
-#: are checked by RunConfig when the command runs, so that building the parser stays instant.
-_ALGORITHM_HELP = "nsga2 (default), ep (paper 001), paper-moea (paper 000, exp. 2)"
-_DEFAULTS_HELP = {
-    "objectives": "nsga2 view_complexity,intricacy,fitness_eq5_p001; ep fitness_eq5_p001; "
-                  "paper-moea formula_symmetry,radius_differential",
-    "pop": "nsga2 40; ep 100; paper-moea 100",
-    "generations": "nsga2 25; ep 10; paper-moea 200",
+#: What the operator options mean; which algorithms read each, and its default, come from
+#: the algorithm registry (gielis.evolve.algorithms), as every default in --help does.
+_OPERATOR_HELP = {
+    "crossover_rate": ("crossover rate (paper: 0.5 or 0.9)", None),
+    "crossover_reading": ("pair = the rate is the chance a pair is crossed (uniform "
+                          "exchange); gene = the chance each gene swaps (r and 1 - r then "
+                          "act alike); literal = a gene swaps when a draw is greater than "
+                          "the rate (chance 1 - rate), as the sentence reads",
+                          "pair|gene|literal"),
+    "mutation_rate": ("per-gene mutation rate (paper: 0.01 or 0.1)", None),
+    "mutation_reading": ("additive = x + N(0, (sigma*range)^2); multiplicative = x * "
+                         "N(1, sigma^2), the paper's 'multiplied by a mutation value'; "
+                         "literal = multiplicative with chance 1 - rate (the sentence's "
+                         "'greater than the mutation rate')",
+                         "additive|multiplicative|literal"),
+    "sigma": ("Gaussian mutation step (additive: a fraction of each gene's range)", None),
 }
+
+
+def _per_algorithm(field: str) -> str:
+    """``nsga2 40; ep 100; ...``: one registered default per algorithm."""
+    def show(v):
+        return ",".join(v) if isinstance(v, tuple) else str(v)
+    return "; ".join(f"{n} {show(getattr(a, field))}" for n, a in ALGORITHMS.items())
+
+
+def _operator_help(name: str) -> str:
+    """``paper-moea: <meaning>; default 0.5; nsga2, ep refuse it``."""
+    readers = {n: a.options[name] for n, a in ALGORITHMS.items() if name in a.options}
+    defaults = ("; ".join(f"{n} {v}" for n, v in readers.items())
+                if len(set(readers.values())) > 1 else next(iter(readers.values()), "none"))
+    others = [n for n in ALGORITHMS if n not in readers]
+    refused = f"; {', '.join(others)} refuse{'s' if len(others) == 1 else ''} it" \
+        if others else ""
+    return f"{', '.join(readers)}: {_OPERATOR_HELP[name][0]}; default {defaults}{refused}"
 
 #: STL and 3MF files in best/ (gielis.evolve.export.BEST_FILES; a test keeps them equal,
 #: and the parser does not import the exporter).
@@ -51,7 +78,7 @@ _BEST_FILES = 10
 #: Options a run is made of: given with --resume they would change the run.
 _RUN_OPTIONS = ("objectives", "genome", "range", "pop", "seed", "resolution",
                 "crossover_rate", "crossover_reading", "mutation_rate", "mutation_reading",
-                "sigma", "require")
+                "sigma", "require", "seed_from", "near_distance")
 
 
 def add_parser(sub) -> None:
@@ -67,36 +94,25 @@ def add_parser(sub) -> None:
                        "as objectives; every evaluation is stored in RUN/run.sqlite and a "
                        "checkpoint is written each generation.",
                        epilog=_EXAMPLES, formatter_class=argparse.RawTextHelpFormatter)
-    p.add_argument("--algorithm", default="nsga2", metavar="NAME", help=_ALGORITHM_HELP)
+    p.add_argument("--algorithm", default=next(iter(ALGORITHMS)), metavar="NAME",
+                   help="; ".join(f"{n}: {a.summary}" for n, a in ALGORITHMS.items()))
     p.add_argument("--objectives", metavar="A,B,C", help="measures to optimize (default "
-                   f"per algorithm: {_DEFAULTS_HELP['objectives']})")
+                   f"per algorithm: {_per_algorithm('objectives')})")
     p.add_argument("--genome", choices=("supershape", "donut"),
                    help="genome kind (default supershape)")
     p.add_argument("--range", help="number range: 0-20, 0-40, 0-60 (default), 0-120, 0-240")
     p.add_argument("--pop", type=int, help="population (ep: lambda; default per algorithm: "
-                   f"{_DEFAULTS_HELP['pop']})")
+                   f"{_per_algorithm('pop')})")
     p.add_argument("--generations", type=int, help="rounds of children after the initial "
-                   f"population (default per algorithm: {_DEFAULTS_HELP['generations']}); "
+                   f"population (default per algorithm: {_per_algorithm('generations')}); "
                    "with --resume, a larger number extends the run")
     p.add_argument("--seed", type=int, help="random seed (default 1)")
     add_dask_option(p)
     p.add_argument("--workers", type=int,
                    help=f"evaluation processes (default: all cores, {os.cpu_count()})")
-    p.add_argument("--crossover-rate", type=float,
-                   help="paper-moea: crossover rate (paper: 0.5 or 0.9; default 0.5)")
-    p.add_argument("--crossover-reading", metavar="pair|gene",
-                   help="paper-moea: pair = the rate is the chance a pair is crossed "
-                   "(uniform exchange); gene = the chance each gene swaps (r and 1 - r then "
-                   "act alike); default pair")
-    p.add_argument("--mutation-rate", type=float,
-                   help="paper-moea: per-gene mutation rate (paper: 0.01 or 0.1; default 0.1)")
-    p.add_argument("--mutation-reading", metavar="additive|multiplicative",
-                   help="ep, paper-moea: additive = x + N(0, (sigma*range)^2); "
-                   "multiplicative = x * N(1, sigma^2), the paper's 'multiplied by a "
-                   "mutation value'; default additive")
-    p.add_argument("--sigma", type=float,
-                   help="ep, paper-moea: Gaussian mutation step (additive: a fraction of "
-                   "each gene's range; default 0.1)")
+    for name, (_, metavar) in _OPERATOR_HELP.items():
+        p.add_argument(_flag(name), metavar=metavar, help=_operator_help(name),
+                       type=None if metavar else float)
     p.add_argument("--resolution", type=int,
                    help="mesh grid N x N; default 0: per genome, from its m and exponents")
     p.add_argument("--run", metavar="DIR", help="run folder (default runs/ALGO-DATE-sSEED)")
@@ -111,6 +127,18 @@ def add_parser(sub) -> None:
                    "default for nsga2: print_ok (only shapes that pass the print checks at "
                    "the 60 mm print size), for ep and paper-moea none (as the papers ran); "
                    "'none' requires nothing")
+    p.add_argument("--slicer", action="store_true",
+                   help="slice the final set's STL files with PrusaSlicer (Debian's "
+                   "prusa-slicer) as the print checks would print them; best/front.json "
+                   "gets its verdict, print time and filament (slicer_* fields)")
+    p.add_argument("--seed-from", metavar="FILE",
+                   help="start from your own object: a fit written by 'gielis fit' (JSON), or "
+                   "a mesh file to fit first (the fit is kept beside it as FILE.fit.json); "
+                   "the first population lies around the fitted genes, and "
+                   "distance_to_original / near_original become measures the run can use")
+    p.add_argument("--near-distance", type=float, metavar="D",
+                   help="with --seed-from: the bound of near_original, as an RMS radius "
+                   "difference relative to the original's (default 0.1)")
     p.add_argument("--list-objectives", action="store_true",
                    help="list the measures usable as objectives and exit")
     p.set_defaults(func=run_evolve)
@@ -144,6 +172,13 @@ def run_evolve(args) -> int:
         return 0
     if args.best_files < 0:
         raise ParameterError(f"--best-files {args.best_files} must be 0 or more")
+    if args.slicer:
+        from gielis.filescore.slicer import find_slicer  # lazy: only with --slicer
+
+        find_slicer()  # a missing slicer is one line before the run, not after it
+        if args.best_files == 0:
+            raise ParameterError("--slicer needs STL files of the final set: drop "
+                                 "--best-files 0")
     try:
         return _evolve(args)
     except ConfigError as e:  # the library names the option; the user typed a flag
@@ -174,6 +209,9 @@ def _evolve(args) -> int:
         result = run_evolution(config, run_dir, resume=True, best_files=args.best_files)
     else:
         kw = _given(args)
+        if "seed_from" in kw:
+            kw["seed_from"], fitted_range = _seed_from(kw["seed_from"])
+            kw.setdefault("range", fitted_range)
         if "objectives" in kw:
             resolve_objectives(kw["objectives"])  # one clear line now, not after start-up
             kw["objectives"] = tuple(s.strip() for s in kw["objectives"].split(",")
@@ -184,6 +222,7 @@ def _evolve(args) -> int:
         run_dir = Path(args.run or f"runs/{args.algorithm}-{time.strftime('%Y%m%d-%H%M%S')}"
                        f"-s{config.seed}")
         if run_dir.exists() and any(run_dir.iterdir()):
+            check_free(run_dir)  # a run going there: say so (exit 2)
             raise ConfigError("run_dir", f"{run_dir} already exists: continue it with "
                               f"--resume {run_dir}, or choose another --run")
         print(f"Run folder {run_dir}  ({args.algorithm}, pop {config.pop}, "
@@ -194,8 +233,52 @@ def _evolve(args) -> int:
         except KeyboardInterrupt:
             print(f"Interrupted. Continue with: gielis evolve --resume {run_dir}")
             raise
+    if args.slicer:
+        _slice_final_set(Path(result.run_dir), config.workers)
     _print_result(result.run_dir)
     return 0
+
+
+def _slice_final_set(run_dir: Path, workers: int) -> None:
+    """Add PrusaSlicer's verdict, time and filament to each sliced shape of best/front.json."""
+    from gielis.filescore.slicer import card_fields, card_text, slice_files  # lazy
+    from gielis.shapes.jsonfile import write_json  # lazy, as above
+
+    front = run_dir / "best" / "front.json"
+    doc = read_json(front)
+    todo = [m for m in doc if m.get("files", {}).get("stl")]
+    print(f"Slicing {len(todo)} shapes of the final set with PrusaSlicer")
+    results = slice_files([front.parent / m["files"]["stl"] for m in todo],
+                          workers=max(1, int(workers or 1)))
+    for m, r in zip(todo, results, strict=True):
+        m["slicer"] = card_fields(r)
+        said = card_text(m["slicer"]) or f"refused: {m['slicer']['slicer_message']}"
+        print(f"  {m['files']['stl']}: {said}")
+    write_json(front, doc, indent=1)
+
+
+def _seed_from(path: str) -> tuple[str, str]:
+    """Return the fit to seed a run from: a fit's JSON, or a mesh file fitted (kept beside it)."""
+    from gielis.evolve.fit import Fit  # (scipy)
+
+    src = Path(path)
+    if not src.is_file():
+        raise ParameterError(f"--seed-from {path}: no such file")
+    if src.suffix.lower() == ".json":
+        return str(src), Fit.read(src).range
+    kept = src.with_name(src.name + ".fit.json")
+    if kept.is_file() and kept.stat().st_mtime >= src.stat().st_mtime:
+        print(f"Using the fit of {src} in {kept}")
+        return str(kept), Fit.read(kept).range
+    from gielis.shapes.jsonfile import write_json
+
+    from .fit import fit_file
+
+    fit, _ = fit_file(src)
+    write_json(kept, fit.to_dict(), indent=2)
+    print(f"Fitted {src} (Chamfer {100 * fit.chamfer_relative:.2f} % of its diagonal) "
+          f"into {kept}")
+    return str(kept), fit.range
 
 
 def _list_objectives(objectives: dict) -> None:
@@ -212,7 +295,7 @@ def _list_objectives(objectives: dict) -> None:
 
 
 def _print_result(run_dir: Path) -> None:
-    summary = json.loads((run_dir / "summary.json").read_text())
+    summary = read_json(run_dir / "summary.json")
     print(f"Done: {summary['generations']} generations, {summary['evaluations']} evaluations, "
           f"{summary['invalid']} infeasible.")
     print_front(run_dir, summary["front"])

@@ -11,22 +11,24 @@
 
 from __future__ import annotations
 
-import json
 import time
 from dataclasses import dataclass, replace
 from functools import partial
 from pathlib import Path
 
-import gielis.aesthetics as aesthetics
 import numpy as np
-from gielis.shapes.atomic import atomic_write
-from gielis.shapes.spaces import genome_key
-from gielis.shapes.spaces import space as make_space
 from pymoo.core.evaluator import Evaluator as PymooEvaluator
 from pymoo.indicators.hv import HV
 from pymoo.problems.static import StaticProblem
 from pymoo.termination.max_gen import MaximumGenerationTermination
 from pymoo.util.nds.non_dominated_sorting import NonDominatedSorting
+
+import gielis.aesthetics as aesthetics
+from gielis.shapes.atomic import atomic_write
+from gielis.shapes.jsonfile import write_json
+from gielis.shapes.locks import WriteLock, check_free, lock_folder
+from gielis.shapes.spaces import below_exponent_bound, genome_key
+from gielis.shapes.spaces import space as make_space
 
 from .algorithms import build_algorithm
 from .callback import Callback, Checkpoint, Progress
@@ -38,6 +40,9 @@ from .lineage import parent_keys, record_lineage
 from .objectives import resolve_objectives
 from .problem import ShapeProblem, objective_matrix
 from .store import STORE_NAME, RunStore
+
+#: A seeded run's copy of its fit (``gielis fit``'s JSON), beside ``config.json``.
+ORIGINAL_NAME = "original.json"
 
 __all__ = ["run_evolution", "RunResult", "EvolutionRun", "GenerationReport", "measures_for",
            "read_run_config"]
@@ -88,7 +93,24 @@ def measures_for(config: RunConfig, objectives) -> tuple[str, ...]:
             names.append(aesthetics.get(r).name)  # the registry's look-up by output name
         except ValueError as e:
             raise ConfigError("require", f"{r!r} is not a measure output ({e})") from e
+    if config.seed_from:
+        names.append("distance_to_original")  # a seeded run records how far it has gone
     return tuple(dict.fromkeys(names + list(config.extra_measures)))
+
+
+def _measure_options(config: RunConfig, run_dir: Path, measures) -> dict:
+    """Keyword options of the run's measures: the original's radii for a seeded run."""
+    if "distance_to_original" not in measures:
+        return {}
+    if not config.seed_from:
+        raise ConfigError("objectives", "distance_to_original needs a run seeded from a fit "
+                          "(seed_from)")
+    from .fit import Fit  # scipy's optimisers load only for a seeded run
+
+    own = run_dir / ORIGINAL_NAME
+    fit = Fit.read(own if own.exists() else config.seed_from)
+    return {"distance_to_original": {"reference": fit.reference,
+                                     "max_distance": config.near_distance}}
 
 
 def read_run_config(run_dir: str | Path) -> RunConfig:
@@ -150,10 +172,13 @@ class EvolutionRun:
         self.generation, self.hv_norm = -1, None
         self.report: GenerationReport | None = None
         self.scored: dict[str, list[float] | None] = {}
-        self.evaluator = GenomeEvaluator(self.space, measures_for(config, self.objectives),
+        measures = measures_for(config, self.objectives)
+        self.evaluator = GenomeEvaluator(self.space, measures,
                                    workers=config.workers, resolution=config.resolution,
-                                   render_size=config.render_size, views=config.views)
+                                   render_size=config.render_size, views=config.views,
+                                   options=_measure_options(config, run_dir, measures))
         self.t_start = time.perf_counter()
+        self.lock: WriteLock | None = None  # the run folder's write lock (set by open)
 
     @classmethod
     def open(cls, config: RunConfig | None, run_dir: str | Path, *,
@@ -179,18 +204,40 @@ class EvolutionRun:
         """
         run_dir = Path(run_dir)
         if resume:
-            stored = read_run_config(run_dir)
-            config = _resumed_config(stored, config)
-            run = cls(config, run_dir, RunStore(run_dir / STORE_NAME))
-            run._restore(changed=config.generations != stored.generations)
+            lock = lock_folder(run_dir)  # one writer: a second one stops here (BusyError)
+            try:
+                stored = read_run_config(run_dir)  # as the lock holder left it
+                config = _resumed_config(stored, config)
+                run = cls(config, run_dir, RunStore(run_dir / STORE_NAME))
+                run.lock = lock
+                old = below_exponent_bound((r["genome"] for r in run.store.evaluations()),
+                                           str(run_dir), then="it cannot be resumed in today's "
+                                           "space; start a new run")
+                if old:  # its population lies outside today's space: continuing would change it
+                    run.store.close()
+                    raise ConfigError("run_dir", old)
+                run._restore(changed=config.generations != stored.generations)
+            except BaseException:
+                lock.release()
+                raise
             return run
         if run_dir.exists() and any(run_dir.iterdir()):
+            check_free(run_dir)  # BusyError while its run is going
             raise ConfigError("run_dir", f"{run_dir} already exists: resume the run there, "
                               "or choose another folder")
         run_dir.mkdir(parents=True, exist_ok=True)
-        run = cls(config or RunConfig(), run_dir, RunStore(run_dir / STORE_NAME))
-        run.config.write(run_dir / "config.json", {"space": run.space.to_dict()})
-        run.store.set_meta("status", "running")
+        if config is not None and config.seed_from:
+            # the run keeps its own copy of the fit: it resumes without the original file
+            atomic_write(run_dir / ORIGINAL_NAME, Path(config.seed_from).read_text())
+        lock = lock_folder(run_dir)
+        try:
+            run = cls(config or RunConfig(), run_dir, RunStore(run_dir / STORE_NAME))
+            run.lock = lock
+            run.config.write(run_dir / "config.json", {"space": run.space.to_dict()})
+            run.store.set_meta("status", "running")
+        except BaseException:
+            lock.release()
+            raise
         return run
 
     def _restore(self, changed: bool) -> None:
@@ -208,6 +255,10 @@ class EvolutionRun:
             raise ConfigError("generations", f"{self.config.generations} is fewer than the "
                               f"{self.generation} this run has done")
         self.algorithm.termination = MaximumGenerationTermination(self.config.generations + 1)
+        if ck is not None:
+            # A fresh termination reads "not done" until updated: without this a run killed
+            # after its last generation (in its export) would run one generation more.
+            self.algorithm.termination.update(self.algorithm)
         if changed:
             self.config.write(self.run_dir / "config.json", {"space": self.space.to_dict()})
             self.store.set_meta("status", "running")
@@ -272,6 +323,7 @@ class EvolutionRun:
         else:
             front = NonDominatedSorting().do(F, only_non_dominated_front=True)
         out = [{"genome": rows[keys[i]]["genome"], "measures": rows[keys[i]]["measures"],
+                "reasons": rows[keys[i]]["reasons"],
                 "objectives": {o.name: float(o.from_minimized(f))
                                for o, f in zip(self.objectives, F[i], strict=True)}}
                for i in front]
@@ -308,7 +360,8 @@ class EvolutionRun:
         self._check_best(front)
         rescore_sample(self.store.computed(), self.space, self.objectives,
                        self.evaluator.measures, self.config, n=RESCORED,
-                       always=tuple(genome_key(m["genome"]) for m in front[:1]))
+                       always=tuple(genome_key(m["genome"]) for m in front[:1]),
+                       options=self.evaluator.options)
         self.store.set_meta("status", "complete")
         self.store.set_meta("front", front)
         n_evals, n_invalid = self.store.count(), self.store.count_infeasible()
@@ -323,16 +376,20 @@ class EvolutionRun:
             # timings go to the store, not summary.json: a rerun's summary is byte-equal
             self.store.set_meta("export_seconds", time.perf_counter() - t_export)
             self.store.set_meta("run_seconds", time.perf_counter() - self.t_start)
-        atomic_write(self.run_dir / "summary.json", json.dumps(
-            {"generations": self.generation, "evaluations": n_evals, "invalid": n_invalid,
-             "front": front}, indent=2))
+        write_json(self.run_dir / "summary.json",
+                   {"generations": self.generation, "evaluations": n_evals,
+                    "invalid": n_invalid, "front": front}, indent=2)
         return RunResult(self.run_dir, self.generation, n_evals, self.evaluator.n_computed,
                          n_invalid, front, time.perf_counter() - self.t_start)
 
     def close(self) -> None:
-        """Stop the workers and close the store."""
-        self.evaluator.close()
-        self.store.close()
+        """Stop the workers, close the store and let the next writer in."""
+        try:
+            self.evaluator.close()
+            self.store.close()
+        finally:
+            if self.lock is not None:
+                self.lock.release()
 
 
 def _say_every_5(say, done: int, total: int) -> None:

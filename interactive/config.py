@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import json
 import math
 import platform
 import sys
@@ -11,8 +10,8 @@ from importlib.metadata import PackageNotFoundError, version
 from pathlib import Path
 
 import gielis.aesthetics as aesthetics
-from gielis.shapes.atomic import atomic_write
 from gielis.shapes.errors import ParameterError
+from gielis.shapes.jsonfile import read_json, write_json
 
 __all__ = ["SessionConfig", "Objective", "parse_objectives", "RATING"]
 
@@ -58,7 +57,7 @@ def parse_objectives(names) -> tuple[Objective, ...]:
     """
     if isinstance(names, str):
         names = [n.strip() for n in names.split(",") if n.strip()]
-    known = {o: m for m in aesthetics.measures().values() for o in m.outputs}
+    known = aesthetics.output_index()
     out = []
     for item in names:
         n, _, way = item.partition(":")
@@ -124,7 +123,7 @@ class SessionConfig:
             raise ParameterError(f"--assist-std {self.assist_std} must be > 0 (rating points)")
         parse_objectives(self.objectives)
         if self.rater is not None:
-            known = {o for m in aesthetics.measures().values() for o in m.outputs}
+            known = aesthetics.output_index()
             if self.rater.partition(":")[0] not in known:
                 raise ParameterError(f"--rater {self.rater!r} is not a measure output; choose "
                                      f"from: {', '.join(known)}")
@@ -177,7 +176,7 @@ class SessionConfig:
                 versions[pkg] = "not installed"
         doc = {"config": self.to_dict(), "space": space, "versions": versions,
                "python": sys.version.split()[0], "platform": platform.platform()}
-        atomic_write(path, json.dumps(doc, indent=2))
+        write_json(path, doc, indent=2)
 
     @classmethod
     def read(cls, path: Path) -> SessionConfig:
@@ -194,7 +193,7 @@ class SessionConfig:
             When it is not an interactive run's config.
         """
         try:
-            d = json.loads(path.read_text())["config"]
+            d = read_json(path)["config"]
         except (OSError, ValueError, KeyError) as e:
             raise ParameterError(f"{path}: not a run config ({e})") from None
         if d.get("algorithm") != "interactive":
