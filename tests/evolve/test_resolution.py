@@ -11,10 +11,11 @@ def test_evaluation_meshes_each_genome_as_its_one_mesh():
     g = PRESETS["range240-run3"][0]
     per_genome = evaluate_genome(space("0-240"), g, ("intricacy",))
     fixed = evaluate_genome(space("0-240"), g, ("intricacy",), resolution=64)
+    # the candidate is scored as its file holds it (float32 coordinates): rel 1e-6
     want = intricacy(mesh_for(preset("range240-run3")))
-    assert per_genome.measures["intricacy"] == pytest.approx(want, rel=1e-12)
+    assert per_genome.measures["intricacy"] == pytest.approx(want, rel=1e-6)
     assert fixed.measures["intricacy"] == pytest.approx(
-        intricacy(preset("range240-run3").mesh(64)), rel=1e-12)
+        intricacy(preset("range240-run3").mesh(64)), rel=1e-6)
     assert per_genome.measures["intricacy"] != pytest.approx(fixed.measures["intricacy"])
 
 
