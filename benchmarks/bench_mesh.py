@@ -14,7 +14,7 @@ For each it reports the median milliseconds a candidate and a breakdown (meshing
 depth pass with its read-back, the view measures, the print checks), and for the default
 mesh the median and largest triangle counts and the binary STL size at the print size.
 
-Run ``.venv/bin/python benchmarks/bench_mesh.py`` (about two minutes on 2 cores) or
+Run ``.venv/bin/python benchmarks/bench_mesh.py`` (several minutes on 2 cores) or
 ``--quick``. Record the output in benchmarks/RESULTS.md with the load.
 """
 
@@ -89,10 +89,10 @@ def breakdown(sp, g, measures, *, resolution, views):
 
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--quick", action="store_true", help="6 genomes, one pass")
+    ap.add_argument("--quick", action="store_true", help="3 genomes, one pass")
     ap.add_argument("--genomes", type=int, help="genomes (default 24)")
     args = ap.parse_args(argv)
-    n = args.genomes or (6 if args.quick else 24)
+    n = args.genomes or (3 if args.quick else 24)
     cfg = RunConfig()
     objectives = resolve_objectives(cfg.objectives)
     default = tuple(dict.fromkeys(measures_for(cfg, objectives) + ("print_checks",)))
