@@ -12,13 +12,16 @@ from __future__ import annotations
 from collections.abc import Mapping
 
 import numpy as np
+from scipy.spatial import cKDTree
 
+from gielis.shapes.donut import DONUT_GENES, Donut
+from gielis.shapes.errors import GielisError
 from gielis.shapes.radial import direction_grid, supershape_radii
 from gielis.shapes.supershape import GENES
 
 from .registry import NotApplicable, register
 
-__all__ = ["distance_to_original", "radial_distance", "NEAR_DISTANCE"]
+__all__ = ["distance_to_original", "radial_distance", "points_distance", "NEAR_DISTANCE"]
 
 #: Default bound of ``near_original``: radii within 10 % RMS of the original's.
 NEAR_DISTANCE = 0.10
@@ -54,6 +57,35 @@ def radial_distance(genome: Mapping[str, float], radii: np.ndarray) -> float:
     return float(np.sqrt(err))
 
 
+def points_distance(genome: Mapping[str, float], points: np.ndarray) -> float:
+    """Symmetric Chamfer distance between a donut's grid points and reference points.
+
+    Both point sets are centred on their mean and scaled to unit RMS radius first, so the
+    distance compares shapes (0: the same shape at any size and place).
+
+    Parameters
+    ----------
+    genome : mapping
+        The donut's 13 genes.
+    points : ndarray (N, 3)
+        The original's surface samples, normalised the same way.
+
+    Returns
+    -------
+    float
+        Mean of the mean nearest-point distances both ways, in RMS radii; ``inf`` for a
+        genome that cannot be meshed.
+    """
+    try:
+        pts = Donut.from_dict({g: genome[g] for g in DONUT_GENES}).vertices()
+    except GielisError:
+        return float("inf")
+    rel = pts - pts.mean(axis=0)
+    rel /= np.sqrt(np.mean(np.einsum("ij,ij->i", rel, rel)))
+    ref = np.asarray(points, dtype=np.float64)
+    return float(0.5 * (cKDTree(ref).query(rel)[0].mean() + cKDTree(rel).query(ref)[0].mean()))
+
+
 @register("distance_to_original", direction="minimize", range=(0.0, np.inf),
           needs=("genome",), outputs=("distance_to_original", "near_original"),
           output_directions={"near_original": "maximize"})
@@ -66,8 +98,10 @@ def distance_to_original(genome: Mapping[str, float], *, reference: Mapping | No
     genome : mapping
         The eight supershape genes.
     reference : mapping
-        The original's radii, as :class:`gielis.evolve.fit.Fit` stores them
-        (``{"kind": "radial", "radii": [[...], ...]}``).
+        The original, as :class:`gielis.evolve.fit.Fit` stores it: a supershape fit's
+        radii (``{"kind": "radial", "radii": [[...], ...]}``, compared by
+        :func:`radial_distance`) or a donut fit's surface samples (``{"kind": "points",
+        "points": [...]}``, compared by :func:`points_distance`).
     max_distance : float
         The bound of ``near_original``.
 
@@ -94,11 +128,17 @@ def distance_to_original(genome: Mapping[str, float], *, reference: Mapping | No
     >>> d0 < 1e-9 < d1
     True
     """
-    if not reference or reference.get("kind") != "radial":
-        raise NotApplicable("no original to compare with (a fit's reference radii)")
-    if any(g not in genome for g in GENES):
-        raise NotApplicable("the genome is not a supershape's")
+    kind = (reference or {}).get("kind")
+    if kind not in ("radial", "points"):
+        raise NotApplicable("no original to compare with (a fit's reference)")
+    need = GENES if kind == "radial" else DONUT_GENES
+    if any(g not in genome for g in need):
+        what = "supershape" if kind == "radial" else "donut"
+        raise NotApplicable(f"the genome is not a {what}'s, as the original's fit is")
     if not max_distance > 0:
         raise ValueError(f"max_distance={max_distance!r} must be positive")
-    d = radial_distance(genome, np.asarray(reference["radii"], dtype=np.float64))
+    if kind == "radial":
+        d = radial_distance(genome, np.asarray(reference["radii"], dtype=np.float64))
+    else:
+        d = points_distance(genome, np.asarray(reference["points"], dtype=np.float64))
     return {"distance_to_original": d, "near_original": float(d <= max_distance)}

@@ -210,8 +210,11 @@ def _evolve(args) -> int:
     else:
         kw = _given(args)
         if "seed_from" in kw:
-            kw["seed_from"], fitted_range = _seed_from(kw["seed_from"])
-            kw.setdefault("range", fitted_range)
+            kw["seed_from"], fitted = _seed_from(kw["seed_from"])
+            if fitted == "donut":
+                kw.setdefault("genome", "donut")
+            else:
+                kw.setdefault("range", fitted)
         if "objectives" in kw:
             resolve_objectives(kw["objectives"])  # one clear line now, not after start-up
             kw["objectives"] = tuple(s.strip() for s in kw["objectives"].split(",")

@@ -25,8 +25,7 @@ agreement in the picture. An object that is not star-shaped from its centre (a m
 is fitted by its outer envelope, and the command says so.
 """
 
-#: Fitting an object to a donut is not offered (yet): the choice is kept so that the
-#: option reads as the issue's interface, and refusing says why.
+#: The shape families a fit can use (a donut's genes are paper 000's Experiment 3's).
 _GENOMES = ("supershape", "donut")
 
 
@@ -45,7 +44,8 @@ def add_parser(sub) -> None:
                        epilog=_EXAMPLES, formatter_class=argparse.RawTextHelpFormatter)
     p.add_argument("file", help="the object: STL, 3MF, OBJ, PLY, OFF, GLB, DAE, STEP, DXF, ...")
     p.add_argument("--genome", choices=_GENOMES, default="supershape",
-                   help="shape family to fit (default supershape)")
+                   help="shape family to fit: supershape (default; 8 genes) or donut (paper "
+                   "000's torus, 10 shape genes; --range does not apply)")
     p.add_argument("--range", default="0-60", metavar="0-N",
                    help="number range of the genes: 0-20, 0-40, 0-60 (default), 0-120, 0-240")
     p.add_argument("--up", default="auto", metavar="AXIS",
@@ -107,16 +107,14 @@ def run_fit(args) -> int:
     args : argparse.Namespace
         The parsed flags.
     """
-    if args.genome != "supershape":
-        raise ParameterError("--genome donut: fitting a donut is not supported yet; fit "
-                             "--genome supershape")
     from gielis.evolve.fit import UPS  # (scipy)
     from gielis.render.pictures import compare_sheet, save_png  # (OpenGL)
     from gielis.shapes.atomic import atomic_write
 
     if args.up not in UPS:
         raise ParameterError(f"--up {args.up!r} is not one of {', '.join(UPS)}")
-    fit, mesh = fit_file(args.file, range=args.range, up=args.up, seed=args.seed)
+    rng = "donut" if args.genome == "donut" else args.range
+    fit, mesh = fit_file(args.file, range=rng, up=args.up, seed=args.seed)
     out = Path(args.output)
     sheet_path = Path(args.sheet) if args.sheet else out.with_suffix(".png")
     image, iou = compare_sheet(mesh, fit.mesh(128), labels=("object", "fit"))
@@ -131,15 +129,16 @@ def run_fit(args) -> int:
     print(f"Fitted {args.file} in {fit.seconds:.1f} s (poles along its {fit.up} axis):")
     print("  genes    " + ", ".join(f"{k}={v:g}" for k, v in fit.genome.items()))
     print(f"  distance {fit.chamfer:.4g} in the file's units (Chamfer), "
-          f"{100 * fit.chamfer_relative:.2f} % of its {fit.diagonal:.4g} diagonal; "
-          f"radii within {100 * fit.radial_rms:.1f} % RMS")
+          f"{100 * fit.chamfer_relative:.2f} % of its {fit.diagonal:.4g} diagonal"
+          + (f"; radii within {100 * fit.radial_rms:.1f} % RMS" if fit.kind != "donut" else ""))
     print(f"  views    silhouette IoU {min(iou):.2f} to {max(iou):.2f} "
           f"(mean {sum(iou) / len(iou):.2f}) in {sheet_path}")
-    if not fit.star_shaped:
+    if fit.kind != "donut" and not fit.star_shaped:
         print(f"  note     only {100 * fit.star_fraction:.0f} % of the rays from its centre "
               "cross the surface once: the object is not star-shaped, so a supershape can "
               "follow only its outer envelope and the fit is approximate")
     print(f"  make it  {fit.command()}")
-    print(f"  evolve   gielis evolve --seed-from {out} --range {fit.range}")
+    where = "--genome donut" if fit.kind == "donut" else f"--range {fit.range}"
+    print(f"  evolve   gielis evolve --seed-from {out} {where}")
     print(f"Wrote {out} and {sheet_path}")
     return 0

@@ -148,7 +148,13 @@ def _sampling(space, cfg, n: int | None = None):
     from .fit import Fit  # scipy's optimisers load only for a seeded run
     from .sampling import SEED_SIGMA  # (pymoo, as _parts)
 
-    return p.SpaceSampling(space, n=n, around=Fit.read(cfg.seed_from).genome, sigma=SEED_SIGMA)
+    fit = Fit.read(cfg.seed_from)
+    if fit.range != cfg.space_name:
+        from .config import ConfigError  # (config imports this registry)
+
+        raise ConfigError("seed_from", f"{cfg.seed_from} was fitted in the {fit.range} space, "
+                          f"but the run searches {cfg.space_name}: run it there")
+    return p.SpaceSampling(space, n=n, around=fit.genome, sigma=SEED_SIGMA)
 
 
 @register_algorithm("nsga2", summary="default; pymoo NSGA-II, any mix of measures",

@@ -18,6 +18,12 @@ both ways, on 20000 area-uniform samples each), in the file's units and as a fra
 its bounding-box diagonal, with the **radial RMS** (relative to the object's RMS radius).
 A mesh that is not star-shaped from its centre (a mug's handle) is fitted by its outer
 envelope, the farthest hit along each ray; ``star_fraction`` says how many rays hit once.
+
+A donut (paper 000's torus, ``range="donut"``) is not star-shaped, so it is fitted by the
+Chamfer distance itself: its ten shape genes and a turn about its axis, by
+:func:`scipy.optimize.differential_evolution` (whole m and twist c), between the object's
+surface samples and the donut's grid points, both centred on their mean and scaled to unit
+RMS radius.
 """
 
 from __future__ import annotations
@@ -33,7 +39,7 @@ from scipy.optimize import least_squares
 from scipy.spatial import cKDTree
 
 from gielis.shapes import space as get_space
-from gielis.shapes.errors import ParameterError
+from gielis.shapes.errors import GielisError, ParameterError
 from gielis.shapes.radial import (
     direction_grid,
     directions,
@@ -42,7 +48,7 @@ from gielis.shapes.radial import (
     supershape_radii,
 )
 from gielis.shapes.superformula import log_superformula
-from gielis.shapes.supershape import GENES, Supershape
+from gielis.shapes.supershape import GENES
 
 __all__ = ["Fit", "fit_mesh", "reference_grid", "UPS", "STAR_SHAPED"]
 
@@ -106,21 +112,30 @@ class Fit:
     seconds: float
     source: str = ""
     reference: dict = field(default_factory=dict, repr=False)
+    #: The point of the shape's own frame placed at ``centre`` (a donut's centroid; 0 for a
+    #: supershape, whose centre is its origin).
+    origin: list = field(default_factory=lambda: [0.0, 0.0, 0.0])
 
     @property
     def star_shaped(self) -> bool:
         """Whether (nearly) every ray from the centre crosses the surface once."""
         return self.star_fraction >= STAR_SHAPED
 
-    def shape(self) -> Supershape:
-        """Return the fitted supershape, in its own frame."""
-        return Supershape.from_dict(self.genome)
+    @property
+    def kind(self) -> str:
+        """``"supershape"`` or ``"donut"``."""
+        return "donut" if self.range == "donut" else "supershape"
+
+    def shape(self):
+        """Return the fitted shape (a Supershape or a Donut), in its own frame."""
+        return get_space(self.range).shape(self.genome)
 
     def place(self, points: np.ndarray) -> np.ndarray:
         """Map points of the fitted shape's own frame into the file's coordinates."""
         c, s = math.cos(self.alpha), math.sin(self.alpha)
         rz = np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
-        return np.asarray(self.centre) + self.scale * (points @ rz.T) @ np.asarray(self.axes)
+        local = (np.asarray(points, dtype=np.float64) - np.asarray(self.origin)) @ rz.T
+        return np.asarray(self.centre) + self.scale * local @ np.asarray(self.axes)
 
     def mesh(self, resolution: int = 128):
         """Return the fitted shape as a mesh placed over the object (file coordinates)."""
@@ -131,12 +146,13 @@ class Fit:
     def command(self) -> str:
         """Return the ``gielis shape`` command that makes the fitted shape."""
         params = ",".join(f"{k}={v:g}" for k, v in self.genome.items())
-        return f"gielis shape --params {params} -o fitted.stl"
+        kind = " --genome donut" if self.kind == "donut" else ""
+        return f"gielis shape{kind} --params {params} -o fitted.stl"
 
     def to_dict(self) -> dict:
         """Return the fit as JSON-ready data (:meth:`from_dict` reads it back)."""
         d = asdict(self)
-        d["kind"] = "supershape"
+        d["kind"] = self.kind
         d["star_shaped"] = self.star_shaped
         d["command"] = self.command()
         return d
@@ -392,10 +408,10 @@ def fit_mesh(mesh, *, range: str = "0-60", up: str = "auto", seed: int = 0,
     if up not in UPS:
         raise ParameterError(f"up={up!r} is not one of {', '.join(UPS)}")
     space = get_space(range)
-    if space.kind != "supershape":
-        raise ParameterError(f"range={range!r}: fitting a donut is not supported; fit a "
-                             "supershape range (0-20 ... 0-240)")
     t0 = time.perf_counter()
+    if space.kind == "donut":
+        return _fit_donut(mesh, space, up="minor" if up == "auto" else up, seed=seed,
+                          progress=progress, source=source, t0=t0)
     rng = np.random.default_rng(seed)
     ups = ("major", "middle", "minor") if up == "auto" else (up,)
     total = len(ups) + 1
@@ -440,3 +456,109 @@ def fit_mesh(mesh, *, range: str = "0-60", up: str = "auto", seed: int = 0,
     if progress:
         progress(total, total, "distances")
     return fit
+
+
+# --- the donut ------------------------------------------------------------------------------
+
+#: The donut's grid while fitting (its U and V genes only set how finely it is meshed).
+_DONUT_FIT_GRID = (32, 16)
+#: The fitted donut's own grid (U, V genes): fine enough to follow the fitted profiles.
+DONUT_GRID = (64, 32)
+_DONUT_SAMPLES = 600
+
+
+def _normalised(points: np.ndarray) -> tuple[np.ndarray, np.ndarray, float]:
+    c = points.mean(axis=0)
+    rel = points - c
+    s = float(np.sqrt(np.mean(np.einsum("ij,ij->i", rel, rel))))
+    return rel / s, c, s
+
+
+def _donut_points(space, x, grid) -> tuple[np.ndarray, np.ndarray, float] | None:
+    genome = dict(zip([g.name for g in space.genes][:10], x[:10], strict=True))
+    genome.update(U=grid[0], V=grid[1], R=1.0)
+    genome["c"] = round(genome["c"])
+    for m in ("m1", "m2"):
+        genome[m] = round(genome[m])
+    try:
+        pts = space.shape(genome).vertices()
+    except (ValueError, ArithmeticError, GielisError):
+        return None
+    if not np.all(np.isfinite(pts)):
+        return None
+    return _normalised(pts)
+
+
+def _turn(points, alpha):
+    c, s = math.cos(alpha), math.sin(alpha)
+    return points @ np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]]).T
+
+
+def _fit_donut(mesh, space, *, up, seed, progress, source, t0) -> Fit:
+    """Fit the donut's ten shape genes and a turn by the symmetric Chamfer distance.
+
+    The object's surface samples and each candidate's grid points are both centred on
+    their mean and scaled to unit RMS radius, so the distance compares shapes; scipy's
+    differential evolution searches the genes (whole m and twist c), then they are rounded
+    to the space's grid.
+    """
+    import trimesh  # the surface samples; loaded by any caller holding a mesh
+    from scipy.optimize import differential_evolution
+
+    centre, axes, size = principal_frame(mesh, up)
+    obj = trimesh.sample.sample_surface(mesh, _DONUT_SAMPLES, seed=seed)[0]
+    obj_n, obj_c, obj_s = _normalised((obj - centre) @ axes.T)
+    tree = cKDTree(obj_n)
+    genes = space.genes[:10]
+    bounds = [(g.low, g.high) for g in genes] + [(-math.pi, math.pi)]
+    integrality = [g.integer for g in genes] + [False]
+
+    def cost(x):
+        got = _donut_points(space, x, _DONUT_FIT_GRID)
+        if got is None:
+            return 10.0
+        pts = _turn(got[0], x[10])
+        return 0.5 * (tree.query(pts)[0].mean() + cKDTree(pts).query(obj_n)[0].mean())
+
+    done = [0]
+
+    def step(*_args, **_kw):
+        done[0] += 1
+        if progress and done[0] % 10 == 0:
+            progress(done[0], _DE_ITER + 1, "donut genes")
+
+    sol = differential_evolution(cost, bounds, integrality=integrality, seed=seed,
+                                 popsize=_DE_POP, maxiter=_DE_ITER, tol=1e-4, polish=False,
+                                 init="sobol", callback=step)
+    x = np.asarray(sol.x, dtype=np.float64)
+    full = space.quantize(np.r_[x[:10], DONUT_GRID, 1.0])[0]
+    genome = space.to_genome(full)
+    pts, c_cand, s_cand = _normalised(space.shape(genome).vertices())
+    # file coordinates of a point p of the donut: centre + size-frame offset of the object's
+    # samples' mean, then the candidate's normalisation undone at the object's scale
+    scale = obj_s / s_cand
+    fit = Fit(genome=genome, range="donut",
+              centre=[float(v) for v in centre + obj_c @ axes], axes=np.asarray(axes).tolist(),
+              scale=float(scale), alpha=float(x[10]), up=up, chamfer=math.nan,
+              chamfer_relative=math.nan, radial_rms=math.nan, star_fraction=math.nan,
+              diagonal=float(np.linalg.norm(mesh.extents)), seconds=0.0, source=source,
+              origin=[float(v) for v in c_cand])
+    a = trimesh.sample.sample_surface(mesh, _SAMPLES, seed=seed)[0]
+    b = trimesh.sample.sample_surface(fit.mesh(), _SAMPLES, seed=seed)[0]
+    fit.chamfer = _chamfer(a, b)
+    fit.chamfer_relative = fit.chamfer / fit.diagonal
+    # what distance_to_original compares a donut genome with: the object's samples in the
+    # fitted frame, turned back by alpha and normalised as the candidates are
+    fit.reference = {"kind": "points",
+                     "points": np.round(_turn(obj_n, -fit.alpha), 5).tolist()}
+    _, hits = mesh_radii(mesh, directions(*np.meshgrid(*reference_grid()[:2], indexing="ij"))
+                         @ axes, centre)
+    fit.star_fraction = float(np.mean(hits == 1))
+    fit.seconds = time.perf_counter() - t0
+    if progress:
+        progress(_DE_ITER + 1, _DE_ITER + 1, "distances")
+    return fit
+
+
+#: Differential evolution's population (times the 11 parameters) and generations.
+_DE_POP, _DE_ITER = 6, 40

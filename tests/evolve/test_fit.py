@@ -26,6 +26,8 @@ from gielis.shapes.radial import direction_grid, directions, mesh_radii
 #: The round trip's promise: the fitted surface lies within 3 % of the object's
 #: bounding-box diagonal (symmetric Chamfer distance) of the original.
 ROUND_TRIP_CHAMFER = 0.03
+#: The same for donuts, fitted by differential evolution on the Chamfer distance itself.
+DONUT_ROUND_TRIP = 0.05
 
 
 def _chamfer(a: trimesh.Trimesh, b: trimesh.Trimesh, n: int = 30_000) -> float:
@@ -51,11 +53,16 @@ def _round_trip(task):
 
     from gielis.cli.fit import fit_file
 
-    shape = Supershape.from_dict(genome)
-    mesh = shape.mesh(shape.resolution_for("render"))
+    shape = space(rng_name).shape(genome)
+    mesh = shape.mesh() if rng_name == "donut" else shape.mesh(shape.resolution_for("render"))
     path = Path(folder) / (rng_name + "-" + "-".join(f"{v:g}" for v in genome.values()) + ".stl")
     export_mesh(mesh, path)
     fit, _ = fit_file(path, range=rng_name, up="z", progress=False)
+    if rng_name == "donut":
+        fitted = fit.mesh()
+        back = trimesh.load(path, force="mesh")
+        d = _chamfer(back, fitted) / float(np.linalg.norm(back.extents))
+        return rng_name, genome, fit.genome, d, fit.chamfer_relative
     out = path.with_suffix(".json")
     out.write_text(json.dumps(fit.to_dict(), allow_nan=False))
     back = trimesh.load(path, force="mesh")
@@ -65,25 +72,28 @@ def _round_trip(task):
 
 @pytest.mark.slow
 def test_round_trip_of_random_genomes_through_stl(tmp_path):
-    """20 random genomes of five ranges, exported to STL and fitted back, lie within 3 % of
-    their diagonal of the original (genes may differ where the shapes coincide). A fit that
-    lost the lobe count (m), the scale or the turn about the axis is far outside it."""
+    """20 random genomes of five ranges and 5 donuts, exported to STL and fitted back, lie
+    within the stated distance of the original (genes may differ where the shapes
+    coincide): 3 % of the diagonal for supershapes, 5 % for donuts. A fit that lost the
+    lobe count (m), the scale or the turn about the axis is far outside it."""
     from gielis.parallel import make_executor
 
     rng = np.random.default_rng(2026)
     tasks = []
-    for name in ("0-20", "0-40", "0-60", "0-120", "0-240"):
+    for name, count in (("0-20", 4), ("0-40", 4), ("0-60", 4), ("0-120", 4), ("0-240", 4),
+                        ("donut", 5)):
         sp = space(name)
-        while sum(t[0] == name for t in tasks) < 4:
+        while sum(t[0] == name for t in tasks) < count:
             g = sp.sample(rng)
             try:
-                sp.shape(g).check(128)
+                sp.shape(g).mesh(128)
             except Exception:  # noqa: BLE001  (an invalid random genome: draw another)
                 continue
             tasks.append((name, g, str(tmp_path)))
     with make_executor(2) as ex:
         results = list(ex.map(_round_trip, tasks))
-    far = [(r, g, f, round(d, 4)) for r, g, f, d, _ in results if not d <= ROUND_TRIP_CHAMFER]
+    far = [(r, g, f, round(d, 4)) for r, g, f, d, _ in results
+           if not d <= (DONUT_ROUND_TRIP if r == "donut" else ROUND_TRIP_CHAMFER)]
     assert not far, far
     # the fit's own figure agrees with the test's (same quantity, other samples)
     for *_, d, own in results:
@@ -178,7 +188,6 @@ def test_fit_refuses_bad_input_in_one_line(tmp_path, capsys):
     export_mesh(trimesh.creation.icosphere(), ok)
     assert main(["fit", str(ok), "--up", "sideways"]) == 2
     assert "--up" in capsys.readouterr().err
-    assert main(["fit", str(ok), "--genome", "donut"]) == 2
 
 
 def _gen0(run_dir):
