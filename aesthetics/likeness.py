@@ -116,7 +116,13 @@ def distance_to_original(genome: Mapping[str, float], *, reference: Mapping | No
     Raises
     ------
     NotApplicable
-        Without a reference, or for a genome that is not a supershape's.
+        Without a reference, or for a genome of another kind than the original's fit.
+
+    References
+    ----------
+    The user's object is fitted by :func:`gielis.evolve.fit.fit_mesh`; a supershape's radius
+    along any direction follows from the spherical product of Gielis (2003, *Am. J. Bot.*
+    90(3)) as paper 001 eq. 2-4 write it.
 
     Examples
     --------

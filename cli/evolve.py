@@ -273,9 +273,9 @@ def _seed_from(path: str) -> tuple[str, str]:
     if kept.is_file() and kept.stat().st_mtime >= src.stat().st_mtime:
         print(f"Using the fit of {src} in {kept}")
         return str(kept), Fit.read(kept).range
-    from gielis.shapes.jsonfile import write_json
+    from gielis.shapes.jsonfile import write_json  # (numpy), as every import here
 
-    from .fit import fit_file
+    from .fit import fit_file  # (scipy, trimesh)
 
     fit, _ = fit_file(src)
     write_json(kept, fit.to_dict(), indent=2)

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import argparse
-import json
 import sys
 import time
 from pathlib import Path
@@ -80,8 +79,8 @@ def fit_file(path, *, range: str = "0-60", up: str = "auto", seed: int = 0,
         The fit and the object's mesh.
     """
     # numpy, trimesh and scipy load when the command runs, not to build the parser
-    from gielis.evolve.fit import fit_mesh
-    from gielis.filescore.load import prepare_mesh
+    from gielis.evolve.fit import fit_mesh  # (scipy)
+    from gielis.filescore.load import prepare_mesh  # (trimesh)
 
     mesh, _notes, _ = prepare_mesh(path)
     t0 = time.perf_counter()
@@ -109,7 +108,7 @@ def run_fit(args) -> int:
     """
     from gielis.evolve.fit import UPS  # (scipy)
     from gielis.render.pictures import compare_sheet, save_png  # (OpenGL)
-    from gielis.shapes.atomic import atomic_write
+    from gielis.shapes.jsonfile import dumps, write_json  # (numpy)
 
     if args.up not in UPS:
         raise ParameterError(f"--up {args.up!r} is not one of {', '.join(UPS)}")
@@ -121,10 +120,10 @@ def run_fit(args) -> int:
     data = fit.to_dict()
     data["silhouette_iou"] = [round(float(v), 4) for v in iou]
     data["sheet"] = str(sheet_path)
-    atomic_write(out, json.dumps(data, indent=2, allow_nan=False))
+    write_json(out, data, indent=2)
     save_png(sheet_path, image)
     if args.json:
-        print(json.dumps(data, indent=2, allow_nan=False))
+        print(dumps(data, indent=2))
         return 0
     print(f"Fitted {args.file} in {fit.seconds:.1f} s (poles along its {fit.up} axis):")
     print("  genes    " + ", ".join(f"{k}={v:g}" for k, v in fit.genome.items()))

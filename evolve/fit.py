@@ -28,7 +28,6 @@ RMS radius.
 
 from __future__ import annotations
 
-import json
 import math
 import time
 from collections.abc import Callable
@@ -40,6 +39,7 @@ from scipy.spatial import cKDTree
 
 from gielis.shapes import space as get_space
 from gielis.shapes.errors import GielisError, ParameterError
+from gielis.shapes.jsonfile import read_json
 from gielis.shapes.radial import (
     direction_grid,
     directions,
@@ -166,10 +166,8 @@ class Fit:
     @classmethod
     def read(cls, path) -> Fit:
         """Read a fit written as JSON (``gielis fit -o genes.json``)."""
-        from pathlib import Path
-
         try:
-            data = json.loads(Path(path).read_text())
+            data = read_json(path)
             return cls.from_dict(data)
         except (OSError, ValueError, TypeError, KeyError) as e:
             raise ParameterError(f"{path}: not a fit written by gielis fit ({e})") from None
@@ -503,7 +501,7 @@ def _fit_donut(mesh, space, *, up, seed, progress, source, t0) -> Fit:
     to the space's grid.
     """
     import trimesh  # the surface samples; loaded by any caller holding a mesh
-    from scipy.optimize import differential_evolution
+    from scipy.optimize import differential_evolution  # (only a donut fit needs it)
 
     centre, axes, size = principal_frame(mesh, up)
     obj = trimesh.sample.sample_surface(mesh, _DONUT_SAMPLES, seed=seed)[0]
