@@ -53,7 +53,7 @@ _OUTPUT_NOTES = {
 
 #: A card's label for a score: a few plain words (the score's name stays on its page).
 _SHORT = {
-    "view_complexity": "views differ", "intricacy": "detail", "mirror_symmetry": "mirror",
+    "view_complexity": "view variety", "intricacy": "detail", "mirror_symmetry": "mirror",
     "axis_symmetry": "balance", "axis_symmetry_mean": "balance (mean)",
     "formula_symmetry": "symmetry", "formula_symmetry_r1": "symmetry (r1)",
     "formula_symmetry_r2": "symmetry (r2)", "radius_differential": "radius spread",
@@ -73,7 +73,7 @@ _SHORT = {
 
 
 def short_label(name: str) -> str:
-    """Return a score's card label, a few plain words (``view_complexity``: ``views differ``).
+    """Return a score's card label, a few plain words (``view_complexity``: ``view variety``).
 
     Parameters
     ----------
@@ -83,7 +83,7 @@ def short_label(name: str) -> str:
     Examples
     --------
     >>> short_label("view_complexity"), short_label("some_new_score")
-    ('views differ', 'some new score')
+    ('view variety', 'some new score')
     """
     if name in _SHORT:
         return _SHORT[name]

@@ -39,7 +39,7 @@ THUMB_SIZE = PICTURE_SIZE
 #: A strip tile's side in CSS pixels: at most the width a tile is shown at (four in a row
 #: in the desktop page's 1175 px, two in a row on a phone), so it is never stretched.
 STRIP_SIZE = 290
-#: Pixel densities written for each tile (``-v0.png`` and ``-v0@2x.png``): the browser
+#: Pixel densities written for each tile (``-v0.png`` and ``-v0-2x.png``): the browser
 #: takes the one its screen needs (srcset).
 STRIP_DENSITIES = (1, 2)
 #: The strip's views, (azimuth, elevation) in degrees, with their captions. No two are a
@@ -79,7 +79,7 @@ def _renderer(size: int):
 
 
 def tile_name(stem: str, view: int, density: int = 1) -> str:
-    """Return the file name of one strip tile: ``SLUG-v0.png``, ``SLUG-v0@2x.png``.
+    """Return the file name of one strip tile: ``SLUG-v0.png``, ``SLUG-v0-2x.png``.
 
     Parameters
     ----------
@@ -90,7 +90,7 @@ def tile_name(stem: str, view: int, density: int = 1) -> str:
     density : int
         Device pixels per CSS pixel.
     """
-    return f"{stem}-v{view}{'' if density == 1 else f'@{density}x'}.png"
+    return f"{stem}-v{view}{'' if density == 1 else f'-{density}x'}.png"
 
 
 def look_of(picture) -> list[float]:

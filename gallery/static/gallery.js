@@ -151,7 +151,10 @@
       });
     });
     var note = document.getElementById("brush-note"), noteText = document.getElementById("brush-text");
+    var chart = document.getElementById("parallel");
     document.addEventListener("gielis:brush", function (ev) {
+      // Hiding cards above the chart moves it: keep it still under the pointer.
+      var before = chart ? chart.getBoundingClientRect().top : 0;
       var slugs = ev.detail && ev.detail.slugs;
       brushed = slugs ? new Set(slugs) : null;
       if (note) {
@@ -159,6 +162,7 @@
         if (brushed) noteText.textContent = "Showing the " + brushed.size + " shapes inside the chart's selection on " + ev.detail.axes.join(", ") + ".";
       }
       apply();
+      if (chart) window.scrollBy(0, chart.getBoundingClientRect().top - before);
     });
     var clear = document.getElementById("brush-clear");
     if (clear) clear.addEventListener("click", function () { document.dispatchEvent(new CustomEvent("gielis:brush-clear")); });

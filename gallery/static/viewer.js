@@ -174,7 +174,7 @@
     var target = new THREE.Vector3(0, 0, Hh / 2);
     var camera = new THREE.PerspectiveCamera(35, 1, r / 100, r * 200);
     camera.up.set(0, 0, 1);  // the shapes stand on z, as printed
-    var home = new THREE.Vector3(r * 2.1, -r * 2.7, Hh / 2 + r * 1.7);
+    var home = new THREE.Vector3(r * 2.3, -r * 2.9, Hh / 2 + r * 1.8);
     camera.position.copy(home);
     var renderer = new THREE.WebGLRenderer({ antialias: true, preserveDrawingBuffer: true });
     renderer.setPixelRatio(Math.min(window.devicePixelRatio || 1, 2));
@@ -212,8 +212,10 @@
         v.copy(l.at).project(camera);
         var show = v.z < 1 && Math.abs(v.x) < 1.1 && Math.abs(v.y) < 1.1;
         l.el.hidden = !show;
-        l.el.style.left = ((v.x + 1) / 2 * side) + "px";
-        l.el.style.top = ((1 - v.y) / 2 * side) + "px";
+        // Kept whole inside the view, however the shape is turned.
+        var hw = l.el.offsetWidth / 2 + 2, hh = l.el.offsetHeight / 2 + 2;
+        l.el.style.left = Math.max(hw, Math.min(side - hw, (v.x + 1) / 2 * side)) + "px";
+        l.el.style.top = Math.max(hh, Math.min(side - hh, (1 - v.y) / 2 * side)) + "px";
       });
       box.setAttribute("data-azimuth", controls.getAzimuthalAngle().toFixed(4));
       box.setAttribute("data-polar", controls.getPolarAngle().toFixed(4));

@@ -149,6 +149,7 @@ def test_index_shapes_first_whole_and_phone_ready(wpage, run_gallery, shot):
     box = page.evaluate("() => { const r = document.querySelector('#cards .card img')"
                         ".getBoundingClientRect(); return [r.top, r.bottom, r.width]; }")
     assert box[2] >= 150  # large pictures, not thumbnails
+    shot(page, f"index-{page.width_name}", full_page=False)  # the first screen
     if page.width_name == "phone":
         # The first card's whole picture is on the first screen; facts and filters wait
         # behind a button each, and every control there is a finger's size.
@@ -166,8 +167,6 @@ def test_index_shapes_first_whole_and_phone_ready(wpage, run_gallery, shot):
     else:
         assert box[0] < WIDTHS["desktop"][1]
         assert page.locator(".facts").is_visible() and page.locator("#f-text").is_visible()
-    page.evaluate("() => window.scrollTo(0, 0)")
-    shot(page, f"index-{page.width_name}", full_page=False)
     shot(page, f"index-{page.width_name}-full")
     page.click("#view-table")
     assert page.locator("#table-wrap").is_visible() and not page.locator("#cards").is_visible()
@@ -341,15 +340,18 @@ def test_shape_page_3d_view_on_a_plate_with_dimensions(wpage, run_gallery, shot)
     page.dblclick("#view3d canvas")
     shot(page, f"view3d-{page.width_name}", element=box)
     assert _all_images_loaded(page) == []
-    # The strip's tiles: never shown wider than the pixels of the file the browser chose.
-    tiles = page.evaluate("""() => Array.from(document.querySelectorAll('.strip img'))
-        .map(i => [i.naturalWidth, i.getBoundingClientRect().width * devicePixelRatio,
-                   i.currentSrc])""")
+    # The strip's tiles: never shown wider than the pixels of the file the browser chose
+    # (the file's own pixels: naturalWidth of an srcset image is divided by its density).
+    tiles = page.evaluate("""() => Promise.all(Array.from(document.querySelectorAll('.strip img'))
+        .map(i => new Promise(ok => { const f = new Image();
+          f.onload = () => ok([f.naturalWidth,
+                               i.getBoundingClientRect().width * devicePixelRatio, i.currentSrc]);
+          f.src = i.currentSrc; })))""")
     assert len(tiles) == 4
     for natural, needed, src in tiles:
         assert natural >= needed - 1, f"{src}: {natural} px shown over {needed:.0f} device px"
     if page.width_name == "phone":
-        assert all("@2x" in src for _, _, src in tiles)
+        assert all(src.endswith("-2x.png") for _, _, src in tiles)
     assert _cut(page) == [] and _overflow(page) <= 0
     shot(page, f"shape-{page.width_name}")
     problems = [p for p in page.problems if "GPU stall" not in p and "WebGL" not in p]
