@@ -24,7 +24,7 @@ import numpy as np
 from gielis.evolve.export import PICTURE_COLORS, PICTURE_ELEVATION, PICTURE_SIZE
 from gielis.filescore import prepare_mesh
 from gielis.parallel import make_executor
-from gielis.shapes.atomic import atomic_write
+from gielis.shapes.atomic import atomic_path, atomic_write
 
 from .viewmesh import encode, fingerprint, view_script
 
@@ -39,7 +39,7 @@ THUMB_SIZE = PICTURE_SIZE
 #: A strip tile's side in CSS pixels: at most the width a tile is shown at (four in a row
 #: in the desktop page's 1175 px, two in a row on a phone), so it is never stretched.
 STRIP_SIZE = 290
-#: Pixel densities written for each tile (``-v0.png`` and ``-v0-2x.png``): the browser
+#: Pixel densities written for each tile (``-v0.webp`` and ``-v0-2x.webp``): the browser
 #: takes the one its screen needs (srcset).
 STRIP_DENSITIES = (1, 2)
 #: The strip's views, (azimuth, elevation) in degrees, with their captions. No two are a
@@ -47,6 +47,8 @@ STRIP_DENSITIES = (1, 2)
 #: symmetry (most supershapes) still shows four different pictures.
 STRIP_VIEWS = (((0.0, 12.0), "front"), ((35.0, 28.0), "turned 35°"),
                ((20.0, 75.0), "from above"), ((62.0, -38.0), "from below"))
+#: WebP quality of the strip's tiles (0-100).
+TILE_QUALITY = 84
 #: The side of the small grey copy of a picture that near-duplicates are found by.
 LOOK_SIZE = 24
 
@@ -79,7 +81,7 @@ def _renderer(size: int):
 
 
 def tile_name(stem: str, view: int, density: int = 1) -> str:
-    """Return the file name of one strip tile: ``SLUG-v0.png``, ``SLUG-v0-2x.png``.
+    """Return the file name of one strip tile: ``SLUG-v0.webp``, ``SLUG-v0-2x.webp``.
 
     Parameters
     ----------
@@ -90,7 +92,7 @@ def tile_name(stem: str, view: int, density: int = 1) -> str:
     density : int
         Device pixels per CSS pixel.
     """
-    return f"{stem}-v{view}{'' if density == 1 else f'-{density}x'}.png"
+    return f"{stem}-v{view}{'' if density == 1 else f'-{density}x'}.webp"
 
 
 def look_of(picture) -> list[float]:
@@ -189,19 +191,26 @@ def _make(mesh, todo: list[str], paths: dict, want_report: bool, printed=None,
 
 
 def _strip(mesh, folder: Path, stem: str) -> None:
-    """Write the strip's tiles at each density: rendered once at the finest, then reduced."""
+    """Write the strip's tiles at each density: rendered once at the finest, then reduced.
+
+    Tiles are WebP (quality :data:`TILE_QUALITY`): at 580 px a lit render holds too many
+    shades for a small PNG (about 100 kB a tile against 5-10 kB), and the demo gallery's
+    30 strips must stay within its budget.
+    """
     # The renderer and Pillow are loaded in the workers only.
-    from gielis.render import save_png
     from PIL import Image
 
     top = max(STRIP_DENSITIES)
     d, up = _directions([v for v, _ in STRIP_VIEWS])
     vs = _renderer(STRIP_SIZE * top).render(mesh, ("color",), directions=d, up=up)
+    folder.mkdir(parents=True, exist_ok=True)
     for i, picture in enumerate(vs.color):
+        big = Image.fromarray(np.ascontiguousarray(picture))
         for k in STRIP_DENSITIES:
-            im = picture if k == top else np.asarray(Image.fromarray(picture).resize(
-                (STRIP_SIZE * k, STRIP_SIZE * k), Image.Resampling.LANCZOS))
-            save_png(folder / tile_name(stem, i, k), im, colors=PICTURE_COLORS)
+            im = big if k == top else big.resize((STRIP_SIZE * k, STRIP_SIZE * k),
+                                                 Image.Resampling.LANCZOS)
+            with atomic_path(folder / tile_name(stem, i, k)) as tmp:
+                im.save(tmp, "WEBP", quality=TILE_QUALITY, method=6)
 
 
 #: The error of a shape whose job killed its worker process twice; how it died follows.

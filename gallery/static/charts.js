@@ -129,6 +129,7 @@
     });
     // Reorder: drag an axis by its name.
     axes.select(".axis-title").style("cursor", "ew-resize").call(d3.drag()
+      .subject(function (ev, d) { return { x: pos[d.i], y: 0 }; })
       .on("drag", function (ev, d) {
         pos[d.i] = Math.max(left - colW / 2, Math.min(left + (n - 1) * colW + colW / 2, ev.x));
         order.sort(function (a, b) { return pos[a.i] - pos[b.i]; });

@@ -269,8 +269,6 @@ def test_charts_have_axes_and_brushing_filters_the_cards(wpage, run_gallery, sho
     assert inside and inside <= shown and shown <= inside | edge
     assert len(shown) < len(data["shapes"])
     assert page.locator("#brush-note").is_visible()
-    shot(page, f"charts-{page.width_name}", element=page.locator("#parallel").locator(".."))
-    shot(page, f"history-{page.width_name}", element=page.locator("#history").locator(".."))
     page.click("#brush-clear")
     assert len(_visible_cards(page)) == sum(1 for s in data["shapes"] if not s["fold_into"])
 
@@ -283,6 +281,9 @@ def test_charts_have_axes_and_brushing_filters_the_cards(wpage, run_gallery, sho
     page.mouse.up()
     order = page.locator("#parallel").get_attribute("data-order").split(",")
     assert order != names and sorted(order) == sorted(names)
+    shot(page, f"charts-{page.width_name}", element=page.locator("#parallel").locator(".."))
+    shot(page, f"history-{page.width_name}", element=page.locator("#history").locator(".."))
+    shot(page, f"pairs-{page.width_name}", element=page.locator(".plots").locator(".."))
     assert page.problems == []
 
 
@@ -351,7 +352,7 @@ def test_shape_page_3d_view_on_a_plate_with_dimensions(wpage, run_gallery, shot)
     for natural, needed, src in tiles:
         assert natural >= needed - 1, f"{src}: {natural} px shown over {needed:.0f} device px"
     if page.width_name == "phone":
-        assert all(src.endswith("-2x.png") for _, _, src in tiles)
+        assert all(src.endswith("-2x.webp") for _, _, src in tiles)
     assert _cut(page) == [] and _overflow(page) <= 0
     shot(page, f"shape-{page.width_name}")
     problems = [p for p in page.problems if "GPU stall" not in p and "WebGL" not in p]

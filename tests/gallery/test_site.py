@@ -119,7 +119,7 @@ def test_final_set_renders_are_reused_from_the_run(run_gallery, run_dir):
     assert reused and reused <= copied
     # Every picture the gallery drew itself has the run's size: nothing drawn twice, alike.
     for p in (run_gallery / "img").glob("*.png"):
-        if not re.search(r"-v\d(-\dx)?\.png$", p.name):
+        if not re.search(r"-v\d(-\dx)?\.webp$", p.name):
             assert Image.open(p).size == (PICTURE_SIZE, PICTURE_SIZE), p.name
 
 
