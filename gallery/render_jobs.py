@@ -19,8 +19,9 @@ import time
 from collections.abc import Callable, Iterable, Iterator
 from pathlib import Path
 
-import gielis.shapes as shapes
 import numpy as np
+
+import gielis.shapes as shapes
 from gielis.evolve.export import PICTURE_COLORS, PICTURE_ELEVATION, PICTURE_SIZE
 from gielis.filescore import prepare_mesh
 from gielis.parallel import make_executor
@@ -53,13 +54,13 @@ TILE_QUALITY = 84
 LOOK_SIZE = 24
 
 
-def _mesh(source: tuple, use: str = "render"):
+def _mesh(source: tuple):
     if source[0] == "genome":
         _, space_name, genome, resolution = source
         shape = shapes.space(space_name).shape(genome)
-        # resolution 0: the grid this genome needs for pictures or for printing, as evolve
-        # and gielis.evolve.export choose it (gielis shape --resolution 0 prints the same)
-        return shapes.mesh_for(shape, use, resolution=resolution)
+        # the genome's one mesh: pictured, shown in 3D, print-checked and downloaded, as
+        # evolve and gielis.evolve.export make it (gielis shape --resolution 0 writes it too)
+        return shapes.mesh_for(shape, resolution=resolution)
     mesh, _, _ = prepare_mesh(source[1], max_triangles=200_000)
     return mesh
 
@@ -153,9 +154,9 @@ def make_assets(job: dict) -> dict:
         todo = [n for n in wanted if not paths[n].is_file()]
         mesh = _mesh(job["source"])
         res["fingerprint"] = fingerprint(mesh.vertices)
-        printed = _mesh(job["source"], "export") if "3mf" in todo else None
-        size_mm = job.get("size_mm", PRINT_SIZE_MM)
-        res.update(_make(mesh, todo, paths, job.get("printability"), printed, size_mm))
+        res.update(_make(mesh, todo, paths, job.get("printability"),
+                         generated=job["source"][0] == "genome",
+                         size_mm=job.get("size_mm", PRINT_SIZE_MM)))
         res["look"] = look_of(paths["thumb"])
     except Exception as e:  # noqa: BLE001 one odd shape must not stop a gallery of hundreds
         text = str(e).strip().splitlines()[0][:200] if str(e).strip() else type(e).__name__
@@ -164,8 +165,8 @@ def make_assets(job: dict) -> dict:
     return res
 
 
-def _make(mesh, todo: list[str], paths: dict, want_report: bool, printed=None,
-          size_mm: float | None = PRINT_SIZE_MM) -> dict:
+def _make(mesh, todo: list[str], paths: dict, want_report: bool,
+          generated: bool = True, size_mm: float | None = PRINT_SIZE_MM) -> dict:
     # The renderer and the exporters are loaded in the workers only.
     from gielis.render import save_png, turntable
     from gielis.shapes import export_mesh  # trimesh's exporters, in the workers only
@@ -180,13 +181,17 @@ def _make(mesh, todo: list[str], paths: dict, want_report: bool, printed=None,
         paths["view"].parent.mkdir(parents=True, exist_ok=True)
         atomic_write(paths["view"], view_script(encode(mesh.vertices, mesh.faces)))
     if "3mf" in todo:
-        export_mesh(mesh if printed is None else printed, paths["3mf"], size_mm=size_mm)
+        export_mesh(mesh, paths["3mf"], size_mm=size_mm)
     if want_report:
         # Only jobs that want the report pay for the measures (scipy, the ray engine).
+        from gielis.aesthetics import POLICY_CANDIDATE, POLICY_FILE
         from gielis.aesthetics.printability import printability
 
-        # The report holds plain Python values only (bools, floats, text, lists, dicts).
-        res["printability"] = printability(mesh, size_mm=size_mm)
+        # The report holds plain Python values only (bools, floats, text, lists, dicts),
+        # at the size the scoring policy checks the shape at (a file: its own, or the
+        # size its download is made at).
+        policy = POLICY_CANDIDATE if generated else POLICY_FILE.replace(size_mm=size_mm)
+        res["printability"] = printability(mesh, **policy.print_options)
     return res
 
 
@@ -199,6 +204,8 @@ def _strip(mesh, folder: Path, stem: str) -> None:
     """
     # The renderer and Pillow are loaded in the workers only.
     from PIL import Image
+
+    from gielis.render import save_png
 
     top = max(STRIP_DENSITIES)
     d, up = _directions([v for v, _ in STRIP_VIEWS])

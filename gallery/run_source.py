@@ -18,15 +18,14 @@ store recorded each child's parents, pages link parents and children.
 
 from __future__ import annotations
 
-import json
 import math
 from pathlib import Path
 
-from gielis.evolve.export import PRINT_RESOLUTION
 from gielis.evolve.store import STORE_NAME, RunStore
 from gielis.shapes.errors import ParameterError
+from gielis.shapes.jsonfile import read_json
 from gielis.shapes.printsize import PRINT_SIZE_MM
-from gielis.shapes.spaces import genome_key
+from gielis.shapes.spaces import below_exponent_bound, genome_key
 
 from .entries import Entry
 from .names import shape_names, slug
@@ -81,7 +80,7 @@ def load_run(run_dir: str | Path, *, max_shapes: int = 500, per_objective: int =
         raise ParameterError(f"{run_dir} is not a run folder (it needs config.json and "
                              f"{STORE_NAME}, as 'gielis evolve' writes)")
     try:
-        doc = json.loads(cfg_path.read_text())
+        doc = read_json(cfg_path)
         cfg = doc["config"]
     except (ValueError, KeyError) as e:
         raise ParameterError(f"{cfg_path}: not a run config ({e})") from None
@@ -94,7 +93,7 @@ def load_run(run_dir: str | Path, *, max_shapes: int = 500, per_objective: int =
     resolution = int(cfg.get("resolution") or 0)  # 0: per genome (gielis.shapes.mesh_for)
     summary = {}
     if (run_dir / "summary.json").is_file():
-        summary = json.loads((run_dir / "summary.json").read_text())
+        summary = read_json(run_dir / "summary.json")
 
     store = RunStore(db_path)
     try:
@@ -125,14 +124,13 @@ def load_run(run_dir: str | Path, *, max_shapes: int = 500, per_objective: int =
 
     entries = []
     best = run_dir / "best"
-    # as the runner exports best/; 0: each shape on its own grid (gielis.shapes.mesh_for)
-    print_res = resolution and max(resolution, PRINT_RESOLUTION)
     slug_of: dict[str, str] = {}
     finals: list[tuple[int, Entry]] = []
     names = shape_names(order)
     for n, k in enumerate(order):
         r = by_key[k]
-        res = print_res if k in final_keys else resolution and max(resolution, 64)
+        # the run's one mesh per genome, as the runner exported best/ (0: per genome)
+        res = resolution
         e = Entry(slug=slug(f"g{r['generation']}-{r['idx']}", k), title=names[n],
                   position=f"generation {r['generation']} · #{r['idx']}",
                   source=("genome", space_name, r["genome"], res),
@@ -159,6 +157,8 @@ def load_run(run_dir: str | Path, *, max_shapes: int = 500, per_objective: int =
                    taste=summary.get("taste") or None,
                    history=[{"generation": h["generation"], "hv": h.get("hv"),
                              "best": h.get("best") or {}} for h in history])
+    old = below_exponent_bound((r["genome"] for r in rows), str(run_dir))
+    info["notes"] = [old] if old else []
     return entries, info
 
 

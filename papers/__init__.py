@@ -3,6 +3,7 @@
 - :func:`run_range_sweep`: paper 001's parameter-range study (Tables I-V).
 - :func:`run_single_objective`: paper 000's Experiment 1 (eq. 2 and eq. 3).
 - :func:`run_moea_settings`: paper 000's Experiment 2 (crossover × mutation settings).
+- :func:`run_unit_scale`: paper 001's units swept (the coordinates times k before V̄).
 - :func:`run_interactive_sim`: paper 000's Experiment 3 (interactive evolution), with a
   measure standing in for the person, with and without the learned taste's assist.
 
@@ -11,11 +12,18 @@ folder and keeps every run in its own run folder under ``runs/``, so it resumes 
 kill and never redoes a finished run.
 """
 
+if not __name__.startswith("gielis."):  # the folder imported by its folder name: refuse
+    from gielis import _folder_import_error
+
+    raise _folder_import_error(__name__)
+
 from .interactive_sim import InteractiveSettings, run_interactive_sim
 from .moea_settings import MoeaSettings, run_moea_settings
+from .print_outcomes import run_print_outcomes
 from .range_sweep import SweepSettings, run_range_sweep
 from .single_objective import SingleSettings, run_single_objective
+from .unit_scale import UnitScaleSettings, run_unit_scale
 
 __all__ = ["MoeaSettings", "run_moea_settings", "SweepSettings", "run_range_sweep",
            "SingleSettings", "run_single_objective", "InteractiveSettings",
-           "run_interactive_sim"]
+           "run_interactive_sim", "UnitScaleSettings", "run_unit_scale", "run_print_outcomes"]

@@ -11,6 +11,11 @@ The names below load on first use (PEP 562), so ``from gielis.shapes.errors impo
 
 from __future__ import annotations
 
+if not __name__.startswith("gielis."):  # the folder imported by its folder name: refuse
+    from gielis import _folder_import_error
+
+    raise _folder_import_error(__name__)
+
 import importlib
 import sys
 import types
@@ -18,13 +23,17 @@ import types
 #: Public name -> the submodule that defines it.
 _EXPORTS = {
     "atomic_path": "atomic", "atomic_write": "atomic",
+    "read_json": "jsonfile", "write_json": "jsonfile",
     "DONUT_GENES": "donut", "Donut": "donut",
-    "GielisError": "errors", "InvalidShape": "errors", "MeshError": "errors",
+    "BusyError": "errors", "GielisError": "errors", "InvalidShape": "errors",
+    "MeshError": "errors",
     "ParameterError": "errors",
     "EXPORTERS": "io", "export_mesh": "io", "load_mesh": "io", "scale_for_print": "io",
+    "READERS": "io", "register_exporter": "io", "register_reader": "io",
+    "reader_extensions": "io",
     "PRESETS": "presets", "preset": "presets", "presets": "presets",
     "PRINT_SIZE_MM": "printsize", "UNITS": "printsize", "format_size": "printsize",
-    "print_scale": "printsize",
+    "print_scale": "printsize", "likely_units": "printsize", "PLAUSIBLE_MM": "printsize",
     "RANGE_PRESETS": "spaces", "Gene": "spaces", "ParameterSpace": "spaces",
     "donut_space": "spaces", "genome_key": "spaces", "space": "spaces",
     "supershape_space": "spaces",
@@ -39,8 +48,9 @@ __all__ = [
     "Gene", "ParameterSpace", "genome_key", "RANGE_PRESETS", "space", "supershape_space",
     "donut_space",
     "PRESETS", "preset", "presets", "resolution_for", "mesh_for",
-    "load_mesh", "export_mesh", "scale_for_print", "EXPORTERS", "atomic_write", "atomic_path",
-    "PRINT_SIZE_MM", "UNITS", "print_scale", "format_size",
+    "load_mesh", "export_mesh", "scale_for_print", "EXPORTERS", "register_exporter", "READERS",
+    "register_reader", "reader_extensions", "atomic_write", "atomic_path",
+    "PRINT_SIZE_MM", "UNITS", "print_scale", "format_size", "likely_units", "PLAUSIBLE_MM",
 ]
 
 

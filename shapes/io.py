@@ -11,6 +11,7 @@ import stat
 import uuid
 import zipfile
 from collections.abc import Callable
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -18,10 +19,15 @@ import trimesh
 
 from .atomic import atomic_path
 from .dxf import export_dxf, load_dxf
-from .errors import MeshError, ParameterError
-from .readers import check_declared_sizes, read_stl, weld
+from .errors import MeshError, OptionError, ParameterError, escaped
+from .readers import check_glb, check_off, check_ply, check_zip, read_stl, weld
 
-__all__ = ["load_mesh", "export_mesh", "scale_for_print", "EXPORTERS", "register_exporter"]
+__all__ = ["load_mesh", "export_mesh", "scale_for_print", "EXPORTERS", "register_exporter",
+           "READERS", "Reader", "register_reader", "reader_extensions"]
+
+#: The largest coordinate magnitude read: products of two coordinates (areas, the cross
+#: products of edges) pass the largest double (1.8e308) from about 1.3e154.
+MAX_COORDINATE = 1e150
 
 Exporter = Callable[[trimesh.Trimesh, Path], None]
 #: Exporters keyed by file extension; add one with :func:`register_exporter`.
@@ -110,6 +116,74 @@ EXPORTERS.update({
 register_exporter("dxf")(lambda mesh, path: export_dxf(mesh, path))
 
 
+@dataclass(frozen=True)
+class Reader:
+    """How :func:`load_mesh` reads one format.
+
+    Attributes
+    ----------
+    read : callable
+        ``read(path) -> trimesh.Trimesh | trimesh.Scene``; may raise :class:`MeshError`
+        (passed on as it is) or anything else (reported as "could not be parsed").
+    check : callable or None
+        ``check(path, size)``, run first: refuses, with a :class:`MeshError`, a file whose
+        header declares more than its ``size`` bytes hold (or a zip bomb).
+    scan : bool
+        Whether a folder scan (``gielis score FOLDER``) takes files with this extension.
+    """
+
+    read: Callable[[Path], object]
+    check: Callable[[Path, int], None] | None = None
+    scan: bool = True
+
+
+#: Readers keyed by file extension; add one with :func:`register_reader`. An extension
+#: with no reader is tried with trimesh, which names what it cannot read.
+READERS: dict[str, Reader] = {}
+
+
+def register_reader(*exts: str, check: Callable[[Path, int], None] | None = None,
+                    scan: bool = True):
+    """Register the decorated ``fn(path)`` as the reader for ``exts`` (see :class:`Reader`).
+
+    Parameters
+    ----------
+    *exts : str
+        File extensions, with or without the dot.
+    check : callable, optional
+        ``check(path, size)`` run before the reader.
+    scan : bool
+        Whether folder scans take files with these extensions (default True).
+    """
+    def deco(fn: Callable[[Path], object]) -> Callable[[Path], object]:
+        for e in exts:
+            READERS[e.lower().lstrip(".")] = Reader(fn, check, scan)
+        return fn
+    return deco
+
+
+def reader_extensions() -> frozenset[str]:
+    """Return the extensions a folder scan takes: every reader's with ``scan`` on."""
+    return frozenset(e for e, r in READERS.items() if r.scan)
+
+
+def _read_trimesh(path: Path):
+    return trimesh.load(str(path), force=None, process=False)
+
+
+# The formats trimesh loads as meshes or scenes (its point-cloud and 2-D formats are
+# not meshes to score), with the header checks that refuse a bomb before it is allocated.
+register_reader("stla", "stlb", "obj", "gltf", "dae", "xaml", "3dxml", "step",
+                "stp")(_read_trimesh)
+register_reader("3mf", "zae", check=check_zip)(_read_trimesh)
+register_reader("zip", check=check_zip, scan=False)(_read_trimesh)  # any archive: named only
+register_reader("ply", check=check_ply)(_read_trimesh)
+register_reader("off", check=check_off)(_read_trimesh)
+register_reader("glb", check=check_glb)(_read_trimesh)
+register_reader("stl")(lambda path: read_stl(path, path.read_bytes()))
+register_reader("dxf")(load_dxf)
+
+
 def scale_for_print(mesh: trimesh.Trimesh, size_mm: float) -> trimesh.Trimesh:
     """Return a copy scaled so its longest bounding-box side is ``size_mm``.
 
@@ -122,7 +196,7 @@ def scale_for_print(mesh: trimesh.Trimesh, size_mm: float) -> trimesh.Trimesh:
         Length of the longest side, millimetres.
     """
     if not (np.isfinite(size_mm) and size_mm > 0):
-        raise ParameterError(f"--size-mm {size_mm} is out of range: give a positive length in mm")
+        raise OptionError("size_mm", f"{size_mm} is out of range: give a positive length in mm")
     out = mesh.copy()
     ext = float(out.extents.max())
     if ext <= 0:
@@ -185,8 +259,10 @@ def load_mesh(path: str | Path) -> trimesh.Trimesh:
     path = Path(path)
     size = _check_path(path)
     ext = path.suffix.lower().lstrip(".")
-    check_declared_sizes(path, ext, size)
-    obj = _parse(path, ext)
+    reader = READERS.get(ext, Reader(_read_trimesh))
+    if reader.check is not None:
+        reader.check(path, size)
+    obj = _parse(path, ext, reader.read)
     mesh = _flatten(obj, path)
     if len(mesh.faces) == 0:
         raise MeshError(path, "has no faces")
@@ -198,6 +274,11 @@ def load_mesh(path: str | Path) -> trimesh.Trimesh:
     if not np.all(np.isfinite(mesh.vertices)):
         bad = int((~np.isfinite(mesh.vertices)).any(axis=1).sum())
         raise MeshError(path, f"has {bad} vertices with NaN or infinite coordinates")
+    big = float(np.abs(mesh.vertices).max())
+    if big > MAX_COORDINATE:
+        raise MeshError(path, f"has coordinates as large as {big:.3g}: its size overflows "
+                        "(areas and volumes pass the largest double, about 1.8e308); "
+                        "rescale the file")
     mesh = weld(mesh)
     mesh.remove_unreferenced_vertices()
     return mesh
@@ -230,13 +311,9 @@ def _check_path(path: Path) -> int:
     return int(st.st_size)
 
 
-def _parse(path: Path, ext: str):
+def _parse(path: Path, ext: str, read: Callable[[Path], object]):
     try:
-        if ext == "dxf":
-            return load_dxf(path)
-        if ext == "stl":
-            return read_stl(path, path.read_bytes())
-        return trimesh.load(str(path), force=None, process=False)
+        return read(path)
     except MeshError:
         raise
     except MemoryError:
@@ -252,4 +329,6 @@ def _parser_message(e: BaseException) -> str:
         return f"reading it needs the Python package {e.name!r}, which is not installed"
     if isinstance(e, IndexError) or "outside the range" in text:
         return "a face refers to a vertex index past the vertex count"
-    return (text.splitlines()[0] if text else type(e).__name__)[:120]
+    # A parser quotes the bytes it choked on: escaped, they cannot break a line or a
+    # terminal, and the reason says what they are.
+    return escaped((text.splitlines()[0] if text else type(e).__name__)[:120])

@@ -28,6 +28,9 @@ def test_a_job_that_kills_its_worker_fails_alone_and_the_gallery_goes_on():
 def test_strip_tiles_differ_for_a_symmetric_shape_and_come_at_two_densities(tmp_path):
     """The cube preset has 4-fold symmetry about its axis: no two tiles may be alike."""
     import numpy as np
+    from PIL import Image
+
+    import gielis
     from gielis.gallery.render_jobs import (
         STRIP_DENSITIES,
         STRIP_SIZE,
@@ -35,9 +38,6 @@ def test_strip_tiles_differ_for_a_symmetric_shape_and_come_at_two_densities(tmp_
         _strip,
         tile_name,
     )
-    from PIL import Image
-
-    import gielis
 
     _strip(gielis.preset("cube").mesh(48), tmp_path, "cube")
     for k in STRIP_DENSITIES:
