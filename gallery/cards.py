@@ -14,6 +14,8 @@ from __future__ import annotations
 import math
 import re
 
+from gielis.filescore.slicer import card_text
+
 __all__ = ["print_badge", "slicer_line", "card_value", "size_text", "SLICER_FIELDS"]
 
 #: The slicer fields the cards read (see the module docstring).
@@ -106,12 +108,7 @@ def slicer_line(fields: dict | None) -> str | None:
         return None
     if not fields["slicer_ok"]:
         return "slicer refused"
-    m, g = fields.get("slicer_minutes"), fields.get("slicer_filament_g")
-    if m is None or g is None:
-        return None
-    m = round(float(m))
-    t = f"{m} min" if m < 60 else f"{m // 60} h {m % 60} min"
-    return f"≈ {t} · {float(g):.0f} g" if g >= 1 else f"≈ {t} · {float(g):.1f} g"
+    return card_text(fields) or None
 
 
 def card_value(v) -> str:

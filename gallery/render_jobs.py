@@ -205,8 +205,6 @@ def _strip(mesh, folder: Path, stem: str) -> None:
     # The renderer and Pillow are loaded in the workers only.
     from PIL import Image
 
-    from gielis.render import save_png
-
     top = max(STRIP_DENSITIES)
     d, up = _directions([v for v, _ in STRIP_VIEWS])
     vs = _renderer(STRIP_SIZE * top).render(mesh, ("color",), directions=d, up=up)

@@ -98,7 +98,7 @@ def load_scores(source: str | Path | Iterable, *, sort: str | None = None,
             failed.append({"title": title, "file": r.file, "error": r.error})
             continue
         e = Entry(slug=slug(Path(r.file).stem, r.path or r.file), title=title,
-                  slicer=getattr(r, "slicer", None),
+                  slicer=r.slicer,
                   source=("file", r.path or r.file),
                   measures={k: float(v) for k, v in r.scores.items()},
                   reasons=dict(r.reasons), printability=r.printability,
