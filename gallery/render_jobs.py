@@ -185,7 +185,7 @@ def _make(mesh, todo: list[str], paths: dict, want_report: bool,
     if want_report:
         # Only jobs that want the report pay for the measures (scipy, the ray engine).
         from gielis.aesthetics import POLICY_CANDIDATE, POLICY_FILE
-        from gielis.aesthetics.printability import printability
+        from gielis.aesthetics.printability import printability  # (the same)
 
         # The report holds plain Python values only (bools, floats, text, lists, dicts),
         # at the size the scoring policy checks the shape at (a file: its own, or the
