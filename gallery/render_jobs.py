@@ -49,7 +49,7 @@ STRIP_DENSITIES = (1, 2)
 STRIP_VIEWS = (((0.0, 12.0), "front"), ((35.0, 28.0), "turned 35°"),
                ((20.0, 75.0), "from above"), ((62.0, -38.0), "from below"))
 #: WebP quality of the strip's tiles (0-100).
-TILE_QUALITY = 84
+TILE_QUALITY = 76
 #: The side of the small grey copy of a picture that near-duplicates are found by.
 LOOK_SIZE = 24
 

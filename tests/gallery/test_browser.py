@@ -274,13 +274,14 @@ def test_charts_have_axes_and_brushing_filters_the_cards(wpage, run_gallery, sho
 
     # Drag the first axis by its name past the second: the order changes.
     title = page.locator(f'#parallel g.axis[data-name="{axis}"] .axis-title')
+    title.scroll_into_view_if_needed()
     t = title.bounding_box()
     page.mouse.move(t["x"] + t["width"] / 2, t["y"] + t["height"] / 2)
     page.mouse.down()
     page.mouse.move(t["x"] + t["width"] / 2 + 400, t["y"] + t["height"] / 2, steps=8)
     page.mouse.up()
     order = page.locator("#parallel").get_attribute("data-order").split(",")
-    assert order != names and sorted(order) == sorted(names)
+    assert order != names and sorted(order) == sorted(names), (order, names)
     shot(page, f"charts-{page.width_name}", element=page.locator("#parallel").locator(".."))
     shot(page, f"history-{page.width_name}", element=page.locator("#history").locator(".."))
     shot(page, f"pairs-{page.width_name}", element=page.locator(".plots").locator(".."))
