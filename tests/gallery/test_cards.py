@@ -21,12 +21,15 @@ def test_print_badge_reads_the_report_in_plain_words():
     cube = trimesh.creation.box(extents=(20, 20, 20))
     good = print_badge(printability(cube, size_mm=None))
     assert good["ok"] and good["text"] == "prints · 20 × 20 × 20 mm"
-    plate = trimesh.creation.box(extents=(60, 22, 0.1))
-    report = printability(plate, size_mm=None)
+    tube = trimesh.creation.annulus(r_min=9.9, r_max=10.0, height=30)   # 0.1 mm walls
+    report = printability(tube, size_mm=None)
     bad = print_badge(report)
     assert not bad["ok"] and "walls too thin" in bad["text"].split(" · ")
     assert "mm wall" not in bad["text"]                       # the number is in the detail
-    assert bad["size"] == "60 × 22 × 0.1 mm"
+    assert bad["size"] == "20 × 20 × 30 mm"
+    plate = print_badge(printability(trimesh.creation.box(extents=(60, 22, 0.05)),
+                                     size_mm=None))
+    assert not plate["ok"] and "too thin for a layer" in plate["text"]
     assert print_badge(None) is None
 
 
