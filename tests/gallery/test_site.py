@@ -129,7 +129,9 @@ def test_run_selection_orders_final_set_first(run_dir):
 
     entries, info = load_run(run_dir, max_shapes=5, per_objective=1, turntables=2)
     assert len(entries) == 5
-    assert [e.final for e in entries[: info["final"]]] == [True] * info["final"]
+    finals = min(info["final"], len(entries))  # the final set may hold more than 5
+    assert [e.final for e in entries[:finals]] == [True] * finals
+    assert all(not e.final for e in entries[finals:])
     assert [e.featured for e in entries] == [True, True, False, False, False]
     assert len({e.slug for e in entries}) == 5
 
