@@ -34,7 +34,10 @@
         lo = inside[0]; hi = inside[inside.length - 1];
       }
     }
-    if (hi === lo) { var pad = Math.abs(lo) * 0.05 || 0.5; lo -= pad; hi += pad; }
+    // Values equal but for rounding (1 - 1e-13) read as one value, not as 13-digit ticks.
+    if (hi - lo <= 1e-9 * Math.max(1, Math.abs(lo), Math.abs(hi))) {
+      var pad = Math.abs(lo) * 0.05 || 0.5, mid = (lo + hi) / 2; lo = mid - pad; hi = mid + pad;
+    }
     return [lo, hi];
   }
   function preview(slug, ev) { if (window.gielis) window.gielis.showPreview(slug, ev); }
@@ -46,7 +49,7 @@
     if (!box || !DATA || DATA.measures.length < 2) return;
     box.replaceChildren();
     var ms = DATA.measures, n = ms.length;
-    var W = Math.max(box.clientWidth, 300), colW = Math.max(118, Math.min(300, (W - 90) / (n - 1)));
+    var W = Math.max(box.clientWidth, 300), colW = Math.max(140, Math.min(300, (W - 90) / (n - 1)));
     var width = Math.max(W, colW * (n - 1) + 90), H = 330, top = 58, bottom = 26, h = H - top - bottom;
     var left = (width - colW * (n - 1)) / 2;
     var dims = ms.map(function (m, i) {
