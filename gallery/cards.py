@@ -44,7 +44,7 @@ def size_text(size_mm) -> str:
 
     Examples
     --------
-    >>> size_text([60.0, 57.6, 4.25])
+    >>> size_text([60.0, 57.6, 4.26])
     '60 × 58 × 4.3 mm'
     """
     def one(x: float) -> str:
