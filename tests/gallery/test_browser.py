@@ -149,6 +149,7 @@ def test_index_shapes_first_whole_and_phone_ready(wpage, run_gallery, shot):
     box = page.evaluate("() => { const r = document.querySelector('#cards .card img')"
                         ".getBoundingClientRect(); return [r.top, r.bottom, r.width]; }")
     assert box[2] >= 150  # large pictures, not thumbnails
+    shot(page, f"index-{page.width_name}", full_page=False)  # the first screen
     if page.width_name == "phone":
         # The first card's whole picture is on the first screen; facts and filters wait
         # behind a button each, and every control there is a finger's size.
@@ -166,8 +167,6 @@ def test_index_shapes_first_whole_and_phone_ready(wpage, run_gallery, shot):
     else:
         assert box[0] < WIDTHS["desktop"][1]
         assert page.locator(".facts").is_visible() and page.locator("#f-text").is_visible()
-    page.evaluate("() => window.scrollTo(0, 0)")
-    shot(page, f"index-{page.width_name}", full_page=False)
     shot(page, f"index-{page.width_name}-full")
     page.click("#view-table")
     assert page.locator("#table-wrap").is_visible() and not page.locator("#cards").is_visible()
@@ -270,20 +269,22 @@ def test_charts_have_axes_and_brushing_filters_the_cards(wpage, run_gallery, sho
     assert inside and inside <= shown and shown <= inside | edge
     assert len(shown) < len(data["shapes"])
     assert page.locator("#brush-note").is_visible()
-    shot(page, f"charts-{page.width_name}", element=page.locator("#parallel").locator(".."))
-    shot(page, f"history-{page.width_name}", element=page.locator("#history").locator(".."))
     page.click("#brush-clear")
     assert len(_visible_cards(page)) == sum(1 for s in data["shapes"] if not s["fold_into"])
 
     # Drag the first axis by its name past the second: the order changes.
     title = page.locator(f'#parallel g.axis[data-name="{axis}"] .axis-title')
+    title.scroll_into_view_if_needed()
     t = title.bounding_box()
     page.mouse.move(t["x"] + t["width"] / 2, t["y"] + t["height"] / 2)
     page.mouse.down()
     page.mouse.move(t["x"] + t["width"] / 2 + 400, t["y"] + t["height"] / 2, steps=8)
     page.mouse.up()
     order = page.locator("#parallel").get_attribute("data-order").split(",")
-    assert order != names and sorted(order) == sorted(names)
+    assert order != names and sorted(order) == sorted(names), (order, names)
+    shot(page, f"charts-{page.width_name}", element=page.locator("#parallel").locator(".."))
+    shot(page, f"history-{page.width_name}", element=page.locator("#history").locator(".."))
+    shot(page, f"pairs-{page.width_name}", element=page.locator(".plots").locator(".."))
     assert page.problems == []
 
 
@@ -341,15 +342,18 @@ def test_shape_page_3d_view_on_a_plate_with_dimensions(wpage, run_gallery, shot)
     page.dblclick("#view3d canvas")
     shot(page, f"view3d-{page.width_name}", element=box)
     assert _all_images_loaded(page) == []
-    # The strip's tiles: never shown wider than the pixels of the file the browser chose.
-    tiles = page.evaluate("""() => Array.from(document.querySelectorAll('.strip img'))
-        .map(i => [i.naturalWidth, i.getBoundingClientRect().width * devicePixelRatio,
-                   i.currentSrc])""")
+    # The strip's tiles: never shown wider than the pixels of the file the browser chose
+    # (the file's own pixels: naturalWidth of an srcset image is divided by its density).
+    tiles = page.evaluate("""() => Promise.all(Array.from(document.querySelectorAll('.strip img'))
+        .map(i => new Promise(ok => { const f = new Image();
+          f.onload = () => ok([f.naturalWidth,
+                               i.getBoundingClientRect().width * devicePixelRatio, i.currentSrc]);
+          f.src = i.currentSrc; })))""")
     assert len(tiles) == 4
     for natural, needed, src in tiles:
         assert natural >= needed - 1, f"{src}: {natural} px shown over {needed:.0f} device px"
     if page.width_name == "phone":
-        assert all("@2x" in src for _, _, src in tiles)
+        assert all(src.endswith("-2x.webp") for _, _, src in tiles)
     assert _cut(page) == [] and _overflow(page) <= 0
     shot(page, f"shape-{page.width_name}")
     problems = [p for p in page.problems if "GPU stall" not in p and "WebGL" not in p]
