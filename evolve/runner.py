@@ -38,7 +38,7 @@ from .invariants import RunInvariantError, check_population, rescore_sample
 from .lineage import parent_keys, record_lineage
 from .objectives import resolve_objectives
 from .problem import ShapeProblem, objective_matrix
-from .store import STORE_NAME, RunStore
+from .store import STORE_NAME, RunStore, check_store
 
 __all__ = ["run_evolution", "RunResult", "EvolutionRun", "GenerationReport", "measures_for",
            "read_run_config"]
@@ -109,7 +109,16 @@ def read_run_config(run_dir: str | Path) -> RunConfig:
     if not (run_dir / "config.json").exists() or not (run_dir / STORE_NAME).exists():
         raise ConfigError("run_dir", f"{run_dir} is not a run folder (no config.json and "
                           f"{STORE_NAME}); start a new run there instead")
-    return RunConfig.read(run_dir / "config.json")
+    path = run_dir / "config.json"
+    try:
+        config = RunConfig.read(path)
+    except ConfigError:
+        raise
+    except (ValueError, TypeError, KeyError, AttributeError, OSError) as e:  # JSON or fields
+        raise ConfigError("run_dir", f"{path} is damaged ({type(e).__name__}: {e}); restore "
+                          "it from a copy, or start a new run") from None
+    check_store(run_dir / STORE_NAME)
+    return config
 
 
 def _summary(objectives, pop_F, pop_G, hv_norm) -> dict:

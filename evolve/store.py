@@ -13,7 +13,9 @@ import sqlite3
 import time
 from pathlib import Path
 
-__all__ = ["RunStore", "STORE_NAME"]
+from .config import ConfigError
+
+__all__ = ["RunStore", "STORE_NAME", "check_store"]
 
 STORE_NAME = "run.sqlite"
 _KEEP_CHECKPOINTS = 3
@@ -47,6 +49,40 @@ CREATE TABLE IF NOT EXISTS meta (key TEXT PRIMARY KEY, value TEXT NOT NULL);
 #: Added after the first runs: the genome keys of a child's parents (JSON list), NULL for
 #: the initial population and for runs made before it (see evolve/lineage.py).
 _PARENTS_COLUMN = "ALTER TABLE evaluations ADD COLUMN parents TEXT"
+
+
+def check_store(path: str | Path) -> None:
+    """Refuse a damaged run store before a resume writes into it.
+
+    Opens ``path`` read-only: a file SQLite cannot read, one that fails its quick check, or
+    one without the run's tables (an empty file is an empty database) is not resumed.
+
+    Parameters
+    ----------
+    path : path
+        A ``run.sqlite``.
+
+    Raises
+    ------
+    ConfigError
+        Naming the file and what is wrong with it.
+    """
+    path = Path(path)
+    try:
+        db = sqlite3.connect(f"file:{path}?mode=ro", uri=True, timeout=30)
+        try:
+            ok = db.execute("PRAGMA quick_check").fetchone()[0]
+            tables = {r[0] for r in db.execute("SELECT name FROM sqlite_master "
+                                               "WHERE type = 'table'")}
+        finally:
+            db.close()
+    except sqlite3.DatabaseError as e:
+        ok, tables = str(e), set()
+    missing = {"evaluations", "checkpoints", "meta"} - tables
+    if ok != "ok" or missing:
+        why = ok if ok != "ok" else f"no {', '.join(sorted(missing))} table"
+        raise ConfigError("run_dir", f"{path} is damaged or not a run store ({why}); "
+                          "restore it from a copy, or start a new run")
 
 
 class RunStore:

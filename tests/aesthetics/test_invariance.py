@@ -14,6 +14,7 @@ import pytest
 import trimesh
 from aesthetics_testshapes import CUBE, HEART, STAR, lopsided, rotated
 
+import gielis
 import gielis.aesthetics as aesthetics
 from gielis import Supershape
 
@@ -186,3 +187,39 @@ def test_a_float32_file_scores_like_its_float64_mesh(name):
                               mesh.faces, process=False)
         a, b = _score(name, mesh, None), _score(name, m32, None)
         assert b == pytest.approx(a, abs=1e-3), name
+
+
+def test_scores_after_max_triangles_simplification_match_the_original(tmp_path):
+    """``gielis score --max-triangles`` simplifies a fine mesh before scoring: its scores
+    (the JSON a user reads) stay within each measure's tessellation tolerance of the
+    original's, and the record says it was simplified.
+
+    Bug guarded: the simplified mesh scored in another frame or scale (a lost transform,
+    flipped normals, holes punched by the decimation), or the original's scores reported
+    for a mesh that was never simplified.
+    """
+    from gielis.cli.main import main
+    from gielis.filescore.outputs import read_results
+
+    src = tmp_path / "star.stl"
+    gielis.export_mesh(Supershape(**STAR).mesh(128), src)  # 32 512 triangles
+    a, b = tmp_path / "a.json", tmp_path / "b.json"
+    assert main(["score", str(src), "--json", str(a), "--max-triangles", "0"]) == 0
+    assert main(["score", str(src), "--json", str(b), "--max-triangles", "8000"]) == 0
+    (orig,), (simple,) = read_results(a), read_results(b)
+    assert orig.simplified_from is None and simple.simplified_from == orig.triangles
+    assert simple.triangles <= 8000 < orig.triangles
+    bad = []
+    # area_hist reads the triangles themselves (their areas' distribution): a decimated mesh
+    # has other triangles, so it is not expected to hold (0.32 -> 0.01 on this star)
+    for name, m in aesthetics.measures().items():
+        for o in m.outputs:
+            if o not in orig.scores or name == "area_hist":
+                continue
+            x, y = orig.scores[o], simple.scores[o]
+            tol = _tol(name, "tessellation", o)
+            if tol is None or (math.isnan(x) and math.isnan(y)):
+                continue
+            if not abs(x - y) <= tol:
+                bad.append(f"{o}: {x:.6g} -> {y:.6g} (> {tol})")
+    assert len(orig.scores) >= 10 and not bad, bad
