@@ -1,0 +1,63 @@
+"""Every default measure tells random genomes of each kind apart: over a handful of random
+supershapes (paper 001's ranges) and random donuts, each output of the default set takes
+more than one value. A measure constant over a kind costs time on every candidate and says
+nothing about it.
+
+Bug guarded: a measure that returns the same number for every shape of a kind (a cached
+value reused, an input ignored, a property every shape of the kind has by construction),
+unseen because each test looks at one hand-picked shape.
+"""
+
+import math
+
+import numpy as np
+import pytest
+
+import gielis.aesthetics as aesthetics
+from gielis import InvalidShape, space
+
+#: Outputs known to be constant over a kind, each with why (none is hidden here).
+KINDS = ("0-20", "0-60", "0-240", "donut")
+#: the mesher builds closed, consistently wound, one-part meshes of positive volume: the
+#: print checks' file flags hold for every genome by construction (they are for files)
+#: (printable_basic is those together); and every shape here is mirror-symmetric about its
+#: base plane z = 0, so its centre of mass lies over its footprint: ``stable`` always holds
+_BY_CONSTRUCTION = ("watertight", "winding_consistent", "volume_positive", "parts",
+                    "printable_basic", "stable")
+CONSTANT = {
+    *((k, o) for k in KINDS for o in _BY_CONSTRUCTION),
+    # every spherical product is mirror-symmetric about z = 0 and its m-fold planes
+    # (|cos|, |sin| are even): the best axis always scores 1 (issue 30)
+    # and so is the donut about its own mid-plane
+    *((k, "axis_symmetry") for k in KINDS),
+}
+
+
+def _scores(kind: str, n: int = 6) -> list[dict]:
+    sp = space(kind)
+    rng = np.random.default_rng(11)
+    out = []
+    while len(out) < n:
+        g = sp.sample(rng)
+        try:
+            mesh = sp.shape(g).mesh(48)
+        except InvalidShape:
+            continue
+        out.append(aesthetics.score(mesh, genome=g))
+    return out
+
+
+@pytest.mark.parametrize("kind", KINDS)
+def test_every_default_measure_varies_over_random_genomes(kind):
+    scores = _scores(kind)
+    flat, varied = [], []
+    for name in aesthetics.DEFAULT:
+        for o in aesthetics.get(name).outputs:
+            vals = [s[o] for s in scores if math.isfinite(s[o])]
+            if len(vals) < 2:
+                continue  # not applicable to this kind (NaN with a reason)
+            (varied if max(vals) - min(vals) > 1e-9 else flat).append(o)
+    known = {o for k, o in CONSTANT if k == kind}
+    assert set(flat) == known, f"constant over {kind}: {sorted(set(flat) - known)}; " \
+        f"varies though listed constant: {sorted(known - set(flat))}"
+    assert len(varied) >= 10
