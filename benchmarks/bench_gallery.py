@@ -16,7 +16,8 @@ gallery before this code (``BEFORES``, measured with the old code on the same ru
 printed beside them: they cannot be re-measured once that code is gone.
 
 Run ``python benchmarks/bench_gallery.py`` (about 3 minutes on 2 cores: the serial
-baseline is the slow half), ``--quick`` (100 shapes, no baseline) or ``--run DIR``.
+baseline is the slow half), ``--quick`` (12 shapes, 3 turntables, no baseline: a check that
+it runs) or ``--run DIR``.
 Record the output in benchmarks/RESULTS.md.
 """
 
@@ -145,9 +146,9 @@ def _table(rows: list[tuple[str, dict]]) -> None:
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--shapes", type=int, default=None, help="shapes (default 500; quick 100)")
+    ap.add_argument("--shapes", type=int, default=None, help="shapes (default 500; quick 12)")
     ap.add_argument("--turntables", type=int, default=30)
-    ap.add_argument("--quick", action="store_true", help="100 shapes, no serial baseline")
+    ap.add_argument("--quick", action="store_true", help="12 shapes, 3 turntables, no baseline")
     ap.add_argument("--run", metavar="DIR", help="the gallery of this run folder instead")
     args = ap.parse_args()
     print(f"machine: {platform.machine()}, {os.cpu_count()} cores, no GPU (OSMesa); "
@@ -159,11 +160,12 @@ def main() -> None:
                      build(Path(args.run), tmp / "g2", 2, args.turntables))])
             print(f"load average after: {os.getloadavg()[0]:.2f}")
             return
-        n = args.shapes or (100 if args.quick else 500)
+        n = args.shapes or (12 if args.quick else 500)
+        turntables = min(args.turntables, 3) if args.quick else args.turntables
         t0 = time.perf_counter()
         make_run(tmp / "run", n)
         print(f"synthetic run of {n} shapes written in {time.perf_counter() - t0:.1f} s")
-        rows = [("2 workers", build(tmp / "run", tmp / "g2", 2, args.turntables))]
+        rows = [("2 workers", build(tmp / "run", tmp / "g2", 2, turntables))]
         if not args.quick:
             rows.append(("serial (1 process)", build(tmp / "run", tmp / "g1", 1,
                                                       args.turntables)))

@@ -163,13 +163,13 @@ def memory(ms, n: int, warmup: int = 50) -> tuple[float, float, float]:
 
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--quick", action="store_true", help="fewer candidates (about 20 s)")
+    ap.add_argument("--quick", action="store_true", help="12 candidates, 60 for memory (a check)")
     ap.add_argument("--candidates", type=int, help="candidates per timed path")
     ap.add_argument("--memory", type=int, help="candidates for the memory check (1000)")
     args = ap.parse_args(argv)
-    n = args.candidates or (60 if args.quick else 300)
+    n = args.candidates or (12 if args.quick else 300)
     n_naive = max(5, n // 10)
-    n_mem = args.memory or (200 if args.quick else 1000)
+    n_mem = args.memory or (60 if args.quick else 1000)
     if "LP_NUM_THREADS" in os.environ:
         os.environ["_BENCH_USER_LP"] = "1"
     import gielis.render  # noqa: F401  (sets the platform before any OpenGL import)
