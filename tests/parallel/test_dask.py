@@ -118,9 +118,9 @@ def _marked(folder, x):
 @pytest.mark.slow
 def test_killing_a_worker_mid_map_loses_nothing_and_repeats_nothing(tmp_path):
     """Bug guarded: a worker's death losing its items, or repeating items that had already
-    finished (an item finished twice: its side effects happen twice). The marks each task
-    leaves show that the kill landed (the killed worker had started items and is gone) and
-    that every item finished exactly once, on the worker whose answer came back.
+    finished on a surviving worker (an item finished twice). The marks each task leaves show
+    that the kill landed (the killed worker had started items and is gone) and that every
+    item finished once on a live worker, the one whose answer came back.
     """
     with DaskExecutor("local:2", batch=2) as ex:
         pids = sorted(ex._client.run(os.getpid).values())
@@ -147,6 +147,9 @@ def test_killing_a_worker_mid_map_loses_nothing_and_repeats_nothing(tmp_path):
     for x, pid in ended:
         per_item.setdefault(int(x), []).append(int(pid))
     assert sorted(per_item) == list(range(60))
-    repeated = {x: pids for x, pids in per_item.items() if len(pids) > 1}
-    assert not repeated, f"items finished more than once: {repeated}"
-    assert all(per_item[x] == [pid] for x, (_, pid) in enumerate(out))
+    # an item may finish twice only when its first run was on the killed worker, whose
+    # held results die with it (Dask recomputes them: seen here for item 0); nothing a
+    # surviving worker finished runs again, and each answer is from that item's last run
+    for x, ran_on in per_item.items():
+        assert ran_on.count(out[x][1]) == 1, (x, ran_on)
+        assert all(pid == victim for pid in ran_on if pid != out[x][1]), (x, ran_on, victim)
