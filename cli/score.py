@@ -3,13 +3,15 @@
 from __future__ import annotations
 
 import argparse
-import json
+import contextlib
 import os
 import sys
 import time
 from pathlib import Path
 
 from gielis.shapes.errors import GielisError, ParameterError
+from gielis.shapes.jsonfile import read_json
+from gielis.shapes.locks import lock_file
 
 from .options import add_dask_option
 
@@ -24,6 +26,7 @@ _EXAMPLES = """examples:
   gielis score scan.stl --max-triangles 50000
   gielis score part.stl --units in          # a file drawn in inches
   gielis score shape.stl --size-mm 60       # checked for printing at 60 mm
+  gielis score prints/ --slicer --json s.json  # PrusaSlicer's verdict, time and filament
 
 A folder gives its files with a mesh extension (stl, obj, ply, off, 3mf, glb, gltf, dae,
 zae, step, stp, dxf, ...); --recursive also searches its subfolders. Broken or hostile
@@ -83,6 +86,17 @@ def add_parser(sub) -> None:
     p.add_argument("--size-mm", type=float, default=None, metavar="MM",
                    help="check printing with each file's longest side at MM millimetres "
                    "instead of its own size")
+    p.add_argument("--slicer", action="store_true",
+                   help="also slice each file with PrusaSlicer (Debian's prusa-slicer) as the "
+                   "print checks would print it: its verdict, print time and filament")
+    p.add_argument("--slicer-profile", metavar="INI", default=None,
+                   help="a PrusaSlicer .ini loaded over gielis's profile (0.4 mm nozzle, "
+                   "0.2 mm layers, PLA); implies --slicer")
+    p.add_argument("--slicer-supports", action="store_true",
+                   help="slice with automatic supports and report their volume; implies "
+                   "--slicer")
+    p.add_argument("--slicer-timeout", type=float, default=None, metavar="S",
+                   help="stop a slice after S seconds (default 300); implies --slicer")
     # Kept so older command lines still run: the wall is now measured at every face.
     p.add_argument("--wall-rays", type=int, default=0, help=argparse.SUPPRESS)
     p.add_argument("--save-every", type=int, default=20, metavar="N",
@@ -103,6 +117,7 @@ def _check_args(args):
         except ImportError:
             raise ParameterError("--gallery is not available yet (the gallery package has "
                                  "no scores gallery); use --json or --csv") from None
+        _check_gallery_folder(args)
     names = None
     if args.measures is not None:
         names = [s.strip() for s in args.measures.split(",") if s.strip()]
@@ -129,7 +144,42 @@ def _check_args(args):
                              "for no limit")
     if args.resume and not (args.json or args.csv):
         raise ParameterError("--resume needs --json or --csv: the output to resume from")
+    args.slicer_options = _slicer_options(args)
     return measures, scores, (limit or None)
+
+
+def _slicer_options(args) -> dict | None:
+    """Return the options to slice with, or None; a missing slicer stops here (exit 1)."""
+    if not (args.slicer or args.slicer_profile or args.slicer_supports
+            or args.slicer_timeout is not None):
+        return None
+    from gielis.filescore.slicer import find_slicer  # lazy, as every filescore import here
+
+    opts: dict = {"supports": bool(args.slicer_supports)}
+    if args.slicer_profile is not None:
+        if not Path(args.slicer_profile).is_file():
+            raise ParameterError(f"--slicer-profile {args.slicer_profile} is not a file: give "
+                                 "a PrusaSlicer .ini")
+        opts["profile"] = str(Path(args.slicer_profile).resolve())
+    if args.slicer_timeout is not None:
+        if not args.slicer_timeout > 0:
+            raise ParameterError(f"--slicer-timeout {args.slicer_timeout} must be a positive "
+                                 "number of seconds")
+        opts["timeout"] = float(args.slicer_timeout)
+    find_slicer()
+    return opts
+
+
+def _check_gallery_folder(args) -> None:
+    """Refuse a --gallery folder that is not empty before any file is scored (exit 2)."""
+    out = Path(args.gallery)
+    if out.exists() and not out.is_dir():
+        raise ParameterError(f"--gallery {out} is a file; give a folder for the gallery")
+    if out.is_dir() and any(out.iterdir()):
+        again = (f"; or score into --json and rebuild it with: gielis gallery JSON -o {out} "
+                 "--force" if (out / "index.html").is_file() else "")
+        raise ParameterError(f"--gallery {out} already exists and is not empty: choose "
+                             f"another folder or remove it{again}")
 
 
 def _check_outputs(args, paths) -> None:
@@ -197,7 +247,7 @@ def _resumable(args, paths, scores):
 def _score_names(out, records) -> list[str]:
     """Score columns of an earlier output: the JSON's list, else those the records hold."""
     if str(out).lower().endswith(".json"):
-        names = json.loads(Path(out).read_text(encoding="utf-8")).get("scores") or []
+        names = read_json(out).get("scores") or []
         return [str(n) for n in names]
     return list(dict.fromkeys(k for r in records for k in r.scores))
 
@@ -230,10 +280,7 @@ class _Saver:
 def run(args) -> int:
     """Score the files; print the table; write the outputs. Returns the exit status."""
     # lazy: the measures' heavy imports (see _resumable)
-    from gielis.aesthetics.registry import measures as registry
-    from gielis.filescore import WorkersFailing  # lazy, as above
-    from gielis.filescore.batch import find_mesh_files, score_files  # lazy, as above
-    from gielis.filescore.table import format_table, sort_results  # lazy, as above
+    from gielis.filescore.batch import find_mesh_files  # lazy, as above
 
     measures, scores, limit = _check_args(args)
     paths = find_mesh_files(args.paths, recursive=args.recursive)
@@ -241,6 +288,21 @@ def run(args) -> int:
         raise ParameterError(f"no mesh files found in {', '.join(args.paths)}"
                              + ("" if args.recursive else " (try --recursive)"))
     _check_outputs(args, paths)
+    # One writer per output: a second batch on the same --json/--csv stops here (exit 2).
+    with contextlib.ExitStack() as locks:
+        for out in (args.json, args.csv):
+            if out:
+                locks.enter_context(lock_file(out))
+        return _score(args, paths, measures, scores, limit)
+
+
+def _score(args, paths, measures, scores, limit) -> int:
+    # lazy: the measures' heavy imports (see _resumable)
+    from gielis.aesthetics.registry import output_index
+    from gielis.filescore import WorkersFailing  # lazy, as above
+    from gielis.filescore.batch import score_files  # lazy, as above
+    from gielis.filescore.table import format_table, sort_results  # lazy, as above
+
     slots = [None] * len(paths)
     if args.resume:
         kept, old_names = _resumable(args, paths, scores)
@@ -255,7 +317,7 @@ def run(args) -> int:
     try:
         results = score_files([paths[i] for i in todo], measures, workers=args.workers,
                               max_triangles=limit, units=args.units,
-                              size_mm=args.size_mm)
+                              size_mm=args.size_mm, slicer=args.slicer_options)
         for i, rec in zip(todo, results, strict=True):
             slots[i] = rec
             bar.update(1)
@@ -274,8 +336,8 @@ def run(args) -> int:
     bar.close()
     records = [r for r in slots if r is not None]
     if args.sort:
-        m = next(m for m in registry().values() if args.sort in m.outputs)
-        records = sort_results(records, args.sort, m.direction, m.target)
+        m = output_index()[args.sort]
+        records = sort_results(records, args.sort, m.direction_of(args.sort), m.target)
     if args.json or args.csv:
         saver.write(records, complete=True)
     if args.gallery:
@@ -287,6 +349,7 @@ def run(args) -> int:
     failed = sum(not r.ok for r in records)
     if not args.quiet:
         print(format_table(records, scores))
+        _print_unit_hints(records)
         wrote = [o for o in (args.json, args.csv, args.gallery) if o]
         print(f"scored {len(records) - failed} of {len(records)} files"
               + (f" ({failed} failed)" if failed else "")
@@ -294,6 +357,23 @@ def run(args) -> int:
               + f" in {time.perf_counter() - t0:.1f} s"
               + (f"; wrote {', '.join(wrote)}" if wrote else ""), file=sys.stderr)
     return 1 if failed else 0
+
+
+def _print_unit_hints(records) -> None:
+    """Print a line for each file whose size suggests another unit than the one it was read in."""
+    from gielis.shapes import UNITS, format_size  # lazy, as every import here
+
+    out = []
+    for r in records:
+        pr = r.printability or {}
+        unit = pr.get("likely_units")
+        if unit and pr.get("size_mm"):
+            factor = UNITS[unit] / UNITS[pr.get("units", "mm")]
+            out.append(f"hint: {r.file} is {pr['checked_at']} read in {pr.get('units', 'mm')}; "
+                       f"if it is drawn in {unit} it is "
+                       f"{format_size([x * factor for x in pr['size_mm']])}: try --units {unit}")
+    for line in out:
+        print(line, file=sys.stderr)
 
 
 def _progress(total: int, *, quiet: bool, resumed: int):

@@ -13,6 +13,6 @@ if not __name__.startswith("gielis."):  # the folder imported by its folder name
 
     raise _folder_import_error(__name__)
 
-from .build import BuildReport, build_run_gallery, build_scores_gallery
+from .build import BuildReport, GalleryExists, build_run_gallery, build_scores_gallery
 
-__all__ = ["BuildReport", "build_run_gallery", "build_scores_gallery"]
+__all__ = ["BuildReport", "GalleryExists", "build_run_gallery", "build_scores_gallery"]

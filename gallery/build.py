@@ -10,6 +10,10 @@ from pathlib import Path
 
 import numpy as np
 
+from gielis.evolve.fit import Fit
+from gielis.evolve.runner import ORIGINAL_NAME
+from gielis.filescore.load import prepare_mesh
+from gielis.render.pictures import compare_sheet, save_png
 from gielis.shapes.errors import GielisError
 
 from .entries import Entry
@@ -19,7 +23,26 @@ from .run_source import DOWNLOAD_MB, MAX_DOWNLOADS, keep_downloads_within, load_
 from .scores_source import load_scores
 from .site import axis_labels, write_site
 
-__all__ = ["build_run_gallery", "build_scores_gallery", "BuildReport"]
+__all__ = ["build_run_gallery", "build_scores_gallery", "BuildReport", "GalleryExists"]
+
+
+class GalleryExists(GielisError):
+    """``out_dir`` is not empty and ``force`` is False (or it holds something else).
+
+    Attributes
+    ----------
+    path : str
+        The folder.
+    is_gallery : bool
+        True when it holds a gallery (``force=True`` replaces it); False when it holds
+        other files, which are never replaced.
+    """
+
+    def __init__(self, path, *, is_gallery: bool):
+        what = ("holds a gallery: build with force=True to replace it" if is_gallery else
+                "holds other files (no index.html): only a gallery is ever replaced")
+        super().__init__(f"{path} already exists and {what}, or choose another folder")
+        self.path, self.is_gallery = str(path), is_gallery
 
 
 class BuildReport(dict):
@@ -128,12 +151,9 @@ def _prepare_out(out_dir, force: bool) -> Path:
     if out.exists() and not out.is_dir():
         raise GielisError(f"{out} exists and is not a folder; give a folder for the gallery")
     if out.is_dir() and any(out.iterdir()):
-        if not force:
-            raise GielisError(f"{out} already exists and is not empty: choose another "
-                              "folder, or pass --force to replace the gallery in it")
-        if not (out / "index.html").is_file():
-            raise GielisError(f"{out} is not a gallery (no index.html): --force replaces "
-                              "only galleries; choose another folder")
+        is_gallery = (out / "index.html").is_file()
+        if not force or not is_gallery:
+            raise GalleryExists(out, is_gallery=is_gallery)
         for sub in ("img", "files", "shapes", "static", "meshes"):
             shutil.rmtree(out / sub, ignore_errors=True)
     for sub in ("img", "files", "shapes", "static", "meshes"):
@@ -181,6 +201,8 @@ def build_run_gallery(run_dir: str | Path, out_dir: str | Path, *, workers: int 
     entries, info = load_run(run_dir, max_shapes=max_shapes, per_objective=per_objective,
                              turntables=turntables, max_downloads=max_downloads,
                              download_mb=download_mb)
+    for note in info["notes"]:  # an older run's genomes outside today's bounds
+        print(f"gielis gallery: {note}", file=sys.stderr)
     out = _prepare_out(out_dir, force)
     t1 = time.perf_counter()
     problems = _render(entries, out, workers=workers, downloads=downloads,
@@ -207,6 +229,7 @@ def build_run_gallery(run_dir: str | Path, out_dir: str | Path, *, workers: int 
             "trade-offs found) comes first; open a shape to turn it in 3D, download it or "
             "make it yourself.")
     gens = sorted({e.generation for e in entries if e.generation is not None})
+    original = _original(Path(run_dir), out)
     index = write_site(out, entries, title=f"Run {info['name']}", lede=lede, facts=facts,
                        columns=measure_names, plots=plots, generations=gens,
                        table_title="Shapes of the run", featured=info["featured"],
@@ -214,11 +237,35 @@ def build_run_gallery(run_dir: str | Path, out_dir: str | Path, *, workers: int 
                        objectives=objectives, history=info["history"],
                        directions=info["directions"], taste=info.get("taste"),
                        about=f"{info['shown']} shapes · {cfg.get('algorithm', '?')} · "
-                             f"{info['generations'] or '—'} generations")
+                             f"{info['generations'] or '—'} generations",
+                       original=original)
     t4 = time.perf_counter()
     return BuildReport(index=index, shapes=len(entries), failed=problems,
                        seconds={"read": t1 - t0, "render": t2 - t1, "plots": t3 - t2,
                                 "pages": t4 - t3, "total": t4 - t0})
+
+
+def _original(run_dir: Path, out: Path) -> dict | None:
+    """Picture a seeded run's object above the shape fitted to it, for the index."""
+    own = run_dir / ORIGINAL_NAME
+    if not own.is_file():
+        return None
+    fit = Fit.read(own)
+    fitted = fit.mesh(128)
+    try:
+        obj, _, _ = prepare_mesh(fit.source)
+        what = f"{Path(fit.source).name} (top row) and the supershape fitted to it"
+    except GielisError:  # the object's file has moved since the fit: show the fit alone
+        obj, what = fitted, f"the supershape fitted to {Path(fit.source).name} (moved since)"
+    image, iou = compare_sheet(obj, fitted, labels=("object", "fit"))
+    save_png(out / "img" / "original.png", image, colors=256)
+    genes = ", ".join(f"{k}={v:g}" for k, v in fit.genome.items())
+    caption = (f"{what}, from the same views: Chamfer distance {fit.chamfer:.3g} "
+               f"({100 * fit.chamfer_relative:.1f} % of the object's diagonal), silhouettes "
+               f"agree by IoU {iou.mean():.2f} on average. The run started around its genes "
+               f"({genes}); distance_to_original says how far each shape has gone.")
+    return {"img": "img/original.png", "caption": caption,
+            "alt": f"{Path(fit.source).name} and its fitted supershape from 12 views"}
 
 
 def build_scores_gallery(source: str | Path | Iterable, out_dir: str | Path, *,

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import json
 import math
 import shutil
 from importlib import resources
@@ -10,6 +9,7 @@ from pathlib import Path
 
 from gielis.evolve.export import shape_command as make_command
 from gielis.shapes.atomic import atomic_write
+from gielis.shapes.jsonfile import dumps
 
 from .cards import card_value, print_badge, size_text, slicer_line
 from .entries import Entry
@@ -182,7 +182,7 @@ def _data(entries: list[Entry], cols: list[dict], objectives: list[str],
            "history": [{"generation": h["generation"], "hv": num(h.get("hv")),
                         "best": {k: num(v) for k, v in (h.get("best") or {}).items()}}
                        for h in history]}
-    return json.dumps(doc, separators=(",", ":")).replace("<", "\\u003c")
+    return dumps(doc, separators=(",", ":")).replace("<", "\\u003c")
 
 
 def write_site(out: Path, entries: list[Entry], *, title: str, lede: str, facts: list,
@@ -191,7 +191,8 @@ def write_site(out: Path, entries: list[Entry], *, title: str, lede: str, facts:
                table_title: str = "Shapes", featured: int = 0,
                space_label: str | None = None, objectives: list[str] | None = None,
                history: list[dict] | None = None, directions: dict | None = None,
-               about: str | None = None, taste: list[dict] | None = None) -> Path:
+               about: str | None = None, taste: list[dict] | None = None,
+               original: dict | None = None) -> Path:
     """Write ``index.html``, ``shapes/*.html`` and ``static/``; return the index path.
 
     Parameters
@@ -226,6 +227,9 @@ def write_site(out: Path, entries: list[Entry], *, title: str, lede: str, facts:
         One short line under the title (what the facts say in brief).
     taste : list of dict, optional
         An interactive run's learned taste after each generation (``n``, ``spearman``).
+    original : dict, optional
+        A run seeded from a user's object: ``img`` (the object above its fit, from the
+        same views), ``caption`` and ``alt``.
     """
     out = Path(out)
     (out / "shapes").mkdir(parents=True, exist_ok=True)
@@ -246,7 +250,7 @@ def write_site(out: Path, entries: list[Entry], *, title: str, lede: str, facts:
         about=about, any_print=any(e.printability for e in entries),
         taste=taste_line(taste[-1]) if taste else None,
         data=_data(entries, cols, list(objectives or []), list(history or [])),
-        has_history=bool(history) and len(history) > 1)
+        has_history=bool(history) and len(history) > 1, original=original)
     page = env.get_template("shape.html")
     for i, e in enumerate(entries):
         size_mm = (e.printability or {}).get("size_mm")

@@ -36,7 +36,7 @@ from pathlib import Path
 
 from gielis.interactive import Session, SessionConfig
 from gielis.interactive.session import STORE_NAME
-from gielis.shapes.atomic import atomic_write
+from gielis.shapes.jsonfile import read_json, write_json
 
 from .interactive_report import write_report
 from .runs import add_seconds, is_finished, prepare_run_dir, read_seconds, run_pending
@@ -60,11 +60,19 @@ class InteractiveSettings:
     pop: int = _SESSION.pop
     raters: tuple[str, ...] = RATERS
     assist_min: int = _SESSION.assist_min
+    #: The faces objective's direction. Paper 000 §4.3 says its raters liked more faces but
+    #: not which way the second objective points: ``min`` (a rating must earn its faces,
+    #: `gielis interactive`'s default) or ``max`` (the objective agrees with the raters).
+    faces: str = "min"
+
+    def __post_init__(self):
+        if self.faces not in ("min", "max"):
+            raise ValueError(f"faces={self.faces!r} is not 'min' or 'max'")
 
     @classmethod
-    def quick(cls, seeds: int | None = None) -> InteractiveSettings:
+    def quick(cls, seeds: int | None = None, **kw) -> InteractiveSettings:
         """1 seed × 3 generations × 6 shapes; the taste may assist after 6 ratings (tests)."""
-        return cls(seeds=seeds or 1, generations=3, pop=6, assist_min=6)
+        return cls(seeds=seeds or 1, generations=3, pop=6, assist_min=6, **kw)
 
     @property
     def milestones(self) -> tuple[int, int, int]:
@@ -104,8 +112,10 @@ def _specs(s: InteractiveSettings) -> list[SimSpec]:
         for assist in (False, True):
             for seed in range(1, s.seeds + 1):
                 cfg = SessionConfig(pop=s.pop, generations=s.generations, seed=seed,
-                                    rater=rater, assist=assist, assist_min=s.assist_min)
-                name = f"{rater}-{'assist' if assist else 'plain'}-seed{seed}"
+                                    rater=rater, assist=assist, assist_min=s.assist_min,
+                                    objectives=("rating", f"faces:{s.faces}"))
+                tag = "" if s.faces == "min" else "-facesmax"  # another reading, another run
+                name = f"{rater}-{'assist' if assist else 'plain'}{tag}-seed{seed}"
                 out.append(SimSpec(name, cfg, rater, assist, seed))
     return out
 
@@ -131,7 +141,7 @@ def _observe(s: Session) -> dict:
 
 def _read_rows(run_dir: Path) -> list[dict]:
     path = run_dir / ROWS_FILE
-    return json.loads(path.read_text()) if path.exists() else []
+    return read_json(path) if path.exists() else []
 
 
 def _sim_task(task: tuple[str, dict]) -> dict:
@@ -147,7 +157,7 @@ def _sim_task(task: tuple[str, dict]) -> dict:
         while not s.finished:
             if all(r["generation"] != s.generation for r in rows):
                 rows.append(_observe(s))
-                atomic_write(run_dir / ROWS_FILE, json.dumps(rows))
+                write_json(run_dir / ROWS_FILE, rows, indent=None)
             s.rate_with_rater()
             s.advance()
     seconds = add_seconds(run_dir, time.perf_counter() - t0)

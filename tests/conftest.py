@@ -3,8 +3,11 @@
 
 import os
 import random
+import tempfile
 
 os.environ.setdefault("PYOPENGL_PLATFORM", "osmesa")
+# gielis keeps derived listings in the user's cache folder: the tests keep theirs apart
+os.environ["XDG_CACHE_HOME"] = tempfile.mkdtemp(prefix="gielis-test-cache-")
 
 import pytest  # noqa: E402
 from hypothesis import HealthCheck, settings  # noqa: E402

@@ -9,8 +9,8 @@ from pymoo.operators.selection.rnd import RandomSelection
 
 from gielis import space
 from gielis.evolve import Callback, ConfigError, RunStore, run_evolution
-from gielis.evolve.algorithms import ALGORITHMS
-from gielis.evolve.config import ALGORITHM_DEFAULTS, EP_OBJECTIVE, AlgorithmDefaults
+from gielis.evolve.algorithms import ALGORITHMS, AlgorithmSpec
+from gielis.evolve.config import EP_OBJECTIVE
 from gielis.evolve.evaluate import evaluate_genome
 from gielis.evolve.export import BEST_FILES
 from gielis.evolve.invariants import RunInvariantError, rescore_sample
@@ -200,9 +200,8 @@ def test_the_run_time_check_catches_a_parent_mutated_in_place(tmp_path, quick_co
                   survival=MuPlusLambdaSurvival(1), advance_after_initial_infill=True,
                   repair=QuantizeRepair(sp), eliminate_duplicates=False)
 
-    monkeypatch.setitem(ALGORITHMS, "aliased-ep", aliased_ep)
-    monkeypatch.setitem(ALGORITHM_DEFAULTS, "aliased-ep",
-                        AlgorithmDefaults(10, 3, (EP_OBJECTIVE,)))
+    monkeypatch.setitem(ALGORITHMS, "aliased-ep", AlgorithmSpec(
+        "aliased-ep", aliased_ep, "test", pop=10, generations=3, objectives=(EP_OBJECTIVE,)))
     with pytest.raises(RunInvariantError, match="stored with"):
         run_evolution(quick_config(algorithm="aliased-ep", objectives=(EP_OBJECTIVE,)),
                       tmp_path / "r", **QUIET)
@@ -338,3 +337,26 @@ def test_paper_moea_parents_are_the_pareto_front_from_the_first_generation(tmp_p
         assert len(kept) <= 16
         for k in kept:  # no parent is dominated by another parent
             assert not any(_dominates(pool[o], pool[k]) for o in kept)
+
+
+def test_killed_in_its_export_resumes_to_the_same_run(tmp_path, quick_config, table,
+                                                      monkeypatch):
+    """A run stopped after its last generation (in the export) ends as if never stopped."""
+    import gielis.evolve.runner as runner
+
+    cfg = quick_config()
+    full = run_evolution(cfg, tmp_path / "full", **QUIET)
+
+    def dies(*a, **k):
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(runner, "export_front", dies)
+    with pytest.raises(KeyboardInterrupt):
+        run_evolution(cfg, tmp_path / "part", export=True, progress=lambda s: None)
+    monkeypatch.undo()
+    assert not (tmp_path / "part" / "summary.json").exists()
+    res = run_evolution(None, tmp_path / "part", resume=True, **QUIET)
+    assert res.generations == full.generations and res.n_evals == full.n_evals
+    assert table(tmp_path / "part") == table(tmp_path / "full")
+    assert (tmp_path / "part" / "summary.json").read_text() == \
+        (tmp_path / "full" / "summary.json").read_text()
