@@ -46,4 +46,7 @@ def test_pytest_from_another_directory_runs_the_renderer_tests(tmp_path):
     tail = p.stdout.strip().splitlines()[-1]
     assert p.returncode == 0, p.stdout[-3000:] + p.stderr[-2000:]
     assert "skipped" not in tail and "passed" in tail, tail
-    assert int(tail.split()[0]) >= 8  # the file's tests, every one ran
+    collected = subprocess.run([sys.executable, "-m", "pytest", "-q", "--collect-only",
+                                "-p", "no:cacheprovider", "tests/aesthetics/test_mirror.py"],
+                               cwd=ROOT, capture_output=True, text=True, timeout=600).stdout
+    assert int(tail.split()[0]) == collected.count("::")  # every test of the file ran
