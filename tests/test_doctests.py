@@ -7,6 +7,8 @@ the repository's top-level folders, so each module is loaded once, as users load
 import doctest
 import importlib
 import pkgutil
+import re
+from pathlib import Path
 
 import pytest
 
@@ -37,9 +39,17 @@ def test_docstring_examples(name):
 
 
 def test_the_examples_are_found():
+    """Every ``>>>`` line in the packages' sources is an example doctest finds and runs.
+
+    Bug guarded: a package or module left out of the list (the doctests of parallel and
+    interactive never ran), or examples doctest cannot see (in a function it does not
+    reach); the old check asked for 26 where 128 existed.
+    """
     assert gielis.__version__
-    n = 0
+    n, files = 0, set()
     for name in _modules():
         mod = importlib.import_module(name)
         n += sum(len(t.examples) for t in doctest.DocTestFinder().find(mod, name))
-    assert n >= 26  # the measures' property examples among them
+        files.add(mod.__file__)
+    written = sum(len(re.findall(r"^\s*>>> ", Path(f).read_text(), re.M)) for f in files)
+    assert n == written and n > 150
