@@ -210,8 +210,11 @@ def _evolve(args) -> int:
     else:
         kw = _given(args)
         if "seed_from" in kw:
-            kw["seed_from"], fitted_range = _seed_from(kw["seed_from"])
-            kw.setdefault("range", fitted_range)
+            kw["seed_from"], fitted = _seed_from(kw["seed_from"])
+            if fitted == "donut":
+                kw.setdefault("genome", "donut")
+            else:
+                kw.setdefault("range", fitted)
         if "objectives" in kw:
             resolve_objectives(kw["objectives"])  # one clear line now, not after start-up
             kw["objectives"] = tuple(s.strip() for s in kw["objectives"].split(",")
@@ -268,9 +271,9 @@ def _seed_from(path: str) -> tuple[str, str]:
     if kept.is_file() and kept.stat().st_mtime >= src.stat().st_mtime:
         print(f"Using the fit of {src} in {kept}")
         return str(kept), Fit.read(kept).range
-    from gielis.shapes.jsonfile import write_json
+    from gielis.shapes.jsonfile import write_json  # (numpy), as every import here
 
-    from .fit import fit_file
+    from .fit import fit_file  # (scipy, trimesh)
 
     fit, _ = fit_file(src)
     write_json(kept, fit.to_dict(), indent=2)

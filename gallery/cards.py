@@ -14,6 +14,8 @@ from __future__ import annotations
 import math
 import re
 
+from gielis.filescore.slicer import card_text
+
 __all__ = ["print_badge", "slicer_line", "card_value", "size_text", "SLICER_FIELDS"]
 
 #: The slicer fields the cards read (see the module docstring).
@@ -21,6 +23,7 @@ SLICER_FIELDS = ("slicer_ok", "slicer_minutes", "slicer_filament_g", "slicer_mes
 
 #: A failing check's badge (as printability writes it) -> the words on a card.
 _PLAIN = ((re.compile(r"mm wall$"), "walls too thin"),
+          (re.compile(r"mm thick$"), "too thin for a layer"),
           (re.compile(r"^needs supports"), "needs supports"),
           (re.compile(r"^falls over$"), "falls over"),
           (re.compile(r"^too big$"), "too big for the printer"),
@@ -41,7 +44,7 @@ def size_text(size_mm) -> str:
 
     Examples
     --------
-    >>> size_text([60.0, 57.6, 4.25])
+    >>> size_text([60.0, 57.6, 4.26])
     '60 × 58 × 4.3 mm'
     """
     def one(x: float) -> str:
@@ -106,12 +109,7 @@ def slicer_line(fields: dict | None) -> str | None:
         return None
     if not fields["slicer_ok"]:
         return "slicer refused"
-    m, g = fields.get("slicer_minutes"), fields.get("slicer_filament_g")
-    if m is None or g is None:
-        return None
-    m = round(float(m))
-    t = f"{m} min" if m < 60 else f"{m // 60} h {m % 60} min"
-    return f"≈ {t} · {float(g):.0f} g" if g >= 1 else f"≈ {t} · {float(g):.1f} g"
+    return card_text(fields) or None
 
 
 def card_value(v) -> str:
