@@ -45,7 +45,7 @@ from .registry import NotApplicable, register
 
 __all__ = ["fitness_eq2_p000", "fitness_eq5_p001", "fitness_eq3_p000_log10",
            "paper_fitness", "paper_fitness_power", "radius_differential", "faces",
-           "VOLUME_CONSTANT", "UNITS"]
+           "VOLUME_CONSTANT", "UNITS", "FACES_DIRECTION"]
 
 #: The constant of paper 000 eq. 2 / paper 001 eq. 5.
 VOLUME_CONSTANT = 200000.0
@@ -448,12 +448,26 @@ def radius_differential(genome: Mapping[str, float], *,
     return float(np.exp(spread)) if spread < 700 else float("inf")
 
 
-@register("faces", direction="maximize", range=(0.0, np.inf), needs=("genome",))
+#: Which way paper 000's second objective, the number of faces, is optimized: the one
+#: reading, used by the registry, ``gielis evolve`` and ``gielis interactive`` alike
+#: (``faces:max`` turns it over for one run). The paper gives the objective, not its
+#: direction: "The second fitness function is obtained from the objective value obtained
+#: automatically ... No. of Faces = SetV + SetU (4)"; and it reports, after the runs, that
+#: "the majority of the human designers tended to give higher scores to objects with
+#: higher number of faces". We read the faces as the cost the rating is traded against,
+#: minimized: a shape's rating must earn its faces. Maximized, the faces would pull the
+#: same way as the ratings the paper saw, and a front of the two would hold little more
+#: than its most-faceted shapes.
+FACES_DIRECTION = "minimize"
+
+
+@register("faces", direction=FACES_DIRECTION, range=(0.0, np.inf), needs=("genome",))
 def faces(genome: Mapping[str, float]) -> float:
     """Paper 000's second objective for the donut: the number of faces, U + V (eq. 4).
 
     Read from the genome's ``U`` and ``V`` (the donut's grid); not applicable to genomes
-    without them. The paper's raters preferred more faces: maximize.
+    without them. Minimized: see :data:`FACES_DIRECTION` for the paper's sentences and
+    why.
 
     Parameters
     ----------

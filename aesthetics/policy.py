@@ -34,7 +34,6 @@ from collections.abc import Iterable, Mapping
 from dataclasses import dataclass
 
 import numpy as np
-import trimesh
 from gielis.shapes.errors import ParameterError
 from gielis.shapes.io import scale_for_print
 from gielis.shapes.printsize import PRINT_SIZE_MM, UNITS
@@ -228,9 +227,9 @@ def shape_mesh(shape, policy: ScoringPolicy = POLICY_CANDIDATE, resolution: int 
                              f"(mesh={policy.mesh!r}, size_mm={policy.size_mm!r}); there is "
                              "no genome to mesh")
     mesh = mesh_for(shape, "render", resolution=resolution, view_size=policy.view_size)
-    printed = scale_for_print(mesh, policy.size_mm)
-    as_stored = np.asarray(printed.vertices, dtype=np.float32).astype(np.float64)
-    return weld(trimesh.Trimesh(as_stored, printed.faces, process=False))
+    printed = scale_for_print(mesh, policy.size_mm)  # a new mesh: its vertices are ours
+    printed.vertices = np.asarray(printed.vertices, dtype=np.float32).astype(np.float64)
+    return weld(printed)
 
 
 def _takes_print_size(m: Measure) -> bool:

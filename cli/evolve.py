@@ -11,6 +11,7 @@ from pathlib import Path
 from gielis.shapes.errors import ParameterError
 
 from .options import add_dask_option
+from .options import flag_for as _flag
 from .runs import print_front
 
 __all__ = ["add_parser"]
@@ -113,13 +114,6 @@ def add_parser(sub) -> None:
     p.add_argument("--list-objectives", action="store_true",
                    help="list the measures usable as objectives and exit")
     p.set_defaults(func=run_evolve)
-
-
-def _flag(name: str, resume: bool = False) -> str:
-    """Return the flag that sets the library's option ``name`` (``crossover_rate``)."""
-    if name == "run_dir":
-        return "--resume" if resume else "--run"
-    return "--" + name.replace("_", "-")
 
 
 def _given(args) -> dict:

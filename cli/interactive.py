@@ -10,6 +10,8 @@ from typing import TYPE_CHECKING
 
 from gielis.shapes.errors import ParameterError
 
+from .options import add_dask_option, flag_for
+
 if TYPE_CHECKING:
     from gielis.interactive import SessionConfig
 
@@ -22,6 +24,7 @@ _EXAMPLES = """examples:
   gielis interactive --resume runs/interactive-20261215-081500-s1
   gielis interactive --assist                     # the learned taste rates what it is sure of
   gielis interactive --rater view_complexity --run runs/sim   # a measure plays the person
+  gielis interactive --dask local:2               # shapes and pictures on a Dask cluster
   gielis evolve --objectives taste:runs/sim,faces:min         # evolve against that taste
 
 The page is at http://127.0.0.1:PORT/TOKEN/ (printed); only this computer can open it and
@@ -64,7 +67,9 @@ def add_parser(sub) -> None:
                    help="the learned taste rates shapes it is sure of; you rate the rest")
     p.add_argument("--assist-std", type=float, default=0.75, metavar="POINTS",
                    help="how sure: the model's std below this many rating points (0.75)")
-    p.add_argument("--workers", type=int, default=2, help="picture processes (default 2)")
+    p.add_argument("--workers", type=int, default=2,
+                   help="processes for the shapes' measures and pictures (default 2)")
+    add_dask_option(p)
     p.set_defaults(func=run_interactive)
 
 
@@ -88,6 +93,17 @@ def run_interactive(args) -> int:
     args : argparse.Namespace
         The parsed options.
     """
+    # heavy (pymoo): loaded when the command runs, not for --help
+    from gielis.evolve.config import ConfigError
+
+    try:
+        return _interactive(args)
+    except ConfigError as e:  # the library names the option; the user typed a flag
+        raise ParameterError(f"{flag_for(e.parameter, args.resume is not None)} "
+                             f"{e.problem}") from None
+
+
+def _interactive(args) -> int:
     # heavy (pymoo, scikit-learn, the renderer): loaded when the command runs, not for --help
     from gielis.interactive import SessionConfig
     from gielis.interactive.server import RatingServer  # (the same)

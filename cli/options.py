@@ -4,7 +4,30 @@ from __future__ import annotations
 
 import argparse
 
-__all__ = ["add_dask_option"]
+__all__ = ["add_dask_option", "flag_for"]
+
+
+def flag_for(name: str, resume: bool = False) -> str:
+    """Return the flag that sets the library's option ``name`` (``crossover_rate``).
+
+    Library errors name their parameter (``gielis.evolve.ConfigError.parameter``); this is
+    the one place that turns it into what the user typed.
+
+    Parameters
+    ----------
+    name : str
+        The parameter, as the library names it.
+    resume : bool
+        Whether the command was resuming a run (``run_dir`` is then ``--resume``).
+
+    Examples
+    --------
+    >>> flag_for("assist_std"), flag_for("run_dir", resume=True)
+    ('--assist-std', '--resume')
+    """
+    if name == "run_dir":
+        return "--resume" if resume else "--run"
+    return "--" + name.replace("_", "-")
 
 
 def add_dask_option(p: argparse.ArgumentParser) -> None:

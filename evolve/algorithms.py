@@ -25,7 +25,7 @@ from .repair import QuantizeRepair
 from .sampling import SpaceSampling
 from .survival import MuPlusLambdaSurvival, ParetoFrontSurvival
 
-__all__ = ["ALGORITHMS", "register_algorithm", "build_algorithm"]
+__all__ = ["ALGORITHMS", "register_algorithm", "build_algorithm", "nsga2"]
 
 Builder = Callable[..., Algorithm]
 ALGORITHMS: dict[str, Builder] = {}
@@ -66,12 +66,28 @@ def build_algorithm(space, config: RunConfig) -> Algorithm:
     return ALGORITHMS[config.algorithm](space, config)
 
 
+def nsga2(space, pop: int) -> Algorithm:
+    """Pymoo NSGA-II with SBX and polynomial mutation, children rounded to the space's grid.
+
+    The one NSGA-II of the package: ``gielis evolve --algorithm nsga2`` and the
+    interactive runs (whose population may be as small as a page of 2) both breed with it.
+
+    Parameters
+    ----------
+    space : gielis.ParameterSpace
+        The search space.
+    pop : int
+        Population size.
+    """
+    return NSGA2(pop_size=pop, sampling=SpaceSampling(space),
+                 crossover=SBX(prob=0.9, eta=15), mutation=PM(eta=20),
+                 repair=QuantizeRepair(space), eliminate_duplicates=True)
+
+
 @register_algorithm("nsga2")
 def _nsga2(space, cfg: RunConfig) -> Algorithm:
     """Pymoo NSGA-II with SBX and polynomial mutation, children rounded to the space's grid."""
-    return NSGA2(pop_size=cfg.pop, sampling=SpaceSampling(space),
-                 crossover=SBX(prob=0.9, eta=15), mutation=PM(eta=20),
-                 repair=QuantizeRepair(space), eliminate_duplicates=True)
+    return nsga2(space, cfg.pop)
 
 
 @register_algorithm("ep")

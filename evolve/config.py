@@ -208,7 +208,7 @@ def package_versions() -> dict[str, str]:
     """Versions of gielis and the packages a run's results depend on."""
     out = {}
     for pkg in ("gielis", "pymoo", "numpy", "scipy", "trimesh", "pyrender2", "PyOpenGL",
-                "scikit-image", "opencv-contrib-python-headless"):
+                "scikit-image", "opencv-contrib-python-headless", "scikit-learn"):
         try:
             out[pkg] = version(pkg)
         except PackageNotFoundError:

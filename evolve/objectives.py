@@ -29,6 +29,9 @@ class Objective:
     #: measure outputs in ``inputs`` instead of read from one measure.
     inputs: tuple[str, ...] = ()
     derive: Callable[[dict], float] | None = field(default=None, compare=False)
+    #: Not a measure: given per shape when the generation is told (an interactive run's
+    #: rating, :meth:`gielis.evolve.runner.EvolutionRun.tell`), read from the measures.
+    given: bool = False
 
     def value(self, measures: dict) -> float:
         """Return the value for a shape's measures (a derived objective computes it)."""

@@ -39,8 +39,8 @@ from .objectives import resolve_objectives
 from .problem import ShapeProblem, objective_matrix
 from .store import STORE_NAME, RunStore
 
-__all__ = ["run_evolution", "RunResult", "EvolutionRun", "GenerationReport", "measures_for",
-           "read_run_config"]
+__all__ = ["run_evolution", "RunResult", "EvolutionRun", "Generation", "GenerationReport",
+           "measures_for", "read_run_config", "final_set"]
 
 #: How many stored genomes (besides the best) a finished run evaluates again.
 RESCORED = 3
@@ -57,6 +57,20 @@ class RunResult:
     n_invalid: int
     front: list[dict]  # genome, measures, objectives for each member of the final set
     seconds: float
+
+
+@dataclass
+class Generation:
+    """One asked generation, evaluated and stored, waiting for :meth:`EvolutionRun.tell`."""
+
+    number: int
+    pop: object
+    genomes: list[dict]
+    evaluations: list[Evaluation]
+    parents: list
+    reused: list[bool]
+    computed: int
+    started: float
 
 
 @dataclass
@@ -82,7 +96,9 @@ def measures_for(config: RunConfig, objectives) -> tuple[str, ...]:
     objectives : sequence of Objective
         The run's objectives.
     """
-    names = [m for o in objectives for m in (o.inputs or (o.measure,))]  # derived: inputs
+    # a derived objective reads its inputs; one given, not measured (an interactive run's
+    # rating), reads none
+    names = [m for o in objectives for m in (o.inputs or (() if o.given else (o.measure,)))]
     for r in config.require:
         try:
             names.append(aesthetics.get(r).name)  # the registry's look-up by output name
@@ -109,6 +125,39 @@ def read_run_config(run_dir: str | Path) -> RunConfig:
         raise ConfigError("run_dir", f"{run_dir} is not a run folder (no config.json and "
                           f"{STORE_NAME}); start a new run there instead")
     return RunConfig.read(run_dir / "config.json")
+
+
+def final_set(rows: list[dict], objectives) -> list[dict]:
+    """Return the final set: the non-dominated set of the feasible rows, one per genome.
+
+    With one objective, the best. Best by the first objective first. The one final set
+    of evolution and interactive runs.
+
+    Parameters
+    ----------
+    rows : list of dict
+        Run-store rows (:meth:`RunStore.computed`), oldest first: a genome stored twice
+        counts as its last row.
+    objectives : sequence of Objective
+        The run's objectives, in the order of each row's ``objectives``.
+    """
+    rows = {r["key"]: r for r in rows if r["objectives"] is not None}
+    if not rows:
+        return []
+    keys = list(rows)
+    F = np.array([rows[k]["objectives"] for k in keys], dtype=float)
+    if len(objectives) == 1:
+        front = np.flatnonzero(F[:, 0] == F[:, 0].min())[:1]
+    else:
+        front = NonDominatedSorting().do(F, only_non_dominated_front=True)
+    out = [{"genome": rows[keys[i]]["genome"], "measures": rows[keys[i]]["measures"],
+            "objectives": {o.name: float(o.from_minimized(f))
+                           for o, f in zip(objectives, F[i], strict=True)}}
+           for i in front]
+    first = objectives[0]
+    out.sort(key=lambda r: (first.to_minimize(r["objectives"][first.name]),
+                            genome_key(r["genome"])))
+    return out
 
 
 def _summary(objectives, pop_F, pop_G, hv_norm) -> dict:
@@ -227,18 +276,50 @@ class EvolutionRun:
 
     def step(self) -> GenerationReport:
         """Ask the algorithm for a generation, evaluate and store it, tell the results."""
+        return self.tell(self.ask())
+
+    def ask(self) -> Generation:
+        """Ask the algorithm for the next generation; evaluate and store it (not told yet)."""
         self.generation += 1
         t0 = time.perf_counter()
         pop = self.algorithm.ask()
         genomes = [self.space.to_genome(x) for x in pop.get("X")]
         computed_before = self.evaluator.n_computed
-        keep = partial(self._keep, genomes, parent_keys(pop, self.space))
+        parents = parent_keys(pop, self.space)
+        reused = [False] * len(genomes)
+
+        def keep(i: int, ev: Evaluation, was_reused: bool) -> None:
+            reused[i] = was_reused
+            self._keep(genomes, parents, i, ev, was_reused)
+
         evals = self.evaluator.evaluate(genomes, on_result=keep)
+        return Generation(self.generation, pop, genomes, evals, parents, reused,
+                          self.evaluator.n_computed - computed_before, t0)
+
+    def tell(self, gen: Generation, given: list[dict] | None = None) -> GenerationReport:
+        """Store the objectives of an asked generation and tell the algorithm.
+
+        Parameters
+        ----------
+        gen : Generation
+            What :meth:`ask` returned.
+        given : list of dict, optional
+            Per shape, values that are not measures but that objectives read (an
+            interactive run's ``rating``): added to its measures and stored with its row.
+        """
+        pop, genomes, evals = gen.pop, gen.genomes, gen.evaluations
+        if given is not None:
+            evals = [replace(ev, measures={**ev.measures, **x})
+                     for ev, x in zip(evals, given, strict=True)]
         F, G, why = objective_matrix(self.objectives, evals, self.config.require)
         for i, g in enumerate(genomes):
             f = None if G[i, 0] > 0 else [float(v) for v in F[i]]
+            if given is not None:
+                self.store.add_evaluation(self.generation, i, genome_key(g), evals[i], None,
+                                          gen.reused[i], parents=gen.parents[i])
             self.store.set_objectives(self.generation, i, f, why[i])
             self.scored[genome_key(g)] = f
+        self.store.commit()  # the generation's objectives are durable once told
         PymooEvaluator().eval(StaticProblem(self.problem, F=F, G=G), pop)
         self.algorithm.tell(infills=pop)
         check_population(self.algorithm.pop, self.space, self.scored, self.generation)
@@ -247,38 +328,17 @@ class EvolutionRun:
             self.hv_norm = [F[feasible].min(axis=0).tolist(), F[feasible].max(axis=0).tolist()]
         opt = self.algorithm.opt if self.algorithm.opt is not None else self.algorithm.pop
         summary = _summary(self.objectives, opt.get("F"), opt.get("G"), self.hv_norm)
-        computed = self.evaluator.n_computed - computed_before
         distinct = len({genome_key(g) for g in genomes})
-        seconds = time.perf_counter() - t0
-        summary.update(hv_norm=self.hv_norm, evals=len(evals), computed=computed,
+        seconds = time.perf_counter() - gen.started
+        summary.update(hv_norm=self.hv_norm, evals=len(evals), computed=gen.computed,
                        distinct=distinct, seconds=seconds)
-        self.report = GenerationReport(self.generation, len(evals), computed, distinct,
+        self.report = GenerationReport(self.generation, len(evals), gen.computed, distinct,
                                        int((~feasible).sum()), seconds, summary)
         return self.report
 
     def final_set(self) -> list[dict]:
-        """Return the final set: the non-dominated set of every feasible evaluation stored.
-
-        With one objective, the best. One entry per genome, best by the first objective
-        first.
-        """
-        rows = {r["key"]: r for r in self.store.computed() if r["objectives"] is not None}
-        if not rows:
-            return []
-        keys = list(rows)
-        F = np.array([rows[k]["objectives"] for k in keys], dtype=float)
-        if len(self.objectives) == 1:
-            front = np.flatnonzero(F[:, 0] == F[:, 0].min())[:1]
-        else:
-            front = NonDominatedSorting().do(F, only_non_dominated_front=True)
-        out = [{"genome": rows[keys[i]]["genome"], "measures": rows[keys[i]]["measures"],
-                "objectives": {o.name: float(o.from_minimized(f))
-                               for o, f in zip(self.objectives, F[i], strict=True)}}
-               for i in front]
-        first = self.objectives[0]
-        out.sort(key=lambda r: (first.to_minimize(r["objectives"][first.name]),
-                                genome_key(r["genome"])))
-        return out
+        """Return the final set of the evaluations stored (:func:`final_set`)."""
+        return final_set(self.store.computed(), self.objectives)
 
     def _check_best(self, front: list[dict]) -> None:
         """Check that an elitist single-objective algorithm holds the best stored genome."""

@@ -3,16 +3,15 @@
 from __future__ import annotations
 
 import json
-import math
 import platform
 import sys
 from dataclasses import asdict, dataclass, fields
-from importlib.metadata import PackageNotFoundError, version
 from pathlib import Path
 
 import gielis.aesthetics as aesthetics
+from gielis.evolve.config import ConfigError, package_versions
+from gielis.evolve.objectives import Objective, register_objective_kind, resolve_objectives
 from gielis.shapes.atomic import atomic_write
-from gielis.shapes.errors import ParameterError
 
 __all__ = ["SessionConfig", "Objective", "parse_objectives", "RATING"]
 
@@ -20,31 +19,25 @@ __all__ = ["SessionConfig", "Objective", "parse_objectives", "RATING"]
 RATING = "rating"
 
 
-@dataclass(frozen=True)
-class Objective:
-    """One objective: the rating or a measure output, and which way is better."""
+def _rating(way: str) -> Objective:
+    """Return the objective kind ``rating``: the 1-10 a person (or the rater) gives, maximized."""
+    if way == "min":
+        raise ConfigError("objectives", "rating:min: the rating is always maximized")
+    if way not in ("", "max"):
+        raise ConfigError("objectives", f"rating:{way}: the direction after ':' must be max")
+    return Objective(RATING, RATING, "maximize", given=True)
 
-    name: str
-    direction: str  # "maximize" or "minimize"
 
-    def to_minimize(self, value: float) -> float:
-        """Return the number pymoo minimizes (NaN stays NaN: the shape is then infeasible).
-
-        Parameters
-        ----------
-        value : float
-            The rating or the measure's value.
-        """
-        if value is None or not math.isfinite(value):
-            return math.nan
-        return -float(value) if self.direction == "maximize" else float(value)
+register_objective_kind(RATING, _rating)
 
 
 def parse_objectives(names) -> tuple[Objective, ...]:
     """Objectives from ``rating,faces:min``-style names; the rating must be among them.
 
-    Each measure output is read in the registry's direction unless ``:max`` or ``:min``
-    follows it; the rating is always maximized.
+    Read as ``gielis evolve`` reads them (:func:`gielis.evolve.resolve_objectives`: each
+    measure output in the registry's direction unless ``:max`` or ``:min`` follows it, a
+    target output as its distance to the target), with ``rating`` as one more objective
+    kind, always maximized.
 
     Parameters
     ----------
@@ -53,38 +46,18 @@ def parse_objectives(names) -> tuple[Objective, ...]:
 
     Raises
     ------
-    ParameterError
-        For an unknown measure, a bad direction, a repeated name or no ``rating``.
+    gielis.evolve.ConfigError
+        Naming ``objectives``: an unknown measure, a bad direction, a repeated name or no
+        ``rating``.
     """
     if isinstance(names, str):
         names = [n.strip() for n in names.split(",") if n.strip()]
-    known = {o: m for m in aesthetics.measures().values() for o in m.outputs}
-    out = []
-    for item in names:
-        n, _, way = item.partition(":")
-        if way not in ("", "max", "min"):
-            raise ParameterError(f"objective {item!r}: the direction after ':' must be max or "
-                                 "min")
-        if n == RATING:
-            if way == "min":
-                raise ParameterError("objective rating:min: the rating is always maximized")
-            out.append(Objective(RATING, "maximize"))
-            continue
-        if n not in known:
-            raise ParameterError(f"unknown objective {n!r}; choose rating or a measure: "
-                                 f"{', '.join(known)}")
-        d = known[n].direction_of(n)
-        if way:
-            d = "maximize" if way == "max" else "minimize"
-        elif d == "target":
-            raise ParameterError(f"objective {n!r} has a target value: give {n}:max or {n}:min")
-        out.append(Objective(n, d))
+    names = list(names)
+    out = resolve_objectives(names)
     if RATING not in [o.name for o in out]:
-        raise ParameterError(f"--objectives {','.join(names)!s} leaves out 'rating': an "
-                             "interactive run has the person's rating as an objective")
-    if len({o.name for o in out}) != len(out):
-        raise ParameterError(f"--objectives names one objective twice: {','.join(names)}")
-    return tuple(out)
+        raise ConfigError("objectives", f"{','.join(names)} leaves out 'rating': an "
+                          "interactive run has the person's rating as an objective")
+    return out
 
 
 @dataclass
@@ -102,7 +75,7 @@ class SessionConfig:
     generations: int = 10
     objectives: tuple[str, ...] = ("rating", "faces:min")
     seed: int = 1
-    resolution: int = 64
+    resolution: int = 0  # 0: each genome on the grid its m and exponents need, as in evolve
     assist: bool = False
     assist_std: float = 0.75
     assist_min: int = 18
@@ -112,22 +85,22 @@ class SessionConfig:
     def __post_init__(self):
         self.objectives = tuple(self.objectives)
         if self.genome not in ("donut", "supershape"):
-            raise ParameterError(f"--genome {self.genome!r} is unknown: donut or supershape")
+            raise ConfigError("genome", f"{self.genome!r} is unknown: donut or supershape")
         for name in ("pop", "generations", "resolution", "assist_min"):
             v = getattr(self, name)
-            if isinstance(v, bool) or int(v) != v or v < 1:
-                raise ParameterError(f"--{name.replace('_', '-')} {v} is out of range: a "
-                                     "whole number >= 1")
+            low = 0 if name == "resolution" else 1
+            if isinstance(v, bool) or int(v) != v or v < low:
+                raise ConfigError(name, f"{v} is out of range: a whole number >= {low}")
         if self.pop < 2:
-            raise ParameterError(f"--pop {self.pop} is too small: rate at least 2 shapes")
+            raise ConfigError("pop", f"{self.pop} is too small: rate at least 2 shapes")
         if not self.assist_std > 0:
-            raise ParameterError(f"--assist-std {self.assist_std} must be > 0 (rating points)")
+            raise ConfigError("assist_std", f"{self.assist_std} must be > 0 (rating points)")
         parse_objectives(self.objectives)
         if self.rater is not None:
             known = {o for m in aesthetics.measures().values() for o in m.outputs}
             if self.rater.partition(":")[0] not in known:
-                raise ParameterError(f"--rater {self.rater!r} is not a measure output; choose "
-                                     f"from: {', '.join(known)}")
+                raise ConfigError("rater", f"{self.rater!r} is not a measure output; choose "
+                                  f"from: {', '.join(known)}")
 
     @property
     def space_name(self) -> str:
@@ -169,13 +142,7 @@ class SessionConfig:
         space : dict
             The parameter space (``ParameterSpace.to_dict()``).
         """
-        versions = {}
-        for pkg in ("gielis", "pymoo", "numpy", "scikit-learn", "trimesh", "pyrender2"):
-            try:
-                versions[pkg] = version(pkg)
-            except PackageNotFoundError:
-                versions[pkg] = "not installed"
-        doc = {"config": self.to_dict(), "space": space, "versions": versions,
+        doc = {"config": self.to_dict(), "space": space, "versions": package_versions(),
                "python": sys.version.split()[0], "platform": platform.platform()}
         atomic_write(path, json.dumps(doc, indent=2))
 
@@ -190,14 +157,14 @@ class SessionConfig:
 
         Raises
         ------
-        ParameterError
-            When it is not an interactive run's config.
+        ConfigError
+            Naming ``run_dir``, when it is not an interactive run's config.
         """
         try:
             d = json.loads(path.read_text())["config"]
         except (OSError, ValueError, KeyError) as e:
-            raise ParameterError(f"{path}: not a run config ({e})") from None
+            raise ConfigError("run_dir", f"{path}: not a run config ({e})") from None
         if d.get("algorithm") != "interactive":
-            raise ParameterError(f"{path.parent} is not an interactive run (algorithm "
-                                 f"{d.get('algorithm')!r}); resume it with gielis evolve")
+            raise ConfigError("run_dir", f"{path.parent} is not an interactive run (algorithm "
+                              f"{d.get('algorithm')!r}); resume it with gielis evolve")
         return cls.from_dict(d)

@@ -16,6 +16,8 @@ import sqlite3
 import time
 from pathlib import Path
 
+from gielis.evolve.config import ConfigError
+
 __all__ = ["RatingStore", "SOURCES"]
 
 #: Who gave a rating: a person, the learned taste (``--assist``) or a measure (``--rater``).
@@ -64,6 +66,7 @@ class RatingStore:
     """
 
     def __init__(self, path: str | Path):
+        self.path = Path(path)
         self.db = sqlite3.connect(str(path), timeout=30)
         self.db.execute("PRAGMA journal_mode=WAL")
         self.db.executescript(_SCHEMA)
@@ -126,12 +129,25 @@ class RatingStore:
                              json.dumps(genomes), time.time()))
 
     def last_generation(self):
-        """Return ``(generation, state, genomes)`` of the newest generation asked, or None."""
+        """Return ``(generation, state, genomes)`` of the newest generation asked, or None.
+
+        Raises
+        ------
+        gielis.evolve.ConfigError
+            Naming ``run_dir``, when the algorithm state names a class this version no
+            longer has (a run written by an older gielis).
+        """
         row = self.db.execute("SELECT generation, state, genomes FROM generations "
                               "ORDER BY generation DESC LIMIT 1").fetchone()
         if row is None:
             return None
-        return row[0], pickle.loads(row[1]), json.loads(row[2])
+        try:
+            state = pickle.loads(row[1])
+        except (ModuleNotFoundError, AttributeError) as e:
+            raise ConfigError("run_dir", f"{self.path.parent} was written by an older "
+                              f"gielis whose algorithm state this one cannot read ({e}); "
+                              "start a new run") from None
+        return row[0], state, json.loads(row[2])
 
     def genomes(self, generation: int) -> list[dict]:
         """Return the genomes of one generation asked for ([] when unknown).

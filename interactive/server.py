@@ -259,7 +259,9 @@ class _Handler(BaseHTTPRequestHandler):
             raise _Refused(HTTPStatus.NOT_FOUND, f"no shape {which!r}")
         path, pending = self.app.call(self.app.session.turntable, int(which))
         if pending is not None:
-            err = pending.result()["error"]
+            got = pending.result()
+            # a dict from the job, or the pool's Crashed when the job killed its worker
+            err = got["error"] if isinstance(got, dict) else f"the worker crashed ({got.how})"
             if err:
                 raise _Refused(HTTPStatus.NOT_FOUND, f"no turntable for shape {which}: {err}")
         self._send(200, path.read_bytes(), "image/png")

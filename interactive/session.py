@@ -14,34 +14,32 @@ import json
 import math
 import time
 from pathlib import Path
-from types import SimpleNamespace
 
 import gielis.gallery as gallery
 import numpy as np
 from gielis.evolve import RunStore
+from gielis.evolve.algorithms import nsga2
+from gielis.evolve.config import ConfigError
+from gielis.evolve.evaluate import CRASH_REASON, Evaluation
+from gielis.evolve.lineage import parent_keys, record_lineage
+from gielis.evolve.problem import ShapeProblem, objective_matrix
+from gielis.evolve.runner import final_set
+from gielis.evolve.store import STORE_NAME
+from gielis.parallel import Crashed, make_executor
 from gielis.shapes.atomic import atomic_write
 from gielis.shapes.errors import ParameterError
+from gielis.shapes.spaces import genome_key
 from gielis.shapes.spaces import space as make_space
-from pymoo.algorithms.moo.nsga2 import NSGA2
 from pymoo.core.evaluator import Evaluator as PymooEvaluator
-from pymoo.core.problem import Problem
-from pymoo.core.repair import Repair
-from pymoo.operators.crossover.sbx import SBX
-from pymoo.operators.mutation.pm import PM
 from pymoo.problems.static import StaticProblem
-from pymoo.util.nds.non_dominated_sorting import NonDominatedSorting
 
 from .config import RATING, SessionConfig, parse_objectives
 from .raters import MeasureRater
 from .ratings import RatingStore
 from .taste import TASTE_FILE, TasteModel, taste_features
-from .work import Workers, shape_job, thumb_path, turntable_job, turntable_path
+from .work import shape_job, thumb_path, turntable_job, turntable_path, warm_up
 
 __all__ = ["Session", "RatingError", "StaleGeneration", "STORE_NAME"]
-
-STORE_NAME = "run.sqlite"
-#: pymoo's objective value for a shape that could not be made (ranked by violation first).
-_INFEASIBLE_F = 1e30
 
 
 class RatingError(ParameterError):
@@ -50,32 +48,6 @@ class RatingError(ParameterError):
 
 class StaleGeneration(RatingError):
     """A rating or "next" sent for a generation that is no longer the current one."""
-
-
-class GridRepair(Repair):
-    """Children rounded to the space's grid (whole-number genes, one-decimal genes)."""
-
-    def __init__(self, space):
-        super().__init__()
-        self.space = space
-
-    def _do(self, problem, X, **kwargs):
-        return self.space.quantize(X)
-
-
-class RatingProblem(Problem):
-    """The search space and objective count; evaluated by the session, never by pymoo."""
-
-    def __init__(self, space, n_obj: int):
-        super().__init__(n_var=len(space), n_obj=n_obj, n_ieq_constr=1, xl=space.lower,
-                         xu=space.upper)
-
-    def _evaluate(self, x, out, *args, **kwargs):
-        raise RuntimeError("RatingProblem is evaluated by the person, through Session")
-
-
-def _key(genome: dict) -> str:
-    return ",".join(f"{k}={float(v):.12g}" for k, v in genome.items())
 
 
 def _valid_rating(value) -> int:
@@ -115,13 +87,14 @@ class Session:
         self.objectives = parse_objectives(self.config.objectives)
         self.space = make_space(self.config.space_name)
         self.features = taste_features()
-        extra = [o.name for o in self.objectives if o.name != RATING]
+        extra = [o.measure for o in self.objectives if not o.given]
         rater = [self.config.rater.partition(":")[0]] if self.config.rater else []
         self.measures = tuple(dict.fromkeys([*self.features, *extra, *rater]))
         self.gallery_workers = gallery_workers or workers
         self.make_gallery = gallery
-        self.workers = Workers(workers)
-        self.workers.warm_up()
+        # the one pool (gielis.parallel): spawned processes, or a Dask cluster (--dask)
+        self.pool = make_executor(workers)
+        warm_up(self.pool)
         self.store = RunStore(self.run_dir / STORE_NAME)
         self.ratings = RatingStore(self.run_dir / STORE_NAME)
         self.taste = TasteModel(self.features)
@@ -130,6 +103,7 @@ class Session:
         self.generation = 0
         self.genomes: list[dict] = []
         self.shapes: list[dict] = []
+        self._parents: list = []
         self.last_wait = math.nan
         if resume:
             self._reopen()
@@ -143,21 +117,19 @@ class Session:
         d = self.run_dir
         if resume:
             if not (d / "config.json").is_file() or not (d / STORE_NAME).is_file():
-                raise ParameterError(f"{d} is not a run folder (no config.json and "
-                                     f"{STORE_NAME}); start one with --run {d}")
+                raise ConfigError("run_dir", f"{d} is not a run folder (no config.json and "
+                                  f"{STORE_NAME}); start a new run there instead")
             return
         if d.exists() and (not d.is_dir() or any(d.iterdir())):
-            raise ParameterError(f"run folder {d} already exists: continue it with "
-                                 f"--resume {d}, or choose another --run")
+            raise ConfigError("run_dir", f"{d} already exists: resume the run there, or "
+                              "choose another folder")
         d.mkdir(parents=True, exist_ok=True)
 
     def _start(self) -> None:
+        # evolve's NSGA-II and problem, set up as gielis.evolve.EvolutionRun sets them up
         cfg = self.config
-        rng = np.random.default_rng(cfg.seed)
-        algorithm = NSGA2(pop_size=cfg.pop, sampling=self.space.sample_array(rng, cfg.pop),
-                          crossover=SBX(prob=0.9, eta=15), mutation=PM(eta=20),
-                          repair=GridRepair(self.space), eliminate_duplicates=True)
-        algorithm.setup(RatingProblem(self.space, len(self.objectives)),
+        algorithm = record_lineage(nsga2(self.space, cfg.pop))
+        algorithm.setup(ShapeProblem(self.space, self.objectives),
                         termination=("n_gen", cfg.generations), seed=cfg.seed, verbose=False)
         self._ask(algorithm, 1)
 
@@ -168,6 +140,8 @@ class Session:
             return
         self.generation, (self._algorithm, self._pop), self.genomes = last
         rows = {r["idx"]: r for r in self.store.evaluations(self.generation)}
+        self._parents = [rows[i]["parents"] if i in rows else None
+                         for i in range(len(self.genomes))]
         todo = [i for i in range(len(self.genomes))
                 if i not in rows or (rows[i]["valid"] and not thumb_path(
                     self.run_dir, self.generation, i).is_file())]
@@ -188,9 +162,8 @@ class Session:
     # --- asking -----------------------------------------------------------------------
     def _ask(self, algorithm, generation: int, while_waiting=None) -> None:
         pop = algorithm.ask()
-        X = self.space.quantize(pop.get("X"))
-        pop.set("X", X)
-        genomes = [self.space.to_genome(x) for x in X]
+        genomes = [self.space.to_genome(x) for x in pop.get("X")]
+        self._parents = parent_keys(pop, self.space)
         pending = self._submit_shapes(generation, genomes, range(len(genomes)))
         if while_waiting is not None:
             while_waiting()  # e.g. fit the taste while the workers draw
@@ -212,24 +185,28 @@ class Session:
 
     def _submit_shapes(self, generation: int, genomes: list[dict], which) -> list:
         sj = self.space.to_json()
-        return [(i, self.workers.submit(shape_job, {
+        return [(i, self.pool.submit(shape_job, {
             "space": sj, "genome": genomes[i], "measures": self.measures,
             "resolution": self.config.resolution,
             "thumb": str(thumb_path(self.run_dir, generation, i))})) for i in which]
 
     def _collect_shapes(self, generation: int, genomes: list[dict], pending: list) -> None:
+        parents = self._parents
         for i, fut in pending:
-            ev = SimpleNamespace(genome=genomes[i], **fut.result())
-            self.store.add_evaluation(generation, i, _key(genomes[i]), ev, None, False)
+            got = fut.result()
+            ev = (Evaluation(genomes[i], False, f"{CRASH_REASON} ({got.how})")
+                  if isinstance(got, Crashed) else Evaluation(genome=genomes[i], **got))
+            self.store.add_evaluation(generation, i, genome_key(genomes[i]), ev, None, False,
+                                      parents=parents[i])
         self.store.commit()
 
     def _start_turntables(self) -> None:
         self._turntables = {}
-        if self.workers.workers == 1:
+        if self.pool.workers == 1:
             return  # made on demand: in this process they would hold up the page
         for i, s in enumerate(self.shapes):
             if s["valid"] and not turntable_path(self.run_dir, self.generation, i).is_file():
-                self._turntables[i] = self.workers.submit(turntable_job, self._tt_job(i))
+                self._turntables[i] = self.pool.submit(turntable_job, self._tt_job(i))
 
     def _tt_job(self, i: int) -> dict:
         return {"space": self.space.to_json(), "genome": self.genomes[i],
@@ -265,7 +242,7 @@ class Session:
             return path, None
         fut = self._turntables.get(idx)
         if fut is None or fut.cancelled():
-            fut = self._turntables[idx] = self.workers.submit(turntable_job, self._tt_job(idx))
+            fut = self._turntables[idx] = self.pool.submit(turntable_job, self._tt_job(idx))
         return path, fut
 
     # --- rating -----------------------------------------------------------------------
@@ -317,7 +294,7 @@ class Session:
         self.ratings.rate(self.generation, idx, _valid_rating(rating), source)
 
     def _assist(self) -> None:
-        """Let the learned taste rate the shapes it is sure of (``--assist``)."""
+        """Let the learned taste rate the shapes it is sure of (the config's ``assist``)."""
         cfg = self.config
         if not (cfg.assist and self.taste.ready and self.taste.n >= cfg.assist_min
                 and self.taste.spearman >= cfg.assist_rho):
@@ -341,9 +318,9 @@ class Session:
         return {i: float(np.clip(m, 1, 10)) for i, m in zip(idx, mean, strict=True)}
 
     def rate_with_rater(self) -> None:
-        """Let the ``--rater`` measure rate every shape still waiting (through :meth:`rate`)."""
+        """Let the config's ``rater`` measure rate every shape still waiting (:meth:`rate`)."""
         if self.rater is None:
-            raise RatingError("this run has no --rater measure")
+            raise RatingError("this run has no rater measure (its config's rater is None)")
         todo = self.to_rate()
         values = self.rater.rate([self.shapes[i]["measures"] for i in todo])
         for i, r in zip(todo, values, strict=True):
@@ -379,27 +356,23 @@ class Session:
         self.last_wait = time.perf_counter() - t0
 
     def _objective_matrix(self) -> tuple[np.ndarray, np.ndarray]:
+        # the ratings are the objective values evolve's tell is given (EvolutionRun.tell)
         got = self.current_ratings()
-        n = len(self.shapes)
-        F = np.full((n, len(self.objectives)), _INFEASIBLE_F)
-        G = np.ones((n, 1))
+        rows = {r["idx"]: r for r in self.store.evaluations(self.generation)}
+        evals = []
         for i, s in enumerate(self.shapes):
             measures = dict(s["measures"])
-            objectives = None
-            reason = s["reason"]
             if s["valid"]:
                 measures[RATING] = float(got[i][0])
-                f = [o.to_minimize(measures.get(o.name, math.nan)) for o in self.objectives]
-                bad = [o.name for o, v in zip(self.objectives, f, strict=True)
-                       if not math.isfinite(v)]
-                if bad:
-                    reason = f"{bad[0]} is undefined: {s['reasons'].get(bad[0], 'NaN')}"
-                else:
-                    F[i], G[i], objectives = f, 0.0, [float(v) for v in f]
-            ev = SimpleNamespace(genome=s["genome"], valid=s["valid"], reason=reason,
-                                 measures=measures, reasons=s["reasons"], seconds=0.0)
-            self.store.add_evaluation(self.generation, i, _key(s["genome"]), ev, objectives,
-                                      False)
+            evals.append(Evaluation(s["genome"], s["valid"], s["reason"], measures,
+                                    s["reasons"]))
+        F, G, why = objective_matrix(self.objectives, evals)
+        for i, (g, ev) in enumerate(zip(self.genomes, evals, strict=True)):
+            self.store.add_evaluation(self.generation, i, genome_key(g), ev, None, False,
+                                      parents=rows[i]["parents"] if i in rows else None)
+            self.store.set_objectives(self.generation, i,
+                                      None if G[i, 0] > 0 else [float(v) for v in F[i]],
+                                      why[i])
         self.store.commit()
         return F, G
 
@@ -421,27 +394,12 @@ class Session:
             self.ratings.save_taste(self.generation, self.taste.n, rho, self.asked())
 
     def asked(self) -> int:
-        """How many ratings the person (or the ``--rater``) gave, changes of mind included."""
+        """How many ratings the person (or the rater) gave, changes of mind included."""
         return sum(1 for r in self.ratings.log() if r["source"] != "model")
 
     # --- finishing ----------------------------------------------------------------------
-    def _front(self) -> list[dict]:
-        rows = [r for r in self.store.evaluations() if r["objectives"] is not None]
-        if not rows:
-            return []
-        F = np.array([r["objectives"] for r in rows])
-        first = NonDominatedSorting().do(F, only_non_dominated_front=True)
-        out = []
-        for j in sorted(first, key=lambda j: tuple(F[j])):
-            r = rows[j]
-            out.append({"genome": r["genome"], "measures": r["measures"], "generation":
-                        r["generation"], "objectives": {
-                            o.name: (-f if o.direction == "maximize" else f)
-                            for o, f in zip(self.objectives, r["objectives"], strict=True)}})
-        return list({_key(m["genome"]): m for m in out}.values())
-
     def _finish(self) -> None:
-        front = self._front()
+        front = final_set(self.store.computed(), self.objectives)
         summary = {"generations": self.generation, "evaluations": self.store.count(),
                    "invalid": self.store.count_infeasible(), "front": front,
                    "ratings_asked": self.asked(), "taste": self.ratings.taste_history()}
@@ -463,7 +421,7 @@ class Session:
         """Stop the workers and close the stores (every rating is already on disk)."""
         for f in self._turntables.values():
             f.cancel()
-        self.workers.close()
+        self.pool.close()
         self.store.close()
         self.ratings.close()
 

@@ -1,7 +1,9 @@
 """gielis.parallel: the one worker pool behind file scoring, evolution and the gallery.
 
 Callers see an :class:`Executor`: ``map(fn, items, context=, on_crash=, progress=)`` yields
-results in input order, ``close()`` (or a ``with`` block) ends the workers. Backends:
+results in input order, ``submit(fn, item)`` returns a ``concurrent.futures.Future`` (for
+work whose results are waited on one by one, such as the pictures of an interactive run),
+``close()`` (or a ``with`` block) ends the workers. Backends:
 
 - :class:`SerialExecutor` runs tasks in the calling process (``workers=1``);
 - :class:`ProcessExecutor` runs them in spawned worker processes, each set up once

@@ -394,7 +394,11 @@ class DaskExecutor(Executor):
                     "or score them without --dask")
 
     def close(self) -> None:
-        """Disconnect; a local cluster started here is shut down."""
+        """Disconnect; a local cluster started here is shut down.
+
+        Submitted tasks that have not started are cancelled; running ones are waited for.
+        """
+        self._end_submits()
         logs = [logging.getLogger(n) for n in ("distributed", "distributed.client")]
         levels = [log.level for log in logs]
         if self._gone:  # the client's reconnect, cancelled, logs a traceback: not news

@@ -8,8 +8,11 @@ without touching them.
 
 from __future__ import annotations
 
+import threading
 from abc import ABC, abstractmethod
+from collections import deque
 from collections.abc import Callable, Iterable, Iterator
+from concurrent.futures import Future
 from typing import Any
 
 __all__ = ["Executor", "SerialExecutor", "WorkersFailing", "call"]
@@ -19,6 +22,9 @@ __all__ = ["Executor", "SerialExecutor", "WorkersFailing", "call"]
 OnCrash = Callable[[Any, str], Any]
 #: ``progress(done, total)``: called as each result is yielded.
 Progress = Callable[[int, int], None]
+
+
+_FEEDERS_LOCK = threading.Lock()
 
 
 class WorkersFailing(RuntimeError):
@@ -84,6 +90,46 @@ class Executor(ABC):
             Whatever ``fn`` raised for an item, when that item's turn comes.
         """
 
+    def submit(self, fn: Callable, item: Any, *, context: Any = None) -> Future:
+        """Run ``fn(item)`` (or ``fn(context, item)``) on a worker; a Future of its result.
+
+        Tasks submitted while others run wait their turn, first come first served, and
+        run as :meth:`map` runs them (one worker each, a task that kills its worker
+        retried alone; its result is then a :class:`Crashed`). A future cancelled before
+        its task starts never runs. Use either ``submit`` or ``map`` at one time, not both
+        from two threads.
+
+        Parameters
+        ----------
+        fn : callable
+            A module-level function, as for :meth:`map`.
+        item : object
+            The task's input.
+        context : object, optional
+            Passed as ``fn``'s first argument (it travels with the task here).
+
+        Returns
+        -------
+        concurrent.futures.Future
+            Its ``result()`` is what ``fn`` returned; its ``exception()`` what it raised.
+
+        Examples
+        --------
+        >>> with SerialExecutor() as ex:
+        ...     ex.submit(abs, -4).result()
+        4
+        """
+        with _FEEDERS_LOCK:
+            if getattr(self, "_feeder", None) is None:
+                self._feeder = _Feeder(self)
+        return self._feeder.submit(fn, context, item)
+
+    def _end_submits(self) -> None:
+        """Cancel the submitted tasks that have not started; wait for those running."""
+        feeder = getattr(self, "_feeder", None)
+        if feeder is not None:
+            feeder.stop()
+
     def close(self) -> None:  # noqa: B027  (a backend without resources needs nothing)
         """End the workers; the executor cannot be used afterwards."""
 
@@ -92,6 +138,78 @@ class Executor(ABC):
 
     def __exit__(self, *exc) -> None:
         self.close()
+
+
+def _run_packed(packed: tuple) -> tuple[bool, Any]:
+    """Run one submitted task ``(fn, context, item)``; ``(ok, result or exception)``."""
+    fn, context, item = packed
+    try:
+        return True, call(fn, context, item)
+    except Exception as e:  # noqa: BLE001  (handed to the task's future)
+        return False, e
+
+
+def _crashed_packed(packed: tuple, how: str) -> tuple[bool, Any]:
+    return True, Crashed(how)
+
+
+class _Feeder:
+    """Runs an executor's submitted tasks, in rounds of one task per worker, in a thread.
+
+    Each round is one :meth:`Executor.map` over the tasks waiting (at most one per worker,
+    so a task cancelled while others run is still dropped), so every backend's map gives
+    ``submit`` its crash handling; the thread ends when nothing waits.
+    """
+
+    def __init__(self, ex: Executor):
+        self.ex = ex
+        self.lock = threading.Lock()
+        self.waiting: deque = deque()
+        self.thread: threading.Thread | None = None
+
+    def submit(self, fn: Callable, context: Any, item: Any) -> Future:
+        fut: Future = Future()
+        with self.lock:
+            self.waiting.append(((fn, context, item), fut))
+            if self.thread is None:
+                self.thread = threading.Thread(target=self._run, daemon=True,
+                                               name="gielis-submit")
+                self.thread.start()
+        return fut
+
+    def _take(self) -> list:
+        with self.lock:
+            batch = []
+            while self.waiting and len(batch) < max(1, self.ex.workers):
+                packed, fut = self.waiting.popleft()
+                if fut.set_running_or_notify_cancel():
+                    batch.append((packed, fut))
+            if not batch:
+                self.thread = None
+            return batch
+
+    def _run(self) -> None:
+        while batch := self._take():
+            try:
+                results = self.ex.map(_run_packed, [p for p, _ in batch],
+                                      on_crash=_crashed_packed)
+                for (_, fut), (ok, value) in zip(batch, results, strict=True):
+                    if ok:
+                        fut.set_result(value)
+                    else:
+                        fut.set_exception(value)
+            except BaseException as e:  # noqa: BLE001  (the workers failed: every future hears it)
+                for _, fut in batch:
+                    if not fut.done():
+                        fut.set_exception(e)
+
+    def stop(self) -> None:
+        with self.lock:
+            while self.waiting:
+                self.waiting.popleft()[1].cancel()
+            thread = self.thread
+        if thread is not None and thread is not threading.current_thread():
+            thread.join()
 
 
 class Crashed:
@@ -143,3 +261,18 @@ class SerialExecutor(Executor):
             if progress is not None:
                 progress(done, len(items))
             yield result
+
+    def submit(self, fn: Callable, item: Any, *, context: Any = None) -> Future:
+        """Run ``fn(item)`` now, in this process; a finished Future of its result.
+
+        Parameters
+        ----------
+        fn, item, context
+            As for :meth:`Executor.submit`.
+        """
+        fut: Future = Future()
+        try:
+            fut.set_result(call(fn, context, item))
+        except Exception as e:  # noqa: BLE001  (handed to the future, as a worker's would be)
+            fut.set_exception(e)
+        return fut

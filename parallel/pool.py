@@ -183,7 +183,11 @@ class ProcessExecutor(Executor):
         return _Run(self, list(items), key, blob, on_crash, progress).results()
 
     def close(self) -> None:
-        """Ask the workers to exit, wait a little for each, then kill what is left."""
+        """Ask the workers to exit, wait a little for each, then kill what is left.
+
+        Submitted tasks that have not started are cancelled; running ones are waited for.
+        """
+        self._end_submits()
         self._closed = True
         _shutdown(self._pool, _CLOSE_WAIT)
         self._finalizer.detach()

@@ -123,14 +123,16 @@ def scale_for_print(mesh: trimesh.Trimesh, size_mm: float) -> trimesh.Trimesh:
     """
     if not (np.isfinite(size_mm) and size_mm > 0):
         raise ParameterError(f"--size-mm {size_mm} is out of range: give a positive length in mm")
-    out = mesh.copy()
-    ext = float(out.extents.max())
+    # on the vertex array, not mesh.copy() + apply_scale: 70 ms of cache copies and
+    # transforms for a 4k-vertex mesh against well under 1 ms (every candidate is scaled)
+    v = np.asarray(mesh.vertices, dtype=np.float64)
+    ext = float((v.max(axis=0) - v.min(axis=0)).max()) if len(v) else 0.0
     if ext <= 0:
         raise ParameterError("cannot scale a mesh with zero extent")
-    out.apply_scale(size_mm / ext)
-    lo, hi = out.bounds
-    out.apply_translation([-(lo[0] + hi[0]) / 2, -(lo[1] + hi[1]) / 2, -lo[2]])
-    return out
+    v = v * (size_mm / ext)
+    lo, hi = v.min(axis=0), v.max(axis=0)
+    v -= [(lo[0] + hi[0]) / 2, (lo[1] + hi[1]) / 2, lo[2]]
+    return trimesh.Trimesh(v, np.array(mesh.faces), process=False)
 
 
 def export_mesh(mesh: trimesh.Trimesh, path: str | Path, *, size_mm: float | None = None) -> Path:
