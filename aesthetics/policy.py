@@ -34,6 +34,7 @@ from collections.abc import Iterable, Mapping
 from dataclasses import dataclass
 
 import numpy as np
+
 from gielis.shapes.errors import ParameterError
 from gielis.shapes.io import scale_for_print
 from gielis.shapes.printsize import PRINT_SIZE_MM, UNITS
@@ -56,8 +57,8 @@ MIN_COVERAGE = 0.005
 #: The start of the reason given to view-based scores of nearly blank views.
 BLANK_VIEWS = "views are nearly blank"
 
-#: Where a policy's mesh comes from: ``"render"``, a genome meshed on the grid its views
-#: need (:func:`gielis.shapes.mesh_for` with ``use="render"``); ``"file"``, the mesh a
+#: Where a policy's mesh comes from: ``"render"``, a genome's one mesh
+#: (:func:`gielis.shapes.mesh_for`); ``"file"``, the mesh a
 #: user's file holds, as loaded and welded (``gielis.filescore.prepare_mesh``).
 MESH_SOURCES = ("render", "file")
 
@@ -188,10 +189,11 @@ def blank_views_reason(coverage: float, n_views: int,
 def shape_mesh(shape, policy: ScoringPolicy = POLICY_CANDIDATE, resolution: int = 0):
     """Mesh a generated shape as ``policy`` scores it: as the file it exports to holds it.
 
-    The genome is meshed on the render grid, scaled to the print size (longest side
-    ``policy.size_mm``, centred, standing on z = 0: :func:`gielis.shapes.io.scale_for_print`),
-    its coordinates rounded to float32 (what an STL stores) and its corners welded as
-    loading the file welds them (:func:`gielis.shapes.readers.weld`). So the candidate and
+    The genome is meshed as its one mesh (:func:`gielis.shapes.mesh_for`), scaled to the
+    print size (longest side ``policy.size_mm``, centred, standing on z = 0:
+    :func:`gielis.shapes.io.scale_for_print`), its coordinates rounded to float32 (what an
+    STL stores) and its corners welded as loading the file welds them
+    (:func:`gielis.shapes.readers.weld`). So the candidate and
     its exported file are one mesh and score alike; and a genome whose radius collapses
     somewhere (a ring of the grid at one point) is scored as the file it prints as, whose
     surface is not a closed manifold there, rather than as a grid that is closed only by
@@ -205,8 +207,7 @@ def shape_mesh(shape, policy: ScoringPolicy = POLICY_CANDIDATE, resolution: int 
         Its ``mesh`` must be ``"render"`` (a file's mesh is the file's) and its
         ``size_mm`` a length.
     resolution : int
-        0: the grid the genome needs at ``policy.view_size``; N > 0 a fixed N x N grid
-        (a donut always has its own).
+        0: the genome's one mesh; N > 0 a fixed N x N grid (a donut always has its own).
 
     Raises
     ------
@@ -226,7 +227,7 @@ def shape_mesh(shape, policy: ScoringPolicy = POLICY_CANDIDATE, resolution: int 
         raise ParameterError(f"policy {policy.name!r} scores a file's own mesh "
                              f"(mesh={policy.mesh!r}, size_mm={policy.size_mm!r}); there is "
                              "no genome to mesh")
-    mesh = mesh_for(shape, "render", resolution=resolution, view_size=policy.view_size)
+    mesh = mesh_for(shape, resolution=resolution)  # the one mesh: rendered, checked, printed
     printed = scale_for_print(mesh, policy.size_mm)  # a new mesh: its vertices are ours
     printed.vertices = np.asarray(printed.vertices, dtype=np.float32).astype(np.float64)
     return weld(printed)
@@ -245,7 +246,7 @@ def _one_line(e: BaseException) -> str:
 def score_shape(mesh, *, genome: Mapping[str, float] | None = None,
                 measures: Iterable[str] | str | None = None,
                 policy: ScoringPolicy = POLICY_CANDIDATE, views=None,
-                options: Mapping[str, Mapping] | None = None) -> Scores:
+                options: Mapping[str, Mapping] | None = None, view_mesh=None) -> Scores:
     """Score one shape under ``policy``: the function every scoring path calls.
 
     Views are rendered once (with the process's renderer), only when a measure needs them,
@@ -269,6 +270,10 @@ def score_shape(mesh, *, genome: Mapping[str, float] | None = None,
         Views already rendered with the policy's settings (rendered here when needed).
     options : mapping, optional
         More keyword options per measure; they win over the policy's print size.
+    view_mesh : trimesh.Trimesh, optional
+        The mesh the views draw when they are rendered here (default ``mesh``): a
+        candidate's views draw its one mesh sampled to their pixels
+        (:func:`gielis.shapes.sampling.view_mesh_for`).
 
     Returns
     -------
@@ -292,7 +297,8 @@ def score_shape(mesh, *, genome: Mapping[str, float] | None = None,
     chosen, options = _requested(measures, options)
     out = Scores()
     if views is None:
-        views = render_views(mesh, [m.name for m in chosen], size=policy.view_size,
+        views = render_views(mesh if view_mesh is None else view_mesh,
+                             [m.name for m in chosen], size=policy.view_size,
                              views=policy.view_set, cull=policy.cull)
     blank = None if views is None else blank_views_reason(
         view_coverage(views.silhouette), views.n_views, policy.min_coverage)

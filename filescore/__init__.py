@@ -10,12 +10,16 @@ gallery, which use this public API:
 - :func:`prepare_mesh` — a user's file loaded and welded as the measures see it.
 """
 
+if not __name__.startswith("gielis."):  # the folder imported by its folder name: refuse
+    from gielis import _folder_import_error
+
+    raise _folder_import_error(__name__)
+
 from gielis.parallel import WorkersFailing
 
 from .batch import (
     CRASH_REASON,
     MAX_TRIANGLES,
-    MESH_EXTENSIONS,
     file_measures,
     find_mesh_files,
     output_names,
@@ -29,7 +33,7 @@ from .scorer import RENDER_SIZE, RENDER_VIEWS
 from .table import format_table, sort_results
 
 __all__ = [
-    "CRASH_REASON", "FileResult", "MAX_TRIANGLES", "MESH_EXTENSIONS", "RENDER_SIZE",
+    "CRASH_REASON", "FileResult", "MAX_TRIANGLES", "RENDER_SIZE",
     "RENDER_VIEWS", "WorkersFailing", "file_key", "file_measures", "find_mesh_files",
     "format_table", "output_names", "prepare_mesh", "read_results", "score_file",
     "score_files", "sort_results", "write_csv", "write_json",

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import json
 import platform
 import sys
 from dataclasses import asdict, dataclass, fields
@@ -11,7 +10,7 @@ from pathlib import Path
 import gielis.aesthetics as aesthetics
 from gielis.evolve.config import ConfigError, package_versions
 from gielis.evolve.objectives import Objective, register_objective_kind, resolve_objectives
-from gielis.shapes.atomic import atomic_write
+from gielis.shapes.jsonfile import read_json, write_json
 
 __all__ = ["SessionConfig", "Objective", "parse_objectives", "RATING"]
 
@@ -97,7 +96,7 @@ class SessionConfig:
             raise ConfigError("assist_std", f"{self.assist_std} must be > 0 (rating points)")
         parse_objectives(self.objectives)
         if self.rater is not None:
-            known = {o for m in aesthetics.measures().values() for o in m.outputs}
+            known = aesthetics.output_index()
             if self.rater.partition(":")[0] not in known:
                 raise ConfigError("rater", f"{self.rater!r} is not a measure output; choose "
                                   f"from: {', '.join(known)}")
@@ -144,7 +143,7 @@ class SessionConfig:
         """
         doc = {"config": self.to_dict(), "space": space, "versions": package_versions(),
                "python": sys.version.split()[0], "platform": platform.platform()}
-        atomic_write(path, json.dumps(doc, indent=2))
+        write_json(path, doc, indent=2)
 
     @classmethod
     def read(cls, path: Path) -> SessionConfig:
@@ -161,7 +160,7 @@ class SessionConfig:
             Naming ``run_dir``, when it is not an interactive run's config.
         """
         try:
-            d = json.loads(path.read_text())["config"]
+            d = read_json(path)["config"]
         except (OSError, ValueError, KeyError) as e:
             raise ConfigError("run_dir", f"{path}: not a run config ({e})") from None
         if d.get("algorithm") != "interactive":

@@ -10,13 +10,15 @@ was on, with the ratings already given.
 
 from __future__ import annotations
 
-import json
 import math
 import time
 from pathlib import Path
 
-import gielis.gallery as gallery
 import numpy as np
+from pymoo.core.evaluator import Evaluator as PymooEvaluator
+from pymoo.problems.static import StaticProblem
+
+import gielis.gallery as gallery
 from gielis.evolve import RunStore
 from gielis.evolve.algorithms import nsga2
 from gielis.evolve.config import ConfigError
@@ -26,12 +28,11 @@ from gielis.evolve.problem import ShapeProblem, objective_matrix
 from gielis.evolve.runner import final_set
 from gielis.evolve.store import STORE_NAME
 from gielis.parallel import Crashed, make_executor
-from gielis.shapes.atomic import atomic_write
 from gielis.shapes.errors import ParameterError
+from gielis.shapes.jsonfile import write_json
+from gielis.shapes.locks import check_free, lock_folder
 from gielis.shapes.spaces import genome_key
 from gielis.shapes.spaces import space as make_space
-from pymoo.core.evaluator import Evaluator as PymooEvaluator
-from pymoo.problems.static import StaticProblem
 
 from .config import RATING, SessionConfig, parse_objectives
 from .raters import MeasureRater
@@ -82,6 +83,14 @@ class Session:
                  workers: int = 2, gallery_workers: int | None = None, gallery: bool = True):
         self.run_dir = Path(run_dir)
         self._prepare_dir(resume)
+        self._lock = lock_folder(self.run_dir)  # one writer: a second one gets BusyError
+        try:
+            self._open(config, resume, workers, gallery_workers, gallery)
+        except BaseException:
+            self._lock.release()
+            raise
+
+    def _open(self, config, resume, workers, gallery_workers, gallery) -> None:
         self.config = (SessionConfig.read(self.run_dir / "config.json") if resume
                        else (config or SessionConfig()))
         self.objectives = parse_objectives(self.config.objectives)
@@ -121,6 +130,7 @@ class Session:
                                   f"{STORE_NAME}); start a new run there instead")
             return
         if d.exists() and (not d.is_dir() or any(d.iterdir())):
+            check_free(d)  # BusyError while its session is going
             raise ConfigError("run_dir", f"{d} already exists: resume the run there, or "
                               "choose another folder")
         d.mkdir(parents=True, exist_ok=True)
@@ -403,7 +413,7 @@ class Session:
         summary = {"generations": self.generation, "evaluations": self.store.count(),
                    "invalid": self.store.count_infeasible(), "front": front,
                    "ratings_asked": self.asked(), "taste": self.ratings.taste_history()}
-        atomic_write(self.run_dir / "summary.json", json.dumps(summary, indent=2))
+        write_json(self.run_dir / "summary.json", summary, indent=2)
         self.store.set_meta("front", front)
         self.store.set_meta("status", "complete")
         if self.make_gallery:
@@ -421,9 +431,12 @@ class Session:
         """Stop the workers and close the stores (every rating is already on disk)."""
         for f in self._turntables.values():
             f.cancel()
-        self.pool.close()
-        self.store.close()
-        self.ratings.close()
+        try:
+            self.pool.close()
+            self.store.close()
+            self.ratings.close()
+        finally:
+            self._lock.release()
 
     def __enter__(self):
         return self

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import pytest
+
 from gielis.cli.main import main
 from gielis.evolve import ConfigError
 from gielis.interactive import Session, SessionConfig

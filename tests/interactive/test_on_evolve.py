@@ -10,6 +10,7 @@ from __future__ import annotations
 import json
 
 import pytest
+
 from gielis.cli.main import main
 from gielis.evolve import RunConfig, RunStore
 from gielis.evolve.runner import EvolutionRun

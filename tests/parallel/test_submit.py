@@ -6,6 +6,7 @@ import time
 
 import parallel_tasks as tasks
 import pytest
+
 from gielis.parallel import Crashed, ProcessExecutor, SerialExecutor
 
 
