@@ -64,6 +64,8 @@ __all__ = ["DaskExecutor", "ClusterLost", "FilesNotShared", "parse_address", "ba
 MAX_BATCH = 16
 #: Seconds to wait for a scheduler to answer before saying it cannot be reached.
 CONNECT_TIMEOUT = 10
+#: Seconds a local cluster is given to stop its workers when the executor closes.
+_CLOSE_TIMEOUT = 120
 #: A worker's periodic callbacks the plugin changes: name -> new period in ms (0: stopped).
 #: The profiler samples the task thread's stack for the dashboard, which gielis never reads;
 #: the tick only watches for a blocked event loop (it warns after 3 s, so 1 s is enough).
@@ -411,5 +413,11 @@ class DaskExecutor(Executor):
             for log, level in zip(logs, levels, strict=True):
                 log.setLevel(level)
             if self._cluster is not None:
-                self._cluster.close()
+                try:
+                    self._cluster.close(timeout=_CLOSE_TIMEOUT)
+                except TimeoutError:
+                    # the work is done and its results are back; a local cluster that is
+                    # slow to stop (seen under a load of 30 on 2 cores) must not fail the
+                    # command: its worker processes end with this one
+                    pass
 

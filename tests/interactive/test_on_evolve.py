@@ -30,6 +30,7 @@ def _rows(run_dir, offset: int = 0) -> list[tuple]:
                 for r in store.evaluations()]
 
 
+@pytest.mark.slow
 def test_a_rater_run_stores_the_rows_of_the_same_evolve_run(tmp_path, small_config):
     cfg = small_config(rater="view_complexity", generations=3)
     with Session(tmp_path / "i", cfg, workers=1, gallery=False) as s:
@@ -41,7 +42,7 @@ def test_a_rater_run_stores_the_rows_of_the_same_evolve_run(tmp_path, small_conf
     # first counted as evolve counts them; the rating given at each tell
     rc = RunConfig(algorithm="nsga2", objectives=cfg.objectives, genome=cfg.genome,
                    pop=cfg.pop, generations=cfg.generations - 1, seed=cfg.seed, workers=1,
-                   resolution=cfg.resolution, extra_measures=measures)
+                   resolution=cfg.resolution, extra_measures=measures, require=())
     run = EvolutionRun.open(rc, tmp_path / "e")
     rater = MeasureRater(cfg.rater)
     try:
