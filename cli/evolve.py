@@ -13,6 +13,7 @@ from gielis.shapes.jsonfile import read_json, write_json
 from gielis.shapes.locks import check_free
 
 from .options import add_dask_option
+from .options import flag_for as _flag
 from .runs import print_front
 
 __all__ = ["add_parser"]
@@ -142,13 +143,6 @@ def add_parser(sub) -> None:
     p.add_argument("--list-objectives", action="store_true",
                    help="list the measures usable as objectives and exit")
     p.set_defaults(func=run_evolve)
-
-
-def _flag(name: str, resume: bool = False) -> str:
-    """Return the flag that sets the library's option ``name`` (``crossover_rate``)."""
-    if name == "run_dir":
-        return "--resume" if resume else "--run"
-    return "--" + name.replace("_", "-")
 
 
 def _given(args) -> dict:

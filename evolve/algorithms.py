@@ -18,7 +18,7 @@ from dataclasses import dataclass, field
 from types import MappingProxyType
 
 __all__ = ["ALGORITHMS", "AlgorithmSpec", "OPERATOR_OPTIONS", "register_algorithm",
-           "build_algorithm", "DEFAULT_CROSSOVER_READING", "DEFAULT_MUTATION_READING",
+           "build_algorithm", "nsga2", "DEFAULT_CROSSOVER_READING", "DEFAULT_MUTATION_READING",
            "EP_OBJECTIVE", "NSGA2_OBJECTIVES", "PAPER_MOEA_OBJECTIVES"]
 
 #: EP's default objective: paper 001 eq. 5 as printed (with its |n22 - n23| factor).
@@ -164,10 +164,28 @@ def _sampling(space, cfg, n: int | None = None):
                     require=("print_ok",))
 def _nsga2(space, cfg):
     """Pymoo NSGA-II with SBX and polynomial mutation, children rounded to the space's grid."""
+    return nsga2(space, cfg.pop, _sampling(space, cfg))
+
+
+def nsga2(space, pop: int, sampling=None):
+    """Pymoo NSGA-II with SBX and polynomial mutation, children rounded to the space's grid.
+
+    The one NSGA-II of the package: ``gielis evolve --algorithm nsga2`` and the
+    interactive runs (whose population may be as small as a page of 2) both breed with it.
+
+    Parameters
+    ----------
+    space : gielis.ParameterSpace
+        The search space.
+    pop : int
+        Population size.
+    sampling : pymoo Sampling, optional
+        The first genomes (default: uniform over the space).
+    """
     # pymoo loads when a run builds its algorithm, not when --help reads this registry
     from . import _parts as p
 
-    return p.NSGA2(pop_size=cfg.pop, sampling=_sampling(space, cfg),
+    return p.NSGA2(pop_size=pop, sampling=sampling or p.SpaceSampling(space),
                    crossover=p.SBX(prob=0.9, eta=15), mutation=p.PM(eta=20),
                    repair=p.QuantizeRepair(space), eliminate_duplicates=True)
 
