@@ -207,6 +207,10 @@ def run_ep(k: float, equation: str, hi: int, seed: int, *, generations: int = 10
     problem = _ScaledProblem(sp, k, equation)
     res = minimize(problem, build_algorithm(sp, cfg), ("n_gen", generations + 1), seed=seed,
                    verbose=False)
+    if res.opt is None:  # F_k undefined for every genome tried (eq3 with D <= 0 throughout)
+        return {"genome": None, "fitness": None, "m_sum": None,
+                "evaluations": problem.evaluated, "distinct": len(problem.seen),
+                "seconds": time.perf_counter() - t0}
     genome = sp.to_genome(sp.quantize(res.opt[0].X)[0])
     fit = scaled_fitness(genome, k, equation)
     return {"genome": genome, "fitness": fit if math.isfinite(fit) else None,
@@ -256,7 +260,9 @@ def run_all_eps(s: UnitScaleSettings, out: Path, workers: int, say=None) -> list
         say(f"{len(todo)} of {len(tasks)} runs to do, in {len(groups)} groups")
     version = code_version()
     t0, done = time.perf_counter(), 0
-    items = [(str(runs), version, g) for g in groups.values()]
+    # seed-major: a sweep stopped early holds every range at its first seeds
+    items = [(str(runs), version, groups[key])
+             for key in sorted(groups, key=lambda hs: (hs[1], hs[0]))]
     for n in parallel_map(_group_task, items, workers):
         done += n
         if say:

@@ -86,10 +86,11 @@ def summary(results: dict) -> dict:
                         key=lambda r: r["seed"])
             if not rs:
                 continue
-            upper = sum(r["genome"]["m1"] > EXP1_RANGE / 2 and r["genome"]["m2"] > EXP1_RANGE / 2
-                        for r in rs)
-            exp1[eq] = {"m_sum": t_ci([r["m_sum"] for r in rs]), "upper": upper,
-                        "runs": rs}
+            upper = sum(r["genome"] is not None and r["genome"]["m1"] > EXP1_RANGE / 2
+                        and r["genome"]["m2"] > EXP1_RANGE / 2 for r in rs)
+            exp1[eq] = {"m_sum": t_ci([r["m_sum"] for r in rs if r["genome"] is not None]),
+                        "upper": upper, "runs": rs,
+                        "undefined": sum(r["genome"] is None for r in rs)}
         pct = {h: _percentile_stats(results["random"][str(h)], tables[h], k, s["best_of"])
                for h in ranges}
         rep_ok = reproduces({h: per[h]["m_sum"] for h in ranges}, tables_mean,
@@ -183,14 +184,16 @@ def report_text(results: dict) -> str:
                   f"EP on eq. 2 and eq. 3 (power, log10) in 0-{EXP1_RANGE}. Paper 000 §4.1: "
                   "\"the large majority of the best evolved objects had m1 and m2 values from "
                   "the upper region of the search range\". Upper region: m1 and m2 both above "
-                  f"{EXP1_RANGE // 2}.", ""]
+                  f"{EXP1_RANGE // 2}. \"undefined\": eq. 3 needs D > 0 and no genome the "
+                  "run tried had one (the EP then has no best).", ""]
         header = ["k", "equation", "final (m1, m2) per seed", "mean m1 + m2 [95 % t]",
                   "upper region"]
         rows = []
         for k, d in sm["ks"].items():
             for eq, e in d["exp1"].items():
-                rows.append([f"{k:g}", eq, ", ".join(f"({r['genome']['m1']}, {r['genome']['m2']})"
-                                                     for r in e["runs"]),
+                rows.append([f"{k:g}", eq, ", ".join(
+                    f"({r['genome']['m1']}, {r['genome']['m2']})" if r["genome"] else
+                    "undefined" for r in e["runs"]),
                              _ci(e["m_sum"], 3), f"{e['upper']}/{len(e['runs'])}"])
         lines += [rep.md_table(header, rows), ""]
     lines += ["## Conclusions", ""] + _conclusions(sm, ranges) + [""]
