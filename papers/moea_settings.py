@@ -23,7 +23,7 @@ none.
 from __future__ import annotations
 
 import json
-from dataclasses import dataclass
+from dataclasses import asdict, dataclass
 from pathlib import Path
 
 import numpy as np
@@ -35,7 +35,7 @@ from pymoo.indicators.hv import HV
 from pymoo.util.nds.non_dominated_sorting import NonDominatedSorting
 
 from . import report as rep
-from .runs import RunSpec, evaluations, run_all
+from .runs import RunSpec, evaluations, run_all, write_results
 from .stats import bootstrap_ci, paired_t, t_ci
 
 __all__ = ["MoeaSettings", "SETTINGS", "OBJECTIVES", "run_moea_settings"]
@@ -237,6 +237,9 @@ def run_moea_settings(out: Path, *, settings: MoeaSettings | None = None, worker
         curves[o.spec.label("setting")].append(_hv_curve(o.run_dir, scale, s.generations))
     _plot_hv(curves, out / "hypervolume.png")
     _gallery(out, [o for o in outcomes if o.spec.label("seed") == 1])
+    write_results(out, "moea-settings", outcomes, settings=asdict(s),
+                  extra={"countings": {c: {str(k): v for k, v in ps.items()}
+                                       for c, (ps, _) in countings.items()}})
     text = _report_text(s, outcomes, names, countings, curves, scale)
     return atomic_write(out / "report.md", text) or out / "report.md"
 

@@ -62,7 +62,7 @@ def run_print_outcomes(out: Path, *, say=None) -> Path:
     say : callable(str), optional
         Progress lines.
     """
-    from .unit_scale import code_version
+    from .runs import code_version
 
     out = Path(out)
     rows = []

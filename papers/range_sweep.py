@@ -18,6 +18,7 @@ against random genomes of their range under every fitness reading.
 
 from __future__ import annotations
 
+import dataclasses
 import json
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -32,7 +33,7 @@ from gielis.shapes.spaces import space as make_space
 
 from . import readings
 from .paper001 import RANGES, paper_table
-from .runs import RunSpec, parallel_map, run_all
+from .runs import RunSpec, parallel_map, run_all, write_results
 from .stats import FINE_GRID, bootstrap_ci, diff_ci, formula_solidity, shape_facts
 from .sweep_report import write_report
 
@@ -234,6 +235,9 @@ def run_range_sweep(out: Path, *, settings: SweepSettings | None = None, workers
             vals = np.array([r[o] for r in rows], dtype=np.float64)
             ranks[(hi, label)] = _percentiles(vals, [f[o] for f in paper_fit[hi]], s.best_of)
     m120 = _m_above_120(baseline, s, workers, out) if 240 in s.ranges else None
+    write_results(out, "range-sweep", outcomes, settings=dataclasses.asdict(s),
+                  extra={"paper_fitness": {str(h): v for h, v in paper_fit.items()},
+                         "m120": m120})
     return write_report(out, s=s, outputs=outputs, missing=missing, outcomes=outcomes,
                         papers=papers, facts=lambda g: by_key[json.dumps(g, sort_keys=True)],
                         paper_fit=paper_fit, all_readings=all_readings, ranks=ranks,

@@ -266,3 +266,66 @@ def evaluations(run_dir: Path) -> list[dict]:
         db.close()
     return [{"generation": g, "measures": json.loads(m),
              "objectives": None if o is None else json.loads(o)} for g, m, o in rows]
+
+
+def code_version() -> str:
+    """Return the gielis version and, in a git checkout, its commit (``0.1.0+abc1234``)."""
+    import subprocess
+    from importlib.metadata import PackageNotFoundError, version
+
+    try:
+        v = version("gielis")
+    except PackageNotFoundError:
+        v = "unknown"
+    try:
+        sha = subprocess.run(["git", "rev-parse", "--short", "HEAD"], capture_output=True,
+                             text=True, cwd=Path(__file__).parent, timeout=10).stdout.strip()
+    except (OSError, subprocess.SubprocessError):
+        sha = ""
+    return f"{v}+{sha}" if sha else v
+
+
+def write_results(out: Path, experiment: str, outcomes: list[RunOutcome], *,
+                  settings: dict | None = None, extra: dict | None = None) -> Path:
+    """Write ``out/results.json``: every run's seed, settings, final set and the code version.
+
+    The compact record a reader recomputes a report's tables from, committed beside it
+    (the run stores are not).
+
+    Parameters
+    ----------
+    out : path
+        The experiment folder.
+    experiment : str
+        The experiment's name (``gielis experiment NAME``).
+    outcomes : list of RunOutcome
+        The finished runs.
+    settings : dict, optional
+        The experiment's size (its settings dataclass as a dict).
+    extra : dict, optional
+        More top-level entries (an experiment's own measurements).
+    """
+    import dataclasses
+
+    def clean(v):
+        if isinstance(v, float) and not math.isfinite(v):
+            return None
+        if isinstance(v, dict):
+            return {k: clean(x) for k, x in v.items()}
+        if isinstance(v, list | tuple):
+            return [clean(x) for x in v]
+        return v
+
+    version = code_version()
+    runs = [{"name": o.spec.name, "labels": dict(o.spec.labels), "seed": o.spec.config.seed,
+             "settings": clean(dataclasses.asdict(o.spec.config)),
+             "final": [{"genome": m["genome"], "objectives": clean(m.get("objectives", {}))}
+                       for m in o.front],
+             "generations": o.generations, "evaluations": o.evaluations,
+             "invalid": o.invalid, "seconds": o.seconds, "code_version": version}
+            for o in outcomes]
+    doc = {"experiment": experiment, "code_version": version, "settings": settings or {},
+           "runs": runs, **(extra or {})}
+    path = Path(out) / "results.json"
+    atomic_write(path, json.dumps(clean(doc), indent=1, allow_nan=False))
+    return path

@@ -9,7 +9,7 @@ had m1 and m2 values from the upper region of the search range".
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import asdict, dataclass
 from pathlib import Path
 
 import numpy as np
@@ -24,7 +24,7 @@ from gielis.shapes.printsize import PRINT_SIZE_MM
 
 from . import readings
 from . import report as rep
-from .runs import RunSpec, parallel_map, run_all
+from .runs import RunSpec, parallel_map, run_all, write_results
 
 __all__ = ["SingleSettings", "EQUATIONS", "run_single_objective"]
 
@@ -122,6 +122,9 @@ def run_single_objective(out: Path, *, settings: SingleSettings | None = None,
     rep.write_gallery(out / "gallery.html", "Paper 000 Experiment 1: single-objective EP",
                       f"The final shape of each run; click a picture for its STL "
                       f"({PRINT_SIZE_MM:g} mm).", [("Final shapes", cards)])
+    write_results(out, "single-objective", outcomes, settings=asdict(s),
+                  extra={"prints": {o.spec.name: p for o, p in zip(outcomes, prints,
+                                                                    strict=True)}})
     text = _text(s, outcomes, rows, upper, prints, hi)
     return atomic_write(out / "report.md", text) or out / "report.md"
 

@@ -42,7 +42,7 @@ from pymoo.core.problem import Problem
 from pymoo.optimize import minimize
 
 from .paper001 import RANGES, paper_table
-from .runs import parallel_map
+from .runs import code_version, parallel_map
 
 __all__ = ["UnitScaleSettings", "K_VALUES", "EQUATIONS", "scaled_fitness", "run_ep",
            "run_unit_scale", "reproduces", "code_version"]
@@ -78,23 +78,6 @@ class UnitScaleSettings:
         """2 scales × 2 ranges × 2 seeds × 2 generations × λ = 8 (for tests)."""
         return cls(ks=(1, 30), ranges=(20, 60), seeds=seeds or 2, generations=2, lam=8,
                    n_random=40, best_of=10)
-
-
-def code_version() -> str:
-    """Return the gielis version and, in a git checkout, its commit (``0.1.0+abc1234``)."""
-    import subprocess
-    from importlib.metadata import PackageNotFoundError, version
-
-    try:
-        v = version("gielis")
-    except PackageNotFoundError:
-        v = "unknown"
-    try:
-        sha = subprocess.run(["git", "rev-parse", "--short", "HEAD"], capture_output=True,
-                             text=True, cwd=Path(__file__).parent, timeout=10).stdout.strip()
-    except (OSError, subprocess.SubprocessError):
-        sha = ""
-    return f"{v}+{sha}" if sha else v
 
 
 def scaled_fitness(genome: dict, k: float, equation: str = "eq5") -> float:

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import json
 import math
 import re
 
@@ -99,13 +100,18 @@ def test_single_objective_exports_prints_at_60_mm(tmp_path):
 
 def test_moea_settings_report_counts_every_setting(tmp_path):
     text = _run("moea-settings", tmp_path)
-    rows = [r for r in text.splitlines() if re.match(r"\| cx(50|90)-mut(1|10) \|", r)]
-    assert len(rows) == 4
-    for r in rows:
-        per_seed = r.split("|")[2].split()
-        assert len(per_seed) == 2 and all(c.isdigit() for c in per_seed)
+    for counting in ("final populations", "archives"):  # both countings, each its table
+        section = text.split(f"### Counting the {counting}")[1].split("###")[0]
+        rows = [r for r in section.splitlines() if re.match(r"\| cx(50|90)-mut(1|10) \|", r)]
+        assert len(rows) == 4
+        for r in rows:
+            per_seed = r.split("|")[2].split()
+            assert len(per_seed) == 2 and all(c.isdigit() for c in per_seed)
+        assert "paired t-test" in section and re.search(r"\*\*(Agrees|Disagrees|Not decided)",
+                                                         section)
     assert (tmp_path / "hypervolume.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
-    assert "## Against the paper" in text
+    results = json.loads((tmp_path / "results.json").read_text())
+    assert len(results["runs"]) == 8 and all(r["final"] for r in results["runs"])
 
 
 def test_merged_front_counts_against_a_hand_made_front():
@@ -153,3 +159,13 @@ def test_moea_verdict_says_not_decided_when_the_top_intervals_overlap():
     assert "Agrees**: 50" not in text
     assert "**Disagrees**: the largest share is cx90-mut10" in _verdicts(
         "cx90-mut10", zero, {**apart, "cx90-mut10": (0.7, 0.6, 0.8)})
+
+
+def test_distinct_vectors_count_a_point_once_per_setting():
+    from gielis.papers.moea_settings import distinct_vectors
+
+    a = np.array([[1.0, 0.0], [1.0, 0.0], [0.5, 0.5], [0.5, 0.5 + 1e-15]])
+    assert distinct_vectors(a).tolist() == [[1.0, 0.0], [0.5, 0.5]]
+    fronts = {"a": a, "b": np.array([[0.4, 0.4]])}
+    assert merged_front_counts(fronts) == {"a": 4, "b": 0}  # genomes
+    assert merged_front_counts(fronts, distinct=True) == {"a": 2, "b": 0}
