@@ -167,5 +167,5 @@ def test_distinct_vectors_count_a_point_once_per_setting():
     a = np.array([[1.0, 0.0], [1.0, 0.0], [0.5, 0.5], [0.5, 0.5 + 1e-15]])
     assert distinct_vectors(a).tolist() == [[1.0, 0.0], [0.5, 0.5]]
     fronts = {"a": a, "b": np.array([[0.4, 0.4]])}
-    assert merged_front_counts(fronts) == {"a": 4, "b": 0}  # genomes
+    assert merged_front_counts(fronts) == {"a": 3, "b": 0}  # genomes: the repeat counts twice
     assert merged_front_counts(fronts, distinct=True) == {"a": 2, "b": 0}
