@@ -230,11 +230,18 @@ def _tasks(s: UnitScaleSettings) -> list[tuple]:
     return out
 
 
-def run_all_eps(s: UnitScaleSettings, out: Path, workers: int, say=None) -> list[dict]:
-    """Every EP run of the sweep, resumed from ``out/runs/*.json``; the finished results."""
+def run_all_eps(s: UnitScaleSettings, out: Path, workers: int, say=None, *,
+                run: bool = True) -> list[dict]:
+    """Every EP run of the sweep, resumed from ``out/runs/*.json``; the finished results.
+
+    ``run=False`` only reads the runs already finished (a sweep stopped early).
+    """
     runs = Path(out) / "runs"
     runs.mkdir(parents=True, exist_ok=True)
     tasks = _tasks(s)
+    if not run:
+        return [json.loads(p.read_text()) for t in tasks
+                if (p := runs / f"{_run_name(*t[:4])}.json").exists()]
     todo = [t for t in tasks if not (runs / f"{_run_name(*t[:4])}.json").exists()]
     groups: dict[tuple, list] = {}
     for t in todo:  # one worker task per (range, seed): its runs share V̄ and Σσ
@@ -344,7 +351,7 @@ def reproduces(ours_mean_ci: dict[int, tuple], tables_mean: dict[int, float],
 
 
 def run_unit_scale(out: Path, *, settings: UnitScaleSettings | None = None, workers: int = 1,
-                   say=None) -> Path:
+                   say=None, run: bool = True) -> Path:
     """Run (or resume) the unit-scale sweep in ``out``; write its report and results.
 
     ``report.md``, ``results.json`` (every run's settings, seed, final genome and values,
@@ -360,6 +367,8 @@ def run_unit_scale(out: Path, *, settings: UnitScaleSettings | None = None, work
         Runs at once.
     say : callable(str), optional
         Progress lines.
+    run : bool
+        False: report the runs already finished, start none (a sweep stopped early).
 
     Returns
     -------
@@ -370,7 +379,7 @@ def run_unit_scale(out: Path, *, settings: UnitScaleSettings | None = None, work
 
     s = settings or UnitScaleSettings()
     out = Path(out)
-    results = run_all_eps(s, out, workers, say)
+    results = run_all_eps(s, out, workers, say, run=run)
     if say:
         say("random genomes' V̄ and Σσ")
     rnd = random_facts(s, out, workers)
