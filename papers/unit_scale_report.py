@@ -226,8 +226,12 @@ def _conclusions(sm: dict, ranges: list[int]) -> list[str]:
     out = ["1. **Which k reproduces the tables' pattern:** "
            + (", ".join(f"{k:g}" for k in repro) if repro else "none of "
               + ", ".join(f"{k:g}" for k in ks)) + "."]
-    out.append(f"2. Every run ends at a sphere at k = {', '.join(f'{k:g}' for k in all_sph) or '—'}"
-               f"; no run does at k = {', '.join(f'{k:g}' for k in none_sph) or '—'}.")
+    counts = [f"{sum(sm['ks'][k]['ranges'][h]['spheres'] for h in ranges)} of "
+              f"{sum(len(sm['ks'][k]['ranges'][h]['runs']) for h in ranges)} eq5 runs end at a "
+              f"sphere at k = {k:g}" for k in ks]
+    out.append("2. " + "; ".join(counts) + " (all at k = "
+               + (", ".join(f"{k:g}" for k in all_sph) or "none")
+               + "; none at k = " + (", ".join(f"{k:g}" for k in none_sph) or "none") + ").")
     out.append("3. Table sets below the median best of a random first generation: "
                + ", ".join(f"k = {k:g}: {below[k]}/{total}" for k in ks) + ".")
     up = []
