@@ -15,7 +15,8 @@ import platform
 import time
 
 import numpy as np
-from gielis.evolve.config import ALGORITHM_DEFAULTS
+
+from gielis.evolve.algorithms import ALGORITHMS
 from gielis.evolve.evaluate import GenomeEvaluator, evaluate_task
 from gielis.parallel import use_cluster
 from gielis.shapes import space
@@ -34,10 +35,13 @@ def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--genomes", type=int, default=120)
     ap.add_argument("--rounds", type=int, default=2)
+    ap.add_argument("--quick", action="store_true", help="12 genomes, one round")
     a = ap.parse_args()
+    if a.quick:
+        a.genomes, a.rounds = 12, 1
     sp = space("0-60")
     rng = np.random.default_rng(7)
-    measures = tuple(dict.fromkeys(ALGORITHM_DEFAULTS["nsga2"].objectives))
+    measures = tuple(dict.fromkeys(ALGORITHMS["nsga2"].objectives))
     print(f"{platform.node()}: {a.genomes} genomes of 0-60, measures {', '.join(measures)}")
     rows: dict[str, list[float]] = {"pool-2": [], "dask-1": [], "dask-2": []}
     for r in range(a.rounds):

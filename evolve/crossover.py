@@ -22,14 +22,14 @@ from __future__ import annotations
 
 from collections.abc import Callable
 
-from gielis.shapes.errors import ParameterError
 from pymoo.core.crossover import Crossover
 from pymoo.operators.crossover.ux import UniformCrossover
 from pymoo.util.misc import crossover_mask
 
-__all__ = ["CROSSOVER_READINGS", "DEFAULT_CROSSOVER_READING", "CloneParent",
-           "GeneRateUniformCrossover", "PairRateUniformCrossover", "LiteralRateUniformCrossover",
-           "rate_crossover"]
+from gielis.shapes.errors import ParameterError
+
+__all__ = ["CROSSOVER_READINGS", "CloneParent", "GeneRateUniformCrossover",
+           "PairRateUniformCrossover", "LiteralRateUniformCrossover", "rate_crossover"]
 
 
 class GeneRateUniformCrossover(Crossover):
@@ -92,8 +92,6 @@ CROSSOVER_READINGS: dict[str, Callable[[float], Crossover]] = {
     "gene": GeneRateUniformCrossover,
     "literal": LiteralRateUniformCrossover,
 }
-#: ``pair``: the one reading under which the paper's 50 % and 90 % differ (module docstring).
-DEFAULT_CROSSOVER_READING = "pair"
 
 
 def rate_crossover(reading: str, rate: float) -> Crossover:

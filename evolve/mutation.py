@@ -25,12 +25,13 @@ from __future__ import annotations
 from collections.abc import Callable
 
 import numpy as np
-from gielis.shapes.errors import ParameterError
 from pymoo.core.mutation import Mutation
 from pymoo.operators.repair.bounds_repair import repair_random_init
 
-__all__ = ["MUTATION_READINGS", "DEFAULT_MUTATION_READING", "AdditiveGaussianMutation",
-           "MultiplicativeGaussianMutation", "LiteralGaussianMutation", "gaussian_mutation"]
+from gielis.shapes.errors import ParameterError
+
+__all__ = ["MUTATION_READINGS", "AdditiveGaussianMutation", "MultiplicativeGaussianMutation",
+           "LiteralGaussianMutation", "gaussian_mutation"]
 
 
 class _GaussianMutation(Mutation):
@@ -114,8 +115,6 @@ MUTATION_READINGS: dict[str, Callable[[float, float], Mutation]] = {
     "multiplicative": MultiplicativeGaussianMutation,
     "literal": LiteralGaussianMutation,
 }
-#: ``additive``: the usual Gaussian mutation, whose step does not vanish at small genes.
-DEFAULT_MUTATION_READING = "additive"
 
 
 def gaussian_mutation(reading: str, sigma: float, rate: float) -> Mutation:

@@ -17,8 +17,10 @@ from collections.abc import Callable, Iterable, Iterator
 from pathlib import Path
 
 import numpy as np
+
+from gielis.aesthetics import POLICY_FILE, ScoringPolicy
 from gielis.parallel import make_executor
-from gielis.shapes import MeshError
+from gielis.shapes import MeshError, reader_extensions
 
 from .load import MAX_TRIANGLES, prepare_mesh
 from .record import FileResult, file_key
@@ -30,20 +32,14 @@ from .scorer import (
     output_names,
     registry_scorer,
 )
+from .slicer import card_fields, slice_for_print
 
-__all__ = ["score_file", "score_files", "find_mesh_files", "FileResult", "MESH_EXTENSIONS",
+__all__ = ["score_file", "score_files", "find_mesh_files", "FileResult",
            "MAX_TRIANGLES", "file_measures", "output_names", "CRASH_REASON"]
 
 #: The error of a file whose scoring killed its worker process twice (a crash in a C
 #: library); how the worker died follows in brackets.
 CRASH_REASON = "the worker process crashed while scoring this file"
-
-#: Extensions a folder is searched for: what trimesh loads as meshes or scenes, plus DXF
-#: (gielis reads its 3DFACE entities).
-MESH_EXTENSIONS = frozenset({
-    "stl", "stla", "stlb", "obj", "ply", "off", "3mf", "glb", "gltf", "dae", "zae", "xaml",
-    "3dxml", "step", "stp", "dxf",
-})
 
 Scorer = Callable[..., tuple[dict[str, float], dict[str, str]]]
 
@@ -53,7 +49,8 @@ def find_mesh_files(paths: Iterable[str | Path], *, recursive: bool = False) -> 
 
     A file is kept whatever its extension (the user named it; a bad one is reported when
     scored); a path that does not exist is kept too, so it is reported rather than lost. A
-    folder gives its files with a mesh extension (:data:`MESH_EXTENSIONS`), sorted by name,
+    folder gives its files with an extension a reader is registered for
+    (:func:`gielis.shapes.reader_extensions`), sorted by name,
     and with ``recursive`` those of its subfolders. Each file is listed once.
     """
     out: list[Path] = []
@@ -75,8 +72,9 @@ def find_mesh_files(paths: Iterable[str | Path], *, recursive: bool = False) -> 
         except OSError:  # an unreadable folder is reported as an entry, not a crash
             add(p)
             continue
+        exts = reader_extensions()
         for f in found:
-            if f.suffix.lower().lstrip(".") in MESH_EXTENSIONS and not f.is_dir() \
+            if f.suffix.lower().lstrip(".") in exts and not f.is_dir() \
                     and not f.name.startswith("."):
                 add(f)
     return out
@@ -86,7 +84,7 @@ def score_file(path: str | Path, measures: Iterable[str] | None = None, *,
                max_triangles: int | None = MAX_TRIANGLES, wall_rays: int = 0,
                size: int = RENDER_SIZE, views: str = RENDER_VIEWS,
                scorer: Scorer | None = None, units: str = "mm",
-               size_mm: float | None = None) -> FileResult:
+               size_mm: float | None = None, slicer: dict | None = None) -> FileResult:
     """Load and score one mesh file; a bad file gives a result with ``error`` set.
 
     Parameters
@@ -101,15 +99,20 @@ def score_file(path: str | Path, measures: Iterable[str] | None = None, *,
         Unused: the printability report measures the wall at every face (kept so older
         callers still work).
     size, views : int, str
-        Render settings for the view-based measures.
+        Render settings for the view-based measures (the file policy's by default,
+        :data:`gielis.aesthetics.POLICY_FILE`).
     scorer : callable, optional
-        Stand-in for the registry scorer, ``scorer(mesh, names, size=, views=)`` ->
+        Stand-in for the registry scorer, ``scorer(mesh, names, policy=)`` ->
         ``(scores, reasons)``; must be picklable when used with workers.
     units : str
         The unit of the file's coordinates (``mm``, ``cm``, ``m``, ``in``): the file is
-        checked for printing at its own size.
+        checked for printing at its own size (the file policy's reading).
     size_mm : float, optional
         Check printing with the longest side at this many mm instead.
+    slicer : dict, optional
+        Also slice the mesh with PrusaSlicer as the print checks would print it, with
+        these options of :func:`gielis.filescore.slicer.slice_mesh` (``{}``: its
+        defaults); the record's ``slicer`` holds the ``slicer_*`` fields.
 
     Returns
     -------
@@ -124,13 +127,18 @@ def score_file(path: str | Path, measures: Iterable[str] | None = None, *,
     """
     names = file_measures(None if measures is None else tuple(measures))
     return _score_one(Path(path), names=names, max_triangles=max_triangles,
-                      wall_rays=wall_rays, size=size, views=views,
-                      scorer=scorer or registry_scorer, print_size=(size_mm, units))
+                      scorer=scorer or registry_scorer,
+                      policy=_policy(size, views, size_mm, units), slicer=slicer)
+
+
+def _policy(size: int, views: str, size_mm: float | None, units: str) -> ScoringPolicy:
+    """Return the file policy with a call's render settings and print size."""
+    return POLICY_FILE.replace(view_size=size, view_set=views, size_mm=size_mm, units=units)
 
 
 def _score_one(path: Path, *, names: tuple[str, ...], max_triangles: int | None,
-               wall_rays: int, size: int, views: str, scorer: Scorer,
-               print_size: tuple[float | None, str] = (None, "mm")) -> FileResult:
+               scorer: Scorer, policy: ScoringPolicy = POLICY_FILE,
+               slicer: dict | None = None) -> FileResult:
     # Heavy (the measures and the ray engine): imported in the worker that scores.
     from gielis.aesthetics.printability import printability, report_scores
 
@@ -148,12 +156,18 @@ def _score_one(path: Path, *, names: tuple[str, ...], max_triangles: int | None,
             mesh, rec.notes, rec.simplified_from = prepare_mesh(path,
                                                                 max_triangles=max_triangles)
             rec.triangles = int(len(mesh.faces))
-            rec.scores, rec.reasons = scorer(mesh, measured, size=size, views=views)
+            rec.scores, rec.reasons = scorer(mesh, measured, policy=policy)
             rec.notes += _blank_note(rec.reasons)
-            report = printability(mesh, size_mm=print_size[0], units=print_size[1])
+            report = printability(mesh, **policy.print_options)
             rec.printability = _plain(report)
             if measured != names:
-                rec.scores.update(report_scores(report))
+                checks = report_scores(report)
+                rec.scores.update(checks)
+                why = "; ".join(report.get("reasons") or ()) or "undefined for this input"
+                rec.reasons.update({k: f"print_checks: {why}" for k, v in checks.items()
+                                    if math.isnan(v)})
+            if slicer is not None:
+                rec.slicer = card_fields(slice_for_print(mesh, report, **slicer))
     except MeshError as e:
         rec.error = e.fault
     except MemoryError:
@@ -199,7 +213,8 @@ def score_files(paths: Iterable[str | Path], measures: Iterable[str] | None = No
                 max_triangles: int | None = MAX_TRIANGLES, wall_rays: int = 0,
                 size: int = RENDER_SIZE, views: str = RENDER_VIEWS,
                 scorer: Scorer | None = None, units: str = "mm",
-                size_mm: float | None = None) -> Iterator[FileResult]:
+                size_mm: float | None = None, slicer: dict | None = None
+                ) -> Iterator[FileResult]:
     """Score many files; yields one :class:`FileResult` per path, in input order.
 
     ``workers=1`` scores in this process (its renderer is reused across files); more
@@ -222,8 +237,8 @@ def score_files(paths: Iterable[str | Path], measures: Iterable[str] | None = No
         raise ValueError(f"workers={workers} must be >= 1")
     paths = [Path(p) for p in paths]
     job = functools.partial(_score_one, names=names, max_triangles=max_triangles,
-                            wall_rays=wall_rays, size=size, views=views,
-                            scorer=scorer or registry_scorer, print_size=(size_mm, units))
+                            scorer=scorer or registry_scorer,
+                            policy=_policy(size, views, size_mm, units), slicer=slicer)
     return _scoring(job, paths, 1 if len(paths) <= 1 else int(workers), progress)
 
 

@@ -27,12 +27,12 @@ from dataclasses import asdict, dataclass
 from pathlib import Path
 
 import numpy as np
-from gielis.evolve import RunConfig
-from gielis.evolve.crossover import DEFAULT_CROSSOVER_READING
-from gielis.evolve.mutation import DEFAULT_MUTATION_READING
-from gielis.shapes.atomic import atomic_write
 from pymoo.indicators.hv import HV
 from pymoo.util.nds.non_dominated_sorting import NonDominatedSorting
+
+from gielis.evolve import RunConfig
+from gielis.evolve.algorithms import DEFAULT_CROSSOVER_READING, DEFAULT_MUTATION_READING
+from gielis.shapes.atomic import atomic_write
 
 from . import report as rep
 from .runs import RunSpec, evaluations, run_all, write_results

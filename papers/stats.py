@@ -29,9 +29,10 @@ from collections.abc import Callable, Sequence
 
 import numpy as np
 import trimesh
+from scipy.spatial.distance import pdist
+
 from gielis.aesthetics import radius_differential
 from gielis.shapes import Supershape
-from scipy.spatial.distance import pdist
 
 __all__ = ["FINE_GRID", "solidity", "log_radius_ratio", "d2_descriptor", "shape_distance",
            "mean_pairwise_distance", "bootstrap_ci", "diversity_ci", "D2_BINS", "diff_ci",
@@ -112,9 +113,10 @@ def formula_solidity(genome: dict) -> float:
     >>> round(formula_solidity(ball), 4)
     1.0
     """
+    from scipy.spatial import ConvexHull
+
     from gielis.aesthetics.formula import dividend
     from gielis.shapes.sampling import resolution_for
-    from scipy.spatial import ConvexHull
 
     shape = Supershape.from_dict(genome)
     u, v = resolution_for(shape, "measure")

@@ -31,6 +31,9 @@ from dataclasses import asdict, dataclass
 from pathlib import Path
 
 import numpy as np
+from pymoo.core.problem import Problem
+from pymoo.optimize import minimize
+
 from gielis.aesthetics.formula import VOLUME_CONSTANT, dividend
 from gielis.aesthetics.registry import NotApplicable
 from gielis.evolve import RunConfig
@@ -38,8 +41,6 @@ from gielis.evolve.algorithms import build_algorithm
 from gielis.shapes.atomic import atomic_write
 from gielis.shapes.errors import GielisError
 from gielis.shapes.spaces import space as make_space
-from pymoo.core.problem import Problem
-from pymoo.optimize import minimize
 
 from .paper001 import RANGES, paper_table
 from .runs import code_version, parallel_map

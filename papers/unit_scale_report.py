@@ -10,6 +10,7 @@ from __future__ import annotations
 from pathlib import Path
 
 import numpy as np
+
 from gielis.shapes.atomic import atomic_write
 
 from . import report as rep

@@ -3,9 +3,10 @@
 from __future__ import annotations
 
 import numpy as np
+from pymoo.core.problem import Problem
+
 from gielis.evolve.crossover import rate_crossover
 from gielis.evolve.mutation import gaussian_mutation
-from pymoo.core.problem import Problem
 
 
 def _problem(n_var=8):

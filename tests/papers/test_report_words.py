@@ -11,6 +11,7 @@ import re
 from pathlib import Path
 
 import pytest
+
 from gielis.aesthetics import radius_differential
 from gielis.papers.stats import is_sphere
 

@@ -11,6 +11,7 @@ import json
 from pathlib import Path
 
 import pytest
+
 from gielis.papers.print_outcomes import report_text as print_outcomes_report
 from gielis.papers.unit_scale_report import report_text as unit_scale_report
 

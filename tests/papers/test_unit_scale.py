@@ -7,6 +7,7 @@ import math
 
 import numpy as np
 import pytest
+
 from gielis.aesthetics import score
 from gielis.cli.main import main
 from gielis.papers.stats import is_sphere
