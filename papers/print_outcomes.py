@@ -13,11 +13,11 @@ check's limits or the paper's printer and scale.
 
 from __future__ import annotations
 
-import json
 from pathlib import Path
 
 from gielis.shapes import Supershape
 from gielis.shapes.atomic import atomic_write
+from gielis.shapes.jsonfile import write_json
 from gielis.shapes.sampling import mesh_for
 
 from . import report as rep
@@ -74,7 +74,7 @@ def run_print_outcomes(out: Path, *, say=None) -> Path:
                      "paper_says": where, **_facts(g)})
         rep.picture(g, out / f"pictures/paper-range{hi}-run{run}.png", size=128)
     results = {"experiment": "print-outcomes", "code_version": code_version(), "rows": rows}
-    atomic_write(out / "results.json", json.dumps(results, indent=1, allow_nan=False))
+    write_json(out / "results.json", results)
     path = out / "report.md"
     atomic_write(path, report_text(results))
     return path

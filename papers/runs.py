@@ -327,5 +327,5 @@ def write_results(out: Path, experiment: str, outcomes: list[RunOutcome], *,
     doc = {"experiment": experiment, "code_version": version, "settings": settings or {},
            "runs": runs, **(extra or {})}
     path = Path(out) / "results.json"
-    atomic_write(path, json.dumps(clean(doc), indent=1, allow_nan=False))
+    write_json(path, clean(doc))
     return path

@@ -38,8 +38,8 @@ from gielis.aesthetics.formula import VOLUME_CONSTANT, dividend
 from gielis.aesthetics.registry import NotApplicable
 from gielis.evolve import RunConfig
 from gielis.evolve.algorithms import build_algorithm
-from gielis.shapes.atomic import atomic_write
 from gielis.shapes.errors import GielisError
+from gielis.shapes.jsonfile import write_json
 from gielis.shapes.spaces import space as make_space
 
 from .paper001 import RANGES, paper_table
@@ -213,8 +213,7 @@ def _group_task(task: tuple) -> int:
         r = {"k": k, "equation": equation, "range": hi, "seed": seed,
              **run_ep(k, equation, hi, seed, generations=generations, lam=lam),
              "code_version": version, "settings": {"generations": generations, "lam": lam}}
-        atomic_write(Path(runs) / f"{_run_name(k, equation, hi, seed)}.json",
-                     json.dumps(r, allow_nan=False))
+        write_json(Path(runs) / f"{_run_name(k, equation, hi, seed)}.json", r)
     return len(items)
 
 
@@ -319,7 +318,7 @@ def random_facts(s: UnitScaleSettings, out: Path, workers: int) -> dict[int, lis
             return {int(h): v for h, v in cached["data"].items()}
     tasks = [(hi, s.n_random, 1000 + hi) for hi in s.ranges]
     data = {r["range"]: r["rows"] for r in parallel_map(_facts_task, tasks, workers)}
-    atomic_write(path, json.dumps({"key": key, "data": data}))
+    write_json(path, {"key": key, "data": data}, indent=None)
     return data
 
 
@@ -391,5 +390,5 @@ def run_unit_scale(out: Path, *, settings: UnitScaleSettings | None = None, work
                                     abs(r["genome"]["n22"] - r["genome"]["n23"])]
                                    for r in rows] for h, rows in rnd.items()},
                "tables": {str(h): rows for h, rows in table_facts().items()}}
-    atomic_write(out / "results.json", json.dumps(compact, indent=1, allow_nan=False))
+    write_json(out / "results.json", compact)
     return write_report(out, compact, say=say)
