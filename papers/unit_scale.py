@@ -42,7 +42,7 @@ from gielis.shapes.jsonfile import read_json, write_json
 from gielis.shapes.spaces import space as make_space
 
 from .paper001 import RANGES, paper_table
-from .runs import parallel_map
+from .runs import code_version, parallel_map
 
 __all__ = ["UnitScaleSettings", "K_VALUES", "EQUATIONS", "scaled_fitness", "run_ep",
            "run_unit_scale", "reproduces", "code_version"]
@@ -78,23 +78,6 @@ class UnitScaleSettings:
         """2 scales × 2 ranges × 2 seeds × 2 generations × λ = 8 (for tests)."""
         return cls(ks=(1, 30), ranges=(20, 60), seeds=seeds or 2, generations=2, lam=8,
                    n_random=40, best_of=10)
-
-
-def code_version() -> str:
-    """Return the gielis version and, in a git checkout, its commit (``0.1.0+abc1234``)."""
-    import subprocess
-    from importlib.metadata import PackageNotFoundError, version
-
-    try:
-        v = version("gielis")
-    except PackageNotFoundError:
-        v = "unknown"
-    try:
-        sha = subprocess.run(["git", "rev-parse", "--short", "HEAD"], capture_output=True,
-                             text=True, cwd=Path(__file__).parent, timeout=10).stdout.strip()
-    except (OSError, subprocess.SubprocessError):
-        sha = ""
-    return f"{v}+{sha}" if sha else v
 
 
 def scaled_fitness(genome: dict, k: float, equation: str = "eq5") -> float:
@@ -207,6 +190,10 @@ def run_ep(k: float, equation: str, hi: int, seed: int, *, generations: int = 10
     problem = _ScaledProblem(sp, k, equation)
     res = minimize(problem, build_algorithm(sp, cfg), ("n_gen", generations + 1), seed=seed,
                    verbose=False)
+    if res.opt is None:  # F_k undefined for every genome tried (eq3 with D <= 0 throughout)
+        return {"genome": None, "fitness": None, "m_sum": None,
+                "evaluations": problem.evaluated, "distinct": len(problem.seen),
+                "seconds": time.perf_counter() - t0}
     genome = sp.to_genome(sp.quantize(res.opt[0].X)[0])
     fit = scaled_fitness(genome, k, equation)
     return {"genome": genome, "fitness": fit if math.isfinite(fit) else None,
@@ -242,11 +229,18 @@ def _tasks(s: UnitScaleSettings) -> list[tuple]:
     return out
 
 
-def run_all_eps(s: UnitScaleSettings, out: Path, workers: int, say=None) -> list[dict]:
-    """Every EP run of the sweep, resumed from ``out/runs/*.json``; the finished results."""
+def run_all_eps(s: UnitScaleSettings, out: Path, workers: int, say=None, *,
+                run: bool = True) -> list[dict]:
+    """Every EP run of the sweep, resumed from ``out/runs/*.json``; the finished results.
+
+    ``run=False`` only reads the runs already finished (a sweep stopped early).
+    """
     runs = Path(out) / "runs"
     runs.mkdir(parents=True, exist_ok=True)
     tasks = _tasks(s)
+    if not run:
+        return [read_json(p) for t in tasks
+                if (p := runs / f"{_run_name(*t[:4])}.json").exists()]
     todo = [t for t in tasks if not (runs / f"{_run_name(*t[:4])}.json").exists()]
     groups: dict[tuple, list] = {}
     for t in todo:  # one worker task per (range, seed): its runs share V̄ and Σσ
@@ -255,7 +249,9 @@ def run_all_eps(s: UnitScaleSettings, out: Path, workers: int, say=None) -> list
         say(f"{len(todo)} of {len(tasks)} runs to do, in {len(groups)} groups")
     version = code_version()
     t0, done = time.perf_counter(), 0
-    items = [(str(runs), version, g) for g in groups.values()]
+    # seed-major: a sweep stopped early holds every range at its first seeds
+    items = [(str(runs), version, groups[key])
+             for key in sorted(groups, key=lambda hs: (hs[1], hs[0]))]
     for n in parallel_map(_group_task, items, workers):
         done += n
         if say:
@@ -354,7 +350,7 @@ def reproduces(ours_mean_ci: dict[int, tuple], tables_mean: dict[int, float],
 
 
 def run_unit_scale(out: Path, *, settings: UnitScaleSettings | None = None, workers: int = 1,
-                   say=None) -> Path:
+                   say=None, run: bool = True) -> Path:
     """Run (or resume) the unit-scale sweep in ``out``; write its report and results.
 
     ``report.md``, ``results.json`` (every run's settings, seed, final genome and values,
@@ -370,6 +366,8 @@ def run_unit_scale(out: Path, *, settings: UnitScaleSettings | None = None, work
         Runs at once.
     say : callable(str), optional
         Progress lines.
+    run : bool
+        False: report the runs already finished, start none (a sweep stopped early).
 
     Returns
     -------
@@ -380,7 +378,7 @@ def run_unit_scale(out: Path, *, settings: UnitScaleSettings | None = None, work
 
     s = settings or UnitScaleSettings()
     out = Path(out)
-    results = run_all_eps(s, out, workers, say)
+    results = run_all_eps(s, out, workers, say, run=run)
     if say:
         say("random genomes' V̄ and Σσ")
     rnd = random_facts(s, out, workers)

@@ -87,10 +87,11 @@ def summary(results: dict) -> dict:
                         key=lambda r: r["seed"])
             if not rs:
                 continue
-            upper = sum(r["genome"]["m1"] > EXP1_RANGE / 2 and r["genome"]["m2"] > EXP1_RANGE / 2
-                        for r in rs)
-            exp1[eq] = {"m_sum": t_ci([r["m_sum"] for r in rs]), "upper": upper,
-                        "runs": rs}
+            upper = sum(r["genome"] is not None and r["genome"]["m1"] > EXP1_RANGE / 2
+                        and r["genome"]["m2"] > EXP1_RANGE / 2 for r in rs)
+            exp1[eq] = {"m_sum": t_ci([r["m_sum"] for r in rs if r["genome"] is not None]),
+                        "upper": upper, "runs": rs,
+                        "undefined": sum(r["genome"] is None for r in rs)}
         pct = {h: _percentile_stats(results["random"][str(h)], tables[h], k, s["best_of"])
                for h in ranges}
         rep_ok = reproduces({h: per[h]["m_sum"] for h in ranges}, tables_mean,
@@ -184,14 +185,16 @@ def report_text(results: dict) -> str:
                   f"EP on eq. 2 and eq. 3 (power, log10) in 0-{EXP1_RANGE}. Paper 000 §4.1: "
                   "\"the large majority of the best evolved objects had m1 and m2 values from "
                   "the upper region of the search range\". Upper region: m1 and m2 both above "
-                  f"{EXP1_RANGE // 2}.", ""]
+                  f"{EXP1_RANGE // 2}. \"undefined\": eq. 3 needs D > 0 and no genome the "
+                  "run tried had one (the EP then has no best).", ""]
         header = ["k", "equation", "final (m1, m2) per seed", "mean m1 + m2 [95 % t]",
                   "upper region"]
         rows = []
         for k, d in sm["ks"].items():
             for eq, e in d["exp1"].items():
-                rows.append([f"{k:g}", eq, ", ".join(f"({r['genome']['m1']}, {r['genome']['m2']})"
-                                                     for r in e["runs"]),
+                rows.append([f"{k:g}", eq, ", ".join(
+                    f"({r['genome']['m1']}, {r['genome']['m2']})" if r["genome"] else
+                    "undefined" for r in e["runs"]),
                              _ci(e["m_sum"], 3), f"{e['upper']}/{len(e['runs'])}"])
         lines += [rep.md_table(header, rows), ""]
     lines += ["## Conclusions", ""] + _conclusions(sm, ranges) + [""]
@@ -224,8 +227,12 @@ def _conclusions(sm: dict, ranges: list[int]) -> list[str]:
     out = ["1. **Which k reproduces the tables' pattern:** "
            + (", ".join(f"{k:g}" for k in repro) if repro else "none of "
               + ", ".join(f"{k:g}" for k in ks)) + "."]
-    out.append(f"2. Every run ends at a sphere at k = {', '.join(f'{k:g}' for k in all_sph) or '—'}"
-               f"; no run does at k = {', '.join(f'{k:g}' for k in none_sph) or '—'}.")
+    counts = [f"{sum(sm['ks'][k]['ranges'][h]['spheres'] for h in ranges)} of "
+              f"{sum(len(sm['ks'][k]['ranges'][h]['runs']) for h in ranges)} eq5 runs end at a "
+              f"sphere at k = {k:g}" for k in ks]
+    out.append("2. " + "; ".join(counts) + " (all at k = "
+               + (", ".join(f"{k:g}" for k in all_sph) or "none")
+               + "; none at k = " + (", ".join(f"{k:g}" for k in none_sph) or "none") + ").")
     out.append("3. Table sets below the median best of a random first generation: "
                + ", ".join(f"k = {k:g}: {below[k]}/{total}" for k in ks) + ".")
     up = []
