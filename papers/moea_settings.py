@@ -155,7 +155,10 @@ def final_population(run_dir: Path) -> np.ndarray:
     run_dir : path
         A finished run folder.
     """
-    from gielis.evolve.store import STORE_NAME, RunStore
+    from gielis.evolve.store import (  # (the store, read only when a report is built)
+        STORE_NAME,
+        RunStore,
+    )
 
     with RunStore(Path(run_dir) / STORE_NAME) as store:
         ck = store.last_checkpoint()

@@ -40,8 +40,8 @@ PAPER_OUTCOMES = {
 
 
 def _facts(genome: dict) -> dict:
-    import gielis.aesthetics as aesthetics
-    from gielis.aesthetics.printability import verdict
+    import gielis.aesthetics as aesthetics  # (the measures: heavy, loaded when the experiment runs)
+    from gielis.aesthetics.printability import verdict  # (as above)
 
     mesh = mesh_for(Supershape.from_dict(genome), "export")
     report = aesthetics.printability(mesh)
@@ -62,7 +62,7 @@ def run_print_outcomes(out: Path, *, say=None) -> Path:
     say : callable(str), optional
         Progress lines.
     """
-    from .runs import code_version
+    from .runs import code_version  # (git and package versions, at write time)
 
     out = Path(out)
     rows = []

@@ -270,8 +270,8 @@ def evaluations(run_dir: Path) -> list[dict]:
 
 def code_version() -> str:
     """Return the gielis version and, in a git checkout, its commit (``0.1.0+abc1234``)."""
-    import subprocess
-    from importlib.metadata import PackageNotFoundError, version
+    import subprocess  # (git, only to stamp results)
+    from importlib.metadata import PackageNotFoundError, version  # (as above)
 
     try:
         v = version("gielis")
@@ -305,7 +305,7 @@ def write_results(out: Path, experiment: str, outcomes: list[RunOutcome], *,
     extra : dict, optional
         More top-level entries (an experiment's own measurements).
     """
-    import dataclasses
+    import dataclasses  # (only to plain-ify a spec)
 
     def clean(v):
         if isinstance(v, float) and not math.isfinite(v):

@@ -113,10 +113,10 @@ def formula_solidity(genome: dict) -> float:
     >>> round(formula_solidity(ball), 4)
     1.0
     """
-    from scipy.spatial import ConvexHull
+    from scipy.spatial import ConvexHull  # (SciPy: loaded when statistics are computed)
 
-    from gielis.aesthetics.formula import dividend
-    from gielis.shapes.sampling import resolution_for
+    from gielis.aesthetics.formula import dividend  # (the measures: heavy)
+    from gielis.shapes.sampling import resolution_for  # (as above)
 
     shape = Supershape.from_dict(genome)
     u, v = resolution_for(shape, "measure")
@@ -284,7 +284,7 @@ def t_ci(values: Sequence[float], level: float = 0.95) -> tuple[float, float, fl
     >>> m, round(lo, 3), round(hi, 3)
     (3.0, 1.037, 4.963)
     """
-    from scipy import stats
+    from scipy import stats  # (SciPy's distributions, for the tests' p-values)
 
     x = np.asarray([v for v in values if np.isfinite(v)], dtype=np.float64)
     if len(x) == 0:
@@ -313,7 +313,7 @@ def paired_t(a: Sequence[float], b: Sequence[float]) -> tuple[float, float, floa
     >>> float(d), bool(lo > 0), bool(p < 0.01)
     (1.75, True, True)
     """
-    from scipy import stats
+    from scipy import stats  # (as above)
 
     a, b = np.asarray(a, float), np.asarray(b, float)
     if a.shape != b.shape:

@@ -374,7 +374,7 @@ def run_unit_scale(out: Path, *, settings: UnitScaleSettings | None = None, work
     Path
         The report.
     """
-    from .unit_scale_report import write_report
+    from .unit_scale_report import write_report  # (matplotlib, only when the report is drawn)
 
     s = settings or UnitScaleSettings()
     out = Path(out)

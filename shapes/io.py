@@ -206,6 +206,9 @@ def scale_for_print(mesh: trimesh.Trimesh, size_mm: float) -> trimesh.Trimesh:
     v = v * (size_mm / ext)
     lo, hi = v.min(axis=0), v.max(axis=0)
     v -= [(lo[0] + hi[0]) / 2, (lo[1] + hi[1]) / 2, lo[2]]
+    # centring leaves rounding noise (1e-17 mm) where a coordinate is 0: make it 0, so
+    # files write it as such (a 3MF's text would hold it with fewer digits)
+    v[np.abs(v) < size_mm * 1e-12] = 0.0
     return trimesh.Trimesh(v, np.array(mesh.faces), process=False)
 
 
