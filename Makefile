@@ -7,7 +7,7 @@ BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed
 export PYOPENGL_PLATFORM ?= osmesa
 
-.PHONY: setup sysdeps sysdeps-test demo test test-fast lint format bench clean
+.PHONY: setup sysdeps sysdeps-test demo test test-slow test-all test-fast lint format bench clean
 
 setup: sysdeps $(STAMP)
 
@@ -30,11 +30,19 @@ $(STAMP): pyproject.toml setup.py
 demo: setup
 	$(BIN)/python -m gielis.cli.demo
 
-# The tests, the docstring examples among them (tests/test_doctests.py).
+# The tests, the docstring examples among them (tests/test_doctests.py): everything but
+# the tests marked slow, which CI runs too (`make test-slow`, .ci/run). Any skip fails.
 test: sysdeps-test $(STAMP)
-	$(BIN)/python -m pytest -q --timeout=900 --no-skips tests $(PYTEST_ARGS)
+	$(BIN)/python -m pytest -q --timeout=900 --no-skips --durations=15 -m "not slow" tests $(PYTEST_ARGS)
 
-# The quick loop while developing: everything but the slow tests.
+# The long tests (end-to-end runs, round trips over many genomes, benchmarks' --quick).
+test-slow: sysdeps-test $(STAMP)
+	$(BIN)/python -m pytest -q --timeout=1800 --no-skips --durations=15 -m slow tests $(PYTEST_ARGS)
+
+# Both, as CI runs them.
+test-all: test test-slow
+
+# The quick loop while developing (skips allowed).
 test-fast: sysdeps-test $(STAMP)
 	$(BIN)/python -m pytest -q -m "not slow" tests $(PYTEST_ARGS)
 

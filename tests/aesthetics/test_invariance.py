@@ -68,6 +68,10 @@ TOLERANCES = {
     "thinnest_wall": dict(translation=0.05, scale=None, permutation=1.0, rotation=None,
                           tessellation=None, subdivision=None),
 }
+TOLERANCES["print_checks"]["scale"] = None  # the unit hint reads the file's own size
+# genome only: without a fit's reference it is NaN with its reason, for every mesh
+TOLERANCES["distance_to_original"] = dict(translation=0, scale=0, permutation=0, rotation=0,
+                                          tessellation=0, subdivision=0)
 SLOW = {"thinnest_wall"}
 KINDS = ("translation", "scale", "permutation", "rotation", "tessellation")
 

@@ -41,10 +41,10 @@ def test_bad_input_is_one_line_exit_2(tmp_path, argv, needle):
 def test_existing_run_folder_is_not_overwritten(tmp_path, capsys):
     run = tmp_path / "r"
     assert main(["evolve", "--run", str(run), "--pop", "6", "--generations", "1", *CHEAP]) == 0
-    before = {p.name: p.stat().st_mtime_ns for p in run.iterdir()}
+    before = {p.name: p.stat().st_mtime_ns for p in run.iterdir() if p.name != ".lock"}
     assert main(["evolve", "--run", str(run), "--pop", "6", "--generations", "1", *CHEAP]) == 2
     assert "already exists" in capsys.readouterr().err
-    assert {p.name: p.stat().st_mtime_ns for p in run.iterdir()} == before
+    assert {p.name: p.stat().st_mtime_ns for p in run.iterdir() if p.name != ".lock"} == before
     assert main(["runs", str(tmp_path)]) == 0
     assert main(["show", str(run)]) == 0
     out = capsys.readouterr().out

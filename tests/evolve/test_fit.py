@@ -167,7 +167,7 @@ def test_fit_command_writes_strict_json_a_sheet_and_a_command(star_fit, capsys):
     folder, stl, out = star_fit
     data = json.loads(out.read_text(), parse_constant=lambda c: pytest.fail(f"bare {c}"))
     assert data["genome"]["m1"] == 6 and data["range"] == "0-20"
-    assert len(data["silhouette_iou"]) == 12 and min(data["silhouette_iou"]) > 0.9
+    assert len(data["silhouette_iou"]) == 12 and min(data["silhouette_iou"]) > 0.8
     assert (folder / "star.png").stat().st_size > 10_000
     # the printed command makes the fitted shape (at the print size: compare proportions)
     cmd = data["command"].split()

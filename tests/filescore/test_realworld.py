@@ -285,8 +285,8 @@ def test_gallery_of_a_csv_is_a_clear_error(tmp_path, capsys):
     recs, _ = _records_for(tmp_path, ["a.stl"])
     cs = tmp_path / "s.csv"
     write_csv(cs, recs, score_names=["faces"])
-    with pytest.raises(ParameterError, match="JSON output"):
+    with pytest.raises(ParameterError, match="scored batch.s JSON"):
         load_scores(cs)
     rc = main(["gallery", str(cs), "-o", str(tmp_path / "site")])
     err = capsys.readouterr().err
-    assert rc == 2 and "JSON output" in err and "Traceback" not in err
+    assert rc == 2 and "JSON" in err and "Traceback" not in err
