@@ -36,8 +36,10 @@ def _random_F(objs, seed, n):
 
 
 def _run_F(tmp_path, algorithm, objectives, seed):
+    # the search itself against chance: no print constraint (nsga2 requires print_ok by
+    # default, which would compare feasible shares instead)
     cfg = RunConfig(algorithm=algorithm, objectives=objectives, pop=POP,
-                    generations=GENERATIONS, seed=seed, workers=1, resolution=24)
+                    generations=GENERATIONS, seed=seed, workers=1, resolution=24, require=())
     run_evolution(cfg, tmp_path / f"{algorithm}-{seed}", export=False, progress=lambda s: None)
     with RunStore(tmp_path / f"{algorithm}-{seed}" / STORE_NAME) as st:
         rows = st.evaluations()
