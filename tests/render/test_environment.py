@@ -20,7 +20,8 @@ def _run(code: str, **env) -> str:
 
 
 def test_import_selects_osmesa_and_sizes_llvmpipe_threads():
-    code = "import os, render; print(os.environ['PYOPENGL_PLATFORM'], os.environ['LP_NUM_THREADS'])"
+    code = ("import os; import gielis.render as render; "
+            "print(os.environ['PYOPENGL_PLATFORM'], os.environ['LP_NUM_THREADS'])")
     assert _run(code) == f"osmesa {max((os.cpu_count() or 1) - 1, 0)}"
 
 
@@ -32,7 +33,7 @@ def test_main_process_keeps_a_core_for_binning():
 
 def test_workers_rasterise_in_their_own_thread_unless_the_user_chose():
     # Spawned workers take a core each: the main process's thread pool must not follow them.
-    code = ("import os, render; "
+    code = ("import os; import gielis.render as render; "
             "ctx = render.worker_environment(); ctx.__enter__(); "
             "print(os.environ['LP_NUM_THREADS']); "
             "ctx.__exit__(None, None, None); print(os.environ['LP_NUM_THREADS'])")
@@ -42,7 +43,7 @@ def test_workers_rasterise_in_their_own_thread_unless_the_user_chose():
 
 
 def test_user_choices_win():
-    code = ("import os, render; "
+    code = ("import os; import gielis.render as render; "
             "print(os.environ['PYOPENGL_PLATFORM'], os.environ.get('LP_NUM_THREADS'))")
     assert _run(code, PYOPENGL_PLATFORM="egl") == "egl None"
     assert _run(code, LP_NUM_THREADS="2") == "osmesa 2"
@@ -50,6 +51,6 @@ def test_user_choices_win():
 
 @pytest.mark.slow
 def test_render_in_a_fresh_process():
-    code = ("import render, trimesh; r = render.Renderer(32, 'dodecahedron-20'); "
+    code = ("import gielis.render as render, trimesh; r = render.Renderer(32, 'dodecahedron-20'); "
             "print(r.render(trimesh.creation.icosphere()).silhouette.shape)")
     assert _run(code) == "(20, 32, 32)"
