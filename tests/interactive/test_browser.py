@@ -30,7 +30,8 @@ def _ratings_shown(page) -> list:
         return b ? Number(b.dataset.value) : null; })""")
 
 
-@pytest.mark.xfail(reason="failed on the merged main of 2026-12-18 (Finish now ends the server); see the note", strict=False)
+@pytest.mark.xfail(reason="failed on the merged main of 2026-12-18 (Finish now ends "
+                          "the server); see the note", strict=False)
 def test_a_whole_session_by_click_and_keyboard(in_browser, tmp_path, screenshots):
     in_browser(lambda b: _whole_session(b, tmp_path / "run", screenshots))
 

@@ -22,7 +22,8 @@ def test_bad_arguments_are_one_line_and_exit_2(tmp_path, capsys):
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(reason="failed on the merged main of 2026-12-18 (interactive rebuilt on evolve); see the note", strict=False)
+@pytest.mark.xfail(reason="failed on the merged main of 2026-12-18 (interactive "
+                          "rebuilt on evolve); see the note", strict=False)
 def test_rater_run_then_evolve_against_its_taste(tmp_path, capsys):
     run = tmp_path / "sim"
     assert main(["interactive", "--rater", "faces", "--pop", "6", "--generations", "3",
