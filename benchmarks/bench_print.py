@@ -99,8 +99,9 @@ def main() -> None:
         r = {}
         pr._bodies(r, m, facts(m), v, pr.NOZZLE_MM)
         com = r["_com"]
+        edges = np.asarray(m.edges_unique)
         for u, _ in pr.ORIENTATIONS:
-            pr._stability(v, com, np.asarray(u, float), pr.LAYER_MM)
+            pr._stability(v, com, np.asarray(u, float), pr.LAYER_MM, edges, pr.NOZZLE_MM)
 
     def bodies(m):
         _, v = scaled(m)
