@@ -18,9 +18,9 @@ thinnest_wall, hist_noise, and the aliases paper_fitness (= eq. 2) and paper_fit
 """
 
 if not __name__.startswith("gielis."):  # the folder imported by its folder name: refuse
-    from gielis import _folder_import_error
-
-    raise _folder_import_error(__name__)
+    # (said here, not imported from gielis: a package imports nothing above itself)
+    raise ImportError(f"{__name__!r} is the folder of gielis.{__name__}: "
+                      f"import gielis.{__name__} instead")
 
 from ._load import load_measure_modules
 from .complexity import view_complexity

@@ -15,9 +15,9 @@ invariants every run checks (:mod:`~gielis.evolve.invariants`), lineage
 from __future__ import annotations
 
 if not __name__.startswith("gielis."):  # the folder imported by its folder name: refuse
-    from gielis import _folder_import_error
-
-    raise _folder_import_error(__name__)
+    # (said here, not imported from gielis: a package imports nothing above itself)
+    raise ImportError(f"{__name__!r} is the folder of gielis.{__name__}: "
+                      f"import gielis.{__name__} instead")
 
 import importlib
 

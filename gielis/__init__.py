@@ -53,19 +53,6 @@ _SUBPACKAGES = tuple(FLOORS)
 __all__ = ["FLOORS", *_SHAPE_NAMES, *_SUBPACKAGES]
 
 
-def _folder_import_error(name: str) -> ImportError:
-    """Return the error for a subpackage's folder imported by its folder name.
-
-    From the repository root ``import render`` would load the folder as a second copy of
-    ``gielis.render`` (its own renderer cache, its own registries): every subpackage's
-    ``__init__`` raises this first when its ``__name__`` is not under ``gielis``.
-
-    >>> print(_folder_import_error("render"))
-    'render' is the folder of gielis.render: import gielis.render instead
-    """
-    return ImportError(f"{name!r} is the folder of gielis.{name}: import gielis.{name} instead")
-
-
 def __getattr__(name: str):
     # PEP 562 lazy attributes: importing a subpackage here on first use keeps the CLI's
     # start-up light; the import graph is still one-way (subpackages never need this).

@@ -13,9 +13,9 @@ kill and never redoes a finished run.
 """
 
 if not __name__.startswith("gielis."):  # the folder imported by its folder name: refuse
-    from gielis import _folder_import_error
-
-    raise _folder_import_error(__name__)
+    # (said here, not imported from gielis: a package imports nothing above itself)
+    raise ImportError(f"{__name__!r} is the folder of gielis.{__name__}: "
+                      f"import gielis.{__name__} instead")
 
 from .interactive_sim import InteractiveSettings, run_interactive_sim
 from .moea_settings import MoeaSettings, run_moea_settings

@@ -5,9 +5,9 @@ already set) before anything imports OpenGL, so import ``render`` before ``pyren
 """
 
 if not __name__.startswith("gielis."):  # the folder imported by its folder name: refuse
-    from gielis import _folder_import_error
-
-    raise _folder_import_error(__name__)
+    # (said here, not imported from gielis: a package imports nothing above itself)
+    raise ImportError(f"{__name__!r} is the folder of gielis.{__name__}: "
+                      f"import gielis.{__name__} instead")
 
 from .backend import WORKER_ENV, configure_environment, worker_environment
 
