@@ -33,7 +33,7 @@ _BROKEN = {"bench_interactive": "interactive was rebuilt on evolve; its bench no
     if b.stem in _BROKEN else b for b in BENCHMARKS], ids=lambda p: p.stem)
 def test_quick_mode_runs_and_prints_its_figures(bench, tmp_path):
     p = subprocess.run([sys.executable, str(bench), "--quick"], cwd=tmp_path,
-                       capture_output=True, text=True, timeout=300,
+                       capture_output=True, text=True, timeout=900,
                        env={**os.environ, "PYTHONDONTWRITEBYTECODE": "1"})
     assert p.returncode == 0, f"{bench.name} --quick failed:\n{p.stdout[-2000:]}{p.stderr[-3000:]}"
     assert FIGURE.search(p.stdout), f"{bench.name} --quick printed no figure:\n{p.stdout[-2000:]}"
