@@ -63,7 +63,7 @@ def main() -> None:
         for name, p in files.items():
             ours, a = _best(load_mesh, p, 3)
             base, b = _best(_baseline, p, 3)
-            print(f"{name:<12} {ours:12.3f} {base:11.3f} {base / ours:6.2f}  "
+            print(f"{name:<12} {ours:12.3f} {base:11.3f} {base / ours:5.2f}x  "
                   f"{a.is_watertight} / {b.is_watertight}")
 
 

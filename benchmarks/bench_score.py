@@ -104,7 +104,7 @@ def plain_loop(paths: list[Path], names: tuple[str, ...]) -> list[dict]:
             s = dict(aesthetics.score(mesh, views=views, measures=list(names)))
         finally:
             r.close()
-        printability(mesh, n_rays=0)
+        printability(mesh)
         out.append(s)
     return out
 
