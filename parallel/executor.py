@@ -130,8 +130,9 @@ class Executor(ABC):
         if feeder is not None:
             feeder.stop()
 
-    def close(self) -> None:  # noqa: B027  (a backend without resources needs nothing)
+    def close(self) -> None:
         """End the workers; the executor cannot be used afterwards."""
+        self._end_submits()  # a backend without workers has only the submit thread to end
 
     def __enter__(self) -> Executor:
         return self
@@ -158,38 +159,49 @@ class _Feeder:
 
     Each round is one :meth:`Executor.map` over the tasks waiting (at most one per worker,
     so a task cancelled while others run is still dropped), so every backend's map gives
-    ``submit`` its crash handling; the thread ends when nothing waits.
+    ``submit`` its crash handling; the thread lives until the executor closes.
     """
 
     def __init__(self, ex: Executor):
         self.ex = ex
-        self.lock = threading.Lock()
+        self.lock = threading.Condition()
         self.waiting: deque = deque()
         self.thread: threading.Thread | None = None
+        self.stopped = False
 
     def submit(self, fn: Callable, context: Any, item: Any) -> Future:
         fut: Future = Future()
         with self.lock:
+            if self.stopped:
+                raise RuntimeError("this executor is closed")
             self.waiting.append(((fn, context, item), fut))
             if self.thread is None:
+                # One thread for the executor's life: a worker it starts is killed by the
+                # kernel when the thread that started it ends (worker.watch_parent).
                 self.thread = threading.Thread(target=self._run, daemon=True,
                                                name="gielis-submit")
                 self.thread.start()
+            self.lock.notify()
         return fut
 
     def _take(self) -> list:
         with self.lock:
+            while not self.waiting and not self.stopped:
+                self.lock.wait()
             batch = []
             while self.waiting and len(batch) < max(1, self.ex.workers):
                 packed, fut = self.waiting.popleft()
                 if fut.set_running_or_notify_cancel():
                     batch.append((packed, fut))
-            if not batch:
-                self.thread = None
             return batch
 
     def _run(self) -> None:
-        while batch := self._take():
+        while True:
+            batch = self._take()
+            if not batch:
+                if self.stopped:
+                    return
+                continue
             try:
                 results = self.ex.map(_run_packed, [p for p, _ in batch],
                                       on_crash=_crashed_packed)
@@ -205,9 +217,11 @@ class _Feeder:
 
     def stop(self) -> None:
         with self.lock:
+            self.stopped = True
             while self.waiting:
                 self.waiting.popleft()[1].cancel()
             thread = self.thread
+            self.lock.notify_all()
         if thread is not None and thread is not threading.current_thread():
             thread.join()
 

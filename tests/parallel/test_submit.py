@@ -57,3 +57,16 @@ def test_close_cancels_what_has_not_started():
     first.result(timeout=300)
     ex.close()
     assert all(f.cancelled() or f.done() for f in rest)
+
+
+def test_workers_started_for_submits_outlive_the_round():
+    """Bug guarded (CI, 2026-12-18): the thread that ran submitted tasks ended when nothing
+    waited, and the kernel killed every worker it had started (workers die with the thread
+    that started them), so the next task met a dead pool: "killed by SIGKILL"."""
+    with ProcessExecutor(2) as ex:
+        assert [ex.submit(tasks.square, x).result(timeout=300) for x in (2, 3)] == [4, 9]
+        pids = ex.pids()
+        time.sleep(1.5)  # the old thread ended here, idle
+        assert ex.pids() == pids and len(pids) >= 1
+        assert ex.submit(tasks.square, 5).result(timeout=300) == 25
+        assert ex.pids() == pids  # the same workers ran it: none had died
