@@ -126,9 +126,12 @@ def test_a_turntable_for_no_shape_is_refused(served, which):
     status, answer = raw.request("GET", base + f"turntable/{which}")
     assert 400 <= status < 500, (which, status, answer)
     assert "shape" in answer["error"]
-    # the server still answers, and made no turntable
+    # the server still answers, and made no turntable for a shape that is not there (it
+    # makes the generation's own shapes' turntables ahead, in the background)
     assert raw.request("GET", base + "api/state")[0] == 200
-    assert not list(srv.run_dir.rglob("*turntable*.png"))
+    made = {p.name for p in srv.run_dir.rglob("*turntable*.png")
+            if not p.name.startswith(".")}  # not one being written (atomically, via a temp)
+    assert made <= {f"{i:02d}-turntable.png" for i in range(POP)}, made
 
 
 def test_the_page_has_a_content_security_policy(served):
