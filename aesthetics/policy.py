@@ -246,7 +246,7 @@ def _one_line(e: BaseException) -> str:
 def score_shape(mesh, *, genome: Mapping[str, float] | None = None,
                 measures: Iterable[str] | str | None = None,
                 policy: ScoringPolicy = POLICY_CANDIDATE, views=None,
-                options: Mapping[str, Mapping] | None = None, view_mesh=None) -> Scores:
+                options: Mapping[str, Mapping] | None = None) -> Scores:
     """Score one shape under ``policy``: the function every scoring path calls.
 
     Views are rendered once (with the process's renderer), only when a measure needs them,
@@ -270,10 +270,6 @@ def score_shape(mesh, *, genome: Mapping[str, float] | None = None,
         Views already rendered with the policy's settings (rendered here when needed).
     options : mapping, optional
         More keyword options per measure; they win over the policy's print size.
-    view_mesh : trimesh.Trimesh, optional
-        The mesh the views draw when they are rendered here (default ``mesh``): a
-        candidate's views draw its one mesh sampled to their pixels
-        (:func:`gielis.shapes.sampling.view_mesh_for`).
 
     Returns
     -------
@@ -297,7 +293,7 @@ def score_shape(mesh, *, genome: Mapping[str, float] | None = None,
     chosen, options = _requested(measures, options)
     out = Scores()
     if views is None:
-        views = render_views(mesh if view_mesh is None else view_mesh,
+        views = render_views(mesh,
                              [m.name for m in chosen], size=policy.view_size,
                              views=policy.view_set, cull=policy.cull)
     blank = None if views is None else blank_views_reason(

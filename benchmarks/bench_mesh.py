@@ -21,7 +21,6 @@ Run ``.venv/bin/python benchmarks/bench_mesh.py`` (several minutes on 2 cores) o
 from __future__ import annotations
 
 import argparse
-import math
 import os
 import platform
 import statistics
@@ -38,7 +37,6 @@ from gielis.evolve.evaluate import evaluate_genome  # noqa: E402
 from gielis.evolve.objectives import resolve_objectives  # noqa: E402
 from gielis.evolve.runner import measures_for  # noqa: E402
 from gielis.shapes.errors import GielisError  # noqa: E402
-from gielis.shapes.sampling import mesh_for, view_mesh_for  # noqa: E402
 from gielis.shapes.spaces import supershape_space  # noqa: E402
 
 BASELINE_GRID, BASELINE_VIEWS = 64, "fibonacci-42"
@@ -68,21 +66,16 @@ def _ms(fn) -> tuple[float, object]:
 def breakdown(sp, g, measures, *, resolution, views):
     """Milliseconds of each phase of one evaluation (as evaluate_genome runs them)."""
     shape = sp.shape(g)
-    t_mesh, mesh = _ms(lambda: mesh_for(shape, resolution=resolution))
-    t_view, vmesh = _ms(lambda: view_mesh_for(shape, mesh, resolution=resolution))
-    t_depth, vs = _ms(lambda: aesthetics.render_views(vmesh, measures, views=views))
-    iou = math.nan
-    if vmesh is not mesh:
-        full = aesthetics.render_views(mesh, measures, views=views)
-        a, b = full.silhouette.astype(bool), vs.silhouette.astype(bool)
-        iou = float(((a & b).sum(axis=(1, 2)) / (a | b).sum(axis=(1, 2))).min())
+    # the one mesh as a candidate is scored and its file holds it (print size, welded);
+    # the views draw it too, as the file's views do
+    t_mesh, mesh = _ms(lambda: aesthetics.shape_mesh(shape, resolution=resolution))
+    t_depth, vs = _ms(lambda: aesthetics.render_views(mesh, measures, views=views))
     view_measures = [m for m in measures if m != "print_checks"]
     t_meas, _ = _ms(lambda: aesthetics.score(mesh, views=vs, genome=g, measures=view_measures))
     t_print = 0.0
     if "print_checks" in measures:
         t_print, _ = _ms(lambda: aesthetics.score(mesh, measures=["print_checks"]))
-    return {"mesh": t_mesh + t_view, "depth pass": t_depth, "iou": iou,
-            "view triangles": len(vmesh.faces), "measures": t_meas,
+    return {"mesh": t_mesh, "depth pass": t_depth, "measures": t_meas,
             "print checks": t_print, "triangles": len(mesh.faces),
             "stl_mb": (84 + 50 * len(mesh.faces)) / 1e6}
 
@@ -124,17 +117,12 @@ def main(argv=None) -> int:
         parts = {k: statistics.median(r[k] for r in rows)
                  for k in ("mesh", "depth pass", "measures", "print checks")}
         tri = [r["triangles"] for r in rows]
-        vtri = [r["view triangles"] for r in rows]
-        ious = [r["iou"] for r in rows if not math.isnan(r["iou"])]
         stl = [r["stl_mb"] for r in rows]
         print(f"{name:9s} breakdown, median ms: " + ", ".join(f"{k} {v:.1f}"
                                                               for k, v in parts.items()))
-        print(f"{'':9s} triangles median {statistics.median(tri):.0f} (max {max(tri)}), "
+        print(f"{'':9s} triangles (the views draw the same mesh) median "
+              f"{statistics.median(tri):.0f} (max {max(tri)}), "
               f"binary STL median {statistics.median(stl):.2f} MB (max {max(stl):.2f})")
-        print(f"{'':9s} drawn into the views: median {statistics.median(vtri):.0f} triangles "
-              f"(max {max(vtri)}); {len(ious)} reduced, worst view's silhouette IoU against "
-              f"the full mesh: " + (f"median {statistics.median(ious):.4f}, min {min(ious):.4f}"
-                                    if ious else "-"))
     print(f"renderers: {render.get_renderer.__name__} per process; load after "
           f"{os.getloadavg()[0]:.2f}")
     return 0

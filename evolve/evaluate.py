@@ -20,7 +20,7 @@ from gielis.aesthetics import POLICY_CANDIDATE, ScoringPolicy
 from gielis.aesthetics.scoring import VIEW_SET, VIEW_SIZE
 from gielis.parallel import Executor, make_executor
 from gielis.shapes.errors import GielisError
-from gielis.shapes.sampling import resolution_for, view_mesh_for
+from gielis.shapes.sampling import resolution_for
 from gielis.shapes.spaces import genome_key
 
 __all__ = ["Evaluation", "EvalContext", "evaluate_genome", "mesh_and_score", "GenomeEvaluator",
@@ -77,7 +77,7 @@ def evaluate_genome(space, genome: dict, measures: tuple[str, ...], resolution: 
     resolution : int
         0 meshes each genome as its one mesh (:func:`gielis.shapes.mesh_for`: the mesh its
         pictures and print files are made of); N > 0 on a fixed N x N grid (supershapes; a
-        donut has its own). The views draw :func:`gielis.shapes.sampling.view_mesh_for`.
+        donut has its own). The views draw that same mesh, as its exported file's do.
     render_size, views : int, str
         Render settings for the measures that need views (the policy's ``view_size`` and
         ``view_set``).
@@ -123,19 +123,15 @@ def mesh_and_score(space, genome: dict, measures: tuple[str, ...], resolution: i
     try:
         shape = space.shape(genome)
         # resolution 0: the genome's one mesh, converged to the print tolerance
-        view_mesh = None
         if keep_mesh or _needs_mesh(tuple(measures)) or not hasattr(shape, "check"):
             mesh = aesthetics.shape_mesh(shape, policy, resolution)
-            # the views draw the same product sampled to their pixels (same framing)
-            view_mesh = view_mesh_for(shape, mesh, resolution=resolution,
-                                      view_size=policy.view_size)
         else:  # formula measures only: the same validity, without the mesh (12x cheaper)
             mesh = None
             shape.check(resolution or resolution_for(shape))
     except GielisError as e:
         return Evaluation(genome, False, str(e), seconds=time.perf_counter() - t0), None
     scores = aesthetics.score_shape(mesh, genome=genome, measures=list(measures), policy=policy,
-                                    view_mesh=view_mesh, options=options)
+                                    options=options)
     values = {k: float(v) for k, v in scores.items()}
     return Evaluation(genome, True, None, values, dict(scores.reasons),
                       time.perf_counter() - t0), mesh

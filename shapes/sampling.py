@@ -8,8 +8,8 @@ those positions so that every chord stays within a tolerance in millimetres of t
 at the print size (0.2 mm at 60 mm: a common FDM layer, half a 0.4 mm nozzle, and under
 half a pixel of a 128 px view of the same shape). That grid gives *the* mesh of a genome
 (:func:`mesh_for`): the one rendered for the measures, print-checked, pictured and written
-to STL/3MF. Only the views draw a reduced mesh (:func:`view_mesh_for`): the same product
-sampled to a pixel of the view, about half the triangles.
+to STL/3MF, and the views draw it as the exported file's views draw it, so a candidate
+and its file score alike (``tests/aesthetics/test_policy.py``).
 
 The formula measures (radius differential, the papers' fitness) read 1-D grids of each
 factor, not a mesh (``resolution_for(shape, "measure")``). A superformula factor
@@ -31,9 +31,9 @@ import numpy as np
 from .errors import InvalidShape, ParameterError
 from .superformula import log_superformula
 
-__all__ = ["USES", "resolution_for", "mesh_for", "view_mesh_for", "profile_grid",
+__all__ = ["USES", "resolution_for", "mesh_for", "profile_grid",
            "ProfileGrid", "samples_for", "chord_error_mm", "FINE_SAMPLES", "MAX_GRID",
-           "VIEW_TOLERANCE_PX", "MEASURE_EPS", "MEASURE_CAP", "EXPORT_TOLERANCE_MM"]
+           "MEASURE_EPS", "MEASURE_CAP", "EXPORT_TOLERANCE_MM"]
 
 #: The uses :func:`resolution_for` answers: 1-D measure grids, or the one mesh's grid
 #: (``"render"`` and ``"export"`` are the same grid, kept as names of what it is used for).
@@ -54,9 +54,6 @@ FINE_SAMPLES = 4096
 MAX_GRID = (384, 192)
 #: Evenly spaced points each profile starts from before it is refined.
 GRID_START = (16, 8)
-#: Chord tolerance of the mesh drawn into the views, in pixels (:func:`view_mesh_for`).
-VIEW_TOLERANCE_PX = 1.0
-
 
 def _factor(shape, i: int) -> tuple[float, float, float, float, float, float]:
     return (getattr(shape, f"m{i}"), getattr(shape, f"n{i}1"), getattr(shape, f"n{i}2"),
@@ -229,8 +226,8 @@ def _limit_and_curves(shape, print_size_mm, tolerance_mm):
 def _fine_curves(shape):
     """Return :func:`_curves` at :data:`FINE_SAMPLES`, kept for the last few shapes.
 
-    The one mesh and its reduced view mesh are chosen from the same samples (a shape is
-    frozen, so it is its own key).
+    Meshing a shape again (its picture, its file) reuses the samples (a shape is frozen, so
+    it is its own key).
     """
     out = _curves(shape, FINE_SAMPLES)
     for a in out[:2]:
@@ -412,38 +409,3 @@ def mesh_for(shape, use: str = "mesh", *, resolution=None, **options):
         raise ParameterError(f"use={use!r}: a mesh is for 'mesh', 'render' or 'export'")
     options.pop("view_size", None)
     return shape.mesh(profile_grid(shape, **options))
-
-
-def view_mesh_for(shape, mesh, *, resolution=None, view_size: int = 128,
-                  tolerance_px: float = VIEW_TOLERANCE_PX):
-    """Return the mesh the views draw: ``mesh``, or the same product sampled for the pixels.
-
-    The one mesh follows the formula to 0.2 mm at 60 mm, under half a pixel of a 128 px
-    view; the views draw the same product sampled to ``tolerance_px`` pixels instead
-    (:func:`profile_grid` with ``tolerance_mm`` one pixel of the print size's extent: the
-    framed view's pixel is at least that), which has about half the triangles. Its
-    silhouettes and depth against the full mesh's, per view, are tested in
-    ``tests/evolve/test_resolution.py`` and reported by ``benchmarks/bench_mesh.py``. Any
-    other mesh (a donut, a user's file, a fixed grid) is drawn as it is.
-
-    Parameters
-    ----------
-    shape : Supershape or Donut or None
-    mesh : trimesh.Trimesh
-        The shape's one mesh (from :func:`mesh_for`).
-    resolution : int, optional
-        The run's fixed grid, if any (then ``mesh`` is drawn as it is).
-    view_size : int
-        Pixels of the views.
-    tolerance_px : float
-        Chord tolerance in pixels.
-
-    Returns
-    -------
-    trimesh.Trimesh
-    """
-    if shape is None or resolution or not hasattr(shape, "resolution_for"):
-        return mesh
-    size = _print_size(None)
-    grid = profile_grid(shape, print_size_mm=size, tolerance_mm=tolerance_px * size / view_size)
-    return mesh if _triangles(grid) >= len(mesh.faces) else shape.mesh(grid)

@@ -125,14 +125,13 @@ def test_documented_order_with_star_holds_in_every_pose_at_64_views(shapes):
 
 @pytest.mark.slow
 def test_documented_order_holds_in_every_pose_on_the_meshes_the_views_draw(shapes):
-    # the one mesh per genome, reduced for the views as evaluation draws it
+    # the one mesh per genome, at its print size, as evaluation and its file draw it
     import gielis.render as render  # OSMesa: only for the tests that render
-    from gielis.shapes import mesh_for, preset
-    from gielis.shapes.sampling import view_mesh_for
+    from gielis.aesthetics import shape_mesh
+    from gielis.shapes import preset
 
     drawn = dict(shapes)
     for name in ("sphere", "cube", "star"):
-        s = preset(name)
-        drawn[name] = view_mesh_for(s, mesh_for(s))
+        drawn[name] = shape_mesh(preset(name))
     r = render.get_renderer(128, "fibonacci-64")
     assert all(_orders(r, drawn, ["sphere", "ellipsoid", "cube", "star"], range(8)))

@@ -67,12 +67,6 @@ def _genomes(n: int, seed: int = 23) -> list[tuple[str, dict]]:
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(strict=True, reason=(
-    "since the merge of the reduced view mesh (gielis.shapes.sampling.view_mesh_for, "
-    "branch mesh) a candidate's views are drawn from a coarser mesh than its file's: "
-    "view_complexity moves by up to 0.017 (tolerance 0.004) and one needle's blank-view "
-    "verdict flips; it passed before that merge (core 54c5803). The views' mesh must "
-    "become a ScoringPolicy field both policies share, or files be reduced alike"))
 def test_candidates_and_their_exported_files_score_alike(tmp_path):
     names = file_measures()  # the default set less the genome measures
     table = _tolerances()

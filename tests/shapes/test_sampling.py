@@ -18,7 +18,6 @@ from gielis.shapes.sampling import (
     ProfileGrid,
     chord_error_mm,
     profile_grid,
-    view_mesh_for,
 )
 
 
@@ -118,15 +117,6 @@ def test_tighter_tolerance_more_points_and_equal_genomes_equal_meshes():
     # "render" and "export" name what the mesh is used for: it is the same mesh
     assert np.array_equal(mesh_for(shape, "render").vertices,
                           mesh_for(shape, "export").vertices)
-
-
-def test_view_mesh_is_coarser_with_the_same_topology():
-    shape = preset("range60-run4")
-    mesh = mesh_for(shape)
-    small = view_mesh_for(shape, mesh)
-    assert len(small.faces) < len(mesh.faces) / 1.5
-    assert small.is_watertight and small.euler_number == 2
-    assert view_mesh_for(shape, mesh, resolution=64) is mesh
 
 
 def test_mesh_for_uses_the_grid_or_a_fixed_one():
