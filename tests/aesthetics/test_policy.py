@@ -42,11 +42,12 @@ FLOAT32 = 1e-5
 
 
 def _tol(table: dict, measure: str, output: str, value: float) -> float:
-    """The largest change an export may make: it scales the shape to its print size,
-    rounds its coordinates to float32, and loading welds it (which orders the vertices
-    anew), so the scale, translation and permutation tolerances, and float32 rounding."""
+    """The largest change an export may make: the candidate is scored at its print size
+    already (``shape_mesh``), so the file changes no scale; it rounds its coordinates to
+    float32, and loading welds it (which orders the vertices anew): the translation and
+    permutation tolerances, and float32 rounding."""
     worst = 0.0
-    for kind in ("scale", "translation", "permutation"):
+    for kind in ("translation", "permutation"):
         t = table[measure].get(kind)
         t = t.get(output, 0.0) if isinstance(t, dict) else t
         assert t is not None, f"{measure} states no {kind} tolerance"
