@@ -17,8 +17,10 @@ from scipy.stats import spearmanr
 
 from gielis.interactive.work import thumb_path
 from gielis.shapes.atomic import atomic_write
+from gielis.shapes.jsonfile import read_json, write_json
 
 from . import report as rep
+from .runs import code_version
 from .stats import bootstrap_ci
 from .sweep_report import verdict
 
@@ -324,33 +326,71 @@ def _gallery(out: Path, sims) -> None:
 
 
 # --- the report ---------------------------------------------------------------------------
-def write_report(out: Path, s, sims, *, missing: list[str] = ()) -> Path:
-    """Write ``report.md``, its plots and ``gallery.html`` into ``out``.
+def compact_results(s, sims, *, missing: list[str] = ()) -> dict:
+    """Return the experiment's ``results.json``: every session's seed, settings and rows.
+
+    Each session's per-generation rows (genomes shown, the rater's values and ratings, the
+    faces, the taste's predictions and the ratings it gave), its learned-taste history,
+    final front and question count: all :func:`report_text` reads.
 
     Parameters
     ----------
-    out : path
-        The experiment folder.
     s : InteractiveSettings
         The settings run.
     sims : list of SimRun
         The finished sessions.
     missing : list of str
-        Sessions of the experiment that did not finish (named in the report).
+        Sessions of the experiment that did not finish.
     """
-    out = Path(out)
+    import dataclasses  # (the settings as a plain dict)
+
+    version = code_version()
+    runs = [{"name": r.spec.name, "rater": r.spec.rater, "assist": r.spec.assist,
+             "seed": r.spec.seed, "settings": r.spec.config.to_dict(),
+             "genome": [m["genome"] for m in r.summary.get("front", [])],
+             "rows": r.rows,
+             "summary": {"taste": r.summary.get("taste", []),
+                         "front": [{"genome": m["genome"], "objectives": m["objectives"]}
+                                   for m in r.summary.get("front", [])],
+                         "ratings_asked": r.summary.get("ratings_asked", 0)},
+             "seconds": r.seconds, "code_version": version} for r in sims]
+    return {"experiment": "interactive-sim", "code_version": version,
+            "settings": dataclasses.asdict(s), "missing": list(missing), "runs": runs}
+
+
+def _unpack(results: dict):
+    from types import SimpleNamespace  # (the sessions as the report reads them)
+
+    from .interactive_sim import InteractiveSettings  # (a cycle at module level)
+
+    st = dict(results["settings"])
+    st["raters"] = tuple(st["raters"])
+    s = InteractiveSettings(**st)
+    sims = [SimpleNamespace(spec=SimpleNamespace(name=r["name"], rater=r["rater"],
+                                                 assist=r["assist"], seed=r["seed"]),
+                            rows=r["rows"], summary=r["summary"], seconds=r["seconds"],
+                            run_dir=None) for r in results["runs"]]
+    return s, sims
+
+
+def report_text(results: dict) -> str:
+    """Return ``report.md`` from the experiment's ``results.json`` alone.
+
+    Parameters
+    ----------
+    results : dict
+        :func:`compact_results`, as read back.
+    """
+    s, sims = _unpack(results)
+    missing = results.get("missing", [])
     groups = _groups(sims, s)
-    for rater in s.raters:
-        _plot(groups, rater, "mean_rating", "mean rating of the generation (1-10)",
-              out / f"rating-{rater}.png")
-    _plot(groups, "*", "mean_faces", "mean faces U + V of the generation", out / "faces.png")
-    _gallery(out, sims)
+    wall = sum(r.seconds or 0.0 for r in sims)
     rise, rise_ci = _rise_rows(groups)
     faces, rho = _faces_rows(groups)
     taste, taste_ci = _taste_rows(groups, s.milestones)
     assist, assist_ci = _assist_rows(groups, s.raters)
     wall = sum(r.seconds or 0.0 for r in sims)
-    lines = _setting_lines(s, len(sims), wall) + _missing_lines(missing) + [
+    lines = _setting_lines(s, len(sims), wall, results) + _missing_lines(missing) + [
         "## Does the simulated person's rating rise?", "",
         "The rating every shape of a generation gets from the rater (what the person would "
         "have said; with `--assist` the model gives some of the ratings pymoo sees, but the "
@@ -391,7 +431,34 @@ def write_report(out: Path, s, sims, *, missing: list[str] = ()) -> Path:
     lines += _conclusions(s, rise_ci, rho, taste_ci, assist_ci)
     lines += ["The gallery (`gallery.html`) shows seed 1's first generation, and each "
               "setting's last generation and final Pareto front.", ""]
-    return atomic_write(out / "report.md", "\n".join(lines) + "\n") or out / "report.md"
+    return "\n".join(lines) + "\n"
+
+
+def write_report(out: Path, s, sims, *, missing: list[str] = ()) -> Path:
+    """Write ``results.json``, ``report.md``, its plots and ``gallery.html`` into ``out``.
+
+    Parameters
+    ----------
+    out : path
+        The experiment folder.
+    s : InteractiveSettings
+        The settings run.
+    sims : list of SimRun
+        The finished sessions.
+    missing : list of str
+        Sessions of the experiment that did not finish (named in the report).
+    """
+    out = Path(out)
+    groups = _groups(sims, s)
+    for rater in s.raters:
+        _plot(groups, rater, "mean_rating", "mean rating of the generation (1-10)",
+              out / f"rating-{rater}.png")
+    _plot(groups, "*", "mean_faces", "mean faces U + V of the generation", out / "faces.png")
+    _gallery(out, sims)
+    path = write_json(out / "results.json", compact_results(s, sims, missing=missing),
+                      indent=None)
+    text = report_text(read_json(path))
+    return atomic_write(out / "report.md", text) or out / "report.md"
 
 
 def _missing_lines(missing) -> list[str]:
@@ -401,7 +468,8 @@ def _missing_lines(missing) -> list[str]:
             f"out: {', '.join(missing)}. Run the same command again to resume them.", ""]
 
 
-def _setting_lines(s, n_runs: int, wall: float) -> list[str]:
+def _setting_lines(s, n_runs: int, wall: float, results: dict) -> list[str]:
+    versions = sorted({r["code_version"] for r in results["runs"]})
     return [
         "# Paper 000, Experiment 3: interactive evolution, a measure as the person", "",
         "Paper 000's setting (§3.3): the **donut** genome (15 parameters, **13 evolved**, the "
@@ -428,7 +496,11 @@ def _setting_lines(s, n_runs: int, wall: float) -> list[str]:
         f"≥ {s.assist_min} ratings with cross-validated rho ≥ 0.5 and is sure of it: "
         "standard deviation below 0.75 points), "
         f"{s.seeds} seed{'s' if s.seeds != 1 else ''} each: {n_runs} sessions, summed run "
-        f"time {wall:.0f} s. Intervals: 95 % bootstrap over seeds.", "",
+        f"time {wall:.0f} s; code {', '.join(versions)}. Every session's seed, settings, "
+        "shapes, ratings and learned taste are in `results.json`, from which a test "
+        "rebuilds this report (tests/papers/test_results_recompute.py). Intervals: 95 % "
+        "bootstrap over seeds (with 5 seeds a percentile bootstrap is about 0.63x as wide "
+        "as a t-interval).", "",
     ]
 
 

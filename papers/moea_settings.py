@@ -22,7 +22,6 @@ none.
 
 from __future__ import annotations
 
-import json
 from dataclasses import asdict, dataclass
 from pathlib import Path
 
@@ -33,6 +32,7 @@ from pymoo.util.nds.non_dominated_sorting import NonDominatedSorting
 from gielis.evolve import RunConfig
 from gielis.evolve.algorithms import DEFAULT_CROSSOVER_READING, DEFAULT_MUTATION_READING
 from gielis.shapes.atomic import atomic_write
+from gielis.shapes.jsonfile import read_json
 
 from . import report as rep
 from .runs import RunSpec, evaluations, run_all, write_results
@@ -240,11 +240,32 @@ def run_moea_settings(out: Path, *, settings: MoeaSettings | None = None, worker
         curves[o.spec.label("setting")].append(_hv_curve(o.run_dir, scale, s.generations))
     _plot_hv(curves, out / "hypervolume.png")
     _gallery(out, [o for o in outcomes if o.spec.label("seed") == 1])
-    write_results(out, "moea-settings", outcomes, settings=asdict(s),
-                  extra={"countings": {c: {str(k): v for k, v in ps.items()}
-                                       for c, (ps, _) in countings.items()}})
-    text = _report_text(s, outcomes, names, countings, curves, scale)
+    path = write_results(out, "moea-settings", outcomes, settings=asdict(s), extra={
+        "countings": {c: {str(k): v for k, v in ps.items()} for c, (ps, _) in countings.items()},
+        "hypervolume": {n: [c.tolist() for c in cs] for n, cs in curves.items()},
+        "hv_scale": scale})
+    text = report_text(read_json(path))
     return atomic_write(out / "report.md", text) or out / "report.md"
+
+
+def report_text(results: dict) -> str:
+    """Return ``report.md`` from the experiment's ``results.json`` alone.
+
+    Parameters
+    ----------
+    results : dict
+        ``results.json`` as read back: every run's settings, seed and final set, the
+        merged-front counts per counting and seed, the hypervolume curves.
+    """
+    s = MoeaSettings(**results["settings"])
+    names = [setting_name(cx, m) for cx, m in SETTINGS]
+    countings = {}
+    for counting, ps in results["countings"].items():
+        per_seed = {int(k): v for k, v in ps.items()}
+        countings[counting] = (per_seed, {k: sum(v.values()) for k, v in per_seed.items()})
+    curves = {n: [np.asarray(c, dtype=np.float64) for c in cs]
+              for n, cs in results["hypervolume"].items()}
+    return _report_text(s, results["runs"], names, countings, curves, results["hv_scale"])
 
 
 def _gallery(out: Path, outcomes, per_setting: int = 8) -> None:
@@ -328,18 +349,22 @@ def _count_section(counting: str, names, per_seed, sizes, curves) -> tuple[list[
     return lines, {"best": best, "shares": shares, "tally": tally}
 
 
-def _report_text(s, outcomes, names, countings, curves, scale) -> str:
-    wall = sum(o.seconds or 0.0 for o in outcomes)
+def _report_text(s, runs, names, countings, curves, scale) -> str:
+    wall = sum(r["seconds"] or 0.0 for r in runs)
+    versions = sorted({r["code_version"] for r in runs})
     lines = [
         "# Paper 000, Experiment 2: crossover and mutation settings",
         "",
-        f"{len(outcomes)} runs: {len(SETTINGS)} settings × {s.seeds} seeds, algorithm "
+        f"{len(runs)} runs: {len(SETTINGS)} settings × {s.seeds} seeds, algorithm "
         f"`{ALGORITHM}` (population {s.pop}; survival: the Pareto front of parents and "
         f"children, cut to the population size by crowding distance; parents = that "
         f"front; uniform crossover, Gaussian mutation), {s.generations} generations of "
         f"{s.pop} children, range {RANGE}, objectives "
         f"{', '.join(f'`{o}`' for o in OBJECTIVES)} (both maximized). "
-        f"Summed run time {wall:.0f} s (CPU seconds of the runs, on a shared 2-core machine).",
+        f"Summed run time {wall:.0f} s (CPU seconds of the runs, on a shared 2-core machine); "
+        f"code {', '.join(versions)}. Every run's seed, settings and final set, the merged "
+        "fronts' counts and the hypervolume curves are in `results.json`, from which a test "
+        "rebuilds this report (tests/papers/test_results_recompute.py).",
         "",
         "## Who feeds the merged Pareto front",
         "",
@@ -369,8 +394,8 @@ def _report_text(s, outcomes, names, countings, curves, scale) -> str:
         "",
         "## Readings",
         "",
-        f"- Crossover: {_reading(outcomes, 'crossover_reading', _GENE_CX)}; mutation: "
-        f"{_reading(outcomes, 'mutation_reading', _GENE_MUT)}. The paper's text allows more "
+        f"- Crossover: {_reading(runs, 'crossover_reading', _GENE_CX)}; mutation: "
+        f"{_reading(runs, 'mutation_reading', _GENE_MUT)}. The paper's text allows more "
         "than one reading of both (`--crossover-reading`, `--mutation-reading` of `gielis "
         "evolve`; see gielis.evolve.crossover and gielis.evolve.mutation for each reading's "
         "sentence).",
@@ -400,12 +425,9 @@ def _single_run_line(per_seed, tally, seeds) -> str:
             "cannot rank these settings.")
 
 
-def _reading(outcomes, key: str, default: str) -> str:
-    """Return how the runs read an operator rate, from their own config.json."""
-    seen = set()
-    for o in outcomes:
-        cfg = json.loads((o.run_dir / "config.json").read_text())["config"]
-        seen.add(str(cfg.get(key, default)))
+def _reading(runs, key: str, default: str) -> str:
+    """Return how the runs read an operator rate, from their own settings."""
+    seen = {str(r["settings"].get(key, default)) for r in runs}
     return " / ".join(sorted(seen)) or default
 
 

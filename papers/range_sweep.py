@@ -36,9 +36,10 @@ from . import readings
 from .paper001 import RANGES, paper_table
 from .runs import RunSpec, parallel_map, run_all, write_results
 from .stats import FINE_GRID, bootstrap_ci, diff_ci, formula_solidity, shape_facts
-from .sweep_report import write_report
+from .sweep_report import report_inputs, write_report
 
-__all__ = ["SweepSettings", "run_range_sweep", "random_baseline"]
+__all__ = ["SweepSettings", "run_range_sweep", "random_baseline", "M120_READINGS",
+           "M120_SENTENCE", "m_above_120"]
 
 #: Mesh resolution of the meshes handed to the fitness measures when the paper's shapes and
 #: random genomes are scored (the formula measures read V̄ and σ from the formula's grid).
@@ -236,23 +237,63 @@ def run_range_sweep(out: Path, *, settings: SweepSettings | None = None, workers
             vals = np.array([r[o] for r in rows], dtype=np.float64)
             ranks[(hi, label)] = _percentiles(vals, [f[o] for f in paper_fit[hi]], s.best_of)
     m120 = _m_above_120(baseline, s, workers, out) if 240 in s.ranges else None
-    write_results(out, "range-sweep", outcomes, settings=dataclasses.asdict(s),
-                  extra={"paper_fitness": {str(h): v for h, v in paper_fit.items()},
-                         "m120": m120})
-    return write_report(out, s=s, outputs=outputs, missing=missing, outcomes=outcomes,
+    doc = report_inputs(out, s=s, outputs=outputs, missing=missing, outcomes=outcomes,
                         papers=papers, facts=lambda g: by_key[json.dumps(g, sort_keys=True)],
-                        paper_fit=paper_fit, all_readings=all_readings, ranks=ranks,
-                        baseline=baseline, m120=m120)
+                        paper_fit=paper_fit, all_readings=all_readings, ranks=ranks, m120=m120)
+    path = write_results(out, "range-sweep", outcomes, settings=dataclasses.asdict(s),
+                         extra={"report": doc})
+    return write_report(out, read_json(path))
+
+
+#: Paper 001 §IV's sentence, and the ways its "m1 and m2 exceed" can be read: each is a
+#: split of random 0-240 genomes whose solidity is compared.
+M120_SENTENCE = ("From the parameter values shown in Table 5, when the value for m_1 and m_2 "
+                 "exceed the 120 mark, spiky shapes will appear")
+M120_READINGS = {
+    "either": ("max(m1, m2) > 120", "m1 or m2 exceeds 120"),
+    "both": ("min(m1, m2) > 120", "m1 and m2 both exceed 120"),
+    "sum": ("m1 + m2 > 120", "their sum (eq. 5 adds them) exceeds 120"),
+}
+
+
+def m_above_120(genome: dict, reading: str) -> bool:
+    """Tell whether a genome's m1 and m2 "exceed the 120 mark" under one reading.
+
+    Parameters
+    ----------
+    genome : dict
+        A supershape genome.
+    reading : {"either", "both", "sum"}
+        A key of :data:`M120_READINGS`.
+
+    Examples
+    --------
+    >>> g = dict(m1=130, m2=40)
+    >>> [m_above_120(g, r) for r in ("either", "both", "sum")]
+    [True, False, True]
+    """
+    m1, m2 = genome["m1"], genome["m2"]
+    if reading == "either":
+        return max(m1, m2) > 120
+    if reading == "both":
+        return min(m1, m2) > 120
+    if reading == "sum":
+        return m1 + m2 > 120
+    raise ValueError(f"reading={reading!r} is not one of {', '.join(M120_READINGS)}")
 
 
 def _m_above_120(baseline: dict, s: SweepSettings, workers: int, out: Path) -> dict:
-    """Solidity of random 0-240 genomes with max(m1, m2) above and at most 120."""
-    path_genomes = [r["genome"] for r in baseline[240]["rows"]][: max(60, s.n_random // 4)]
+    """Solidity of random 0-240 genomes above and at most 120, per reading of the sentence."""
+    path_genomes = [r["genome"] for r in baseline[240]["rows"]]
     values = _cached_map(_solidity_task, path_genomes, workers, out / "solidity-formula-0-240.json")
-    hi_m, lo_m = [], []
-    for g, v in zip(path_genomes, values, strict=True):
-        if np.isfinite(v):
-            (hi_m if max(g["m1"], g["m2"]) > 120 else lo_m).append(v)
-    diff = diff_ci(lo_m, hi_m)
-    return {"n": len(hi_m) + len(lo_m), "above": bootstrap_ci(hi_m), "below": bootstrap_ci(lo_m),
-            "diff": diff, "n_above": len(hi_m), "n_below": len(lo_m)}
+    by_reading = {}
+    for reading, (rule, words) in M120_READINGS.items():
+        hi_m, lo_m = [], []
+        for g, v in zip(path_genomes, values, strict=True):
+            if np.isfinite(v):
+                (hi_m if m_above_120(g, reading) else lo_m).append(v)
+        by_reading[reading] = {"rule": rule, "words": words, "n": len(hi_m) + len(lo_m),
+                               "above": bootstrap_ci(hi_m), "below": bootstrap_ci(lo_m),
+                               "diff": diff_ci(lo_m, hi_m), "n_above": len(hi_m),
+                               "n_below": len(lo_m)}
+    return {"sentence": M120_SENTENCE, "readings": by_reading}

@@ -223,14 +223,17 @@ def _units_section(src, outputs, missing) -> list[str]:
     return lines
 
 
-def write_report(out: Path, *, s, outputs, missing, outcomes, papers, facts, paper_fit,
-                 all_readings, ranks, baseline, m120) -> Path:
-    """Write ``report.md`` and ``gallery.html`` of the range sweep into ``out``.
+def report_inputs(out: Path, *, s, outputs, missing, outcomes, papers, facts, paper_fit,
+                  all_readings, ranks, m120) -> dict:
+    """Draw the pictures and return everything the report reads, as plain JSON data.
+
+    The result goes into ``results.json`` (``"report"``); :func:`report_text` rebuilds the
+    report from it alone.
 
     Parameters
     ----------
     out : path
-        The experiment folder.
+        The experiment folder (pictures in ``out/pictures``).
     s : SweepSettings
         The settings run.
     outputs : dict
@@ -249,17 +252,64 @@ def write_report(out: Path, *, s, outputs, missing, outcomes, papers, facts, pap
         Reading label -> output name.
     ranks : dict
         (range, reading label) -> percentiles of the table sets.
-    baseline : dict
-        Range -> the random genomes' rows.
     m120 : dict or None
-        Solidity of random 0-240 genomes with m above / at most 120.
+        Solidity of random 0-240 genomes by reading of "m1 and m2 exceed 120".
     """
-    out = Path(out)
+    import dataclasses  # (the settings as a plain dict)
+
     src = _sources(outcomes, papers, facts, outputs)
-    _pictures(out, src)
+    _pictures(Path(out), src)
+    return {"settings": dataclasses.asdict(s), "outputs": dict(outputs),
+            "missing": list(missing),
+            "src": {name: {str(hi): items for hi, items in by_range.items()}
+                    for name, by_range in src.items()},
+            "paper_fit": {str(hi): v for hi, v in paper_fit.items()},
+            "all_readings": dict(all_readings),
+            "ranks": [[hi, label, r] for (hi, label), r in sorted(ranks.items())],
+            "m120": m120, "runs": len(outcomes),
+            "seconds": sum(o.seconds or 0.0 for o in outcomes)}
+
+
+def _nan(v):
+    """``None`` (a non-finite number in strict JSON) back to NaN, throughout."""
+    if v is None:
+        return math.nan
+    if isinstance(v, dict):
+        return {k: _nan(x) for k, x in v.items()}
+    if isinstance(v, list):
+        return [_nan(x) for x in v]
+    return v
+
+
+def _unpack(doc: dict):
+    from types import SimpleNamespace  # (the settings' attributes, as the runs had them)
+
+    doc = _nan(doc)
+    s = SimpleNamespace(**doc["settings"])
+    s.ranges = tuple(s.ranges)
+    src = {name: {int(hi): items for hi, items in by_range.items()}
+           for name, by_range in doc["src"].items()}
+    paper_fit = {int(hi): rows for hi, rows in doc["paper_fit"].items()}
+    ranks = {(int(hi), label): r for hi, label, r in doc["ranks"]}
+    return s, src, paper_fit, ranks, doc
+
+
+def report_text(results: dict) -> str:
+    """Return the range sweep's ``report.md``, from its ``results.json`` alone.
+
+    Parameters
+    ----------
+    results : dict
+        ``results.json`` as a strict parser reads it (its ``"report"`` entry is
+        :func:`report_inputs`).
+    """
+    s, src, paper_fit, ranks, doc = _unpack(results["report"])
+    outputs, missing, all_readings = doc["outputs"], doc["missing"], doc["all_readings"]
+    m120 = doc["m120"] if isinstance(doc["m120"], dict) else None
     claim_rows, claim_notes, verdicts = _claims(src)
-    wall = sum(o.seconds or 0.0 for o in outcomes)
+    wall = doc["seconds"]
     main_output = next(iter(outputs.values()))
+    versions = sorted({r["code_version"] for r in results.get("runs", ())})
     lines = [
         "# Paper 001: the range sweep",
         "",
@@ -268,7 +318,10 @@ def write_report(out: Path, *, s, outputs, missing, outcomes, papers, facts, pap
         "paper 001 eq. 5 as printed: F = ((200000 − V̄) + σx + σy + σz)·|n22 − n23| / "
         f"(m1 + m2 + 1). Ranges: {', '.join(f'0-{h}' for h in s.ranges)}. Fitness outputs: "
         + ", ".join(f"{u}: `{o}`" for u, o in outputs.items())
-        + f". {len(outcomes)} runs; summed run time {wall:.0f} s on a shared 2-core machine.",
+        + f". {doc['runs']} runs; summed run time {wall:.0f} s on a shared 2-core machine; "
+        f"code {', '.join(versions)}. Every run's seed, settings, final genome and the "
+        "measured facts of every shape are in `results.json`, from which a test rebuilds "
+        "this report (tests/papers/test_results_recompute.py).",
         "",
         "Measured for the paper's shapes and ours alike (the paper only looked):",
         "",
@@ -315,8 +368,23 @@ def write_report(out: Path, *, s, outputs, missing, outcomes, papers, facts, pap
     for hi in s.ranges:
         lines += _table_section(hi, src, outputs, paper_fit, main_output)
     lines += ["The gallery (`gallery.html`) shows the same shapes as cards.", ""]
+    return "\n".join(lines) + "\n"
+
+
+def write_report(out: Path, results: dict) -> Path:
+    """Write ``report.md`` and ``gallery.html`` of the range sweep into ``out``.
+
+    Parameters
+    ----------
+    out : path
+        The experiment folder (its pictures drawn by :func:`report_inputs`).
+    results : dict
+        ``results.json`` as read back.
+    """
+    out = Path(out)
+    s, src, _, _, _ = _unpack(results["report"])
     _gallery(out, src, s)
-    return atomic_write(out / "report.md", "\n".join(lines) + "\n") or out / "report.md"
+    return atomic_write(out / "report.md", report_text(results)) or out / "report.md"
 
 
 def _msum(items_by_range) -> tuple[float, int, int]:
@@ -370,25 +438,31 @@ def _conclusions(src, verdicts, ranks, m120) -> list[str]:
                          f"{v['radius'][0]} by radius ratio: with eq. 5 as the fitness the "
                          "range makes no measurable difference of the kind the paper saw.")
     if m120 is not None:
-        lines.append(f"5. **m above 120:** among random 0-240 genomes the claim "
-                     f"{verdict(m120['diff'])} (solidity difference "
-                     f"{rep.ci_text(m120['diff'])}).")
+        lines.append("5. **m above 120:** among random 0-240 genomes, the claim that shapes "
+                     "whose m1 and m2 exceed 120 are spikier (lower solidity), per reading: "
+                     + "; ".join(f"{r['words']}: {verdict(r['diff'])} (difference "
+                                 f"{rep.ci_text(r['diff'])})"
+                                 for r in m120["readings"].values()) + ".")
     return lines + [""]
 
 
 def _m120_lines(m120, src) -> list[str]:
-    v = verdict(m120["diff"])
     lines = ["### m above 120", "",
-             f"Among {m120['n']} random genomes of 0-240, solidity with max(m1, m2) ≤ 120 "
-             f"({m120['n_below']}): {rep.ci_text(m120['below'])}; above 120 "
-             f"({m120['n_above']}): {rep.ci_text(m120['above'])}; difference "
-             f"{rep.ci_text(m120['diff'])}: the claim that m above 120 makes shapes spiky "
-             f"{v}."]
+             f"Paper 001 §IV: \"{m120['sentence']}\". The sentence can be read three ways; "
+             "each splits the random genomes of 0-240 into those above and those at most "
+             "120 and compares their solidity (converged formula grids; difference = at "
+             "most − above, positive where the claim holds; 95 % bootstrap).", ""]
+    rows = [[f"{r['words']} ({r['rule']})", f"{r['n_below']}: {rep.ci_text(r['below'])}",
+             f"{r['n_above']}: {rep.ci_text(r['above'])}", rep.ci_text(r["diff"]),
+             verdict(r["diff"])] for r in m120["readings"].values()]
+    lines += [rep.md_table(["reading", "at most 120: n, solidity", "above: n, solidity",
+                            "difference", "the claim"], rows), ""]
     t5 = src["paper"].get(240, [])
     if t5:
         lines.append("In the paper's Table V: " + "; ".join(
-            f"run {i['run']} (max m {rep.fmt(max(i['genome']['m1'], i['genome']['m2']))}) "
-            f"solidity {rep.fmt(i['solidity'])}" for i in t5) + ".")
+            f"run {i['run']} (m1 {rep.fmt(i['genome']['m1'])}, m2 "
+            f"{rep.fmt(i['genome']['m2'])}) solidity {rep.fmt(i['solidity'])}"
+            for i in t5) + ".")
     return lines + [""]
 
 

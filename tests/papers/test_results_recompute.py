@@ -12,26 +12,34 @@ from pathlib import Path
 
 import pytest
 
+from gielis.papers.interactive_report import report_text as interactive_report
+from gielis.papers.moea_settings import report_text as moea_report
 from gielis.papers.print_outcomes import report_text as print_outcomes_report
+from gielis.papers.sweep_report import report_text as range_sweep_report
 from gielis.papers.unit_scale_report import report_text as unit_scale_report
+from gielis.shapes.jsonfile import loads
 
 ROOT = Path(__file__).resolve().parents[2] / "experiments"
 #: Experiment name (``results.json``'s "experiment") -> its report, from the results alone.
-REPORTS = {"unit-scale": unit_scale_report, "print-outcomes": print_outcomes_report}
+REPORTS = {"unit-scale": unit_scale_report, "print-outcomes": print_outcomes_report,
+           "range-sweep": range_sweep_report, "interactive-sim": interactive_report,
+           "moea-settings": moea_report}
 _RESULTS = sorted(ROOT.glob("*/results.json"))
 
 
 @pytest.mark.parametrize("path", _RESULTS, ids=lambda p: p.parent.name)
 def test_report_is_rebuilt_from_the_committed_results(path):
-    results = json.loads(path.read_text(),
-                         parse_constant=lambda c: pytest.fail(f"{path}: {c} is not JSON"))
+    text = path.read_text()
+    json.loads(text, parse_constant=lambda c: pytest.fail(f"{path}: {c} is not JSON"))
+    results = loads(text)  # (the non-finite numbers the strict writer noted, put back)
     assert results["code_version"]
     for r in results.get("runs", ()):  # seeded runs: what a reader needs to redo each
-        assert {"seed", "settings", "genome", "code_version"} <= set(r), path
+        assert {"seed", "settings", "code_version"} <= set(r), path
+        assert {"genome", "final"} & set(r), path  # the final genome(s)
     for r in results.get("rows", ()):  # the paper's own shapes
         assert {"genome"} <= set(r), path
-    text = REPORTS[results["experiment"]](results)
-    assert text == (path.parent / "report.md").read_text()
+    report = REPORTS[results["experiment"]](results)
+    assert report == (path.parent / "report.md").read_text()
 
 
 @pytest.mark.parametrize("folder", sorted(p.parent for p in ROOT.glob("*/report.md")),

@@ -92,3 +92,22 @@ def test_quick_sweep_resumes_without_redoing_a_run(quick, capsys):
                  str(quick)]) == 0
     after = {p.name: p.stat().st_mtime_ns for p in (quick / "runs").glob("*.json")}
     assert before == after
+
+
+@pytest.mark.slow
+def test_committed_runs_of_every_code_version_rerun_to_the_same_genome():
+    # the committed sweep holds runs of three code versions (it was resumed): one quick run
+    # of each older version, redone on this code, must end at the genome it committed
+    from pathlib import Path
+
+    from gielis.papers.unit_scale import run_ep
+
+    path = Path(__file__).resolve().parents[2] / "experiments" / "unit-scale" / "results.json"
+    runs = json.loads(path.read_text())["runs"]
+    picked = {}
+    for r in sorted(runs, key=lambda r: (r["range"], r["k"], r["equation"], r["seed"])):
+        picked.setdefault(r["code_version"], r)  # each version's smallest range: seconds
+    assert len(picked) >= 2
+    for r in picked.values():
+        new = run_ep(r["k"], r["equation"], r["range"], r["seed"], **r["settings"])
+        assert new["genome"] == r["genome"], (r["code_version"], r["k"], r["seed"])
