@@ -89,8 +89,10 @@ def summary(results: dict) -> dict:
                 continue
             upper = sum(r["genome"] is not None and r["genome"]["m1"] > EXP1_RANGE / 2
                         and r["genome"]["m2"] > EXP1_RANGE / 2 for r in rs)
+            either = sum(r["genome"] is not None and max(r["genome"]["m1"], r["genome"]["m2"])
+                         > EXP1_RANGE / 2 for r in rs)
             exp1[eq] = {"m_sum": t_ci([r["m_sum"] for r in rs if r["genome"] is not None]),
-                        "upper": upper, "runs": rs,
+                        "upper": upper, "upper_either": either, "runs": rs,
                         "undefined": sum(r["genome"] is None for r in rs)}
         pct = {h: _percentile_stats(results["random"][str(h)], tables[h], k, s["best_of"])
                for h in ranges}
@@ -184,18 +186,20 @@ def report_text(results: dict) -> str:
         lines += ["## Paper 000 Experiment 1 at the same k", "",
                   f"EP on eq. 2 and eq. 3 (power, log10) in 0-{EXP1_RANGE}. Paper 000 §4.1: "
                   "\"the large majority of the best evolved objects had m1 and m2 values from "
-                  "the upper region of the search range\". Upper region: m1 and m2 both above "
-                  f"{EXP1_RANGE // 2}. \"undefined\": eq. 3 needs D > 0 and no genome the "
+                  "the upper region of the search range\". Upper region, read two ways: m1 "
+                  f"and m2 both above {EXP1_RANGE // 2} (\"m1 and m2 values\" both), or either "
+                  f"above {EXP1_RANGE // 2}. \"undefined\": eq. 3 needs D > 0 and no genome the "
                   "run tried had one (the EP then has no best).", ""]
         header = ["k", "equation", "final (m1, m2) per seed", "mean m1 + m2 [95 % t]",
-                  "upper region"]
+                  "upper region (both)", "upper region (either)"]
         rows = []
         for k, d in sm["ks"].items():
             for eq, e in d["exp1"].items():
                 rows.append([f"{k:g}", eq, ", ".join(
                     f"({r['genome']['m1']}, {r['genome']['m2']})" if r["genome"] else
                     "undefined" for r in e["runs"]),
-                             _ci(e["m_sum"], 3), f"{e['upper']}/{len(e['runs'])}"])
+                             _ci(e["m_sum"], 3), f"{e['upper']}/{len(e['runs'])}",
+                             f"{e['upper_either']}/{len(e['runs'])}"])
         lines += [rep.md_table(header, rows), ""]
     lines += ["## Conclusions", ""] + _conclusions(sm, ranges) + [""]
     lines += ["## The final shapes per k", "",
@@ -239,11 +243,12 @@ def _conclusions(sm: dict, ranges: list[int]) -> list[str]:
     for k in ks:
         e = sm["ks"][k]["exp1"]
         if e:
-            up.append(f"k = {k:g}: " + ", ".join(f"{eq} {v['upper']}/{len(v['runs'])}"
-                                                 for eq, v in e.items()))
+            up.append(f"k = {k:g}: " + ", ".join(
+                f"{eq} {v['upper']}/{len(v['runs'])} ({v['upper_either']}/{len(v['runs'])})"
+                for eq, v in e.items()))
     if up:
-        out.append("4. Paper 000 Experiment 1 runs ending in the upper region: "
-                   + "; ".join(up) + ".")
+        out.append("4. Paper 000 Experiment 1 runs ending in the upper region, m1 and m2 both "
+                   "above the middle (either above it): " + "; ".join(up) + ".")
     return out
 
 
