@@ -272,7 +272,8 @@ def _copy_picture(run, generation: int, idx: int, out: Path) -> str:
     src = thumb_path(run.run_dir, generation, idx)
     rel = f"{PICTURES}/{run.spec.name}-g{generation:03d}-{idx:02d}.png"
     dst = out / rel
-    if not dst.exists() and src.is_file():
+    # copied again when it differs: a rerun's shape at the same place is another shape
+    if src.is_file() and (not dst.exists() or dst.read_bytes() != src.read_bytes()):
         atomic_write(dst, src.read_bytes())
     return rel if dst.exists() else ""
 
@@ -531,9 +532,12 @@ def _conclusions(s, rise_ci, rho, taste_ci, assist_ci) -> list[str]:
         if rater == "faces":
             lines.append(f"- `{setting_name(rater, assist)}`: rho(rating, faces) "
                          f"{rep.ci_text(ci)} holds by construction (the rating is the faces), "
-                         "so it says nothing about the paper's finding. " + moved + ": the "
-                         "rating pulls the faces up while the second objective pulls them "
-                         "down, and the final front spans the whole trade-off.")
+                         "so it says nothing about the paper's finding. " + moved
+                         + (": the rating and the second objective (faces maximized) both "
+                            "pull the faces up, so there is no trade-off to span."
+                            if s.faces == "max" else
+                            ": the rating pulls the faces up while the second objective pulls "
+                            "them down, and the final front spans the whole trade-off."))
         else:
             lines.append(f"- `{setting_name(rater, assist)}`: rho(rating, faces) "
                          f"{rep.ci_text(ci)}: a person who rates by {rater} "

@@ -278,7 +278,7 @@ def _gallery(out: Path, outcomes, per_setting: int = 8) -> None:
         cards = []
         for k in pick:
             m = front[k]
-            img = f"pictures/{o.spec.name}-{k:03d}.png"
+            img = f"pictures/{o.spec.name}-{k:03d}-{rep.genome_tag(m['genome'])}.png"
             if rep.picture(m["genome"], out / img) is None:
                 continue
             cards.append({"img": img, "caption": f"{o.spec.label('setting')} #{k}",

@@ -2,7 +2,9 @@
 
 from __future__ import annotations
 
+import hashlib
 import html
+import json
 import math
 from collections.abc import Sequence
 from pathlib import Path
@@ -61,6 +63,27 @@ def md_table(header: Sequence[str], rows: Sequence[Sequence[object]]) -> str:
 def genome_text(genome: dict) -> str:
     """Format a genome as ``m1=5, m2=11, n11=7.1, ...`` in the tables' order."""
     return ", ".join(f"{g}={fmt(genome[g], 4)}" for g in GENE_ORDER if g in genome)
+
+
+def genome_tag(genome: dict) -> str:
+    """Return eight hex digits naming a genome, for the file names of its pictures.
+
+    A rerun whose run ends at another genome then never shows the old run's picture.
+
+    Parameters
+    ----------
+    genome : dict
+        A genome.
+
+    Examples
+    --------
+    >>> genome_tag({"m1": 0, "m2": 1}) == genome_tag({"m2": 1, "m1": 0})
+    True
+    >>> genome_tag({"m1": 0}) == genome_tag({"m1": 1})
+    False
+    """
+    text = json.dumps(genome, sort_keys=True)
+    return hashlib.sha1(text.encode(), usedforsecurity=False).hexdigest()[:8]
 
 
 def picture(genome: dict, path: Path, *, size: int = 160) -> Path | None:

@@ -119,7 +119,7 @@ def _pictures(out: Path, src) -> None:
         for hi, items in by_range.items():
             for i in items:
                 stem = f"paper-range{hi}-run{i['run']}" if name == "paper" else i["name"]
-                i["picture"] = f"{PICTURES}/{stem}.png"
+                i["picture"] = f"{PICTURES}/{stem}-{rep.genome_tag(i['genome'])}.png"
                 if rep.picture(i["genome"], out / i["picture"]) is None:
                     i["picture"] = ""
 
@@ -335,7 +335,9 @@ def report_text(results: dict) -> str:
         "- **printable**: `print_ok` of the print checks at 60 mm (closed, thick enough "
         "walls, supports, stable, one part).",
         "",
-        "Intervals are 95 % percentile bootstrap over the runs.",
+        "Intervals are 95 % percentile bootstrap over the runs (5 per range: a percentile "
+        "bootstrap of 5 values is about 0.63x as wide as a Student t-interval, so read "
+        "them as narrow; the ranges' runs are not paired, so no paired test applies).",
         "",
         "## The paper's claims, measured",
         "",

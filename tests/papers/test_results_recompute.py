@@ -53,3 +53,16 @@ def test_a_report_without_committed_results_says_so(folder):
 
 def test_unit_scale_results_are_committed():
     assert (ROOT / "unit-scale" / "results.json") in _RESULTS
+
+
+def test_range_sweep_genome_units_end_where_unit_scale_k1_does():
+    # two drivers of one EP: `gielis evolve --algorithm ep` through the run store (range
+    # sweep) and the formula-only pymoo loop of unit-scale at k = 1; same seed, same genome
+    sweep = json.loads((ROOT / "range-sweep" / "results.json").read_text())
+    k1 = {(r["range"], r["seed"]): r["genome"]
+          for r in json.loads((ROOT / "unit-scale" / "results.json").read_text())["runs"]
+          if r["k"] == 1 and r["equation"] == "eq5"}
+    genome_runs = [r for r in sweep["runs"] if r["labels"]["units"] == "genome"]
+    assert len(genome_runs) == 25
+    for r in genome_runs:
+        assert r["final"][0]["genome"] == k1[(r["labels"]["range"], r["seed"])], r["name"]
