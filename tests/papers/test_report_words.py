@@ -90,3 +90,15 @@ def test_readme_sphere_counts_match_the_unit_scale_results():
         rs = [r for r in runs if r["equation"] == eq and math.isclose(r["k"], float(k))]
         assert int(m) == len(rs)
         assert int(n) == sum(is_sphere(r["genome"]) for r in rs)
+
+
+def test_readme_range_sweep_sphere_counts_match_its_results():
+    text = " ".join((ROOT / "README.md").read_text().split())  # (claims wrap lines)
+    src = json.loads((ROOT / "range-sweep" / "results.json").read_text())["report"]["src"]
+    claims = re.findall(r"(genome units|print scale) (\d+) of (\d+) results are spheres", text)
+    assert {c[0] for c in claims} == {"genome units", "print scale"}
+    for where, n, m in claims:
+        items = [i for rows in src["genome" if where == "genome units" else "print"].values()
+                 for i in rows]
+        assert int(m) == len(items)
+        assert int(n) == sum(is_sphere(i["genome"]) for i in items), where
