@@ -25,9 +25,14 @@ REPORTS = {"unit-scale": unit_scale_report, "print-outcomes": print_outcomes_rep
            "range-sweep": range_sweep_report, "interactive-sim": interactive_report,
            "moea-settings": moea_report}
 _RESULTS = sorted(ROOT.glob("*/results.json"))
+#: Reports whose rebuild takes over ~20 s (range-sweep: 15 000 bootstrap resamples, 34 s
+#: under load 8): still run, marked slow.
+_SLOW = {"range-sweep"}
 
 
-@pytest.mark.parametrize("path", _RESULTS, ids=lambda p: p.parent.name)
+@pytest.mark.parametrize("path", [pytest.param(p, marks=pytest.mark.slow)
+                                  if p.parent.name in _SLOW else p for p in _RESULTS],
+                         ids=lambda p: p.parent.name)
 def test_report_is_rebuilt_from_the_committed_results(path):
     text = path.read_text()
     json.loads(text, parse_constant=lambda c: pytest.fail(f"{path}: {c} is not JSON"))
