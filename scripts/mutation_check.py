@@ -17,6 +17,7 @@ About a minute a mutant on the 2-core machine; not part of ``make test``.
 from __future__ import annotations
 
 import argparse
+import re
 import subprocess
 import sys
 import time
@@ -24,7 +25,8 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
 
-#: name: (file, the code, the bug, the tests that must fail, what the bug is)
+#: name: (file, the code, the bug, the tests that must fail, what the bug is); the code and
+#: the bug may be tuples of pieces, each replaced by its partner
 MUTANTS = {
     "sort-direction": (
         "gallery/scores_source.py", "        return (0, v)\n", "        return (0, -v)\n",
@@ -86,28 +88,141 @@ MUTANTS = {
     "verdict-sign": (
         "papers/sweep_report.py",
         "    if not expect_positive:\n        est, lo, hi = -est, -hi, -lo\n", "",
-        ["tests/papers/test_experiments.py::"
-             "test_range_sweep_numbers_are_finite_and_claims_are_judged"],
-        "a claim the paper states as negative judged as if positive (about 10 minutes)"),
+        ["tests/papers/test_experiments.py::test_each_claim_is_judged_by_the_sign_the_paper_states"],
+        "a claim the paper states as negative judged as if positive"),
+    "claims-radius-sign": (
+        "papers/sweep_report.py", "verdict(lrr, expect_positive=False)", "verdict(lrr)",
+        ["tests/papers/test_experiments.py::test_each_claim_is_judged_by_the_sign_the_paper_states"],
+        "the range sweep's radius claim (stated negative) judged as a positive one"),
+    "sheet-channel": (
+        "render/pictures.py", "        return depth_to_rgb(viewset.depth)\n",
+        "        return silhouette_to_rgb(viewset.silhouette)\n",
+        ["tests/render/test_cli_render.py::test_file_sheets"],
+        "a depth sheet drawn as silhouettes (the channel flag ignored)"),
+    "sheet-order": (
+        "render/pictures.py", "        sheet[y : y + h, x : x + w] = images[i]\n",
+        "        sheet[y : y + h, x : x + w] = images[n - 1 - i]\n",
+        ["tests/render/test_cli_render.py::test_file_sheets"],
+        "the sheet's tiles in reverse view order (not under their captions)"),
+    "silhouette-inverted": (
+        "render/pictures.py", "    rgb[silhouette] = _INK.astype(np.uint8)\n",
+        "    rgb[~silhouette] = _INK.astype(np.uint8)\n",
+        ["tests/render/test_cli_render.py::test_through_the_main_cli"],
+        "the silhouette mask inverted: the background inked, the shape left blank"),
+    "render-size-floor": (
+        "cli/render.py", "    renderer = render.Renderer(args.size, views,",
+        "    renderer = render.Renderer(max(args.size, 32), views,",
+        ["tests/render/test_cli_render.py::test_through_the_main_cli"],
+        "the --size asked for not the size drawn (a 32 px floor)"),
+    "taste-objective-measures": (
+        "evolve/objectives.py", "            return self.derive(measures)\n",
+        "            return self.derive({})\n",
+        ["tests/interactive/test_cli.py::test_rater_run_then_evolve_against_its_taste"],
+        "a taste objective computed without the shape's measures (one value for all)"),
+    "dask-killed-batch-lost": (
+        "parallel/dask.py",
+        ('"distributed.scheduler.allowed-failures": 1}',
+         "                    values = self._one_by_one(fn, ctx, items[s:e], on_crash, tag, s)"),
+        ('"distributed.scheduler.allowed-failures": 0}',
+         "                    values = [on_crash(i, 'its worker died') for i in items[s:e]]"),
+        ["tests/parallel/test_dask.py::"
+             "test_killing_a_worker_mid_map_loses_nothing_and_repeats_nothing"],
+        "the items of a batch whose worker was killed reported crashed, not run again"),
+    "dask-overlap": (
+        "parallel/dask.py", "            return [(s, min(n, s + size)) for s in range(0, n, size)]",
+        "            return [(max(0, s - 1), min(n, s + size)) for s in range(0, n, size)]",
+        ["tests/parallel/test_dask.py::"
+             "test_killing_a_worker_mid_map_loses_nothing_and_repeats_nothing"],
+        "batches overlapping by one item: an item finished twice"),
+    "next-partly-rated": (
+        "interactive/session.py", "        if missing:\n",
+        "        if len(missing) == len(self.shapes):\n",
+        ["tests/interactive/test_server_edges.py::test_a_next_with_one_shape_unrated_is_refused",
+         "tests/interactive/test_server_refuses.py"],
+        "'Next' taken once any shape of the generation is rated"),
+    "next-unrated": (
+        "interactive/session.py", "        if missing:\n", "        if False:\n",
+        ["tests/interactive/test_server_refuses.py::"
+             "test_next_before_every_shape_is_rated_is_refused"],
+        "'Next' taken with no shape rated (the order-dependent test's own bug)"),
+    "concurrent-ratings": (
+        "interactive/server.py", "ThreadPoolExecutor(1, thread_name_prefix",
+        "ThreadPoolExecutor(4, thread_name_prefix",
+        ["tests/interactive/test_server_edges.py::test_ratings_sent_at_once_are_all_stored"],
+        "the session's calls on 4 threads, not the one that owns its SQLite store"),
+    "turntable-index": (
+        "interactive/session.py",
+        'not 0 <= idx < len(self.shapes) or not self.shapes[idx]["valid"]',
+        'not 0 <= idx <= len(self.shapes) or not self.shapes[idx]["valid"]',
+        ["tests/interactive/test_server_edges.py::test_a_turntable_for_no_shape_is_refused"],
+        "a turntable index one past the last shape let through (an IndexError)"),
+    "csp-header": (
+        "interactive/server.py", "script-src 'self' 'unsafe-inline';",
+        "script-src 'self' 'unsafe-inline' https://cdn.jsdelivr.net;",
+        ["tests/interactive/test_server_edges.py::test_the_page_has_a_content_security_policy"],
+        "the rating page's policy letting scripts come from a CDN"),
+    "resume-damaged-config": (
+        "evolve/runner.py",
+        "    except (ValueError, TypeError, KeyError, AttributeError, OSError) as e:",
+        "    except (ValueError, OSError) as e:",
+        ["tests/evolve/test_resume_damaged.py"],
+        "a config.json without its config or with a bad value resumed as a traceback"),
+    "simplify-winding": (
+        "filescore/load.py", "    out = trimesh.Trimesh(pts, faces, process=False)\n",
+        "    out = trimesh.Trimesh(pts, faces[:, ::-1], process=False)\n",
+        ["tests/aesthetics/test_invariance.py::"
+             "test_scores_after_max_triangles_simplification_match_the_original"],
+        "the --max-triangles simplified mesh scored with its faces turned inside out"),
+    "paper001-typo": (
+        "shapes/presets.py", "(5, 11, 7.1, 8.3, 6.1,", "(5, 11, 7.1, 3.8, 6.1,",
+        ["tests/papers/test_paper001_tables.py"],
+        "a gene of paper 001's Table I mistyped in its preset (n12 = 8.3 entered as 3.8)"),
+    "measure-constant": (
+        "aesthetics/symmetry.py", "np.array([0.0, np.pi / m])", "np.array([0.0, 4 * np.pi / m])",
+        ["tests/aesthetics/test_defaults_vary.py"],
+        "formula_symmetry's S read a whole period (4π/m) on, where it equals R: always 1"),
+    "table-columns": (
+        "filescore/table.py",
+        "            cells = [_fmt(r.scores.get(n)) for n in score_names]\n",
+        "            cells = [_fmt(r.scores.get(n)) for n in sorted(score_names)]\n",
+        ["tests/cli/test_cli_score.py::test_the_table_shows_the_values_the_json_holds_best_first"],
+        "the score table's cells in another order than its headers"),
+    "table-sort-direction": (
+        "filescore/table.py", "        return 0, v\n", "        return 0, -v\n",
+        ["tests/cli/test_cli_score.py::test_the_table_shows_the_values_the_json_holds_best_first"],
+        "the score table sorting a minimized score high first"),
+    "gallery-values": (
+        "gallery/scores_source.py", "measures={k: float(v) for k, v in r.scores.items()}",
+        "measures={k: round(float(v), 2) for k, v in r.scores.items()}",
+        ["tests/gallery/test_site.py::test_scores_gallery_tables_show_the_values_the_json_holds"],
+        "a scores gallery showing the JSON's values rounded to 2 decimals"),
 }
 
 
-def run_mutant(name: str) -> tuple[bool, float]:
-    """Apply one mutant, run its tests, restore the file; True when a test failed."""
+def run_mutant(name: str) -> tuple[bool, float, str]:
+    """Apply one mutant, run its tests, restore the file.
+
+    Returns (whether a test failed, seconds, the first failing test).
+    """
     rel, code, bug, tests, _ = MUTANTS[name]
     path = ROOT / rel
-    original = path.read_text()
-    if original.count(code) != 1:
-        raise SystemExit(f"{name}: the code to mutate is not found exactly once in {rel} "
-                         "(it changed): update MUTANTS")
+    original = mutated = path.read_text()
+    codes, bugs = ((code,), (bug,)) if isinstance(code, str) else (code, bug)
+    for c, b in zip(codes, bugs, strict=True):
+        if original.count(c) != 1:
+            raise SystemExit(f"{name}: the code to mutate is not found exactly once in {rel} "
+                             f"(it changed): update MUTANTS ({c!r})")
+        mutated = mutated.replace(c, b)
     t0 = time.perf_counter()
     try:
-        path.write_text(original.replace(code, bug))
+        path.write_text(mutated)
         p = subprocess.run([sys.executable, "-m", "pytest", "-q", "-x", "-p", "no:cacheprovider",
                             "--no-header", *tests], cwd=ROOT, capture_output=True, text=True)
     finally:
         path.write_text(original)
-    return p.returncode == 1, time.perf_counter() - t0
+    # a test failed (1), not a collection error or no test run (2, 4, 5): the test saw it
+    failed = re.findall(r"^(?:FAILED|ERROR) (\S+)", p.stdout, re.MULTILINE)
+    return p.returncode == 1, time.perf_counter() - t0, failed[0] if failed else ""
 
 
 def main(argv=None) -> int:
@@ -119,13 +234,13 @@ def main(argv=None) -> int:
     names = [n for n in MUTANTS if not args.words or any(w in n for w in args.words)]
     if args.list or not names:
         for n in MUTANTS:
-            print(f"{n:<22} {MUTANTS[n][0]}: {MUTANTS[n][4]}")
+            print(f"{n:<24} {MUTANTS[n][0]}: {MUTANTS[n][4]}")
         return 0 if names or args.list else 2
     survived = []
     for n in names:
-        killed, secs = run_mutant(n)
-        print(f"{'killed  ' if killed else 'SURVIVED'} {n:<22} {secs:5.0f} s  {MUTANTS[n][4]}",
-              flush=True)
+        killed, secs, by = run_mutant(n)
+        print(f"{'killed  ' if killed else 'SURVIVED'} {n:<24} {secs:5.0f} s  {MUTANTS[n][4]}"
+              + (f"\n         by {by}" if by else ""), flush=True)
         if not killed:
             survived.append(n)
     print(f"{len(names) - len(survived)} of {len(names)} mutants killed"

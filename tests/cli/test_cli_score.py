@@ -357,3 +357,42 @@ def test_the_table_fits_an_80_column_terminal_and_wide_shows_every_score(mixed, 
     head = out.splitlines()[0].split()
     assert head[1:-2] == doc["scores"]  # every score, in the outputs' order
     assert "more scores" not in err
+
+
+def test_the_table_shows_the_values_the_json_holds_best_first(mixed, tmp_path, capsys):
+    """Every cell of the printed table is the JSON's value of that file and score, to the
+    table's rounding, under the right header; sorted by a minimized score, the rows go from
+    its lowest value up (files without it last).
+
+    Bug guarded: columns shifted against their headers (a score shown under another's
+    name), a row showing another file's scores, a minimized score sorted high first: the
+    other tests read the JSON or the header, not the numbers a user reads off the screen.
+    """
+    js = tmp_path / "s.json"
+    key = "normal_hist_entropy"  # minimized
+    rc, out, _ = _score(capsys, *(mixed / n for n in GOOD), "--measures",
+                        "normal_hist,view_complexity,print_checks", "--json", js,
+                        "--sort", key, "--wide")
+    assert rc == 0
+    doc = json.loads(js.read_text())
+    files = {Path(f["file"]).name: f["scores"] for f in doc["files"]}
+    lines = out.splitlines()
+    head = lines[0].split()
+    names = head[1:-2]
+    assert names == doc["scores"] and len(names) >= 8  # --wide: every score, in order
+    shown = []
+    for line in lines[1:]:
+        cells = line.split()
+        name = next(n for n in files if cells[0].endswith(n))
+        shown.append(name)
+        for col, cell in zip(names, cells[1:1 + len(names)], strict=True):
+            v = files[name][col]
+            if v is None or (isinstance(v, float) and math.isnan(v)):
+                assert cell == "-", (name, col, cell)
+            else:
+                assert math.isclose(float(cell), v, rel_tol=5e-4, abs_tol=5e-5), \
+                    (name, col, cell, v)
+    assert sorted(shown) == sorted(GOOD)
+    want = sorted(files, key=lambda n: (math.isnan(files[n][key]), files[n][key]))
+    assert [files[n][key] for n in shown] == [files[n][key] for n in want]
+    assert len({files[n][key] for n in shown}) >= 3  # the order says something

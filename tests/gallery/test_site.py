@@ -336,3 +336,88 @@ def test_measure_notes_quote_the_measures_own_constants(monkeypatch):
     info = describe()
     assert "0.25 mm nozzle" in info["wall_mm"]["explanation"]
     assert "52.5°" in info["support_share"]["explanation"]
+
+
+class _Tables(HTMLParser):
+    """Each <table>'s class, header texts and rows of (data-value, text) cells; each row's
+    attributes."""
+
+    def __init__(self):
+        super().__init__()
+        self.tables: list[dict] = []
+        self._cell = None
+
+    def handle_starttag(self, tag, attrs):
+        a = dict(attrs)
+        if tag == "table":
+            self.tables.append({"class": a.get("class", ""), "head": [], "rows": []})
+        elif tag == "tr" and self.tables:
+            self.tables[-1]["rows"].append({"attrs": a, "cells": []})
+        elif tag in ("th", "td") and self.tables:
+            self._cell = {"tag": tag, "value": a.get("data-value"), "text": ""}
+
+    def handle_endtag(self, tag):
+        if tag in ("th", "td") and self._cell is not None:
+            t, cell = self.tables[-1], self._cell
+            self._cell = None
+            cell["text"] = " ".join(cell["text"].split())
+            if cell["tag"] == "th":
+                t["head"].append(cell["text"])
+            else:
+                t["rows"][-1]["cells"].append(cell)
+
+    def handle_data(self, data):
+        if self._cell is not None:
+            self._cell["text"] += data
+
+
+def _tables(path: Path) -> dict[str, dict]:
+    p = _Tables()
+    p.feed(path.read_text())
+    for t in p.tables:  # the header's row holds no data cells
+        t["rows"] = [r for r in t["rows"] if r["cells"]]
+    return {t["class"]: t for t in p.tables}
+
+
+def _shows(text: str, v) -> bool:
+    """Whether a page's text shows the number ``v`` (4 significant digits, NaN as —)."""
+    if v is None or not np.isfinite(v):
+        return text == "—"
+    return abs(float(text) - v) <= 5e-4 * abs(v) + 1e-12
+
+
+def test_scores_gallery_tables_show_the_values_the_json_holds(scores_gallery, scores_json):
+    """The ranking table of a scores gallery and each file's page show, for every file and
+    score, the value its scores JSON holds: the cell's sort key exactly, the text to its
+    4 significant digits, under the score's own header; and every scored file has a row.
+
+    Bug guarded: values rounded or changed on the way from the JSON to the page, a column
+    shown under another score's header, a row holding another file's values; the other
+    gallery tests check the order and the links, not the numbers shown.
+    """
+    doc = json.loads(scores_json.read_text())
+    scored = {Path(f["file"]).name: f["scores"] for f in doc["files"] if f["error"] is None}
+    table = _tables(scores_gallery / "index.html")["shapes"]
+    head = [h.split()[0] for h in table["head"]]
+    cols = [h for h in head if h in doc["scores"]]
+    assert head[:3] == ["rank", "shape", "name"] and set(cols) == set(doc["scores"])
+    rows = {}
+    for row in table["rows"]:
+        cells = dict(zip(head, row["cells"], strict=True))
+        name = cells["name"]["value"]
+        rows[name] = row
+        for c in cols:
+            v = scored[name][c]
+            if v is None or not np.isfinite(v):
+                assert cells[c]["value"] == "", (name, c)
+            else:
+                assert float(cells[c]["value"]) == v, (name, c, cells[c]["value"], v)
+            assert _shows(cells[c]["text"], v), (name, c, cells[c]["text"], v)
+    assert set(rows) == set(scored) and len(scored) == 3
+    for name, row in rows.items():  # the file's own page: its measures table
+        page = _tables(scores_gallery / "shapes" / f"{row['attrs']['data-slug']}.html")
+        shown = {r["cells"][0]["text"]: r["cells"][1]["text"]
+                 for r in page["measures"]["rows"]}
+        assert set(shown) == set(scored[name]), name
+        for c, text in shown.items():
+            assert _shows(text, scored[name][c]), (name, c, text, scored[name][c])

@@ -76,6 +76,27 @@ def test_a_stale_rating_is_refused_and_not_stored(served):
     assert not [r for r in cur if r[0] == g + 1] and (g, 0, 4, "person") in cur
 
 
+def test_a_next_with_one_shape_unrated_is_refused(served):
+    """Bug guarded: "Next" taken once some shapes are rated (or all but one), the last
+    shape's rating never asked for: refused (422) naming the shape that waits, the run on the
+    same generation, nothing stored for it."""
+    srv, raw, base = served
+    g = _generation(raw, base)
+    if raw.request("GET", base + "api/state")[1]["to_rate"] == 0:  # rated by another test
+        assert raw.post(base + "api/next", {"generation": g})[0] == 200
+        g += 1
+    for i in range(POP - 1):
+        assert raw.post(base + "api/rate", {"generation": g, "shape": i, "rating": 3})[0] == 200
+    status, state = raw.request("GET", base + "api/state")
+    unrated = [s["idx"] for s in state["shapes"] if s["rating"] is None]
+    assert unrated == [POP - 1], state["shapes"]
+    status, answer = raw.post(base + "api/next", {"generation": g})
+    assert status == 422 and "wait for a rating" in answer["error"], answer
+    assert answer["error"].endswith(str(POP))  # shapes are numbered from 1 on the page
+    assert _generation(raw, base) == g
+    assert not [r for r in stored_ratings(srv.run_dir)[0] if r[:2] == (g, POP - 1)]
+
+
 def test_a_next_for_another_generation_is_refused(served):
     """Bug guarded: "Next" naming a generation other than the current one advancing anyway."""
     _, raw, base = served

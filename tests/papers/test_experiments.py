@@ -183,3 +183,40 @@ def test_distinct_vectors_count_a_point_once_per_setting():
     fronts = {"a": a, "b": np.array([[0.4, 0.4]])}
     assert merged_front_counts(fronts) == {"a": 3, "b": 0}  # genomes: the repeat counts twice
     assert merged_front_counts(fronts, distinct=True) == {"a": 2, "b": 0}
+
+
+@pytest.mark.parametrize("data_agrees", [True, False])
+def test_each_claim_is_judged_by_the_sign_the_paper_states(data_agrees):
+    """The range sweep's three claims, on hand-made runs whose differences are plain: the
+    diverse ranges' shapes far apart (D2), solid, and of even radius against spiky ranges'
+    alike, hollow and uneven ones, or the other way round. The radius claim is stated as a
+    negative difference (diverse minus spiky log radius ratio < 0), the other two positive.
+
+    Bug guarded: the radius claim judged as if positive (its verdict reversed), or a sign
+    flip lost in ``verdict``; the quick sweep's report test sees its own intervals only, which
+    may straddle 0 whatever the sign.
+    """
+    from gielis.papers.paper001 import DIVERSE, SPIKY
+    from gielis.papers.sweep_report import _claims
+
+    rng = np.random.default_rng(4)
+    apart, alike = (0.9, 0.3) if data_agrees else (0.3, 0.9)
+
+    def runs(hi):
+        diverse = hi in DIVERSE
+        spread = 1.0 if diverse == data_agrees else 0.01  # how far apart its D2s are
+        solid = apart if diverse else alike
+        radius = (0.1, 2.0)[diverse != data_agrees]
+        return [{"d2": list(np.abs(1.0 + spread * rng.normal(size=32))),
+                 "solidity": solid + 0.01 * k, "log_radius_ratio": radius + 0.01 * k}
+                for k in range(3)]
+
+    src = {"paper": {hi: runs(hi) for hi in DIVERSE + SPIKY}}
+    _, _, verdicts = _claims(src)
+    for claim, stated_positive in (("diversity", True), ("solidity", True),
+                                   ("radius", False)):
+        said, (est, lo, hi) = verdicts["paper"][claim]
+        assert lo <= est <= hi and (lo > 0 or hi < 0), (claim, est, lo, hi)  # clear data
+        favours = (lo > 0) == stated_positive  # the difference has the stated sign
+        assert favours == data_agrees, (claim, est, lo, hi)
+        assert said == ("agrees" if favours else "disagrees"), (claim, said, est)
