@@ -66,6 +66,16 @@ MUTANTS = {
         "np.linalg.eigvalsh(b)[:n_components]",
         ["tests/aesthetics/test_complexity.py::test_distance_helpers"],
         "the smallest MDS eigenvalues kept instead of the largest"),
+    "mds-sum": (
+        "aesthetics/complexity.py", "    return float(np.sqrt(np.clip(ev, 0, None).sum() / n))\n",
+        "    return float(dist.sum())\n",
+        ["tests/aesthetics/test_complexity.py::test_distance_helpers"],
+        "the MDS spread replaced by the sum of the distances (positive, as the old test asked)"),
+    "mds-centring": (
+        "aesthetics/complexity.py", "    b = -0.5 * j @ (dist**2) @ j\n",
+        "    b = -0.5 * (dist**2)\n",
+        ["tests/aesthetics/test_complexity.py::test_distance_helpers"],
+        "the squared distances not double-centred before the eigenvalues"),
     "score-outputs": (
         "aesthetics/scoring.py", "            v = float(vals[o])\n",
         "            v = float(vals[sorted(m.outputs)[0]])\n",
@@ -90,6 +100,11 @@ MUTANTS = {
         "    if not expect_positive:\n        est, lo, hi = -est, -hi, -lo\n", "",
         ["tests/papers/test_experiments.py::test_each_claim_is_judged_by_the_sign_the_paper_states"],
         "a claim the paper states as negative judged as if positive"),
+    "moea-overlap": (
+        "papers/moea_settings.py", "ci[2] >= shares[best][1])", "ci[0] >= shares[best][1])",
+        ["tests/papers/test_experiments.py::"
+             "test_moea_verdict_says_not_decided_when_the_top_intervals_overlap"],
+        "a rival's interval taken to overlap the best one's only when its mean does"),
     "claims-radius-sign": (
         "papers/sweep_report.py", "verdict(lrr, expect_positive=False)", "verdict(lrr)",
         ["tests/papers/test_experiments.py::test_each_claim_is_judged_by_the_sign_the_paper_states"],
@@ -107,8 +122,13 @@ MUTANTS = {
     "silhouette-inverted": (
         "render/pictures.py", "    rgb[silhouette] = _INK.astype(np.uint8)\n",
         "    rgb[~silhouette] = _INK.astype(np.uint8)\n",
-        ["tests/render/test_cli_render.py::test_through_the_main_cli"],
+        ["tests/render/test_cli_render.py::test_file_sheets"],
         "the silhouette mask inverted: the background inked, the shape left blank"),
+    "sheet-blank": (
+        "render/pictures.py", "        return viewset.color\n",
+        "        return np.full_like(viewset.color, BACKGROUND)\n",
+        ["tests/render/test_cli_render.py::test_through_the_main_cli"],
+        "a blank colour sheet written with exit code 0"),
     "render-size-floor": (
         "cli/render.py", "    renderer = render.Renderer(args.size, views,",
         "    renderer = render.Renderer(max(args.size, 32), views,",
@@ -221,7 +241,7 @@ def run_mutant(name: str) -> tuple[bool, float, str]:
     finally:
         path.write_text(original)
     # a test failed (1), not a collection error or no test run (2, 4, 5): the test saw it
-    failed = re.findall(r"^(?:FAILED|ERROR) (\S+)", p.stdout, re.MULTILINE)
+    failed = re.findall(r"^(?:FAILED|ERROR) (.+?)(?: - .*)?$", p.stdout, re.MULTILINE)
     return p.returncode == 1, time.perf_counter() - t0, failed[0] if failed else ""
 
 

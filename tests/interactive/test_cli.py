@@ -22,8 +22,6 @@ def test_bad_arguments_are_one_line_and_exit_2(tmp_path, capsys):
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(reason="failed on the merged main of 2026-12-18 (interactive "
-                          "rebuilt on evolve); see the note", strict=False)
 def test_rater_run_then_evolve_against_its_taste(tmp_path, capsys):
     run = tmp_path / "sim"
     assert main(["interactive", "--rater", "faces", "--pop", "6", "--generations", "3",
@@ -33,14 +31,20 @@ def test_rater_run_then_evolve_against_its_taste(tmp_path, capsys):
     taste = json.loads((run / "taste.json").read_text())
     assert taste["n"] == 18
     ev = tmp_path / "ev"
+    # --require none: evolve requires print_ok by default, and random donuts rarely pass it
+    # (every candidate was infeasible, the front empty: the test failed on the merged main)
     assert main(["evolve", "--genome", "donut", "--objectives", f"taste:{run},faces:min",
-                 "--pop", "6", "--generations", "1", "--workers", "2", "--run", str(ev)]) == 0
+                 "--require", "none", "--pop", "6", "--generations", "1", "--workers", "2",
+                 "--run", str(ev)]) == 0
     front = json.loads((ev / "summary.json").read_text())["front"]
     # each member's taste objective is what the saved taste predicts from its own measures
     # (bug guarded: the objective read from another member, another run's taste, or a
     # constant; the old check accepted anything in [-2, 13])
     taste_model = load_taste(run)
     assert front
+    # the taste tells the members from a shape it knows nothing of (so a constant objective,
+    # or one read from no measures, cannot pass the check below)
+    assert any(abs(taste_model(m["measures"]) - taste_model({})) > 1e-3 for m in front)
     for m in front:
         assert m["objectives"][f"taste:{run}"] == pytest.approx(taste_model(m["measures"]),
                                                                 rel=1e-6, abs=1e-6)

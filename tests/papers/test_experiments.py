@@ -171,6 +171,13 @@ def test_moea_verdict_says_not_decided_when_the_top_intervals_overlap():
     text = _verdicts("cx50-mut10", zero, close)
     assert "**Not decided**" in text and "cx90-mut10 (0.4 [0.28, 0.506])" in text
     assert "Agrees**: 50" not in text
+    # a rival whose mean lies below the best interval but whose interval reaches into it
+    # still overlaps (bug guarded: the overlap read from the rival's mean, not its bounds)
+    reach = {**close, "cx90-mut10": (0.25, 0.2, 0.35)}
+    text = _verdicts("cx50-mut10", zero, reach)
+    assert "**Not decided**" in text and "cx90-mut10 (0.25 [0.2, 0.35])" in text
+    apart_by_a_hair = {**close, "cx90-mut10": (0.25, 0.2, 0.32)}
+    assert "**Agrees**: 50 % / 10 %" in _verdicts("cx50-mut10", zero, apart_by_a_hair)
     assert "**Disagrees**: the largest share is cx90-mut10" in _verdicts(
         "cx90-mut10", zero, {**apart, "cx90-mut10": (0.7, 0.6, 0.8)})
 
