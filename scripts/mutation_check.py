@@ -10,8 +10,13 @@ written into the working tree, which the editable install imports)::
     .venv/bin/python scripts/mutation_check.py            # every mutant
     .venv/bin/python scripts/mutation_check.py mirror taste   # those whose name has a word
     .venv/bin/python scripts/mutation_check.py --list
+    .venv/bin/python scripts/mutation_check.py --baseline   # first: do the tests pass as is?
 
-About a minute a mutant on the 2-core machine; not part of ``make test``.
+Tests run with ``--runxfail``: an xfail mark would read a killing failure as expected.
+``--baseline`` first runs the chosen mutants' tests on the code as it is; they must pass,
+or every mutant would be "killed" by a test that fails anyway. 10 s to 3 min a mutant
+(the taste one is the longest), about 25 minutes for all on the 2-core machine; not part
+of ``make test``.
 """
 
 from __future__ import annotations
@@ -219,6 +224,27 @@ MUTANTS = {
 }
 
 
+def _pytest(tests) -> subprocess.CompletedProcess:
+    return subprocess.run([sys.executable, "-m", "pytest", "-q", "-x", "-p", "no:cacheprovider",
+                           "--no-header", "--runxfail", *tests], cwd=ROOT, capture_output=True,
+                          text=True)
+
+
+def _failures(p: subprocess.CompletedProcess) -> list[str]:
+    return re.findall(r"^(?:FAILED|ERROR) (.+?)(?: - .*)?$", p.stdout, re.MULTILINE)
+
+
+def baseline(names) -> bool:
+    """Run the tests of ``names`` on the code as it is; True when they all pass."""
+    tests = list(dict.fromkeys(t for n in names for t in MUTANTS[n][3]))
+    t0 = time.perf_counter()
+    p = _pytest(tests)
+    print(f"baseline: {len(tests)} test targets {'pass' if p.returncode == 0 else 'FAIL'} "
+          f"({time.perf_counter() - t0:.0f} s)"
+          + "".join(f"\n         {f}" for f in _failures(p)), flush=True)
+    return p.returncode == 0
+
+
 def run_mutant(name: str) -> tuple[bool, float, str]:
     """Apply one mutant, run its tests, restore the file.
 
@@ -236,12 +262,11 @@ def run_mutant(name: str) -> tuple[bool, float, str]:
     t0 = time.perf_counter()
     try:
         path.write_text(mutated)
-        p = subprocess.run([sys.executable, "-m", "pytest", "-q", "-x", "-p", "no:cacheprovider",
-                            "--no-header", *tests], cwd=ROOT, capture_output=True, text=True)
+        p = _pytest(tests)
     finally:
         path.write_text(original)
     # a test failed (1), not a collection error or no test run (2, 4, 5): the test saw it
-    failed = re.findall(r"^(?:FAILED|ERROR) (.+?)(?: - .*)?$", p.stdout, re.MULTILINE)
+    failed = _failures(p)
     return p.returncode == 1, time.perf_counter() - t0, failed[0] if failed else ""
 
 
@@ -250,12 +275,17 @@ def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("words", nargs="*", help="run only mutants whose name holds one of these")
     ap.add_argument("--list", action="store_true", help="list the mutants and exit")
+    ap.add_argument("--baseline", action="store_true",
+                    help="first check that the mutants' tests pass on the code as it is")
     args = ap.parse_args(argv)
     names = [n for n in MUTANTS if not args.words or any(w in n for w in args.words)]
     if args.list or not names:
         for n in MUTANTS:
             print(f"{n:<24} {MUTANTS[n][0]}: {MUTANTS[n][4]}")
         return 0 if names or args.list else 2
+    if args.baseline and not baseline(names):
+        print("the tests fail without a mutant: fix them first (a kill would mean nothing)")
+        return 2
     survived = []
     for n in names:
         killed, secs, by = run_mutant(n)
