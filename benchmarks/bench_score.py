@@ -91,9 +91,12 @@ def plain_loop(paths: list[Path], names: tuple[str, ...]) -> list[dict]:
     """Load, new renderer, render, score, close: one file at a time, in this process."""
     import gielis.aesthetics as aesthetics
     import gielis.render as render
+    from gielis.aesthetics import POLICY_FILE
     from gielis.aesthetics.printability import printability
     from gielis.filescore.scorer import RENDER_SIZE, RENDER_VIEWS
 
+    # a file prints at its own size, as score_files checks it (not at the 60 mm default)
+    sized = {m: POLICY_FILE.print_options for m in names if m in ("print_checks", "thinnest_wall")}
     out = []
     for p in paths:
         mesh = gielis.load_mesh(p)
@@ -101,10 +104,11 @@ def plain_loop(paths: list[Path], names: tuple[str, ...]) -> list[dict]:
         try:
             cull = bool(mesh.is_watertight and mesh.is_winding_consistent)
             views = r.render(mesh, channels=("silhouette", "depth"), cull=cull)
-            s = dict(aesthetics.score(mesh, views=views, measures=list(names)))
+            s = dict(aesthetics.score(mesh, views=views, measures=list(names),
+                                      options=sized or None))
         finally:
             r.close()
-        printability(mesh)
+        printability(mesh, **POLICY_FILE.print_options)
         out.append(s)
     return out
 

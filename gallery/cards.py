@@ -89,7 +89,8 @@ def print_badge(report: dict | None) -> dict | None:
 def slicer_line(fields: dict | None) -> str | None:
     """Return ``"≈ 45 min · 12 g"`` from a shape's slicer fields (None without them).
 
-    A shape the slicer refused reads ``"slicer refused"`` (its message is the title).
+    The time and filament read as :func:`gielis.filescore.slicer.card_text` writes them; a
+    shape the slicer refused reads ``"slicer refused"`` (its message is the title).
 
     Parameters
     ----------
@@ -98,10 +99,6 @@ def slicer_line(fields: dict | None) -> str | None:
 
     Examples
     --------
-    >>> slicer_line({"slicer_ok": True, "slicer_minutes": 44.6, "slicer_filament_g": 12.2})
-    '≈ 45 min · 12 g'
-    >>> slicer_line({"slicer_ok": True, "slicer_minutes": 125, "slicer_filament_g": 40})
-    '≈ 2 h 5 min · 40 g'
     >>> slicer_line({"slicer_ok": False, "slicer_message": "empty layers"})
     'slicer refused'
     """
