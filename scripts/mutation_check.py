@@ -231,7 +231,8 @@ def _pytest(tests) -> subprocess.CompletedProcess:
 
 
 def _failures(p: subprocess.CompletedProcess) -> list[str]:
-    return re.findall(r"^(?:FAILED|ERROR) (.+?)(?: - .*)?$", p.stdout, re.MULTILINE)
+    # the short summary's lines (not captured log lines, which may start with ERROR too)
+    return re.findall(r"^(?:FAILED|ERROR) (tests/.+?)(?: - .*)?$", p.stdout, re.MULTILINE)
 
 
 def baseline(names) -> bool:
