@@ -10,6 +10,8 @@ import subprocess
 import sys
 from pathlib import Path
 
+import pytest
+
 from gielis import FLOORS
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -36,6 +38,7 @@ def test_a_folder_imported_by_its_folder_name_fails_at_once():
     assert loaded == "loaded"  # no folder stayed imported, nothing of theirs ran
 
 
+@pytest.mark.slow
 def test_pytest_from_another_directory_runs_the_renderer_tests(tmp_path):
     """Bug guarded: a test fixture importing the folder ``render`` (found only when the
     repository root is the working directory), so ``python -m pytest`` started elsewhere

@@ -1,5 +1,7 @@
 import os
 
+import pytest
+
 from gielis import space
 from gielis.evolve.evaluate import CRASH_REASON, GenomeEvaluator, evaluate_task, genome_key
 
@@ -48,6 +50,7 @@ def _corpus(n_per_range: int, seed: int = 7):
             yield sp, sp.to_genome(row)
 
 
+@pytest.mark.slow
 def test_formula_only_evaluation_skips_the_mesh_but_not_its_verdict():
     """Formula measures are scored without a mesh; validity and values are the mesh path's."""
     from gielis.evolve.evaluate import evaluate_genome  # the single-genome entry point

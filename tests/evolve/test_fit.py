@@ -100,6 +100,7 @@ def test_round_trip_of_random_genomes_through_stl(tmp_path):
         assert abs(d - own) < 0.5 * max(d, own) + 2e-3
 
 
+@pytest.mark.slow
 def test_fit_finds_a_turned_rotated_scaled_preset():
     """The star preset turned, tilted, scaled by 37 and moved: the fit finds its lobes
     (m1 = 6, m2 = 4), its pole axis among the principal axes, and lies on it."""

@@ -7,6 +7,8 @@ import subprocess
 import sys
 from pathlib import Path
 
+import pytest
+
 from gielis.cli import main
 from gielis.evolve import RunConfig, run_evolution
 
@@ -35,6 +37,7 @@ def _writer(run_dir: Path, pause: float) -> subprocess.Popen:
                             stdout=subprocess.PIPE, text=True)
 
 
+@pytest.mark.slow
 def test_a_second_writer_exits_2_and_the_first_run_is_undisturbed(tmp_path, capsys, table):
     run_evolution(RunConfig(**CFG), tmp_path / "alone", export=False, progress=lambda s: None)
     run_dir = tmp_path / "run"
@@ -60,6 +63,7 @@ def test_a_second_writer_exits_2_and_the_first_run_is_undisturbed(tmp_path, caps
     assert table(run_dir) == table(tmp_path / "alone")
 
 
+@pytest.mark.slow
 def test_a_killed_writers_run_resumes_at_once(tmp_path, capsys, table):
     run_dir = tmp_path / "run"
     first = _writer(run_dir, 30.0)

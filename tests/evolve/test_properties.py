@@ -64,6 +64,7 @@ def _hv_pair(a, b):
     return hv((a - lo) / (hi - lo)), hv((b - lo) / (hi - lo))
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("algorithm", sorted(OBJECTIVES))
 def test_beats_random_sampling_of_as_many_evaluations(tmp_path, algorithm):
     objs = resolve_objectives(OBJECTIVES[algorithm])

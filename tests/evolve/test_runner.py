@@ -261,6 +261,7 @@ def test_ep_breeds_distinct_children_and_reports_a_true_best(tmp_path, quick_con
     assert best["objectives"][EP_OBJECTIVE] == pytest.approx(max(stored.values()))
 
 
+@pytest.mark.slow
 def test_image_objectives_with_two_workers(tmp_path, quick_config, table):
     cfg = quick_config(objectives=("view_complexity", "mirror_symmetry"), pop=8,
                        generations=2, workers=2, resolution=32)

@@ -111,6 +111,7 @@ def test_workers_match_in_process_and_keep_order(folder):
         assert a.scores == pytest.approx(b.scores, nan_ok=True)
 
 
+@pytest.mark.slow
 def test_a_crashing_worker_loses_only_its_file(folder):
     paths = [folder / n for n in GOOD] + [folder / "empty.stl"]
     recs = list(score_files(paths, MESH_ONLY, workers=2, scorer=crashing_scorer))

@@ -44,6 +44,7 @@ def _slicer_watertight(path: Path) -> bool:
     return bool(np.all(counts == 2))
 
 
+@pytest.mark.slow
 def test_batch_of_real_world_like_files_reports_watertight_as_a_slicer_does(tmp_path):
     files = dict(_corpus.write_seamed(tmp_path / "seam", scales=(1.0,)))
     files.update(_corpus.write_stl_variants(tmp_path / "stl"))

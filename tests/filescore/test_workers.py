@@ -2,6 +2,8 @@
 
 import math
 
+import pytest
+
 import gielis
 from gielis.filescore import score_files
 
@@ -13,6 +15,7 @@ def _same(a: dict, b: dict) -> bool:
     return a.keys() == b.keys() and all((nan(a[k]) and nan(b[k])) or a[k] == b[k] for k in a)
 
 
+@pytest.mark.slow
 def test_default_measures_are_identical_with_one_or_two_workers(tmp_path):
     paths = []
     for i, name in enumerate(["star", "heart", "star", "heart", "star"]):

@@ -10,7 +10,7 @@ from pathlib import Path
 
 import pytest
 
-pytestmark = pytest.mark.browser
+pytestmark = [pytest.mark.browser, pytest.mark.slow]  # a browser each: in make test-slow
 
 #: name -> (width, height, device pixels per CSS pixel)
 WIDTHS = {"desktop": (1280, 800, 1), "phone": (390, 844, 3)}

@@ -3,6 +3,8 @@ worker."""
 
 import os
 
+import pytest
+
 from gielis.gallery.render_jobs import CRASH_REASON, run_jobs
 
 
@@ -14,6 +16,7 @@ def dies_for_b(job):
             "seconds": 0.0}
 
 
+@pytest.mark.slow
 def test_a_job_that_kills_its_worker_fails_alone_and_the_gallery_goes_on():
     jobs = [{"slug": s} for s in "abcde"]
     seen = []

@@ -227,6 +227,7 @@ def test_view_mesh_round_trips_within_quantisation():
     assert len(f) <= 2600 and np.allclose(v.min(0), big.vertices.min(0), atol=span * 0.05)
 
 
+@pytest.mark.slow
 def test_only_the_first_final_shapes_get_a_3mf(run_dir, tmp_path):
     import json
 

@@ -9,7 +9,7 @@ from gielis.interactive.server import RatingServer
 
 from .conftest import screenshot, stored_ratings
 
-pytestmark = pytest.mark.browser
+pytestmark = [pytest.mark.browser, pytest.mark.slow]  # a browser each: in make test-slow
 
 
 def _page(browser, width=1280, height=900):
@@ -30,8 +30,6 @@ def _ratings_shown(page) -> list:
         return b ? Number(b.dataset.value) : null; })""")
 
 
-@pytest.mark.xfail(reason="failed on the merged main of 2026-12-18 (Finish now ends "
-                          "the server); see the note", strict=False)
 def test_a_whole_session_by_click_and_keyboard(in_browser, tmp_path, screenshots):
     in_browser(lambda b: _whole_session(b, tmp_path / "run", screenshots))
 

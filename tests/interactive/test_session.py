@@ -49,6 +49,7 @@ def test_bad_objectives_are_refused(objectives):
         SessionConfig(objectives=objectives)
 
 
+@pytest.mark.slow
 def test_ratings_are_the_tell_and_every_one_is_stored(tmp_path, small_config):
     d = tmp_path / "run"
     with Session(d, small_config(), workers=1) as s:

@@ -16,6 +16,7 @@ def _gielis(*args, stdin: str, cwd):
                           input=stdin, capture_output=True, text=True, timeout=600, cwd=cwd)
 
 
+@pytest.mark.slow
 def test_terminal_session_with_a_bad_line(tmp_path):
     d = tmp_path / "run"
     lines = ["5", "abc", "11", "", "7", "3", "8",      # generation 1: three bad lines

@@ -112,6 +112,7 @@ def test_single_objective_exports_prints_at_60_mm(tmp_path):
     assert (tmp_path / "gallery.html").exists()
 
 
+@pytest.mark.slow
 def test_moea_settings_report_counts_every_setting(tmp_path):
     text = _run("moea-settings", tmp_path)
     for counting in ("final populations", "archives"):  # both countings, each its table

@@ -18,6 +18,7 @@ def _specs():
             for seed in (1, 2)]
 
 
+@pytest.mark.slow
 def test_a_run_whose_process_dies_is_named_and_resumed_next_time(tmp_path, monkeypatch):
     (tmp_path / "die-for").write_text("s1")
     monkeypatch.setattr(runs, "_run_task", run_or_die)  # pickled by reference to workers

@@ -99,6 +99,7 @@ def test_progress_counts_every_item(cluster):
     assert seen == [(i, 10) for i in range(1, 11)]
 
 
+@pytest.mark.slow
 def test_an_item_that_kills_its_worker_is_reported_and_the_rest_finish(cluster):
     out = list(cluster.map(_die_on_7, range(10), on_crash=lambda item, how: ("crashed", item)))
     assert out == [0, 1, 2, 3, 4, 5, 6, ("crashed", 7), 8, 9]

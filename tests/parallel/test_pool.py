@@ -112,6 +112,7 @@ def test_without_on_crash_a_crashed_item_yields_crashed(tmp_path):
     assert got == [1, Crashed("exit code 3")]
 
 
+@pytest.mark.slow
 def test_workers_that_always_die_stop_the_map_with_a_clear_error():
     with ProcessExecutor(2, max_deaths=4) as ex:
         with pytest.raises(WorkersFailing, match=r"died 4 times in a row .*exit code 7.*"

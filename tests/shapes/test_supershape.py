@@ -103,6 +103,7 @@ def genomes_0_240(draw):
     return vals
 
 
+@pytest.mark.slow
 @settings(max_examples=2000, deadline=None)
 @given(genome=genomes_0_240())
 def test_every_genome_in_0_240_meshes_cleanly_or_is_invalid(genome):
