@@ -121,7 +121,9 @@ def print_front(run_dir: Path, front: list[dict], limit: int = 10) -> None:
         Rows printed; the rest are counted.
     """
     if not front:
-        print("No feasible shape in the final set.")
+        print("No feasible shape in the final set: no shape it tried met the run's required "
+              "checks (--require: print_ok by default for nsga2) and its constraints; run "
+              "more generations or a larger --pop, or --require none.")
         return
     names = list(front[0]["objectives"])
     print(f"Final set ({len(front)} shapes), best by {names[0]} first:")

@@ -22,8 +22,6 @@ def test_bad_arguments_are_one_line_and_exit_2(tmp_path, capsys):
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(reason="failed on the merged main of 2026-12-18 (interactive "
-                          "rebuilt on evolve); see the note", strict=False)
 def test_rater_run_then_evolve_against_its_taste(tmp_path, capsys):
     run = tmp_path / "sim"
     assert main(["interactive", "--rater", "faces", "--pop", "6", "--generations", "3",
@@ -34,7 +32,8 @@ def test_rater_run_then_evolve_against_its_taste(tmp_path, capsys):
     assert taste["n"] == 18
     ev = tmp_path / "ev"
     assert main(["evolve", "--genome", "donut", "--objectives", f"taste:{run},faces:min",
-                 "--pop", "6", "--generations", "1", "--workers", "2", "--run", str(ev)]) == 0
+                 "--pop", "6", "--generations", "1", "--workers", "2", "--require", "none",
+                 "--run", str(ev)]) == 0  # (few of 6 random donuts print: the front is its taste)
     front = json.loads((ev / "summary.json").read_text())["front"]
     # each member's taste objective is what the saved taste predicts from its own measures
     # (bug guarded: the objective read from another member, another run's taste, or a
