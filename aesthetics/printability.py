@@ -70,6 +70,9 @@ TIP_MM = 1.0
 ORIENTATIONS = (((0, 0, 1), "+z up (as modelled)"), ((0, 0, -1), "-z up (upside down)"),
                 ((1, 0, 0), "+x up"), ((-1, 0, 0), "-x up"),
                 ((0, 1, 0), "+y up"), ((0, -1, 0), "-y up"))
+#: Each orientation's up axis (0, 1, 2) and its sign, for work done per axis.
+_AXIS = np.array([int(np.flatnonzero(u)[0]) for u, _ in ORIENTATIONS])
+_SIGN = np.array([float(sum(u)) for u, _ in ORIENTATIONS])
 
 
 def wall_thickness(mesh: trimesh.Trimesh) -> np.ndarray:
@@ -90,10 +93,17 @@ def wall_thickness(mesh: trimesh.Trimesh) -> np.ndarray:
     ok = np.flatnonzero(mf.area > 0)
     out = np.full(len(mesh.faces), np.inf)
     origins = mf.centers[ok] - eps * mf.normals[ok]
-    locs, ray, _ = mesh.ray.intersects_location(origins, -mf.normals[ok],
-                                                multiple_hits=False)
+    # The first face each ray meets (the ray engine's own answer, no locations), then
+    # where it meets that face's plane, as trimesh's intersects_location finds it (and
+    # with its test for a ray along the plane), from the normals the facts already hold.
+    tri, ray = mesh.ray.intersects_id(origins, -mf.normals[ok], multiple_hits=False)
     if len(ray):
-        out[ok[ray]] = np.linalg.norm(locs - origins[ray], axis=1) + eps
+        o, d, n = origins[ray], -mf.normals[ok[ray]], mf.normals[tri]
+        v0 = np.asarray(mesh.vertices, dtype=np.float64)[np.asarray(mesh.faces)[tri, 0]]
+        across = np.einsum("ij,ij->i", d, n)
+        hit = np.abs(across) > 1e-5
+        dist = np.einsum("ij,ij->i", v0[hit] - o[hit], n[hit]) / across[hit]
+        out[ok[ray[hit]]] = np.linalg.norm(d[hit] * dist[:, None], axis=1) + eps
     return out
 
 
@@ -132,13 +142,14 @@ def _walls(mesh, mf: MeshFacts, s: float, nozzle: float, layer: float, tip: floa
     wall, thick, share : (6,) float arrays, one per :data:`ORIENTATIONS` (mm, mm, 0-1)
     """
     t = wall_thickness(mesh) * s
-    up = np.array([u for u, _ in ORIENTATIONS], dtype=np.float64).T  # (3, 6)
-    cos = np.abs(mf.normals @ up)
+    # An orientation's |cos| is that of its axis, whichever way up: work per axis (3
+    # columns, not 6) and give each orientation its axis's column (exactly the same values).
+    cos = np.abs(mf.normals)  # (faces, 3): |n . axis|
     sin = np.sqrt(np.clip(1.0 - cos ** 2, 0.0, 1.0))
     with np.errstate(divide="ignore", invalid="ignore"):
         w_xy = np.where(sin > 1e-9, t[:, None] / sin, np.inf)
         w_z = np.where(cos > 1e-9, t[:, None] / cos, np.inf)
-    thin = (w_xy < nozzle) | (w_z < layer * (1 - 1e-9))  # (faces, 6)
+    thin = (w_xy < nozzle) | (w_z < layer * (1 - 1e-9))  # (faces, 3)
     # A slab at least a nozzle deep along its normal is thick in every orientation (its
     # layer-plane width and build-axis depth are no smaller, and a layer is no taller than
     # the nozzle is wide); a thin face near one is a tip or an edge.
@@ -153,9 +164,9 @@ def _walls(mesh, mf: MeshFacts, s: float, nozzle: float, layer: float, tip: floa
         tips |= buried[:, None]
     thin &= ~tips
     kept = ~tips & np.isfinite(t)[:, None]
-    wall = np.where(kept, w_xy, np.inf).min(axis=0, initial=np.inf)
-    thick = np.where(kept, w_z, np.inf).min(axis=0, initial=np.inf)
-    share = (mf.area @ thin) / mf.area.sum()
+    wall = np.where(kept, w_xy, np.inf).min(axis=0, initial=np.inf)[_AXIS]
+    thick = np.where(kept, w_z, np.inf).min(axis=0, initial=np.inf)[_AXIS]
+    share = (mf.area @ thin[:, _AXIS]) / mf.area.sum()
     return wall, thick, share
 
 
@@ -168,13 +179,16 @@ def _orientations(v: np.ndarray, f: np.ndarray, mf: MeshFacts, overhang_deg: flo
     each overhanging face's area seen from below times its height over the plate (an
     overestimate where the part itself is below).
     """
-    up = np.array([u for u, _ in ORIENTATIONS], dtype=np.float64).T  # (3, 6)
-    h = v @ up  # vertex heights per orientation
-    base = h.min(axis=0)
-    top_of_face = np.maximum(np.maximum(h[f[:, 0]], h[f[:, 1]]), h[f[:, 2]])
-    down = -(mf.normals @ up)  # how much each face faces the plate
+    # Heights along an axis, and minus them upside down: per axis, then per orientation
+    # (the same values v @ up gives, at a third of the gathering).
+    corner = v[f]  # (faces, 3 corners, 3 axes)
+    lo, hi, mean = corner.min(axis=1), corner.max(axis=1), corner.mean(axis=1)
+    sign = _SIGN[None, :]
+    base = np.where(_SIGN > 0, v.min(axis=0)[_AXIS], -v.max(axis=0)[_AXIS])
+    top_of_face = np.where(sign > 0, hi[:, _AXIS], -lo[:, _AXIS])
+    down = -(mf.normals[:, _AXIS] * sign)  # how much each face faces the plate
     over = (down > math.sin(math.radians(overhang_deg))) & (top_of_face > base + layer)
-    height = h[f].mean(axis=1) - base
+    height = mean[:, _AXIS] * sign - base
     columns = ((mf.area[:, None] * down * height) * over).sum(axis=0)
     return (mf.area @ over) / mf.area.sum(), columns
 
@@ -322,8 +336,10 @@ def printability(mesh: trimesh.Trimesh, *, size_mm: float | None = PRINT_SIZE_MM
     com = r.pop("_com")
     if not r["volume_positive"]:
         com = v.mean(axis=0)
-    r.update(_best_orientation(v, com, shares, layer_mm, supported, thin,
-                               np.asarray(mesh.edges_unique), nozzle_mm))
+    # a closed mesh's edges are the shared ones the mesh facts paired (trimesh's own
+    # edges_unique sorts them again)
+    edges = mf.shared if mf.watertight else np.asarray(mesh.edges_unique)
+    r.update(_best_orientation(v, com, shares, layer_mm, supported, thin, edges, nozzle_mm))
     r["support_volume_share"] = float(col_share[[name for _, name in ORIENTATIONS].index(
         r["orientation"])])
     r["max_support_volume"] = float(max_support_volume)
