@@ -176,16 +176,24 @@ def _segment_errors(points: np.ndarray, a: np.ndarray, b: np.ndarray
     starts = np.cumsum(lengths) - lengths
     j = a[seg] + np.arange(len(seg)) - starts[seg]
     p = points[j % n]
-    pa, pb = points[a % n][seg], points[b % n][seg]
-    d = pb - pa
-    length = np.hypot(d[:, 0], d[:, 1])
+    # each chord once per segment, then spread over its points
+    ends = points[a % n]
+    chord = points[b % n] - ends
+    pa, d = ends[seg], chord[seg]
     cross = np.abs(d[:, 0] * (p[:, 1] - pa[:, 1]) - d[:, 1] * (p[:, 0] - pa[:, 0]))
-    with np.errstate(invalid="ignore", divide="ignore"):
-        dist = np.where(length > 0, cross / length, np.hypot(*(p - pa).T))
+    length = np.hypot(chord[:, 0], chord[:, 1])
+    if length.all():
+        dist = cross / length[seg]
+    else:  # a chord of zero length: the distance to its point
+        length = length[seg]
+        with np.errstate(invalid="ignore", divide="ignore"):
+            dist = np.where(length > 0, cross / length, np.hypot(*(p - pa).T))
     err = np.maximum.reduceat(dist, starts)
     pos = np.flatnonzero(dist == err[seg])  # every segment has one: its own start at least
-    _, k = np.unique(seg[pos], return_index=True)
-    return err, j[pos[k]]
+    # the first such point of each segment (seg[pos] ascends)
+    s = seg[pos]
+    first = pos[np.concatenate(([True], s[1:] != s[:-1]))]
+    return err, j[first]
 
 
 def _select(points: np.ndarray, closed: bool, limit: float, cap: int, start: int) -> np.ndarray:
