@@ -52,14 +52,14 @@ def angle_deficits(mesh: trimesh.Trimesh) -> tuple[np.ndarray, np.ndarray]:
     """
     v = np.asarray(mesh.vertices, dtype=np.float64)
     f = np.asarray(mesh.faces, dtype=np.int64)
-    p = v[f]  # (F, 3, 3)
+    p = [v.take(f[:, k], axis=0) for k in range(3)]
+    # |a × b| at every corner of a face is twice its area: the mesh facts hold it
+    twice_area = 2.0 * facts(mesh).area
     total = np.zeros(len(v))
     for k in range(3):
-        a = p[:, (k + 1) % 3] - p[:, k]
-        b = p[:, (k + 2) % 3] - p[:, k]
-        cross = np.cross(a, b)
-        ang = np.arctan2(np.sqrt(np.einsum("ij,ij->i", cross, cross)),
-                         np.einsum("ij,ij->i", a, b))
+        a = p[(k + 1) % 3] - p[k]
+        b = p[(k + 2) % 3] - p[k]
+        ang = np.arctan2(twice_area, np.einsum("ij,ij->i", a, b))
         total += np.bincount(f[:, k], weights=ang, minlength=len(v))
     used = np.bincount(f.ravel(), minlength=len(v)) > 0
     interior = used.copy()
