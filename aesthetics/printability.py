@@ -181,8 +181,9 @@ def _orientations(v: np.ndarray, f: np.ndarray, mf: MeshFacts, overhang_deg: flo
     """
     # Heights along an axis, and minus them upside down: per axis, then per orientation
     # (the same values v @ up gives, at a third of the gathering).
-    corner = v[f]  # (faces, 3 corners, 3 axes)
-    lo, hi, mean = corner.min(axis=1), corner.max(axis=1), corner.mean(axis=1)
+    c0, c1, c2 = (v.take(f[:, k], axis=0) for k in range(3))  # the corners, (faces, 3)
+    lo, hi = np.minimum(np.minimum(c0, c1), c2), np.maximum(np.maximum(c0, c1), c2)
+    mean = (c0 + c1 + c2) / 3.0  # as numpy's mean over the corners adds and divides
     sign = _SIGN[None, :]
     base = np.where(_SIGN > 0, v.min(axis=0)[_AXIS], -v.max(axis=0)[_AXIS])
     top_of_face = np.where(sign > 0, hi[:, _AXIS], -lo[:, _AXIS])
@@ -362,8 +363,12 @@ def _bodies(r: dict, mesh, mf: MeshFacts, v: np.ndarray, nozzle: float) -> None:
     k, lab = _components(len(f), mf.adjacency)
     ext = _extent_per_label(v[f.reshape(-1)], np.repeat(lab, 3), k)
     # Signed volume per shell: an inner shell wound inward is a cavity, not a part.
-    a, b, c = v[f[:, 0]], v[f[:, 1]], v[f[:, 2]]
-    tet = np.einsum("ij,ij->i", a, np.cross(b, c)) / 6.0
+    a, b, c = (v.take(f[:, k], axis=0) for k in range(3))
+    bc = np.empty_like(b)  # b x c, component by component (np.cross's arithmetic, faster)
+    bc[:, 0] = b[:, 1] * c[:, 2] - b[:, 2] * c[:, 1]
+    bc[:, 1] = b[:, 2] * c[:, 0] - b[:, 0] * c[:, 2]
+    bc[:, 2] = b[:, 0] * c[:, 1] - b[:, 1] * c[:, 0]
+    tet = np.einsum("ij,ij->i", a, bc) / 6.0
     vol = np.bincount(lab, tet, minlength=k)
     # Centre of mass of a closed surface: the volume-weighted centroids of the tetrahedra
     # each face makes with the origin (trimesh's mass_properties also computes inertia).
