@@ -10,9 +10,12 @@ ones skipped), candidates evaluated in turn as one worker does:
     The shipped default evaluation (:func:`gielis.evolve.evaluate.evaluate_genome` with the
     default NSGA-II run's measures, ``print_checks`` included since it is required).
 
-For each it reports the median milliseconds a candidate and a breakdown (meshing, the
-depth pass with its read-back, the view measures, the print checks), and for the default
-mesh the median and largest triangle counts and the binary STL size at the print size.
+For each it reports the median milliseconds a candidate, wall and CPU (the process's, the
+rasteriser's threads included: steadier than wall time on a shared machine), a breakdown
+(meshing, the depth pass with its read-back, the view measures, the print checks), the
+default's depth pass alone against the whole baseline (the least ratio any saving
+elsewhere can reach), and for the default mesh the median and largest triangle counts and
+the binary STL size at the print size.
 
 Run ``.venv/bin/python benchmarks/bench_mesh.py`` (several minutes on 2 cores) or
 ``--quick``. Record the output in benchmarks/RESULTS.md with the load.
@@ -40,6 +43,7 @@ from gielis.shapes.errors import GielisError  # noqa: E402
 from gielis.shapes.spaces import supershape_space  # noqa: E402
 
 BASELINE_GRID, BASELINE_VIEWS = 64, "fibonacci-42"
+PHASES = ("mesh", "depth pass", "measures", "print checks")
 
 
 def genomes(n: int, seed: int = 0):
@@ -57,9 +61,16 @@ def genomes(n: int, seed: int = 0):
     return sp, out
 
 
-def _ms(fn) -> tuple[float, object]:
-    t = time.perf_counter()
+#: CPU milliseconds of each phase of the last :func:`_ms` calls, by phase name.
+_CPU: dict[str, float] = {}
+
+
+def _ms(fn, phase: str | None = None) -> tuple[float, object]:
+    """Wall milliseconds of ``fn()`` and its value; its CPU ms go to ``_CPU[phase]``."""
+    t, c = time.perf_counter(), time.process_time()
     v = fn()
+    if phase:
+        _CPU[phase] = (time.process_time() - c) * 1000
     return (time.perf_counter() - t) * 1000, v
 
 
@@ -68,16 +79,21 @@ def breakdown(sp, g, measures, *, resolution, views):
     shape = sp.shape(g)
     # the one mesh as a candidate is scored and its file holds it (print size, welded);
     # the views draw it too, as the file's views do
-    t_mesh, mesh = _ms(lambda: aesthetics.shape_mesh(shape, resolution=resolution))
-    t_depth, vs = _ms(lambda: aesthetics.render_views(mesh, measures, views=views))
+    _CPU.clear()
+    t_mesh, mesh = _ms(lambda: aesthetics.shape_mesh(shape, resolution=resolution), "mesh")
+    t_depth, vs = _ms(lambda: aesthetics.render_views(mesh, measures, views=views),
+                      "depth pass")
     view_measures = [m for m in measures if m != "print_checks"]
-    t_meas, _ = _ms(lambda: aesthetics.score(mesh, views=vs, genome=g, measures=view_measures))
+    t_meas, _ = _ms(lambda: aesthetics.score(mesh, views=vs, genome=g, measures=view_measures),
+                    "measures")
     t_print = 0.0
     if "print_checks" in measures:
-        t_print, _ = _ms(lambda: aesthetics.score(mesh, measures=["print_checks"]))
+        t_print, _ = _ms(lambda: aesthetics.score(mesh, measures=["print_checks"]),
+                         "print checks")
     return {"mesh": t_mesh, "depth pass": t_depth, "measures": t_meas,
             "print checks": t_print, "triangles": len(mesh.faces),
-            "stl_mb": (84 + 50 * len(mesh.faces)) / 1e6}
+            "stl_mb": (84 + 50 * len(mesh.faces)) / 1e6,
+            "cpu": {k: _CPU.get(k, 0.0) for k in PHASES}}
 
 
 def main(argv=None) -> int:
@@ -101,28 +117,46 @@ def main(argv=None) -> int:
         evaluate_genome(sp, g, base, BASELINE_GRID, views=BASELINE_VIEWS)
         evaluate_genome(sp, g, default, cfg.resolution, views=cfg.views)
     totals = {"baseline": [], "default": []}
+    cpu = {"baseline": [], "default": []}  # the process's CPU (llvmpipe's threads too)
     for g in gs:  # interleaved, so load changes hit both alike
-        totals["baseline"].append(_ms(lambda g=g: evaluate_genome(
-            sp, g, base, BASELINE_GRID, views=BASELINE_VIEWS))[0])
-        totals["default"].append(_ms(lambda g=g: evaluate_genome(
-            sp, g, default, cfg.resolution, views=cfg.views))[0])
+        for name, res, views, ms in (("baseline", BASELINE_GRID, BASELINE_VIEWS, base),
+                                     ("default", cfg.resolution, cfg.views, default)):
+            c = time.process_time()
+            totals[name].append(_ms(lambda g=g, ms=ms, res=res, views=views: evaluate_genome(
+                sp, g, ms, res, views=views))[0])
+            cpu[name].append((time.process_time() - c) * 1000)
     b, d = statistics.median(totals["baseline"]), statistics.median(totals["default"])
     print(f"\nper candidate, median ms: baseline {b:.1f}, default {d:.1f}: "
           f"{d / b:.2f}x the baseline (target <= 1.5x)")
+    cb, cd = statistics.median(cpu["baseline"]), statistics.median(cpu["default"])
+    print(f"  CPU, median ms: baseline {cb:.1f}, default {cd:.1f}: {cd / cb:.2f}x "
+          "(steadier than wall time on a loaded machine)")
     sb, sd = sum(totals["baseline"]), sum(totals["default"])
     print(f"  sum over {n}: baseline {sb:.0f} ms, default {sd:.0f} ms ({sd / sb:.2f}x)")
-    for name, res, views, ms in (("baseline", BASELINE_GRID, BASELINE_VIEWS, base),
-                                 ("default", cfg.resolution, cfg.views, default)):
-        rows = [breakdown(sp, g, ms, resolution=res, views=views) for g in gs]
-        parts = {k: statistics.median(r[k] for r in rows)
-                 for k in ("mesh", "depth pass", "measures", "print checks")}
+    paths = (("baseline", BASELINE_GRID, BASELINE_VIEWS, base),
+             ("default", cfg.resolution, cfg.views, default))
+    rows_of = {name: [] for name, *_ in paths}
+    for g in gs:  # interleaved too
+        for name, res, views, ms in paths:
+            rows_of[name].append(breakdown(sp, g, ms, resolution=res, views=views))
+    medians = {}
+    for name, *_ in paths:
+        rows = rows_of[name]
+        parts = {k: statistics.median(r[k] for r in rows) for k in PHASES}
+        cpu_parts = {k: statistics.median(r["cpu"][k] for r in rows) for k in PHASES}
+        medians[name] = cpu_parts
         tri = [r["triangles"] for r in rows]
         stl = [r["stl_mb"] for r in rows]
         print(f"{name:9s} breakdown, median ms: " + ", ".join(f"{k} {v:.1f}"
                                                               for k, v in parts.items()))
+        print(f"{'':9s} CPU ms: " + ", ".join(f"{k} {v:.1f}" for k, v in cpu_parts.items()))
         print(f"{'':9s} triangles (the views draw the same mesh) median "
               f"{statistics.median(tri):.0f} (max {max(tri)}), "
               f"binary STL median {statistics.median(stl):.2f} MB (max {max(stl):.2f})")
+    # the floor the views set: the default's depth pass alone against the whole baseline
+    floor = medians["default"]["depth pass"] / sum(medians["baseline"].values())
+    print(f"default depth pass alone: {floor:.2f}x the baseline's whole breakdown (CPU) "
+          f"(views drawn: the print mesh, {cfg.views})")
     print(f"renderers: {render.get_renderer.__name__} per process; load after "
           f"{os.getloadavg()[0]:.2f}")
     return 0
