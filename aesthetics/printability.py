@@ -363,7 +363,7 @@ def _bodies(r: dict, mesh, mf: MeshFacts, v: np.ndarray, nozzle: float) -> None:
     k, lab = _components(len(f), mf.adjacency)
     ext = _extent_per_label(v[f.reshape(-1)], np.repeat(lab, 3), k)
     # Signed volume per shell: an inner shell wound inward is a cavity, not a part.
-    a, b, c = (v.take(f[:, k], axis=0) for k in range(3))
+    a, b, c = (v.take(f[:, i], axis=0) for i in range(3))
     bc = np.empty_like(b)  # b x c, component by component (np.cross's arithmetic, faster)
     bc[:, 0] = b[:, 1] * c[:, 2] - b[:, 2] * c[:, 1]
     bc[:, 1] = b[:, 2] * c[:, 0] - b[:, 0] * c[:, 2]
