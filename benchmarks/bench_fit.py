@@ -1,21 +1,32 @@
 """``gielis fit`` on public model files: how close, how long, and the pictures.
 
-The files are the sample shapes Debian's ``prusa-slicer`` package ships
-(``/usr/share/PrusaSlicer/shapes``, installed by ``make test``): a cylinder (close to a
-supershape: a squarish profile turned about an axis), the Stanford bunny (roughly round),
-and a torus (not star-shaped: rays from its centre cross the tube twice), plus the bunny
-refined to about 100 000 triangles (the size the README promises a fit within a minute
-for). The baseline in the same process is the fit of a supershape's own mesh, whose
-genes are known. ``--quick`` fits the torus and the known shape once.
+The files are public models read where their packages install them (none is copied into
+the repository):
 
-Run: ``.venv/bin/python benchmarks/bench_fit.py [--quick] [--out DIR]``.
+- Debian's ``prusa-slicer`` package's sample shapes (``/usr/share/PrusaSlicer/shapes``,
+  installed by ``make test``): a cylinder (close to a supershape: a squarish profile
+  turned about an axis), the Stanford bunny (roughly round), and a torus (not star-shaped:
+  rays from its centre cross the tube twice);
+- the Utah teapot (Martin Newell, 1975; public domain) from the npm package ``teapot``
+  1.0.0 (``npm install --prefix out/models teapot@1.0.0``; ``--models`` names another
+  prefix): not star-shaped (its handle and spout), the kind a mug with a handle is;
+- the bunny refined to about 100 000 triangles (the size the README promises a fit within
+  a minute for).
+
+A file that is not installed is named with the command that installs it, and skipped. The
+baseline in the same process is the fit of a supershape's own mesh, whose genes are known.
+``--quick`` fits the torus and the known shape once.
+
+Run: ``.venv/bin/python benchmarks/bench_fit.py [--quick] [--out DIR] [--models DIR]``.
 """
 
 from __future__ import annotations
 
 import argparse
+import json
 import os
 import platform
+import re
 import sys
 import time
 from pathlib import Path
@@ -24,6 +35,25 @@ import numpy as np
 import trimesh
 
 SHAPES = Path("/usr/share/PrusaSlicer/shapes")
+#: The npm package holding the Utah teapot, and the command that installs it.
+TEAPOT = Path("node_modules/teapot/teapot.js")
+TEAPOT_INSTALL = "npm install --prefix {models} teapot@1.0.0"
+
+
+def teapot_stl(models: Path, out: Path) -> Path | None:
+    """Write the npm ``teapot`` package's mesh (``positions``, ``cells``) as an STL file.
+
+    The package is a CommonJS module of two JSON arrays; None when it is not installed.
+    """
+    src = models / TEAPOT
+    if not src.is_file():
+        return None
+    text = src.read_text()
+    arrays = {k: json.loads(v) for k, v in
+              re.findall(r"exports\.(positions|cells)\s*=\s*(\[.*?\]\])\s*;", text, re.S)}
+    path = out / "teapot.stl"
+    trimesh.Trimesh(arrays["positions"], arrays["cells"], process=False).export(path)
+    return path
 
 
 def _fit(path_or_mesh, out: Path, name: str, up: str = "auto") -> dict:
@@ -31,27 +61,30 @@ def _fit(path_or_mesh, out: Path, name: str, up: str = "auto") -> dict:
     from gielis.filescore.load import prepare_mesh
     from gielis.render.pictures import compare_sheet, save_png
 
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), time.process_time()
     if isinstance(path_or_mesh, Path):
         mesh, _, _ = prepare_mesh(path_or_mesh)
     else:
         mesh = path_or_mesh
     fit = fit_mesh(mesh, up=up)
-    seconds = time.perf_counter() - t0
+    seconds, cpu = time.perf_counter() - t0, time.process_time() - c0
     image, iou = compare_sheet(mesh, fit.mesh(128))
     save_png(out / f"fit-{name}.png", image, colors=256)
-    print(f"{name:<14} {len(mesh.faces):>7} tri  {seconds:6.1f} s  chamfer "
+    # CPU seconds beside the wall's: on a shared machine the wall time is mostly waiting
+    print(f"{name:<14} {len(mesh.faces):>7} tri  {seconds:6.1f} s (CPU {cpu:5.1f} s)  chamfer "
           f"{100 * fit.chamfer_relative:5.2f} % of diagonal  radial RMS "
           f"{100 * fit.radial_rms:5.1f} %  IoU mean {iou.mean():.2f} min {iou.min():.2f}  "
           f"star {fit.star_fraction:.2f}  up {fit.up}  {fit.command().split()[3]}",
           flush=True)
-    return {"seconds": seconds, "fit": fit}
+    return {"seconds": seconds, "cpu": cpu, "fit": fit}
 
 
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser()
     ap.add_argument("--quick", action="store_true", help="one file and the known shape")
     ap.add_argument("--out", default="out/bench-fit", help="where the pictures go")
+    ap.add_argument("--models", default="out/models",
+                    help="npm prefix holding the teapot package (default out/models)")
     args = ap.parse_args(argv)
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
@@ -68,6 +101,12 @@ def main(argv=None) -> int:
     names = ["torus"] if args.quick else ["cylinder", "bunny", "torus"]
     runs = {n: _fit(SHAPES / f"{n}.stl", out, n) for n in names}
     if not args.quick:
+        teapot = teapot_stl(Path(args.models), out)
+        if teapot is None:
+            print(f"teapot: {Path(args.models) / TEAPOT} is missing; install it with "
+                  f"`{TEAPOT_INSTALL.format(models=args.models)}` (skipped)")
+        else:
+            runs["teapot"] = _fit(teapot, out, "teapot")
         bunny = trimesh.load(SHAPES / "bunny.stl", force="mesh")
         v, f = trimesh.remesh.subdivide_loop(bunny.vertices, bunny.faces, iterations=4)
         v, f = trimesh.remesh.subdivide_to_size(v, f, max_edge=float(np.ptp(v, 0).max()) / 180)

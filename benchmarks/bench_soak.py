@@ -79,7 +79,9 @@ def _child(run_dir: str, generations: int, every: int, log: str, resume: bool) -
 
 
 def _spawn(args: list[str]) -> subprocess.Popen:
-    return subprocess.Popen([sys.executable, __file__, "--child", *args],
+    # -X faulthandler: a child that dies of a signal (a --resume once exited -11 after its
+    # export, not reproduced since) prints every thread's Python stack into its output
+    return subprocess.Popen([sys.executable, "-X", "faulthandler", __file__, "--child", *args],
                             stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
                             bufsize=1)
 

@@ -23,10 +23,12 @@ def test_the_benchmarks_are_found():
     assert len(BENCHMARKS) >= 14
 
 
-#: Benchmarks whose --quick failed on the merged main of 2026-12-18 (see the session note).
-_BROKEN = {"bench_interactive": "interactive was rebuilt on evolve; its bench not yet",
-           "bench_soak": "--resume after kill -9 in the export exited -11 (SIGSEGV) on the "
-                         "merged main: a bug to find"}
+#: Benchmarks whose --quick is known to fail, with the reason (xfail, not strict). Empty:
+#: bench_interactive's "worker crashed (killed by SIGKILL)" was the submit thread ending
+#: when idle (fixed in parallel/executor.py, tests/parallel/test_submit.py), and
+#: bench_soak's one -11 after its resumed export (2026-12-18 19:05) did not recur in 45
+#: resumes since (benchmarks/RESULTS.md); its children now print their stacks if it does.
+_BROKEN: dict[str, str] = {}
 
 
 @pytest.mark.slow
