@@ -26,7 +26,7 @@ def test_the_benchmarks_are_found():
 #: Benchmarks whose --quick is known to fail, with the reason (xfail, not strict). Empty:
 #: bench_interactive's "worker crashed (killed by SIGKILL)" was the submit thread ending
 #: when idle (fixed in parallel/executor.py, tests/parallel/test_submit.py), and
-#: bench_soak's one -11 after its resumed export (2026-12-18 19:05) did not recur in 45
+#: bench_soak's one -11 after its resumed export (2026-12-18 19:05) did not recur in 49
 #: resumes since (benchmarks/RESULTS.md); its children now print their stacks if it does.
 _BROKEN: dict[str, str] = {}
 
