@@ -28,6 +28,7 @@ def _rate_all_and_finish(srv: RatingServer) -> dict:
     return state
 
 
+@pytest.mark.slow
 def test_finish_ends_the_server_and_the_page_says_where_the_results_are(tmp_path,
                                                                         small_config):
     d = tmp_path / "run"
@@ -50,6 +51,7 @@ def test_finish_ends_the_server_and_the_page_says_where_the_results_are(tmp_path
         c.getresponse()
 
 
+@pytest.mark.slow
 def test_a_finished_run_says_it_is_finished_on_resume_and_on_ctrl_c(tmp_path, small_config,
                                                                      capsys, monkeypatch):
     d = tmp_path / "run"

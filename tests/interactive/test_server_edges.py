@@ -16,6 +16,10 @@ from gielis.interactive.server import RatingServer
 
 from .conftest import Raw, stored_ratings
 
+#: A rating server each module (seconds of pictures): in make test-slow, and CI runs
+#: these modules once more in a shuffled order (.ci/run).
+pytestmark = pytest.mark.slow
+
 POP = 3
 
 
