@@ -12,6 +12,7 @@ import trimesh
 
 from gielis.cli.main import main
 from gielis.papers.moea_settings import merged_front_counts
+from gielis.papers.report import genome_tag
 from gielis.papers.stats import (
     bootstrap_ci,
     d2_descriptor,
@@ -49,7 +50,11 @@ def test_range_sweep_report_holds_every_range_and_the_papers_tables(sweep):
             paper_cell = row.split("|")[2]
             genes = {g: float(v) for g, v in _GENE.findall(paper_cell)}
             assert genes == {g: float(v) for g, v in PRESETS[f"range{hi}-run{k}"][0].items()}
-            assert (out / f"pictures/paper-range{hi}-run{k}.png").stat().st_size > 0
+            # the picture the row shows is this set's (named by the genome's tag)
+            src = re.search(r'<img src="([^"]+)"', row.split("|")[3]).group(1)
+            assert src == (f"pictures/paper-range{hi}-run{k}-"
+                           f"{genome_tag(PRESETS[f'range{hi}-run{k}'][0])}.png")
+            assert (out / src).stat().st_size > 0
 
 
 @pytest.mark.slow
