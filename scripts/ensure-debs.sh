@@ -42,21 +42,24 @@ sys.exit(1)
 EOF
 }
 
-start=$SECONDS
+# Milliseconds, not bash's SECONDS: that one counts whole seconds of the shell's life, so
+# a wait begun at 0.99 s read "2 s" one second later.
+now_ms() { date +%s%3N; }
+start=$(now_ms)
 said=""
 while lock=$(held_lock); do
   if [ -z "$said" ]; then
     echo "Waiting for another apt-get or dpkg to finish (it holds $lock); up to ${wait_s} s..." >&2
     said=1
   fi
-  waited=$((SECONDS - start))
+  waited=$(( ($(now_ms) - start) / 1000 ))
   if [ "$waited" -ge "$wait_s" ]; then
     echo "Gave up after ${waited} s waiting for the package manager's lock ($lock): another apt-get or dpkg is still running; run this again when it is done" >&2
     exit 1
   fi
   sleep 1
 done
-[ -n "$said" ] && echo "The package manager is free after $((SECONDS - start)) s." >&2
+[ -n "$said" ] && echo "The package manager is free after $(( ($(now_ms) - start) / 1000 )) s." >&2
 
 echo "Installing Debian packages: ${missing[*]}"
 # The lock can still be taken between our look and apt's: apt waits for it too.
