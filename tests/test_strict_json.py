@@ -25,7 +25,7 @@ PACKAGES = ("shapes", "render", "parallel", "aesthetics", "filescore", "evolve",
 #: ``json.dumps`` calls that do not write a JSON document for a reader: SQLite columns the
 #: package alone reads back, and dictionary keys.
 NOT_DOCUMENTS = {("evolve/store.py", 8), ("interactive/ratings.py", 1),
-                 ("papers/range_sweep.py", 3), ("cli/runs.py", 1),
+                 ("papers/range_sweep.py", 3), ("papers/report.py", 1), ("cli/runs.py", 1),
                  ("cli/listing_cache.py", 1)}
 
 

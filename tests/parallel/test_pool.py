@@ -58,7 +58,9 @@ def test_progress_counts_each_result_once_in_order(make):
 
 
 def test_workers_are_kept_between_maps_and_the_context_is_sent_once_per_worker(pool, tmp_path):
+    list(pool.map(tasks.square, range(4)))  # workers up, whichever test ran first
     before = set(pool.pids())
+    assert len(before) == 2
     ctx = tasks.CountedContext(tmp_path, 100)
     for _ in range(3):
         assert list(pool.map(tasks.add_context, range(30), context=ctx)) == \
