@@ -17,7 +17,9 @@ reason:
   (facing down, off the plate), which would need supports, in each of six orientations on
   the plate (each axis up in turn); the best one is kept and named;
 - stability in that orientation: the centre of mass must lie over the convex hull of the
-  contact area (the section ``layer_mm`` over the plate, at least a nozzle wide);
+  first layer (the section half a layer over the plate, where a slicer cuts it), whose
+  loops narrower than ``foot_mm`` lay nothing: a part touching the plate only at points or
+  knife edges does not stand (PrusaSlicer: "no extrusions in the first layer");
 - one part: no loose bodies, none smaller than the nozzle. Closed shells that overlap or
   lie inside one another are one body, as a slicer unions them;
 - a file checked at its own size that is implausibly small in its unit gets the unit it is
@@ -47,7 +49,7 @@ from .registry import NotApplicable, register
 __all__ = ["printability", "print_checks", "thinnest_wall", "wall_thickness", "verdict",
            "report_scores", "as_printed",
            "BUILD_VOLUME_MM", "NOZZLE_MM", "OVERHANG_DEG", "MAX_SUPPORT_SHARE", "LAYER_MM",
-           "TIP_MM", "ORIENTATIONS", "MAX_SUPPORT_VOLUME"]
+           "TIP_MM", "ORIENTATIONS", "MAX_SUPPORT_VOLUME", "FOOT_NOZZLES"]
 
 #: A common bed-slinger's build volume (Ender-3 class), mm.
 BUILD_VOLUME_MM = (220.0, 220.0, 250.0)
@@ -66,6 +68,14 @@ MAX_SUPPORT_VOLUME = 0.1
 LAYER_MM = 0.2
 #: A thin region shorter than this (mm) is a tip or an edge, not a wall.
 TIP_MM = 1.0
+#: A first-layer loop narrower than this many nozzle widths (as ``4 area / length``: a
+#: disc's diameter, twice a strip's width) lays nothing. PrusaSlicer 2.5 with gielis's
+#: profile refuses ("no extrusions in the first layer") a cone on its tip whose first
+#: layer is a 0.275 mm disc and slices a 0.30 mm one; slices a wedge on its edge whose
+#: first layer is a 0.2 mm strip (0.4 here) but refused shapes of a default run standing on
+#: two lens-shaped slivers of 0.18 and 0.42 here, and sliced two on slivers of 0.64 and
+#: 0.90 (0.4 mm nozzle): 0.5 mm is the safe side.
+FOOT_NOZZLES = 1.25
 #: The orientations tried on the plate: which model axis points up, and its name.
 ORIENTATIONS = (((0, 0, 1), "+z up (as modelled)"), ((0, 0, -1), "-z up (upside down)"),
                 ((1, 0, 0), "+x up"), ((-1, 0, 0), "-x up"),
@@ -194,40 +204,111 @@ def _orientations(v: np.ndarray, f: np.ndarray, mf: MeshFacts, overhang_deg: flo
     return (mf.area @ over) / mf.area.sum(), columns
 
 
-def _stability(v: np.ndarray, com: np.ndarray, up: np.ndarray, layer: float,
-               edges: np.ndarray, nozzle: float) -> float:
-    """Distance, mm, of the centre of mass inside the contact hull (negative: it tips over).
+def _first_layer(v: np.ndarray, f: np.ndarray, mf: MeshFacts, up: np.ndarray, e1, e2,
+                 height: float, foot_width: float) -> tuple[np.ndarray, float]:
+    """Return the section a first layer lays down: its points on the plate, and its area.
 
-    The contact area is the convex hull of the part's section one layer over the plate
-    (the vertices below it and the points where edges cross it): what the first layer
-    lays down, so a coarse mesh resting on one vertex still stands on the disc a layer
-    cuts. A section that holds no nozzle-wide square (a point, a line, a speck a slicer
-    lays nothing in) gives minus the distance to the nearest contact point, and at most
-    -0 (it does not stand).
+    The mesh is cut ``height`` over its lowest point along ``up`` (a slicer cuts its first
+    layer in the middle of it). Each face the plane crosses gives a segment, oriented so
+    the material lies on its left; the loops they form are told apart by the faces they
+    cross (joined across the edges the plane cuts), and each loop's area (Green's theorem
+    over its segments: positive around material, negative around a hole) and length give
+    its width ``4 area / length`` (a disc's diameter, twice a thin strip's width). A loop
+    narrower than ``foot_width`` lays nothing: a speck, a tip or a knife edge on the plate
+    (see :data:`FOOT_NOZZLES`). A hole is not measured on its own: a tube's outer loop is
+    as wide as the tube (its wall is the wall check's).
+
+    Returns
+    -------
+    points : (k, 2) float
+        The kept loops' segment ends (empty when the first layer lays nothing).
+    area : float
+        Their area less the holes', mm².
     """
     h = v @ up
-    cut = h.min() + layer
-    foot = v[h <= cut]
-    ha, hb = h[edges[:, 0]], h[edges[:, 1]]
-    x = (ha - cut) * (hb - cut) < 0
-    if x.any():
-        t = ((cut - ha[x]) / (hb[x] - ha[x]))[:, None]
-        foot = np.vstack([foot, v[edges[x, 0]] + t * (v[edges[x, 1]] - v[edges[x, 0]])])
-    # an orthonormal basis of the plate
+    height = min(height, float(np.ptp(h)) / 2.0)  # a part under half a layer: its middle
+    hf = h.take(f) - (h.min() + height)  # (faces, 3)
+    above = hf > 0
+    n_above = above.sum(axis=1)
+    cross = np.flatnonzero((n_above == 1) | (n_above == 2))
+    if not len(cross):
+        return np.empty((0, 2)), 0.0
+    fc, hc, ac = f[cross], hf[cross], above[cross]
+    ends = []
+    for a, b in ((0, 1), (1, 2), (2, 0)):  # each face has two cut edges: in edge order
+        cut = ac[:, a] != ac[:, b]
+        with np.errstate(invalid="ignore", divide="ignore"):
+            t = np.where(cut, hc[:, a] / (hc[:, a] - hc[:, b]), 0.0)
+        pa, pb = v[fc[:, a]], v[fc[:, b]]
+        ends.append((cut, pa + t[:, None] * (pb - pa)))
+    cuts = np.column_stack([c for c, _ in ends])
+    pts = np.stack([p for _, p in ends], axis=1)  # (k, 3 edges, 3)
+    first = np.argmax(cuts, axis=1)
+    second = 2 - np.argmax(cuts[:, ::-1], axis=1)
+    rows = np.arange(len(cross))
+    p, q = pts[rows, first], pts[rows, second]
+    # Material on the left of p -> q seen from above: q - p along up x normal.
+    flip = np.einsum("ij,ij->i", q - p, np.cross(up, mf.normals[cross])) < 0
+    p, q = np.where(flip[:, None], q, p), np.where(flip[:, None], p, q)
+    p2 = np.column_stack([p @ e1, p @ e2])
+    q2 = np.column_stack([q @ e1, q @ e2])
+    twice_area = p2[:, 0] * q2[:, 1] - q2[:, 0] * p2[:, 1]
+    length = np.sqrt(((q2 - p2) ** 2).sum(axis=1))
+    # Loops: crossed faces joined across a shared edge the plane cuts.
+    pos = np.full(len(f), -1)
+    pos[cross] = rows
+    adj = mf.adjacency
+    ea, eb = mf.shared[:, 0], mf.shared[:, 1]
+    cut_edge = ((h[ea] - h.min() - height) > 0) != ((h[eb] - h.min() - height) > 0)
+    pairs = pos[adj[cut_edge]]
+    pairs = pairs[(pairs >= 0).all(axis=1)]
+    k, lab = _components(len(cross), pairs) if len(pairs) else (len(cross),
+                                                                np.arange(len(cross)))
+    area = np.bincount(lab, twice_area, minlength=k) / 2.0
+    perimeter = np.bincount(lab, length, minlength=k)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        width = np.where(perimeter > 0, 4.0 * area / perimeter, 0.0)
+    kept = (area > 0) & (width >= foot_width)
+    if not kept.any():
+        return np.empty((0, 2)), 0.0
+    sel = kept[lab]
+    holes = area < 0  # (a hole's loop is measured by the loop around it)
+    return np.vstack([p2[sel], q2[sel]]), float(area[kept].sum() + area[holes].sum())
+
+
+def _stability(v: np.ndarray, f: np.ndarray, mf: MeshFacts, com: np.ndarray, up: np.ndarray,
+               layer: float, foot_width: float) -> tuple[float, float]:
+    """Distance, mm, of the centre of mass inside the first layer's hull, and its area.
+
+    The contact area is the convex hull of the part's first layer (:func:`_first_layer`,
+    cut half a layer over the plate, as a slicer cuts it): what the first layer lays down,
+    so a coarse mesh resting on one vertex still stands on the disc a layer cuts. A first
+    layer that lays nothing (a point, a knife edge, a few specks) gives minus the distance
+    to the lowest point, and at most -0 (it does not stand).
+
+    Returns
+    -------
+    margin : float
+        mm; negative: it tips over (or stands on nothing).
+    area : float
+        The first layer's area, mm² (0: it lays nothing).
+    """
+    # an orthonormal basis of the plate, e1 x e2 = up
     a = np.eye(3)[int(np.argmin(np.abs(up)))]
     e1 = np.cross(up, a)
     e1 /= np.linalg.norm(e1)
     e2 = np.cross(up, e1)
-    pts = np.column_stack([foot @ e1, foot @ e2])
     c = np.array([com @ e1, com @ e2])
+    pts, area = _first_layer(v, f, mf, up, e1, e2, layer / 2.0, foot_width)
+    if not len(pts):
+        low = v[np.argmin(v @ up)]
+        return -max(float(np.hypot(low @ e1 - c[0], low @ e2 - c[1])), 1e-9), 0.0
     try:
         hull = ConvexHull(pts)
-    except (QhullError, ValueError):  # fewer than three points, or all on one line
-        return -max(float(np.sqrt(((pts - c) ** 2).sum(axis=1)).min()), 1e-9)
-    if hull.volume < nozzle ** 2:  # (a 2-D hull's volume is its area)
-        return -max(float(np.sqrt(((pts - c) ** 2).sum(axis=1)).min()), 1e-9)
+    except (QhullError, ValueError):  # all on one line
+        return -max(float(np.sqrt(((pts - c) ** 2).sum(axis=1)).min()), 1e-9), area
     # hull.equations: n·x + d <= 0 inside, n unit
-    return float(-(hull.equations[:, :2] @ c + hull.equations[:, 2]).max())
+    return float(-(hull.equations[:, :2] @ c + hull.equations[:, 2]).max()), area
 
 
 def printability(mesh: trimesh.Trimesh, *, size_mm: float | None = PRINT_SIZE_MM,
@@ -235,7 +316,8 @@ def printability(mesh: trimesh.Trimesh, *, size_mm: float | None = PRINT_SIZE_MM
                  nozzle_mm: float = NOZZLE_MM, overhang_deg: float = OVERHANG_DEG,
                  max_support_share: float = MAX_SUPPORT_SHARE, layer_mm: float = LAYER_MM,
                  tip_mm: float = TIP_MM,
-                 max_support_volume: float = MAX_SUPPORT_VOLUME) -> dict:
+                 max_support_volume: float = MAX_SUPPORT_VOLUME,
+                 foot_mm: float | None = None) -> dict:
     """Whether ``mesh`` prints at its print size, with a number and a reason per check.
 
     Parameters
@@ -265,6 +347,10 @@ def printability(mesh: trimesh.Trimesh, *, size_mm: float | None = PRINT_SIZE_MM
         The largest volume the supports may take, as a share of the part's (the columns
         under the overhanging faces down to the plate), and still pass: a small overhang
         high over the plate (a mushroom's cap) needs supports a surface share misses.
+    foot_mm : float, optional
+        A loop of the first layer (the section half a layer over the plate) narrower than
+        this lays nothing (default :data:`FOOT_NOZZLES` nozzle widths); a part whose first
+        layer lays nothing does not stand.
 
     Returns
     -------
@@ -277,6 +363,7 @@ def printability(mesh: trimesh.Trimesh, *, size_mm: float | None = PRINT_SIZE_MM
         ``wall_mm`` (thinnest wall that counts, mm; NaN for an open mesh), ``thin_share``,
         ``support_share`` (0-1, in the best orientation), ``orientation`` (its name),
         ``stability_mm`` (how far inside the contact hull the centre of mass lies, mm),
+        ``first_layer_mm2`` (the area the first layer lays down, mm²),
         ``parts`` (bodies), ``smallest_part_mm``, ``wall_ok``, ``supports_ok``,
         ``one_part`` (bools per check) and the thresholds used.
 
@@ -291,10 +378,13 @@ def printability(mesh: trimesh.Trimesh, *, size_mm: float | None = PRINT_SIZE_MM
     True
     """
     mesh = check_mesh(mesh)
+    if foot_mm is None:
+        foot_mm = FOOT_NOZZLES * nozzle_mm
     bv = np.asarray(build_volume, dtype=np.float64)
     if bv.shape != (3,) or not np.all(bv > 0):
         raise ValueError(f"build_volume={build_volume!r} must be three positive lengths (mm)")
-    for name, val in (("nozzle_mm", nozzle_mm), ("layer_mm", layer_mm), ("tip_mm", tip_mm)):
+    for name, val in (("nozzle_mm", nozzle_mm), ("layer_mm", layer_mm), ("tip_mm", tip_mm),
+                      ("foot_mm", foot_mm)):
         if not val >= 0:
             raise ValueError(f"{name}={val} must be >= 0")
     if not 0 < overhang_deg < 90:
@@ -310,7 +400,7 @@ def printability(mesh: trimesh.Trimesh, *, size_mm: float | None = PRINT_SIZE_MM
          "scale": float(s), "watertight": mf.watertight,
          "winding_consistent": mf.winding_consistent,
          "nozzle_mm": float(nozzle_mm), "overhang_deg": float(overhang_deg),
-         "max_support_share": float(max_support_share),
+         "max_support_share": float(max_support_share), "foot_mm": float(foot_mm),
          "build_volume_mm": [float(x) for x in bv]}
     closed = mf.watertight and mf.winding_consistent
     r["volume_mm3"] = mf.volume * s ** 3 if mf.watertight else math.nan
@@ -337,10 +427,7 @@ def printability(mesh: trimesh.Trimesh, *, size_mm: float | None = PRINT_SIZE_MM
     com = r.pop("_com")
     if not r["volume_positive"]:
         com = v.mean(axis=0)
-    # a closed mesh's edges are the shared ones the mesh facts paired (trimesh's own
-    # edges_unique sorts them again)
-    edges = mf.shared if mf.watertight else np.asarray(mesh.edges_unique)
-    r.update(_best_orientation(v, com, shares, layer_mm, supported, thin, edges, nozzle_mm))
+    r.update(_best_orientation(v, f, mf, com, shares, layer_mm, supported, thin, foot_mm))
     r["support_volume_share"] = float(col_share[[name for _, name in ORIENTATIONS].index(
         r["orientation"])])
     r["max_support_volume"] = float(max_support_volume)
@@ -451,7 +538,7 @@ def _overlap(a: trimesh.Trimesh, b: trimesh.Trimesh) -> bool:
     return False
 
 
-def _best_orientation(v, com, shares, layer, supported, thin, edges, nozzle) -> dict:
+def _best_orientation(v, f, mf, com, shares, layer, supported, thin, foot) -> dict:
     """Pick the orientation that fails fewest checks, then one that stands, then least support.
 
     The checks that depend on it: supports, standing, and walls (``thin``: per orientation,
@@ -459,8 +546,9 @@ def _best_orientation(v, com, shares, layer, supported, thin, edges, nozzle) -> 
 
     Ties keep the earlier one (as modelled first).
     """
-    margins = np.array([_stability(v, com, np.asarray(u, dtype=np.float64), layer, edges,
-                                   nozzle) for u, _ in ORIENTATIONS])
+    feet = [_stability(v, f, mf, com, np.asarray(u, dtype=np.float64), layer, foot)
+            for u, _ in ORIENTATIONS]
+    margins = np.array([m for m, _ in feet])
     unstable = (margins < 0).astype(int)
     fails = supported.astype(int) + unstable + thin.astype(int)
     # Shares within 0.1 % are a tie (a sphere's differ by tessellation only).
@@ -469,6 +557,7 @@ def _best_orientation(v, com, shares, layer, supported, thin, edges, nozzle) -> 
         best = 0
     return {"orientation": ORIENTATIONS[best][1], "support_share": float(shares[best]),
             "stable": bool(margins[best] >= 0), "stability_mm": float(margins[best]),
+            "first_layer_mm2": float(feet[best][1]),
             "as_modelled": {"support_share": float(shares[0]), "stable": bool(margins[0] >= 0),
                             "stability_mm": float(margins[0])},
             "support_shares": {name: float(x) for (_, name), x in
@@ -512,9 +601,17 @@ def _judge(r: dict, closed: bool, layer: float, tip: float) -> tuple[list[str], 
     for badge, reason in _supports(r):
         fail(badge, reason)
     if not r["stable"]:
-        fail("falls over", f"printed {r['orientation']} its centre of mass is not over the "
-             f"area it stands on (within {layer:g} mm of the plate): it falls over")
+        fail("falls over", _falls_over(r))
     return badges, reasons
+
+
+def _falls_over(r: dict) -> str:
+    if r["first_layer_mm2"] <= 0:
+        return (f"printed {r['orientation']} it touches the plate only at points or edges "
+                f"narrower than {r['foot_mm']:g} mm: its first layer lays nothing (a slicer "
+                "refuses it)")
+    return (f"printed {r['orientation']} its centre of mass is not over the area its first "
+            "layer lays down: it falls over")
 
 
 def _supports(r: dict) -> list[tuple[str, str]]:

@@ -98,10 +98,10 @@ def main() -> None:
         s, v = scaled(m)
         r = {}
         pr._bodies(r, m, facts(m), v, pr.NOZZLE_MM)
-        com = r["_com"]
-        edges = np.asarray(m.edges_unique)
+        com, f = r["_com"], np.asarray(m.faces)
         for u, _ in pr.ORIENTATIONS:
-            pr._stability(v, com, np.asarray(u, float), pr.LAYER_MM, edges, pr.NOZZLE_MM)
+            pr._stability(v, f, facts(m), com, np.asarray(u, float), pr.LAYER_MM,
+                          pr.FOOT_NOZZLES * pr.NOZZLE_MM)
 
     def bodies(m):
         _, v = scaled(m)

@@ -20,12 +20,16 @@ from gielis import InvalidShape, space
 KINDS = ("0-20", "0-60", "0-240", "donut")
 #: the mesher builds closed, consistently wound, one-part meshes of positive volume: the
 #: print checks' file flags hold for every genome by construction (they are for files)
-#: (printable_basic is those together); and every shape here is mirror-symmetric about its
-#: base plane z = 0, so its centre of mass lies over its footprint: ``stable`` always holds
+#: (printable_basic is those together)
 _BY_CONSTRUCTION = ("watertight", "winding_consistent", "volume_positive", "parts",
-                    "printable_basic", "stable")
+                    "printable_basic")
 CONSTANT = {
     *((k, o) for k in KINDS for o in _BY_CONSTRUCTION),
+    # every shape is mirror-symmetric about a base plane, so its centre of mass lies over
+    # its footprint; it falls over only when no side's first layer lays anything (pointed
+    # or knife-edged all round: one of this test's six 0-20 genomes and one donut), which
+    # none of its six 0-60 and 0-240 genomes is
+    ("0-60", "stable"), ("0-240", "stable"),
     # every spherical product is mirror-symmetric about z = 0 and its m-fold planes
     # (|cos|, |sin| are even): the best axis always scores 1 (issue 30)
     # and so is the donut about its own mid-plane

@@ -114,9 +114,10 @@ def test_a_standing_plate_is_a_wall_below_the_nozzle_so_it_is_laid_flat():
     r = printability(box(extents=(60, 0.2, 22)), size_mm=None)
     assert r["ok"] and r["orientation"].startswith(("+y", "-y"))
     only_up = printability(box(extents=(60, 0.2, 22)), size_mm=None, layer_mm=0.3)
-    # With 0.3 mm layers no orientation holds it: lying it is thinner than a layer, as
-    # modelled (kept on a tie) a wall below the nozzle.
-    assert not only_up["ok"] and only_up["badges"] == ["0.2 mm wall"]
+    # With 0.3 mm layers no orientation holds it: lying it is thinner than a layer;
+    # standing it is a wall below the nozzle on a 0.2 mm edge whose first layer lays
+    # nothing, two failures, so it is laid flat.
+    assert not only_up["ok"] and only_up["badges"] == ["0.2 mm thick"]
 
 
 def test_a_needle_fails_on_its_diameter():
@@ -162,10 +163,12 @@ def test_a_top_heavy_shape_falls_over_as_modelled():
 
 
 def test_a_coarse_sphere_on_a_vertex_stands_on_the_disc_its_first_layer_cuts():
-    # icosphere(3) rests on one vertex; one 0.2 mm layer up it is a disc of radius
-    # sqrt(2 R h - h^2) ~ 2.8 mm, which holds its centre of mass.
+    # icosphere(3) rests on one vertex; half a 0.2 mm layer up (where a slicer cuts the
+    # first layer) it is a disc of radius sqrt(2 R h - h^2) ~ 2 mm (a polygon inside it),
+    # which holds its centre of mass.
     r = printability(icosphere(3, radius=20), size_mm=None)
-    assert r["stable"] and r["ok"] and r["stability_mm"] > 2.0
+    assert r["stable"] and r["ok"] and 1.0 < r["stability_mm"] < 2.0
+    assert r["first_layer_mm2"] > 3  # the pentagon the coarse faces cut
 
 
 def test_a_shape_on_a_point_does_not_stand():
@@ -403,3 +406,39 @@ def test_a_share_just_over_the_limit_does_not_read_as_the_limit():
     share = printability(m, size_mm=None)["support_share"]
     r = printability(m, size_mm=None, max_support_share=share - 0.001)
     assert r["badges"] == [f"needs supports on {share * 100:.1f} %"]
+
+
+def _on_two_feet(foot_top: float):
+    """A 40 mm bar on two feet 30 mm apart, each a prism 10 mm deep whose cross-section is
+    a V (``foot_top`` = 0: a knife edge on the plate) or a trapezoid ``foot_top`` mm wide at
+    the bottom; the feet overlap the bar, so the shells are one part."""
+    bar = box(extents=(40, 10, 4))
+    bar.apply_translation((0, 0, 5))
+    feet = []
+    for x in (-15, 15):
+        half = max(foot_top / 2, 1e-3)
+        pts = [(x + sx, y, z) for y in (-5, 5)
+               for sx, z in ((-1.0, 3.5), (1.0, 3.5), (-half, 0.0), (half, 0.0))]
+        feet.append(trimesh.convex.convex_hull(np.array(pts)))
+    return trimesh.util.concatenate([bar, *feet])
+
+
+def test_a_part_on_knife_edges_does_not_stand_though_their_hull_is_wide():
+    # Two V feet 30 mm apart: the hull of what touches the plate is 30 x 10 mm around the
+    # centre of mass, but half a layer up each foot is a 0.07 mm strip, which a slicer
+    # does not lay (PrusaSlicer: "no extrusions in the first layer").
+    r = printability(_on_two_feet(0.0), size_mm=None)
+    assert r["as_modelled"]["stable"] is False
+    flat = printability(_on_two_feet(1.0), size_mm=None)  # 1 mm wide feet: it stands
+    assert flat["as_modelled"]["stable"] and flat["as_modelled"]["stability_mm"] > 4
+
+
+def test_the_first_layer_is_cut_where_a_slicer_cuts_it_and_its_loops_are_measured():
+    # A 20 mm cube's first layer is its 400 mm² square; a 10 mm tube's is its ring (the
+    # hole's loop counts negative), not the disc around it.
+    r = printability(box(extents=(20, 20, 20)), size_mm=None)
+    assert r["first_layer_mm2"] == pytest.approx(400, rel=1e-9)
+    ring = trimesh.creation.annulus(r_min=3, r_max=5, height=10, sections=256)
+    r = printability(ring, size_mm=None)
+    assert r["orientation"].startswith(("+z", "-z"))
+    assert r["first_layer_mm2"] == pytest.approx(np.pi * (25 - 9), rel=2e-3)
