@@ -11,6 +11,18 @@ the repository):
   names another prefix), both public domain: Martin Newell's Utah teapot (not star-shaped:
   its handle and spout, the kind a mug with a handle is) and the Stanford bunny as a
   scanned mesh (the PrusaSlicer one has 292 triangles);
+- from Debian's ``povray-examples`` package (CC BY-SA 3.0, Persistence of Vision Raytracer
+  Pty. Ltd.; made by Jaime Vives Piqueres in Wings 3D, 2011), the two vases of POV-Ray's
+  mesh-camera demo, ``vase1.inc`` (a slender vase with a flared neck) and ``vase2.inc`` (a
+  round-bellied jar), each a ``mesh2`` of 3 136 triangles: thin-walled open vessels, so no
+  ray from the centre crosses the surface only once (the fit follows the outer envelope).
+  Read where the package installs them or from the package unpacked under ``--models``,
+  without installing it::
+
+      (mkdir -p out/models && cd out/models &&
+        apt-get download povray-examples=1:3.7.0.10-2 &&
+        dpkg-deb -x povray-examples_*.deb povray-examples)
+
 - the bunny refined to about 196 000 triangles (over the 100 000 the README promises a fit within
   a minute for).
 
@@ -39,6 +51,46 @@ SHAPES = Path("/usr/share/PrusaSlicer/shapes")
 #: npm packages holding public models as ``positions`` and ``cells`` arrays (a CommonJS
 #: module each): name -> (version, module file). Both are public domain.
 NPM_MODELS = {"teapot": ("1.0.0", "teapot.js"), "bunny": ("1.0.1", "index.js")}
+#: where ``povray-examples`` keeps its mesh-camera demo, below ``/`` when installed or below
+#: ``MODELS/povray-examples`` when unpacked there with ``dpkg-deb -x``
+POVRAY_VASES = Path("usr/share/doc/povray/examples/camera/mesh_camera")
+POVRAY_FETCH = ("(mkdir -p {models} && cd {models} "
+                "&& apt-get download povray-examples=1:3.7.0.10-2 "
+                "&& dpkg-deb -x povray-examples_*.deb povray-examples)")
+
+
+def povray_mesh2(src: Path) -> trimesh.Trimesh:
+    """The ``mesh2`` of a POV-Ray include file: its vertex_vectors and face_indices.
+
+    Normals, uv maps and textures are left out; faces are turned outwards (Wings 3D's
+    export winds them the other way round, for POV-Ray's left-handed axes).
+    """
+    text = src.read_text()
+
+    def vectors(block: str) -> np.ndarray:
+        found = re.search(block + r"\s*\{\s*(\d+)\s*,([^}]*)\}", text)
+        if found is None:
+            raise ValueError(f"{src}: no {block} in a mesh2")
+        rows = [[float(x) for x in t.split(",")] for t in re.findall(r"<([^>]*)>", found[2])]
+        if len(rows) != int(found[1]):
+            raise ValueError(f"{src}: {block} holds {len(rows)} vectors, not {found[1]}")
+        return np.array(rows)
+
+    mesh = trimesh.Trimesh(vectors("vertex_vectors"), vectors("face_indices").astype(int))
+    if mesh.volume < 0:
+        mesh.invert()
+    return mesh
+
+
+def povray_vase_stl(models: Path, name: str, out: Path) -> Path | None:
+    """Write POV-Ray's ``name``.inc vase as STL; None when the package is not found."""
+    for root in (Path("/"), models / "povray-examples"):
+        src = root / POVRAY_VASES / f"{name}.inc"
+        if src.is_file():
+            path = out / f"{name}-povray.stl"
+            povray_mesh2(src).export(path)
+            return path
+    return None
 
 
 def npm_stl(models: Path, name: str, out: Path) -> Path | None:
@@ -85,7 +137,8 @@ def main(argv=None) -> int:
     ap.add_argument("--quick", action="store_true", help="one file and the known shape")
     ap.add_argument("--out", default="out/bench-fit", help="where the pictures go")
     ap.add_argument("--models", default="out/models",
-                    help="npm prefix holding the teapot package (default out/models)")
+                    help="npm prefix holding the teapot and bunny packages, and where "
+                         "povray-examples may be unpacked (default out/models)")
     args = ap.parse_args(argv)
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
@@ -109,6 +162,14 @@ def main(argv=None) -> int:
                       f"install --prefix {args.models} {name}@{version}` (skipped)")
             else:
                 runs[f"{name}-npm"] = _fit(path, out, f"{name}-npm")
+        for name in ("vase1", "vase2"):
+            path = povray_vase_stl(Path(args.models), name, out)
+            if path is None:
+                fetch = POVRAY_FETCH.format(models=args.models)
+                print(f"{name}: POV-Ray's povray-examples is neither installed nor unpacked "
+                      f"under {args.models}; unpack it with `{fetch}` (skipped)")
+            else:
+                runs[f"{name}-povray"] = _fit(path, out, f"{name}-povray")
         bunny = trimesh.load(SHAPES / "bunny.stl", force="mesh")
         v, f = trimesh.remesh.subdivide_loop(bunny.vertices, bunny.faces, iterations=4)
         v, f = trimesh.remesh.subdivide_to_size(v, f, max_edge=float(np.ptp(v, 0).max()) / 180)
