@@ -99,21 +99,33 @@ def wall_thickness(mesh: trimesh.Trimesh) -> np.ndarray:
     """
     mesh = check_mesh(mesh)
     mf = facts(mesh)
-    eps = 1e-7 * float(mesh.scale)
     ok = np.flatnonzero(mf.area > 0)
     out = np.full(len(mesh.faces), np.inf)
-    origins = mf.centers[ok] - eps * mf.normals[ok]
+    out[ok] = _depth(mesh, mf, ok, -mf.normals[ok])
+    return out
+
+
+def _depth(mesh, mf: MeshFacts, faces: np.ndarray, directions: np.ndarray) -> np.ndarray:
+    """Return the distance from each face's centroid along its direction to the surface.
+
+    ``directions`` holds one unit vector per face of ``faces`` (into the material, or
+    away from it); the distance is to the first surface the ray meets, inf where it meets
+    none, in the mesh's units.
+    """
+    eps = 1e-7 * float(mesh.scale)
+    out = np.full(len(faces), np.inf)
+    origins = mf.centers[faces] + eps * directions
     # The first face each ray meets (the ray engine's own answer, no locations), then
     # where it meets that face's plane, as trimesh's intersects_location finds it (and
     # with its test for a ray along the plane), from the normals the facts already hold.
-    tri, ray = mesh.ray.intersects_id(origins, -mf.normals[ok], multiple_hits=False)
+    tri, ray = mesh.ray.intersects_id(origins, directions, multiple_hits=False)
     if len(ray):
-        o, d, n = origins[ray], -mf.normals[ok[ray]], mf.normals[tri]
+        o, d, n = origins[ray], directions[ray], mf.normals[tri]
         v0 = np.asarray(mesh.vertices, dtype=np.float64)[np.asarray(mesh.faces)[tri, 0]]
         across = np.einsum("ij,ij->i", d, n)
         hit = np.abs(across) > 1e-5
         dist = np.einsum("ij,ij->i", v0[hit] - o[hit], n[hit]) / across[hit]
-        out[ok[ray[hit]]] = np.linalg.norm(d[hit] * dist[:, None], axis=1) + eps
+        out[ray[hit]] = np.linalg.norm(d[hit] * dist[:, None], axis=1) + eps
     return out
 
 
@@ -180,14 +192,14 @@ def _walls(mesh, mf: MeshFacts, s: float, nozzle: float, layer: float, tip: floa
     return wall, thick, share
 
 
-def _orientations(v: np.ndarray, f: np.ndarray, mf: MeshFacts, overhang_deg: float,
-                  layer: float) -> tuple[np.ndarray, np.ndarray]:
-    """Per orientation (v in mm): surface share needing supports, and the columns under it.
+def _orientations(mesh, v: np.ndarray, f: np.ndarray, mf: MeshFacts, s: float,
+                  overhang_deg: float, layer: float) -> tuple[np.ndarray, np.ndarray]:
+    """Per orientation (v in mm, ``s`` mm per mesh unit): share needing supports, columns.
 
     For each of :data:`ORIENTATIONS`, the share of the surface that overhangs, and the
-    volume (mm³) of the columns under it down to the plate: what a slicer's supports fill,
-    each overhanging face's area seen from below times its height over the plate (an
-    overestimate where the part itself is below).
+    volume (mm³) of the columns under it: what a slicer's supports fill, each overhanging
+    face's area seen from below times the height of the air under it, down to the part
+    below it (a ray straight down) or to the plate.
     """
     # Heights along an axis, and minus them upside down: per axis, then per orientation
     # (the same values v @ up gives, at a third of the gathering).
@@ -200,7 +212,13 @@ def _orientations(v: np.ndarray, f: np.ndarray, mf: MeshFacts, overhang_deg: flo
     down = -(mf.normals[:, _AXIS] * sign)  # how much each face faces the plate
     over = (down > math.sin(math.radians(overhang_deg))) & (top_of_face > base + layer)
     height = mean[:, _AXIS] * sign - base
-    columns = ((mf.area[:, None] * down * height) * over).sum(axis=0)
+    for j, (u, _) in enumerate(ORIENTATIONS):
+        idx = np.flatnonzero(over[:, j])
+        if len(idx):
+            below = np.broadcast_to(-np.asarray(u, dtype=np.float64), (len(idx), 3))
+            height[idx, j] = np.minimum(height[idx, j],
+                                        _depth(mesh, mf, idx, np.ascontiguousarray(below)) * s)
+    columns = ((mf.area[:, None] * (s * s) * down * height) * over).sum(axis=0)
     return (mf.area @ over) / mf.area.sum(), columns
 
 
@@ -419,7 +437,7 @@ def printability(mesh: trimesh.Trimesh, *, size_mm: float | None = PRINT_SIZE_MM
         r.pop("_buried", None)
         walls = tuple(np.full(n, math.nan) for _ in range(3))
         thin = np.zeros(n, dtype=bool)
-    shares, columns = _orientations(v, f, mf, overhang_deg, layer_mm)
+    shares, columns = _orientations(mesh, v, f, mf, s, overhang_deg, layer_mm)
     vol = r["volume_mm3"] if r["volume_positive"] else math.nan
     with np.errstate(invalid="ignore", divide="ignore"):
         col_share = columns / vol if vol > 0 else np.zeros_like(columns)

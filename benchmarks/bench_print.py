@@ -91,8 +91,8 @@ def main() -> None:
         return s, np.asarray(m.vertices) * s
 
     def orientations(m):
-        _, v = scaled(m)
-        pr._orientations(v, np.asarray(m.faces), facts(m), pr.OVERHANG_DEG, pr.LAYER_MM)
+        s, v = scaled(m)
+        pr._orientations(m, v, np.asarray(m.faces), facts(m), s, pr.OVERHANG_DEG, pr.LAYER_MM)
 
     def stability(m):
         s, v = scaled(m)

@@ -1,5 +1,6 @@
 """Print checks at the real size: shapes with known faults get the right verdict and number."""
 
+import importlib
 import math
 
 import numpy as np
@@ -442,3 +443,29 @@ def test_the_first_layer_is_cut_where_a_slicer_cuts_it_and_its_loops_are_measure
     r = printability(ring, size_mm=None)
     assert r["orientation"].startswith(("+z", "-z"))
     assert r["first_layer_mm2"] == pytest.approx(np.pi * (25 - 9), rel=2e-3)
+
+
+def test_support_columns_reach_down_to_the_part_below_in_millimetres():
+    # A 40 mm roof on a 6 mm post over a 40 mm base (one solid of revolution): the air
+    # under the roof's overhang is 16 mm tall (down to the base), not 20 (to the plate).
+    m = revolve(np.array([(0, 0), (20, 0), (20, 4), (3, 4), (3, 20), (20, 20), (20, 24),
+                          (0, 24)], float), sections=64)
+    assert m.is_watertight and m.volume > 0
+    under_roof = (np.abs(m.triangles_center[:, 2] - 20) < 1e-9) & (m.face_normals[:, 2] < -0.99)
+    pr = importlib.import_module("gielis.aesthetics.printability")
+    from gielis.aesthetics.meshfacts import facts
+
+    def columns(mesh, s):  # per orientation, mm³ (as modelled first)
+        v = np.asarray(mesh.vertices) * s
+        return pr._orientations(mesh, v, np.asarray(mesh.faces), facts(mesh), s,
+                                pr.OVERHANG_DEG, pr.LAYER_MM)[1]
+
+    assert columns(m, 1.0)[0] == pytest.approx(m.area_faces[under_roof].sum() * 16, rel=1e-9)
+    # The same shape drawn 100 times smaller, checked at its print size (as candidates
+    # are): the same columns, their area counted in mm² there too.
+    small = m.copy()
+    small.apply_scale(0.01)
+    assert columns(small, 100.0) == pytest.approx(columns(m, 1.0), rel=1e-6)
+    r = printability(small, size_mm=40.0)
+    assert r["support_volume_share"] == pytest.approx(
+        printability(m, size_mm=None)["support_volume_share"], rel=1e-6)
