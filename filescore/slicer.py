@@ -63,7 +63,7 @@ TIMEOUT_S = 300.0
 #: Filament diameter of :data:`PROFILE`, mm, for support volumes read from the G-code.
 _FILAMENT_MM = 1.75
 #: Bumped when the result's meaning changes, so older cache entries are not read.
-_CACHE_VERSION = 1
+_CACHE_VERSION = 2  # 2: support filament counts extruding moves only (not unretracts)
 
 
 class SlicerMissing(GielisError):
@@ -282,11 +282,18 @@ def _read_gcode(text: str) -> dict:
             "support_cm3": _support_cm3(text, value("use_relative_e_distances") == "1", area)}
 
 
-_MOVE_E = re.compile(r"^G[01]\b[^;]*?\bE(-?[\d.]+)", re.MULTILINE)
+_MOVE_E = re.compile(r"^G[01]\b[^;]*?\bE(-?[\d.]+)")
+_MOVE_XY = re.compile(r"^G[01]\b[^;]*?\b[XY]-?[\d.]")
 
 
 def _support_cm3(text: str, relative: bool, area: float) -> float:
-    """Filament laid under ``;TYPE:Support material…`` (mm of filament → cm³)."""
+    """Filament laid under ``;TYPE:Support material…`` (mm of filament → cm³).
+
+    Only moves that go somewhere while they extrude lay filament: a retraction and its
+    unretraction (``G1 E.8`` with no X or Y) move the filament back and forth on the spot,
+    and counted as laid they once made a support of many small islands larger than the
+    whole print.
+    """
     total, e, support = 0.0, 0.0, False
     for line in text.splitlines():
         if line.startswith(";TYPE:"):
@@ -303,7 +310,7 @@ def _support_cm3(text: str, relative: bool, area: float) -> float:
         v = float(m.group(1))
         step = v if relative else v - e
         e = e + v if relative else v
-        if support and step > 0:
+        if support and step > 0 and _MOVE_XY.match(line):
             total += step
     return total * area / 1000.0
 

@@ -64,6 +64,9 @@ G1 X3 Y1 E9.0
 G92 E0
 G1 X4 Y1 E-0.8
 G1 X4 Y2 E3.2
+G1 E2.4 F2400
+G1 X9 Y9 F7800
+G1 E3.2 F2400
 ;TYPE:Perimeter
 G1 X5 Y1 E4.0
 ; filament used [mm] = 1039.38
@@ -134,7 +137,8 @@ def test_support_filament_and_time_are_read_from_the_gcode(tmp_path, monkeypatch
     area = math.pi * (float(_profile_value("filament_diameter")) / 2) ** 2
     assert r["filament_cm3"] == pytest.approx(1039.38 * area / 1000)
     assert r["filament_g"] == pytest.approx(r["filament_cm3"] * 1.24)
-    # support: E 5 -> 9, then after G92 E0 a retraction (-0.8) and 4 mm more (to 3.2)
+    # support: E 5 -> 9, then after G92 E0 a retraction (-0.8) and 4 mm more (to 3.2); a
+    # retraction, a travel and the unretraction on the spot lay nothing
     assert r["support_cm3"] == pytest.approx((4.0 + 4.0) * area / 1000)
     assert r["extruded_ratio"] == pytest.approx((r["filament_cm3"] - r["support_cm3"]) / 1.0)
     f = card_fields(r)
@@ -239,3 +243,21 @@ def test_gielis_evolve_slicer_adds_the_fields_to_the_final_sets_files(tmp_path, 
                               for m in with_files)
     assert all("slicer" not in m for m in doc if not m["files"].get("stl"))
     assert (tmp_path / "count").read_text().count("run") == len(with_files)
+
+
+@needs_slicer
+def test_supports_are_measured_apart_from_the_part_in_a_real_slice():
+    # A 6 mm post under a 40 mm bar: its arms need supports on many layers, each layer's
+    # supports reached by a travel with a retraction. The part's filament (all less the
+    # supports) is the mesh's volume, and the supports are what is left: when unretractions
+    # were counted as support, the part read 20 % short and a shape of many small support
+    # islands had more support than the whole print.
+    post = box(extents=(6, 6, 20))
+    arms = box(extents=(40, 6, 4))
+    arms.apply_translation((0, 0, 11.9))
+    tee = trimesh.util.concatenate([post, arms])
+    tee.apply_translation((0, 0, -tee.bounds[0][2]))
+    r = slice_mesh(tee, supports=True, infill=1.0, cache=False)
+    assert r["ok"] and 0 < r["support_cm3"] < r["filament_cm3"]
+    part_cm3 = (6 * 6 * 20 + 40 * 6 * 4 - 6 * 6 * 0.1) / 1000  # the union
+    assert r["filament_cm3"] - r["support_cm3"] == pytest.approx(part_cm3, rel=0.05)
