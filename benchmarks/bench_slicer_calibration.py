@@ -194,7 +194,8 @@ def _task(context, item):
             "union_cm3": union,
             "fast": {k: rep[k] for k in ("ok", "badges", "wall_ok", "supports_ok",
                                          "support_share", "orientation", "wall_mm",
-                                         "thickness_mm", "parts", "stable")},
+                                         "thickness_mm", "parts", "stable",
+                                         "support_volume_share", "first_layer_mm2")},
             "solid": solid, "supports": sup}
 
 
