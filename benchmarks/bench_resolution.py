@@ -41,9 +41,11 @@ FORMULA = ("radius_differential", "fitness_eq2_p000", "fitness_eq5_p001")
 MESHY = tuple(n for n in aesthetics.DEFAULT if n not in FORMULA + ("formula_symmetry",))
 
 
-def genomes(n: int, seed: int = 0) -> list[tuple[str, dict]]:
-    """The 25 paper presets and ``n`` valid random genomes per range (label, genome)."""
+def genomes(n: int, seed: int = 0, every: int = 1) -> list[tuple[str, dict]]:
+    """Every ``every``-th of the 25 paper presets and ``n`` valid random genomes per range
+    (label, genome)."""
     out = [(f"preset:{k}", g) for k, (g, _) in PRESETS.items() if k.startswith("range")]
+    out = out[::every]
     for r in RANGE_PRESETS:
         sp, rng, got = space(r), np.random.default_rng(seed), 0
         while got < n:
@@ -117,14 +119,17 @@ def main() -> None:
                     help="random genomes per range for the mesh/view measures")
     ap.add_argument("--ref", type=int, default=512, help="reference grid U (V = U/2)")
     ap.add_argument("--formula-only", action="store_true", help="skip the mesh/view part")
-    ap.add_argument("--quick", action="store_true", help="5 genomes a range, 1 mesh")
+    ap.add_argument("--quick", action="store_true",
+                    help="3 presets, 2 genomes a range, meshes of the presets only")
     args = ap.parse_args()
-    if args.quick:
-        args.n, args.n_mesh, args.ref = 5, 1, 128
+    every = 1
+    if args.quick:  # a check that it runs: seconds, not a figure to record
+        args.n, args.n_mesh, args.ref, every = 2, 0, 128, 12
     print(f"bench_resolution {date.today()} on {platform.node()} ({os.cpu_count()} CPUs), "
           f"python {platform.python_version()}")
-    gs = genomes(args.n)
-    print(f"\n## formula measures: {len(gs)} genomes (25 presets + {args.n} per range)")
+    gs = genomes(args.n, every=every)
+    n_presets = sum(1 for label, _ in gs if label.startswith("preset"))
+    print(f"\n## formula measures: {len(gs)} genomes ({n_presets} presets + {args.n} per range)")
     rows: dict[str, dict[str, list]] = {}
     t_before = t_after = 0.0
     for _, g in gs:
@@ -155,8 +160,8 @@ def main() -> None:
     renderer = render.get_renderer(aesthetics.scoring.VIEW_SIZE, aesthetics.scoring.VIEW_SET)
     grids = {"before": 64, "after": lambda s: s.resolution_for("mesh"),
              "converged": (args.ref, args.ref // 2)}
-    print(f"\n## mesh and view measures: {len(mg)} genomes (25 presets + {args.n_mesh} per "
-          f"range), converged = {args.ref} x {args.ref // 2}")
+    print(f"\n## mesh and view measures: {len(mg)} genomes ({n_presets} presets + "
+          f"{args.n_mesh} per range), converged = {args.ref} x {args.ref // 2}")
     rows, secs = {}, {k: [] for k in grids}
     for i, (_, g) in enumerate(mg):
         vals, sec = mesh_values(g, grids, renderer)
