@@ -26,7 +26,7 @@ listed. Results are cached by mesh hash (``--cache``), so a second run slices no
 Usage::
 
     nice -n 10 .venv/bin/python benchmarks/bench_slicer_calibration.py -j 2   # >= 300 shapes
-    .venv/bin/python benchmarks/bench_slicer_calibration.py --quick            # 12 shapes
+    .venv/bin/python benchmarks/bench_slicer_calibration.py --quick            # 3 shapes
 """
 
 from __future__ import annotations
@@ -138,6 +138,11 @@ def made_shapes():
     return out
 
 
+#: ``--quick``: these hand-made cases and one random supershape at QUICK_MM (a 60 mm one
+#: takes 15-25 CPU seconds to slice; these under a second each).
+QUICK_MADE = ("cube 20 mm drawn in mm", "T 10 mm")
+QUICK_MM = 20.0
+
 #: The supershapes' grid: coarse, to keep slicing ~300 shapes within a machine-hour (the
 #: verdicts come from walls of a millimetre and surfaces of 45°, which a 48 x 48 grid of a
 #: 60 mm shape resolves; the spikiest shapes' tips are thinner still at any grid).
@@ -248,7 +253,7 @@ def matrix(rows, key) -> tuple[str, float, list]:
 
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    ap.add_argument("--quick", action="store_true", help="12 shapes, to check it runs")
+    ap.add_argument("--quick", action="store_true", help="3 small shapes, to check it runs")
     ap.add_argument("-j", "--workers", type=int, default=1)
     ap.add_argument("--per-range", type=int, default=33, help="random genomes per range")
     ap.add_argument("--donuts", type=int, default=50)
@@ -259,8 +264,11 @@ def main() -> int:
     args = ap.parse_args()
     find_slicer()
     rng = np.random.default_rng(2026)
-    if args.quick:
-        shapes = made_shapes()[::12][:8] + generated(rng, 1, 1)[-4:]
+    if args.quick:  # a check that it runs: three small shapes, seconds of slicing
+        made = {m[0]: m for m in made_shapes()}
+        gen = generated(rng, 1, 1)
+        n, k, m, _ = next(g for g in gen if g[1].startswith("random"))
+        shapes = [made[n] for n in QUICK_MADE] + [(f"{n} at {QUICK_MM:g} mm", k, m, QUICK_MM)]
     else:
         gen = generated(rng, args.per_range, args.donuts)
         by_kind: dict[str, list] = {}
