@@ -14,8 +14,8 @@ phase followed by ``--resume`` finishes the export with the same files.
 The run is cheaper per evaluation than the defaults (a 32 x 32 grid, 16 views at 64 px):
 the soak is about memory and lifecycle over many evaluations, not about the measures.
 
-Run: ``.venv/bin/python benchmarks/bench_soak.py [--quick]`` (``--quick``: 300
-evaluations, RSS every 100).
+Run: ``.venv/bin/python benchmarks/bench_soak.py [--quick]`` (``--quick``: pop 8, 24
+evaluations, RSS every 8: a check that it runs, kill and resume included).
 """
 
 from __future__ import annotations
@@ -52,7 +52,8 @@ def _rss_mb(pid: int) -> tuple[float, float]:
     return p.memory_info().rss / 1e6, kids / 1e6
 
 
-def _child(run_dir: str, generations: int, every: int, log: str, resume: bool) -> None:
+def _child(run_dir: str, pop: int, generations: int, every: int, log: str,
+           resume: bool) -> None:
     """Run (or resume) the soak run, appending one JSON line per RSS sample to ``log``."""
     from gielis.evolve import RunConfig, run_evolution
     from gielis.evolve.callback import Callback
@@ -71,7 +72,7 @@ def _child(run_dir: str, generations: int, every: int, log: str, resume: bool) -
                 while self.next <= n:
                     self.next += every
 
-    cfg = RunConfig(algorithm="nsga2", pop=POP, generations=generations,
+    cfg = RunConfig(algorithm="nsga2", pop=pop, generations=generations,
                     objectives=OBJECTIVES, **SETTINGS)
     run_evolution(None if resume else cfg, run_dir, resume=resume,
                   progress=lambda s: print(s, flush=True), callbacks=(Sampler(),),
@@ -93,26 +94,30 @@ def _hashes(folder: Path) -> dict[str, str]:
 
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    ap.add_argument("--quick", action="store_true", help="300 evaluations, RSS every 100")
+    ap.add_argument("--quick", action="store_true", help="pop 8, 24 evaluations, RSS every 8")
     ap.add_argument("--evaluations", type=int, default=5000)
     ap.add_argument("--every", type=int, default=500)
-    ap.add_argument("--child", nargs=5, metavar=("RUN", "GENS", "EVERY", "LOG", "RESUME"),
+    ap.add_argument("--pop", type=int, default=POP)
+    ap.add_argument("--child", nargs=6,
+                    metavar=("RUN", "POP", "GENS", "EVERY", "LOG", "RESUME"),
                     help=argparse.SUPPRESS)
     args = ap.parse_args()
     if args.child:
-        run_dir, gens, every, log, resume = args.child
-        _child(run_dir, int(gens), int(every), log, resume == "1")
+        run_dir, pop, gens, every, log, resume = args.child
+        _child(run_dir, int(pop), int(gens), int(every), log, resume == "1")
         return 0
     if args.quick:
-        args.evaluations, args.every = 300, 100
-    generations = max(1, args.evaluations // POP - 1)
+        args.pop, args.evaluations, args.every = 8, 24, 8
+    pop = args.pop
+    generations = max(1, args.evaluations // pop - 1)
     print(f"# bench_soak  {platform.node()}  {os.cpu_count()} cores  "
           f"{time.strftime('%Y-%m-%d %H:%M')}  load {os.getloadavg()[0]:.1f}  "
-          f"{POP * (generations + 1)} evaluations asked (pop {POP}), {SETTINGS}")
+          f"{pop * (generations + 1)} evaluations asked (pop {pop}), {SETTINGS}")
     with tempfile.TemporaryDirectory() as tmp:
         run_dir, log = Path(tmp) / "run", Path(tmp) / "rss.jsonl"
         t0 = time.perf_counter()
-        child = _spawn([str(run_dir), str(generations), str(args.every), str(log), "0"])
+        child = _spawn([str(run_dir), str(pop), str(generations), str(args.every), str(log),
+                        "0"])
         killed_at = None
         for line in child.stdout:
             if "exported" in line and killed_at is None:  # the first shapes are written
@@ -128,7 +133,8 @@ def main() -> int:
               f"best/ then held {len(written)} files; summary.json: "
               f"{(run_dir / 'summary.json').exists()}")
         t0 = time.perf_counter()
-        child = _spawn([str(run_dir), str(generations), str(args.every), str(log), "1"])
+        child = _spawn([str(run_dir), str(pop), str(generations), str(args.every), str(log),
+                        "1"])
         out, _ = child.communicate()
         t_resume = time.perf_counter() - t0
         if child.returncode != 0:
@@ -137,7 +143,7 @@ def main() -> int:
         from gielis.shapes.jsonfile import read_json
 
         summary = read_json(run_dir / "summary.json")
-        asked = POP * (generations + 1)
+        asked = pop * (generations + 1)
         print(f"--resume finished the run in {t_resume:.0f} s: {summary['evaluations']} "
               f"evaluations stored ({asked} asked), final set of {len(summary['front'])}")
         if summary["evaluations"] != asked:
