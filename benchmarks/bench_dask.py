@@ -23,11 +23,11 @@ from gielis.parallel import use_cluster
 from gielis.shapes import space
 
 
-def _run(genomes, sp, measures, workers, cluster=None):
+def _run(genomes, sp, measures, workers, cluster=None, warm=4):
     with use_cluster(cluster), GenomeEvaluator(sp, measures, workers=workers) as ev:
-        ev.evaluate(genomes[:4])  # start the workers (and the cluster) outside the timing
+        ev.evaluate(genomes[:warm])  # start the workers (and the cluster) outside the timing
         t0 = time.perf_counter()
-        out = ev.evaluate(genomes[4:])
+        out = ev.evaluate(genomes[warm:])
         dt = time.perf_counter() - t0
     return dt, out
 
@@ -36,10 +36,12 @@ def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--genomes", type=int, default=120)
     ap.add_argument("--rounds", type=int, default=2)
-    ap.add_argument("--quick", action="store_true", help="12 genomes, one round")
+    ap.add_argument("--quick", action="store_true",
+                    help="6 genomes (2 to start the workers), one round")
     a = ap.parse_args()
-    if a.quick:
-        a.genomes, a.rounds = 12, 1
+    warm = 4  # genomes evaluated before the timing, to start the workers
+    if a.quick:  # a check that it runs: seconds, not a figure to record
+        a.genomes, a.rounds, warm = 6, 1, 2
     sp = space("0-60")
     rng = np.random.default_rng(7)
     measures = tuple(dict.fromkeys(ALGORITHMS["nsga2"].objectives))
@@ -47,10 +49,10 @@ def main() -> None:
     rows: dict[str, list[float]] = {"pool-2": [], "dask-1": [], "dask-2": []}
     for r in range(a.rounds):
         genomes = [sp.sample(rng) for _ in range(a.genomes)]
-        n = len(genomes) - 4
+        n = len(genomes) - warm
         for name, (workers, cluster) in {"pool-2": (2, None), "dask-1": (2, "local:1"),
                                          "dask-2": (2, "local:2")}.items():
-            dt, out = _run(genomes, sp, measures, workers, cluster)
+            dt, out = _run(genomes, sp, measures, workers, cluster, warm)
             rows[name].append(n / dt)
             print(f"round {r + 1}: {name:<7} {n / dt:6.2f} evaluations/s ({dt:.1f} s)")
     med = {k: float(np.median(v)) for k, v in rows.items()}
