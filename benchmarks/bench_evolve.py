@@ -51,10 +51,10 @@ def main() -> None:
     ap.add_argument("--pop", type=int, default=40)
     ap.add_argument("--generations", type=int, default=6)
     ap.add_argument("--workers", type=int, default=2)
-    ap.add_argument("--quick", action="store_true", help="pop 6 x 2 generations")
+    ap.add_argument("--quick", action="store_true", help="pop 4 x 1 generation")
     args = ap.parse_args()
-    if args.quick:
-        args.pop, args.generations = 6, 2
+    if args.quick:  # a check that it runs: seconds, not a figure to record
+        args.pop, args.generations = 4, 1
 
     import gielis.render as render
     from gielis import space
