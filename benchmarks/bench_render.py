@@ -163,18 +163,21 @@ def memory(ms, n: int, warmup: int = 50) -> tuple[float, float, float]:
 
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--quick", action="store_true", help="12 candidates, 60 for memory (a check)")
+    ap.add_argument("--quick", action="store_true",
+                    help="4 supershapes, 4 candidates a path (2 for pyrender's), 10 for "
+                    "memory (a check)")
     ap.add_argument("--candidates", type=int, help="candidates per timed path")
     ap.add_argument("--memory", type=int, help="candidates for the memory check (1000)")
     args = ap.parse_args(argv)
-    n = args.candidates or (12 if args.quick else 300)
-    n_naive = max(5, n // 10)
-    n_mem = args.memory or (60 if args.quick else 1000)
+    n = args.candidates or (4 if args.quick else 300)
+    n_naive = max(2 if args.quick else 5, n // 10)
+    n_mem = args.memory or (10 if args.quick else 1000)
+    warmup = 10 if args.quick else 50
     if "LP_NUM_THREADS" in os.environ:
         os.environ["_BENCH_USER_LP"] = "1"
     import gielis.render  # noqa: F401  (sets the platform before any OpenGL import)
 
-    gs = genomes()
+    gs = genomes(4 if args.quick else 8)
     ms = meshes(gs)
     tris = sorted({len(m.faces) for m in ms})
     print(f"{len(gs)} supershapes, {tris} triangles, {VIEWS}, {SIZE} px, silhouette + depth")
@@ -194,8 +197,8 @@ def main(argv=None) -> int:
     print(f"ratios (CPU) : fast/naive {a_cpu / c_cpu:.1f}x, workers/naive {b_cpu / c_cpu:.1f}x")
     print(f"load average after timing: {os.getloadavg()[0]:.2f} (other work on the machine "
           "lowers the wall-clock figures; the CPU-second ones are steadier)")
-    base, peak, growth = memory(ms, n_mem)
-    print(f"memory over {n_mem} candidates after 50 warm-up: RSS {base:.1f} MB -> peak "
+    base, peak, growth = memory(ms, n_mem, warmup)
+    print(f"memory over {n_mem} candidates after {warmup} warm-up: RSS {base:.1f} MB -> peak "
           f"{peak:.1f} MB, growth {growth:.2f} MB")
     ok = a >= 20 and b >= 38 and a / c >= 4 and growth < 5
     print("targets (>= 20, >= 38, >= 4x naive, growth < 5 MB):", "met" if ok else "NOT all met")
