@@ -8,7 +8,7 @@ same measures (the file default set) and printability report.
 Usage::
 
     .venv/bin/python benchmarks/bench_score.py            # 200 files of ~20k triangles
-    .venv/bin/python benchmarks/bench_score.py --quick    # 8 files
+    .venv/bin/python benchmarks/bench_score.py --quick    # 4 files of ~5k triangles
 
 Prints files/s for each, the ratio, and the peak resident memory of this process plus its
 children (psutil, sampled every 50 ms), with the memory at each quarter of the batch to
@@ -127,13 +127,15 @@ def batch(paths: list[Path], names: tuple[str, ...], workers: int, marks: list[i
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    ap.add_argument("--quick", action="store_true", help="8 files instead of 200")
+    ap.add_argument("--quick", action="store_true",
+                    help="4 files of 4900 triangles instead of 200 of 19800 (a check)")
     ap.add_argument("--files", type=int, default=None, help="number of files (default 200)")
-    ap.add_argument("--resolution", type=int, default=100,
-                    help="supershape grid U = V (100: 19800 triangles)")
+    ap.add_argument("--resolution", type=int, default=None,
+                    help="supershape grid U = V (default 100: 19800 triangles; quick 50)")
     ap.add_argument("--workers", type=int, default=2)
     args = ap.parse_args()
-    n = args.files or (8 if args.quick else 200)
+    n = args.files or (4 if args.quick else 200)
+    args.resolution = args.resolution or (50 if args.quick else 100)
 
     from gielis.filescore.batch import file_measures
 
