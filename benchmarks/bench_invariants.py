@@ -28,10 +28,12 @@ def main() -> None:
     ap.add_argument("--pop", type=int, default=40)
     ap.add_argument("--generations", type=int, default=6)
     ap.add_argument("--workers", type=int, default=2)
-    ap.add_argument("--quick", action="store_true", help="pop 6 x 2 generations")
+    ap.add_argument("--quick", action="store_true",
+                    help="pop 4 x 1 generation, the best and 1 sampled genome rescored")
     args = ap.parse_args()
-    if args.quick:
-        args.pop, args.generations = 6, 2
+    sampled = 3  # genomes rescore_sample draws beside the best
+    if args.quick:  # a check that it runs: seconds, not a figure to record
+        args.pop, args.generations, sampled = 4, 1, 1
 
     class TimeChecks(Callback):
         seconds = 0.0
@@ -59,7 +61,7 @@ def main() -> None:
         run = timer.run
         t0 = time.perf_counter()
         n = rescore_sample(rows, run.space, run.objectives,
-                           measures_for(cfg, run.objectives), cfg, n=3,
+                           measures_for(cfg, run.objectives), cfg, n=sampled,
                            always=(rows[0]["key"],))
         t_rescore = time.perf_counter() - t0
     print(f"run {t_run:.1f} s, {res.n_computed} evaluations ({res.n_computed / t_run:.1f}/s), "
