@@ -16,7 +16,7 @@ gallery before this code (``BEFORES``, measured with the old code on the same ru
 printed beside them: they cannot be re-measured once that code is gone.
 
 Run ``python benchmarks/bench_gallery.py`` (about 3 minutes on 2 cores: the serial
-baseline is the slow half), ``--quick`` (12 shapes, 3 turntables, no baseline: a check that
+baseline is the slow half), ``--quick`` (4 shapes, 1 turntable, both builds: a check that
 it runs) or ``--run DIR``.
 Record the output in benchmarks/RESULTS.md.
 """
@@ -63,8 +63,9 @@ def make_run(run_dir: Path, n: int, seed: int = 0) -> None:
     rng = np.random.default_rng(seed)
     run_dir.mkdir(parents=True)
     objectives = ["view_complexity", "mirror_symmetry", "paper_fitness"]
+    pop = max(1, n // 10)
     cfg = {"config": {"algorithm": "nsga2", "objectives": objectives, "genome": "supershape",
-                      "range": "0-20", "pop": n // 10, "generations": 10, "seed": seed,
+                      "range": "0-20", "pop": pop, "generations": 10, "seed": seed,
                       "resolution": 64}}
     (run_dir / "config.json").write_text(json.dumps(cfg))
     store = RunStore(run_dir / "run.sqlite")
@@ -83,7 +84,7 @@ def make_run(run_dir: Path, n: int, seed: int = 0) -> None:
         m = {"view_complexity": float(rng.uniform(0.1, 0.5)),
              "mirror_symmetry": float(rng.uniform(0.8, 1.0)),
              "paper_fitness": float(rng.uniform(1e3, 2e5))}
-        store.add_evaluation(i // (n // 10), i % (n // 10), key, _Ev(g, m),
+        store.add_evaluation(i // pop, i % pop, key, _Ev(g, m),
                              [-m[o] for o in objectives], False)
         if len(front) < 10:
             front.append({"genome": g, "measures": m, "objectives": m})
@@ -146,9 +147,9 @@ def _table(rows: list[tuple[str, dict]]) -> None:
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--shapes", type=int, default=None, help="shapes (default 500; quick 12)")
+    ap.add_argument("--shapes", type=int, default=None, help="shapes (default 500; quick 4)")
     ap.add_argument("--turntables", type=int, default=30)
-    ap.add_argument("--quick", action="store_true", help="12 shapes, 3 turntables, no baseline")
+    ap.add_argument("--quick", action="store_true", help="4 shapes, 1 turntable")
     ap.add_argument("--run", metavar="DIR", help="the gallery of this run folder instead")
     args = ap.parse_args()
     print(f"machine: {platform.machine()}, {os.cpu_count()} cores, no GPU (OSMesa); "
@@ -160,15 +161,13 @@ def main() -> None:
                      build(Path(args.run), tmp / "g2", 2, args.turntables))])
             print(f"load average after: {os.getloadavg()[0]:.2f}")
             return
-        n = args.shapes or (12 if args.quick else 500)
-        turntables = min(args.turntables, 3) if args.quick else args.turntables
+        n = args.shapes or (4 if args.quick else 500)
+        turntables = min(args.turntables, 1) if args.quick else args.turntables
         t0 = time.perf_counter()
         make_run(tmp / "run", n)
         print(f"synthetic run of {n} shapes written in {time.perf_counter() - t0:.1f} s")
-        rows = [("2 workers", build(tmp / "run", tmp / "g2", 2, turntables))]
-        if not args.quick:
-            rows.append(("serial (1 process)", build(tmp / "run", tmp / "g1", 1,
-                                                      args.turntables)))
+        rows = [("2 workers", build(tmp / "run", tmp / "g2", 2, turntables)),
+                ("serial (1 process)", build(tmp / "run", tmp / "g1", 1, turntables))]
         _table(rows)
         r = rows[0][1]
         per = 200 / r["n_pages"]
