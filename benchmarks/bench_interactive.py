@@ -16,7 +16,10 @@
    for, and the result: the best and mean true measure value of the last generation and
    of all shapes rated.
 
-Run: ``.venv/bin/python benchmarks/bench_interactive.py [--quick]``
+Run: ``.venv/bin/python benchmarks/bench_interactive.py [--quick]`` (``--quick``: a check
+that it runs, in seconds: the wait for pop 2, one generation, one turntable looked at; the
+taste of one rater, with and without ``--assist``, pop 4 over 4 generations in the
+session's own process, assisted from 8 ratings on)
 """
 
 from __future__ import annotations
@@ -64,8 +67,12 @@ def _cpu() -> float:
     return total
 
 
-def wait_times(pop: int, workers: int, generations: int, seed: int) -> list[tuple]:
-    """(wall, CPU) seconds from 'next generation' to the page ready, per generation."""
+def wait_times(pop: int, workers: int, generations: int, seed: int,
+               turntables: int | None = None) -> list[tuple]:
+    """(wall, CPU) seconds from 'next generation' to the page ready, per generation.
+
+    The person looks at the first ``turntables`` turntables (None: all) before "next".
+    """
     with tempfile.TemporaryDirectory() as tmp:
         srv = RatingServer(Path(tmp) / "run", SessionConfig(pop=pop, generations=generations
                                                             + 1, seed=seed),
@@ -80,8 +87,9 @@ def wait_times(pop: int, workers: int, generations: int, seed: int) -> list[tupl
                         _call(srv.port, "POST", base + "api/rate",
                               {"generation": state["generation"], "shape": s["idx"],
                                "rating": 1 + (s["idx"] * 7) % 10})
-                for s in state["shapes"]:  # the person looks at the turntables meanwhile
-                    if s["valid"] and workers > 1:
+                # the person looks at the turntables meanwhile
+                for s in [s for s in state["shapes"] if s["valid"]][:turntables]:
+                    if workers > 1:
                         _call(srv.port, "GET", base + s["turntable"])
                 c0, t0 = _cpu(), time.perf_counter()
                 state = _call(srv.port, "POST", base + "api/next",
@@ -95,12 +103,14 @@ def wait_times(pop: int, workers: int, generations: int, seed: int) -> list[tupl
     return out
 
 
-def taste_run(rater: str, assist: bool, seed: int, pop: int, generations: int) -> dict:
+def taste_run(rater: str, assist: bool, seed: int, pop: int, generations: int,
+              workers: int = 2, assist_min: int | None = None) -> dict:
     """One simulated session; the taste's figures after each generation."""
     with tempfile.TemporaryDirectory() as tmp:
+        more = {} if assist_min is None else {"assist_min": assist_min}
         cfg = SessionConfig(pop=pop, generations=generations, seed=seed, rater=rater,
-                            assist=assist)
-        s = Session(Path(tmp) / "run", cfg, workers=2, gallery=False)
+                            assist=assist, **more)
+        s = Session(Path(tmp) / "run", cfg, workers=workers, gallery=False)
         rows, truth = [], []
         try:
             while not s.finished:
@@ -133,19 +143,22 @@ def _fmt(x) -> str:
 
 def main() -> None:
     ap = argparse.ArgumentParser()
-    ap.add_argument("--quick", action="store_true", help="fewer generations and seeds")
+    ap.add_argument("--quick", action="store_true",
+                    help="a check that it runs: the smallest sessions (see the docstring)")
     ap.add_argument("--part", choices=("all", "wait", "taste"), default="all")
     args = ap.parse_args()
     print(f"# bench_interactive  {time.strftime('%Y-%m-%d %H:%M')}  {platform.node()}  "
           f"{platform.processor() or platform.machine()}")
-    gens = 2 if args.quick else 4
+    gens = 1 if args.quick else 4
+    pops = (2,) if args.quick else (9, 25)
+    looked_at = 1 if args.quick else None  # turntables looked at before "next"
     if args.part in ("all", "wait"):
         print("\n## wait: 'next generation' -> page ready (new state + every picture fetched)")
         print("CPU = CPU seconds of the server and its workers in that time; on an idle 2-core "
               "machine the wait is about CPU / 2 with workers, CPU without")
-        for pop in (9, 25):
-            fast = wait_times(pop, 2, gens, seed=1)
-            base = wait_times(pop, 1, gens, seed=1)
+        for pop in pops:
+            fast = wait_times(pop, 2, gens, seed=1, turntables=looked_at)
+            base = wait_times(pop, 1, gens, seed=1, turntables=looked_at)
             mf, mb = (statistics.median(w for w, _ in x) for x in (fast, base))
             cf, cb = (statistics.median(c for _, c in x) for x in (fast, base))
             load = os.getloadavg()[0]
@@ -155,16 +168,21 @@ def main() -> None:
     if args.part == "wait":
         return
 
-    pop, generations = 10, 10
-    seeds = (1,) if args.quick else (1, 2, 3)
+    pop, generations, seeds, raters = 10, 10, (1, 2, 3), ("faces", "view_complexity")
+    marks = (2, 5, 8)  # the rows after 30, 60, 90 ratings (without --assist)
+    workers, assist_min = 2, None
+    if args.quick:  # in the session's process: no pool to start, no turntables drawn
+        pop, generations, seeds, raters, marks = 4, 4, (1,), ("view_complexity",), (1, 2)
+        workers, assist_min = 1, 8
     print(f"\n## taste: a measure as the person, pop {pop}, {generations} generations, "
           f"seeds {seeds}")
-    for rater in ("faces", "view_complexity"):
+    for rater in raters:
         for assist in (False, True):
-            runs = [taste_run(rater, assist, sd, pop, generations) for sd in seeds]
+            runs = [taste_run(rater, assist, sd, pop, generations, workers, assist_min)
+                    for sd in seeds]
             print(f"\nrater {rater}{'  --assist' if assist else ''}")
             print("ratings  cv_rho  ahead_rho  asked  model-rated (mean |error|)")
-            for g in (2, 5, 8):  # after 30, 60, 90 ratings (without --assist)
+            for g in marks:
                 r = [run["rows"][g] for run in runs]
                 cv = np.nanmean([x["cv"] for x in r])
                 # predictions for the next generation, made from these ratings
