@@ -7,7 +7,7 @@ same binary and ASCII STLs, and a seam-split OBJ, in the same process.
 Usage::
 
     .venv/bin/python benchmarks/bench_load.py            # ~200k triangles
-    .venv/bin/python benchmarks/bench_load.py --quick    # ~20k
+    .venv/bin/python benchmarks/bench_load.py --quick    # ~10k, best of 1
 
 Prints seconds per file for each path, the ratio, and whether each result is watertight.
 """
@@ -44,9 +44,10 @@ def _best(fn, path: Path, repeat: int) -> tuple[float, trimesh.Trimesh]:
 def main() -> None:
     """Run the benchmark and print the table."""
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--quick", action="store_true")
+    ap.add_argument("--quick", action="store_true", help="~10k triangles, best of 1")
     args = ap.parse_args()
-    sub = 5 if args.quick else 6  # icosphere(5): 20k faces, (6): 82k; two spheres below
+    sub = 4 if args.quick else 6  # icosphere(4): 5k faces, (6): 82k; two spheres below
+    repeat = 1 if args.quick else 3
     sphere = trimesh.creation.icosphere(sub)
     mesh = trimesh.util.concatenate([sphere, sphere.copy().apply_translation([3, 0, 0])])
     print(f"{platform.node()} {platform.processor() or platform.machine()}, "
@@ -61,8 +62,8 @@ def main() -> None:
             files["seam OBJ"])
         print(f"{'file':<12} {'load_mesh s':>12} {'baseline s':>11} {'ratio':>6}  watertight")
         for name, p in files.items():
-            ours, a = _best(load_mesh, p, 3)
-            base, b = _best(_baseline, p, 3)
+            ours, a = _best(load_mesh, p, repeat)
+            base, b = _best(_baseline, p, repeat)
             print(f"{name:<12} {ours:12.3f} {base:11.3f} {base / ours:5.2f}x  "
                   f"{a.is_watertight} / {b.is_watertight}")
 

@@ -12,7 +12,7 @@ the ray engine's scene are cold as they are for a new candidate. In the same pro
 Usage::
 
     .venv/bin/python benchmarks/bench_print.py            # 20 genomes
-    .venv/bin/python benchmarks/bench_print.py --quick    # 6 genomes
+    .venv/bin/python benchmarks/bench_print.py --quick    # 3 genomes
 """
 
 from __future__ import annotations
@@ -73,9 +73,9 @@ def timed(fn, meshes, fresh=True):
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    ap.add_argument("--quick", action="store_true")
+    ap.add_argument("--quick", action="store_true", help="3 genomes")
     args = ap.parse_args()
-    n = 6 if args.quick else 20
+    n = 3 if args.quick else 20
     sp = space("0-60")
     rng = np.random.default_rng(1)
     meshes = []
