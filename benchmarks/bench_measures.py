@@ -88,10 +88,11 @@ def _centroid_axis_symmetry(mesh) -> float:
                                                           / w.sum()) for k in range(3))
 
 
-def _ssim_all_pairs(views) -> float:
+def _ssim_all_pairs(views, n: int | None = None) -> float:
+    """1 - SSIM averaged over all pairs of the first ``n`` views (None: all)."""
     from skimage.metrics import structural_similarity
 
-    s = views.silhouette.astype(np.float64)
+    s = views.silhouette[:n].astype(np.float64)
     n = len(s)
     return float(np.mean([1 - structural_similarity(s[i], s[j], data_range=1.0)
                           for i in range(n) for j in range(i + 1, n)]))
@@ -100,10 +101,11 @@ def _ssim_all_pairs(views) -> float:
 def main(argv=None) -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--repeat", type=int, default=30)
-    ap.add_argument("--quick", action="store_true", help="2 repeats")
+    ap.add_argument("--quick", action="store_true", help="2 repeats, SSIM over 16 views' pairs")
     args = ap.parse_args(argv)
-    if args.quick:
-        args.repeat = 2
+    ssim_views = None  # all the views
+    if args.quick:  # a check that it runs: seconds, not a figure to record
+        args.repeat, ssim_views = 2, 16
 
     r = render.get_renderer(VIEW_SIZE, VIEW_SET)
     cases = []
@@ -154,9 +156,10 @@ def main(argv=None) -> None:
     print(f"  view_complexity, matrix product      {med:8.2f} ms")
     med, _ = _best(lambda: _loop_complexity(vs), max(3, args.repeat // 10))
     print(f"  view_complexity, Python pair loop    {med:8.2f} ms")
-    med, _ = _best(lambda: _ssim_all_pairs(vs), 1)
-    pairs = len(vs.silhouette) * (len(vs.silhouette) - 1) // 2
-    print(f"  {f'1 - SSIM over all {pairs} pairs (skimage)':38s} {med:7.0f} ms")
+    med, _ = _best(lambda: _ssim_all_pairs(vs, ssim_views), 1)
+    n = len(vs.silhouette[:ssim_views])
+    what = "all " if ssim_views is None else f"{n} views' "
+    print(f"  {f'1 - SSIM over {what}{n * (n - 1) // 2} pairs (skimage)':38s} {med:7.0f} ms")
 
 
 if __name__ == "__main__":
