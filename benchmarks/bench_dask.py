@@ -37,7 +37,7 @@ def main() -> None:
     ap.add_argument("--genomes", type=int, default=120)
     ap.add_argument("--rounds", type=int, default=2)
     ap.add_argument("--quick", action="store_true",
-                    help="6 genomes (2 to start the workers), one round")
+                    help="6 genomes (2 to start the workers), one round, no dask-1")
     a = ap.parse_args()
     warm = 4  # genomes evaluated before the timing, to start the workers
     if a.quick:  # a check that it runs: seconds, not a figure to record
@@ -46,12 +46,14 @@ def main() -> None:
     rng = np.random.default_rng(7)
     measures = tuple(dict.fromkeys(ALGORITHMS["nsga2"].objectives))
     print(f"{platform.node()}: {a.genomes} genomes of 0-60, measures {', '.join(measures)}")
-    rows: dict[str, list[float]] = {"pool-2": [], "dask-1": [], "dask-2": []}
+    backends = {"pool-2": (2, None), "dask-1": (2, "local:1"), "dask-2": (2, "local:2")}
+    if a.quick:  # the baseline and the fast path; the scaling needs a third cluster
+        del backends["dask-1"]
+    rows: dict[str, list[float]] = {name: [] for name in backends}
     for r in range(a.rounds):
         genomes = [sp.sample(rng) for _ in range(a.genomes)]
         n = len(genomes) - warm
-        for name, (workers, cluster) in {"pool-2": (2, None), "dask-1": (2, "local:1"),
-                                         "dask-2": (2, "local:2")}.items():
+        for name, (workers, cluster) in backends.items():
             dt, out = _run(genomes, sp, measures, workers, cluster, warm)
             rows[name].append(n / dt)
             print(f"round {r + 1}: {name:<7} {n / dt:6.2f} evaluations/s ({dt:.1f} s)")
@@ -64,10 +66,10 @@ def main() -> None:
                          "seconds": 0.1}])
     batch = [sp.sample(rng) for _ in range(16)]
     sent = len(pickle.dumps((evaluate_task, batch))) / 16
-    print(f"median: pool-2 {med['pool-2']:.2f}/s, dask-1 {med['dask-1']:.2f}/s, "
-          f"dask-2 {med['dask-2']:.2f}/s")
-    print(f"scaling dask 1 -> 2 workers: {med['dask-2'] / med['dask-1']:.2f}x; "
-          f"dask-2 against the local pool of 2: {med['dask-2'] / med['pool-2']:.2f} "
+    print("median: " + ", ".join(f"{k} {v:.2f}/s" for k, v in med.items()))
+    scaling = (f"scaling dask 1 -> 2 workers: {med['dask-2'] / med['dask-1']:.2f}x; "
+               if "dask-1" in med else "")
+    print(f"{scaling}dask-2 against the local pool of 2: {med['dask-2'] / med['pool-2']:.2f} "
           f"(overhead {100 * (1 - med['dask-2'] / med['pool-2']):.0f} %)")
     print(f"bytes per evaluation: ~{sent:.0f} out (genome + share of the task), "
           f"~{len(out)} back (its numbers)")
