@@ -29,11 +29,12 @@ def main() -> None:
     ap.add_argument("--generations", type=int, default=6)
     ap.add_argument("--workers", type=int, default=2)
     ap.add_argument("--quick", action="store_true",
-                    help="pop 4 x 1 generation, the best and 1 sampled genome rescored")
+                    help="pop 4 x 1 generation in this process, the best and 1 sampled "
+                    "genome rescored")
     args = ap.parse_args()
     sampled = 3  # genomes rescore_sample draws beside the best
     if args.quick:  # a check that it runs: seconds, not a figure to record
-        args.pop, args.generations, sampled = 4, 1, 1
+        args.pop, args.generations, sampled, args.workers = 4, 1, 1, 1
 
     class TimeChecks(Callback):
         seconds = 0.0
