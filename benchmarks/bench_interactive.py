@@ -18,8 +18,8 @@
 
 Run: ``.venv/bin/python benchmarks/bench_interactive.py [--quick]`` (``--quick``: a check
 that it runs, in seconds: the wait for pop 2, one generation, one turntable looked at; the
-taste of one rater, with and without ``--assist``, pop 4 over 4 generations in the
-session's own process, assisted from 8 ratings on)
+taste of one rater with ``--assist`` (assisted from 8 ratings on), pop 4 over 4
+generations in the session's own process)
 """
 
 from __future__ import annotations
@@ -170,14 +170,14 @@ def main() -> None:
 
     pop, generations, seeds, raters = 10, 10, (1, 2, 3), ("faces", "view_complexity")
     marks = (2, 5, 8)  # the rows after 30, 60, 90 ratings (without --assist)
-    workers, assist_min = 2, None
+    workers, assist_min, assists = 2, None, (False, True)
     if args.quick:  # in the session's process: no pool to start, no turntables drawn
         pop, generations, seeds, raters, marks = 4, 4, (1,), ("view_complexity",), (1, 2)
-        workers, assist_min = 1, 8
+        workers, assist_min, assists = 1, 8, (True,)
     print(f"\n## taste: a measure as the person, pop {pop}, {generations} generations, "
           f"seeds {seeds}")
     for rater in raters:
-        for assist in (False, True):
+        for assist in assists:
             runs = [taste_run(rater, assist, sd, pop, generations, workers, assist_min)
                     for sd in seeds]
             print(f"\nrater {rater}{'  --assist' if assist else ''}")
