@@ -30,12 +30,13 @@ $(STAMP): pyproject.toml setup.py
 demo: setup
 	$(BIN)/python -m gielis.cli.demo
 
-# The tests, the docstring examples among them (tests/test_doctests.py): everything but
-# the tests marked slow, which CI runs too (`make test-slow`, .ci/run). Any skip fails.
+# The tests, the docstring examples and every benchmark's --quick among them
+# (tests/test_doctests.py, tests/test_benchmarks.py): everything but the tests marked slow,
+# which CI runs too (`make test-slow`, .ci/run). Any skip fails.
 test: sysdeps-test $(STAMP)
 	$(BIN)/python -m pytest -q --timeout=900 --no-skips --durations=15 -m "not slow" tests $(PYTEST_ARGS)
 
-# The long tests (end-to-end runs, round trips over many genomes, benchmarks' --quick).
+# The long tests (end-to-end runs, round trips over many genomes, the type check).
 test-slow: sysdeps-test $(STAMP)
 	$(BIN)/python -m pytest -q --timeout=1800 --no-skips --durations=15 -m slow tests $(PYTEST_ARGS)
 

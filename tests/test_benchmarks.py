@@ -1,6 +1,11 @@
 """Every benchmark still runs: ``benchmarks/bench_*.py --quick`` ends cleanly and prints its
 figures. Nothing here reads a timing (speed is measured by the benchmarks, never asserted).
 
+These run in ``make test`` (not marked slow): each ``--quick`` is the smallest run that still
+goes through the benchmark's fast path and its baseline in one process (seconds each; 90 s
+for all of them on the 2-core machine at load 3-5, benchmarks/RESULTS.md). Keep a new
+benchmark's ``--quick`` that small.
+
 Bug guarded: a benchmark rotting unseen (an import that no longer exists, a renamed option,
 a helper it calls changed under it), found only when someone next measures.
 """
@@ -31,7 +36,6 @@ def test_the_benchmarks_are_found():
 _BROKEN: dict[str, str] = {}
 
 
-@pytest.mark.slow
 @pytest.mark.parametrize("bench", [
     pytest.param(b, marks=pytest.mark.xfail(reason=_BROKEN[b.stem], strict=False))
     if b.stem in _BROKEN else b for b in BENCHMARKS], ids=lambda p: p.stem)
