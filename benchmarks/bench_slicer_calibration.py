@@ -3,17 +3,19 @@
 Each shape of the corpus is checked by :func:`gielis.aesthetics.printability` (at the
 export size, 60 mm, for generated shapes; at their own size in mm for the "user files")
 and sliced by PrusaSlicer (:mod:`gielis.filescore.slicer`) in the orientation the checks
-chose, once, solid (100 % infill) with automatic supports: the filament laid for the part
-is compared with the mesh's volume, and the support filament is measured. The
+chose, twice, solid (100 % infill): without supports, as the part would be printed (a
+slicer refuses a part whose first layer lays nothing, and the filament laid is compared
+with the mesh's volume), and with automatic supports, whose filament is measured (with
+them on, supports from the plate fill the first layer, so the refusal is not seen). The
 corpus: random genomes of every range of both genome kinds, the presets, thin plates
 (flat and standing), spikes and needles, overhangs (tilted slabs, T-shapes, mushrooms),
 floating and multi-part shapes, and user-like files at several units.
 
 The slicer's verdicts:
 
-- *prints without supports*: it slices without refusing and without an "empty layer"
-  warning, lays at least 95 % of the mesh's volume for the part (it drops no wall; more is
-  a thin plate rounded up to whole layers), and the
+- *prints without supports*: sliced without supports it does not refuse and gives no
+  "empty layer" warning, lays at least 95 % of the mesh's volume for the part (it drops
+  no wall; more is a thin plate rounded up to whole layers), and with them the
   supports take at most :data:`SUPPORT_LIMIT` of the part's volume (a part in the air gets
   supports under it, so it fails here);
 - *needs supports*: supports over :data:`SUPPORT_LIMIT` of the part's volume;
@@ -189,10 +191,11 @@ def _task(context, item):
         return {"name": name, "kind": kind, "error": str(e)}
     fast_s = time.perf_counter() - t0
     try:
-        solid = slice_for_print(mesh, rep, infill=1.0, supports=True, cache=cache)
+        solid = slice_for_print(mesh, rep, infill=1.0, supports=False, cache=cache)
+        sup = slice_for_print(mesh, rep, infill=1.0, supports=True, cache=cache)
     except LookupError:
         return {"name": name, "kind": kind, "error": "not sliced"}
-    sup = solid if solid["ok"] else None
+    sup = sup if sup["ok"] else None
     shells = len(mesh.split(only_watertight=False)) if rep["watertight"] else 1
     union = union_cm3(as_printed(mesh, rep)) if shells > 1 else None
     return {"name": name, "kind": kind, "fast_s": fast_s, "triangles": len(faces),

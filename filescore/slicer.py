@@ -236,7 +236,8 @@ def _kill(proc: subprocess.Popen) -> None:
 
 #: Output lines that are progress or logging, not what the slicer says about the print.
 _NOISE = re.compile(r"^\s*(\d+ => |\[\d{4}-\d\d-\d\d |Slicing result exported|"
-                    r"Object name:|Make sure the object is printable|$)")
+                    r"Object name:|Make sure the object is printable|$)"
+                    r"|^[-\d\s]+$")  # (a polygon the slicer dumps as numbers)
 
 
 def _said(text: str) -> str:
