@@ -17,8 +17,11 @@ default's depth pass alone against the whole baseline (the least ratio any savin
 elsewhere can reach), and for the default mesh the median and largest triangle counts and
 the binary STL size at the print size.
 
-Run ``.venv/bin/python benchmarks/bench_mesh.py`` (several minutes on 2 cores) or
-``--quick``. Record the output in benchmarks/RESULTS.md with the load.
+``--run DIR`` takes the genomes a run evaluated instead (its ``run.sqlite``, spread evenly
+over its generations, each genome once): what that run paid per candidate, where random
+genomes are the first generation only. Run ``.venv/bin/python benchmarks/bench_mesh.py``
+(several minutes on 2 cores) or ``--quick``. Record the output in benchmarks/RESULTS.md
+with the load.
 """
 
 from __future__ import annotations
@@ -61,6 +64,22 @@ def genomes(n: int, seed: int = 0):
     return sp, out
 
 
+def run_genomes(run: str, n: int):
+    """``n`` genomes a run evaluated (valid, distinct), spread evenly over its generations."""
+    import json
+    from pathlib import Path
+
+    from gielis.evolve.store import RunStore
+
+    cfg = json.loads((Path(run) / "config.json").read_text())
+    sp = supershape_space(cfg["config"].get("range", "0-60"))
+    rows = [r for r in RunStore(Path(run) / "run.sqlite").computed() if r["valid"]]
+    if not rows:
+        raise SystemExit(f"{run}: no valid evaluation in its run.sqlite")
+    pick = [rows[round(i * (len(rows) - 1) / max(n - 1, 1))] for i in range(min(n, len(rows)))]
+    return sp, [r["genome"] for r in pick]
+
+
 #: CPU milliseconds of each phase of the last :func:`_ms` calls, by phase name.
 _CPU: dict[str, float] = {}
 
@@ -100,6 +119,8 @@ def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--quick", action="store_true", help="3 genomes, one pass")
     ap.add_argument("--genomes", type=int, help="genomes (default 24)")
+    ap.add_argument("--run", help="the genomes this run folder evaluated (its run.sqlite), "
+                    "spread over its generations, instead of random ones")
     args = ap.parse_args(argv)
     n = args.genomes or (3 if args.quick else 24)
     cfg = RunConfig()
@@ -107,9 +128,11 @@ def main(argv=None) -> int:
     default = tuple(dict.fromkeys(measures_for(cfg, objectives) + ("print_checks",)))
     base = tuple(m for m in measures_for(RunConfig(require=()), objectives)
                  if m != "print_checks")
-    sp, gs = genomes(n)
-    print(f"{date.today()} {platform.node()} load {os.getloadavg()[0]:.2f}; {n} genomes of "
-          f"supershape 0-60; require={','.join(cfg.require) or 'none'}")
+    sp, gs = run_genomes(args.run, n) if args.run else genomes(n)
+    n = len(gs)
+    source = f"evaluated by {args.run}" if args.run else "of supershape 0-60"
+    print(f"{date.today()} {platform.node()} load {os.getloadavg()[0]:.2f}; {n} genomes "
+          f"{source}; require={','.join(cfg.require) or 'none'}")
     print(f"default measures : {', '.join(default)}  (resolution {cfg.resolution}, "
           f"{cfg.views})")
     print(f"baseline measures: {', '.join(base)}  (grid {BASELINE_GRID}, {BASELINE_VIEWS})")
