@@ -246,7 +246,8 @@ def _one_line(e: BaseException) -> str:
 def score_shape(mesh, *, genome: Mapping[str, float] | None = None,
                 measures: Iterable[str] | str | None = None,
                 policy: ScoringPolicy = POLICY_CANDIDATE, views=None,
-                options: Mapping[str, Mapping] | None = None) -> Scores:
+                options: Mapping[str, Mapping] | None = None,
+                gate: Iterable[str] = ()) -> Scores:
     """Score one shape under ``policy``: the function every scoring path calls.
 
     Views are rendered once (with the process's renderer), only when a measure needs them,
@@ -270,6 +271,12 @@ def score_shape(mesh, *, genome: Mapping[str, float] | None = None,
         Views already rendered with the policy's settings (rendered here when needed).
     options : mapping, optional
         More keyword options per measure; they win over the policy's print size.
+    gate : iterable of str, optional
+        Outputs the shape must pass (>= 1), as a run's ``require``: the measures giving
+        them are scored first, and when one fails the others are not scored (NaN, with
+        the reason ``not scored: required print_ok is 0``) and no views are drawn. A run
+        treats such a shape as infeasible whatever its other values, so they would be
+        drawn for nothing (most of a random first generation fails the print checks).
 
     Returns
     -------
@@ -292,12 +299,38 @@ def score_shape(mesh, *, genome: Mapping[str, float] | None = None,
     """
     chosen, options = _requested(measures, options)
     out = Scores()
+    gate = tuple(gate)
+    first = [m for m in chosen if set(m.outputs) & set(gate) and "views" not in m.needs]
+    if first:
+        _score_each(first, mesh, None, None, genome, policy, options, out)
+        failed = [o for o in gate if o in out and not out[o] >= 1]
+        if failed:
+            why = f"not scored: required {failed[0]} is {out[failed[0]]:g}"
+            for m in chosen:
+                if m not in first:
+                    out.update({o: math.nan for o in m.outputs})
+                    out.reasons.update({o: why for o in m.outputs})
+            return _in_order(out, chosen)
+    rest = [m for m in chosen if m not in first]
     if views is None:
         views = render_views(mesh,
-                             [m.name for m in chosen], size=policy.view_size,
+                             [m.name for m in rest], size=policy.view_size,
                              views=policy.view_set, cull=policy.cull)
     blank = None if views is None else blank_views_reason(
         view_coverage(views.silhouette), views.n_views, policy.min_coverage)
+    _score_each(rest, mesh, views, blank, genome, policy, options, out)
+    return _in_order(out, chosen) if first else out
+
+
+def _in_order(out: Scores, chosen) -> Scores:
+    """``out`` with its outputs in the order of the ``chosen`` measures."""
+    ordered = {o: out[o] for m in chosen for o in m.outputs if o in out}
+    ordered.update((k, v) for k, v in out.items() if k not in ordered)
+    return Scores(ordered, reasons=out.reasons)
+
+
+def _score_each(chosen, mesh, views, blank, genome, policy, options, out: Scores) -> None:
+    """Score each measure alone into ``out`` (see :func:`score_shape`)."""
     for m in chosen:
         if blank is not None and "views" in m.needs:
             out.update({o: math.nan for o in m.outputs})
@@ -315,4 +348,3 @@ def score_shape(mesh, *, genome: Mapping[str, float] | None = None,
             continue
         out.update(s)
         out.reasons.update(s.reasons)
-    return out

@@ -8,7 +8,9 @@ ones skipped), candidates evaluated in turn as one worker does:
     the default NSGA-II objectives' measures, no print checks.
 ``default``
     The shipped default evaluation (:func:`gielis.evolve.evaluate.evaluate_genome` with the
-    default NSGA-II run's measures, ``print_checks`` included since it is required).
+    default NSGA-II run's measures, ``print_checks`` included since it is required, and
+    its gate: a candidate failing the required ``print_ok`` is not drawn or scored further,
+    as it is infeasible whatever its other values).
 
 For each it reports the median milliseconds a candidate, wall and CPU (the process's, the
 rasteriser's threads included: steadier than wall time on a shared machine), a breakdown
@@ -93,22 +95,25 @@ def _ms(fn, phase: str | None = None) -> tuple[float, object]:
     return (time.perf_counter() - t) * 1000, v
 
 
-def breakdown(sp, g, measures, *, resolution, views):
+def breakdown(sp, g, measures, *, resolution, views, gate=()):
     """Milliseconds of each phase of one evaluation (as evaluate_genome runs them)."""
     shape = sp.shape(g)
     # the one mesh as a candidate is scored and its file holds it (print size, welded);
     # the views draw it too, as the file's views do
     _CPU.clear()
     t_mesh, mesh = _ms(lambda: aesthetics.shape_mesh(shape, resolution=resolution), "mesh")
-    t_depth, vs = _ms(lambda: aesthetics.render_views(mesh, measures, views=views),
-                      "depth pass")
-    view_measures = [m for m in measures if m != "print_checks"]
-    t_meas, _ = _ms(lambda: aesthetics.score(mesh, views=vs, genome=g, measures=view_measures),
-                    "measures")
-    t_print = 0.0
-    if "print_checks" in measures:
-        t_print, _ = _ms(lambda: aesthetics.score(mesh, measures=["print_checks"]),
+    t_print, passed = 0.0, True
+    if "print_checks" in measures:  # first, as the gate scores it
+        t_print, s = _ms(lambda: aesthetics.score(mesh, measures=["print_checks"]),
                          "print checks")
+        passed = all(s.get(o, 1.0) >= 1 for o in gate)
+    t_depth = t_meas = 0.0
+    if passed:
+        t_depth, vs = _ms(lambda: aesthetics.render_views(mesh, measures, views=views),
+                          "depth pass")
+        view_measures = [m for m in measures if m != "print_checks"]
+        t_meas, _ = _ms(lambda: aesthetics.score(mesh, views=vs, genome=g,
+                                                 measures=view_measures), "measures")
     return {"mesh": t_mesh, "depth pass": t_depth, "measures": t_meas,
             "print checks": t_print, "triangles": len(mesh.faces),
             "stl_mb": (84 + 50 * len(mesh.faces)) / 1e6,
@@ -136,17 +141,18 @@ def main(argv=None) -> int:
     print(f"default measures : {', '.join(default)}  (resolution {cfg.resolution}, "
           f"{cfg.views})")
     print(f"baseline measures: {', '.join(base)}  (grid {BASELINE_GRID}, {BASELINE_VIEWS})")
+    gate = tuple(cfg.require)
     for g in gs[:2]:  # warm both renderers and the caches
         evaluate_genome(sp, g, base, BASELINE_GRID, views=BASELINE_VIEWS)
         evaluate_genome(sp, g, default, cfg.resolution, views=cfg.views)
     totals = {"baseline": [], "default": []}
     cpu = {"baseline": [], "default": []}  # the process's CPU (llvmpipe's threads too)
     for g in gs:  # interleaved, so load changes hit both alike
-        for name, res, views, ms in (("baseline", BASELINE_GRID, BASELINE_VIEWS, base),
-                                     ("default", cfg.resolution, cfg.views, default)):
+        for name, res, views, ms, gt in (("baseline", BASELINE_GRID, BASELINE_VIEWS, base, ()),
+                                         ("default", cfg.resolution, cfg.views, default, gate)):
             c = time.process_time()
-            totals[name].append(_ms(lambda g=g, ms=ms, res=res, views=views: evaluate_genome(
-                sp, g, ms, res, views=views))[0])
+            totals[name].append(_ms(lambda g=g, ms=ms, res=res, views=views, gt=gt:
+                                    evaluate_genome(sp, g, ms, res, views=views, gate=gt))[0])
             cpu[name].append((time.process_time() - c) * 1000)
     b, d = statistics.median(totals["baseline"]), statistics.median(totals["default"])
     print(f"\nper candidate, median ms: baseline {b:.1f}, default {d:.1f}: "
@@ -156,12 +162,12 @@ def main(argv=None) -> int:
           "(steadier than wall time on a loaded machine)")
     sb, sd = sum(totals["baseline"]), sum(totals["default"])
     print(f"  sum over {n}: baseline {sb:.0f} ms, default {sd:.0f} ms ({sd / sb:.2f}x)")
-    paths = (("baseline", BASELINE_GRID, BASELINE_VIEWS, base),
-             ("default", cfg.resolution, cfg.views, default))
+    paths = (("baseline", BASELINE_GRID, BASELINE_VIEWS, base, ()),
+             ("default", cfg.resolution, cfg.views, default, gate))
     rows_of = {name: [] for name, *_ in paths}
     for g in gs:  # interleaved too
-        for name, res, views, ms in paths:
-            rows_of[name].append(breakdown(sp, g, ms, resolution=res, views=views))
+        for name, res, views, ms, gt in paths:
+            rows_of[name].append(breakdown(sp, g, ms, resolution=res, views=views, gate=gt))
     medians = {}
     for name, *_ in paths:
         rows = rows_of[name]

@@ -58,7 +58,7 @@ def _needs_mesh(measures: tuple[str, ...]) -> bool:
 def evaluate_genome(space, genome: dict, measures: tuple[str, ...], resolution: int = 0,
                     render_size: int = VIEW_SIZE, views: str = VIEW_SET, *,
                     policy: ScoringPolicy | None = None,
-                    options: dict | None = None) -> Evaluation:
+                    options: dict | None = None, gate: tuple[str, ...] = ()) -> Evaluation:
     """Mesh ``genome`` in ``space`` and score it; an invalid shape is a result, not an error.
 
     The shape is meshed and scored as :data:`gielis.aesthetics.POLICY_CANDIDATE` says
@@ -85,6 +85,9 @@ def evaluate_genome(space, genome: dict, measures: tuple[str, ...], resolution: 
         The whole policy instead (``render_size`` and ``views`` are then ignored).
     options : dict, optional
         Keyword options per measure (as :func:`gielis.aesthetics.score_shape` takes them).
+    gate : tuple of str, optional
+        The run's required outputs: when the shape fails one, its other measures are not
+        scored (:func:`gielis.aesthetics.score_shape`'s ``gate``); it is infeasible anyway.
 
     Returns
     -------
@@ -94,12 +97,12 @@ def evaluate_genome(space, genome: dict, measures: tuple[str, ...], resolution: 
     if policy is None:
         policy = POLICY_CANDIDATE.replace(view_size=render_size, view_set=views)
     return mesh_and_score(space, genome, measures, resolution, policy=policy,
-                          options=options)[0]
+                          options=options, gate=gate)[0]
 
 
 def mesh_and_score(space, genome: dict, measures: tuple[str, ...], resolution: int = 0, *,
                    policy: ScoringPolicy = POLICY_CANDIDATE, keep_mesh: bool = False,
-                   options: dict | None = None):
+                   options: dict | None = None, gate: tuple[str, ...] = ()):
     """:func:`evaluate_genome` under ``policy``, and the mesh it scored (for pictures).
 
     Parameters
@@ -112,6 +115,8 @@ def mesh_and_score(space, genome: dict, measures: tuple[str, ...], resolution: i
         Mesh the shape even when only formula measures are asked for (they need no mesh).
     options : dict, optional
         Keyword options per measure.
+    gate : tuple of str, optional
+        As for :func:`evaluate_genome`.
 
     Returns
     -------
@@ -131,7 +136,7 @@ def mesh_and_score(space, genome: dict, measures: tuple[str, ...], resolution: i
     except GielisError as e:
         return Evaluation(genome, False, str(e), seconds=time.perf_counter() - t0), None
     scores = aesthetics.score_shape(mesh, genome=genome, measures=list(measures), policy=policy,
-                                    options=options)
+                                    options=options, gate=gate)
     values = {k: float(v) for k, v in scores.items()}
     return Evaluation(genome, True, None, values, dict(scores.reasons),
                       time.perf_counter() - t0), mesh
@@ -149,6 +154,8 @@ class EvalContext:
     views : str
     options : dict
         Keyword options per measure.
+    gate : tuple of str
+        The run's required outputs (see :func:`evaluate_genome`).
     """
 
     space: object
@@ -157,6 +164,7 @@ class EvalContext:
     render_size: int
     views: str
     options: dict = field(default_factory=dict)
+    gate: tuple[str, ...] = ()
 
 
 def evaluate_task(ctx: EvalContext, genome: dict) -> dict:
@@ -170,7 +178,7 @@ def evaluate_task(ctx: EvalContext, genome: dict) -> dict:
         The genome to evaluate.
     """
     return evaluate_genome(ctx.space, genome, ctx.measures, ctx.resolution, ctx.render_size,
-                           ctx.views, options=ctx.options).to_dict()
+                           ctx.views, options=ctx.options, gate=ctx.gate).to_dict()
 
 
 def _crashed(genome: dict, how: str) -> dict:
@@ -194,6 +202,9 @@ class GenomeEvaluator:
         Mesh and render settings (see :func:`evaluate_genome`).
     options : dict, optional
         Keyword options per measure.
+    gate : tuple of str, optional
+        Required outputs: a genome failing one is not scored further (see
+        :func:`evaluate_genome`).
     task : callable, optional
         Stand-in for :func:`evaluate_task`, ``task(ctx, genome) -> dict``; module-level, so
         spawned workers can unpickle it.
@@ -201,6 +212,7 @@ class GenomeEvaluator:
 
     def __init__(self, space, measures, *, workers: int = 1, resolution: int = 0,
                  render_size: int = VIEW_SIZE, views: str = VIEW_SET, options: dict | None = None,
+                 gate: tuple[str, ...] = (),
                  task: Callable[[EvalContext, dict], dict] | None = None):
         self.space = space
         self.measures = tuple(measures)
@@ -211,7 +223,7 @@ class GenomeEvaluator:
         self.cache: dict[str, Evaluation] = {}
         self.options = dict(options or {})
         self._context = EvalContext(space, self.measures, self.resolution, self.render_size,
-                                    views, self.options)
+                                    views, self.options, tuple(gate))
         self._executor: Executor | None = None
         self._in_process = make_executor(1)
         self._task = task or evaluate_task

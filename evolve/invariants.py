@@ -125,7 +125,8 @@ def rescore_sample(rows: list[dict], space, objectives, measures, config, *,
     for k in keys:
         row = by_key[k]
         ev = evaluate_genome(space, row["genome"], tuple(measures), config.resolution,
-                             config.render_size, config.views, options=options)
+                             config.render_size, config.views, options=options,
+                             gate=tuple(config.require))
         F, G, _ = objective_matrix(objectives, [ev], config.require)
         fresh = None if G[0, 0] > 0 else [float(v) for v in F[0]]
         if not same_objectives(fresh, row["objectives"], RESCORE_RTOL):

@@ -50,16 +50,17 @@ def objective_matrix(objectives, evaluations, required: tuple[str, ...] = ()
         if not ev.valid:
             why.append(ev.reason)
             continue
-        f = [o.to_minimize(o.value(ev.measures)) for o in objectives]
-        bad = [o.name for o, v in zip(objectives, f, strict=True) if not math.isfinite(v)]
-        if bad:
-            why.append(f"{bad[0]} is undefined: {ev.reasons.get(bad[0], 'NaN')}")
-            continue
+        # the required outputs first: a shape failing one is not scored further (the gate)
         failed = [r for r in required if not ev.measures.get(r, math.nan) >= 1]
         if failed:
             v = ev.measures.get(failed[0], math.nan)
             why.append(f"required {failed[0]} is {v:g}: "
                        f"{ev.reasons.get(failed[0], 'the candidate fails it')}")
+            continue
+        f = [o.to_minimize(o.value(ev.measures)) for o in objectives]
+        bad = [o.name for o, v in zip(objectives, f, strict=True) if not math.isfinite(v)]
+        if bad:
+            why.append(f"{bad[0]} is undefined: {ev.reasons.get(bad[0], 'NaN')}")
             continue
         F[i] = f
         G[i] = 0.0

@@ -235,7 +235,8 @@ class EvolutionRun:
         self.evaluator = GenomeEvaluator(self.space, measures,
                                    workers=config.workers, resolution=config.resolution,
                                    render_size=config.render_size, views=config.views,
-                                   options=_measure_options(config, run_dir, measures))
+                                   options=_measure_options(config, run_dir, measures),
+                                   gate=tuple(config.require))
         self.t_start = time.perf_counter()
         self.lock: WriteLock | None = None  # the run folder's write lock (set by open)
 

@@ -70,3 +70,45 @@ def test_formula_only_evaluation_skips_the_mesh_but_not_its_verdict():
             invalid += 1
         checked += 1
     assert checked == 300 and invalid > 0  # the corpus reaches invalid shapes too
+
+
+def test_a_candidate_failing_a_required_output_is_not_drawn_and_one_passing_scores_alike(
+        monkeypatch):
+    # The gate (a run's require): a shape failing print_ok is infeasible whatever its other
+    # values, so they are not scored and no view is drawn; a shape passing it gets exactly
+    # the values it gets without the gate.
+    import gielis.aesthetics.policy as policy
+    from gielis.evolve.evaluate import evaluate_genome
+
+    sp = space("0-60")
+    measures = ("view_complexity", "intricacy", "print_checks")
+    drawn = []
+    real = policy.render_views
+    monkeypatch.setattr(policy, "render_views",
+                        lambda *a, **k: drawn.append(1) or real(*a, **k))
+    seen = {True: 0, False: 0}
+    for s in range(40):
+        g = sp.sample(s)
+        gated = evaluate_genome(sp, g, measures, gate=("print_ok",))
+        if not gated.valid:
+            continue
+        before = len(drawn)
+        full = evaluate_genome(sp, g, measures)
+        assert len(drawn) == before + 1  # without the gate the views are always drawn
+        assert gated.measures["print_ok"] == full.measures["print_ok"]
+        passed = full.measures["print_ok"] >= 1
+        seen[passed] += 1
+        if passed:
+            assert gated.measures == pytest.approx(full.measures, nan_ok=True)
+        else:
+            assert gated.measures["view_complexity"] != gated.measures["view_complexity"]
+            assert gated.reasons["view_complexity"] == "not scored: required print_ok is 0"
+            assert {k: v for k, v in gated.measures.items() if k in full.measures
+                    and k not in ("view_complexity", "intricacy")} == pytest.approx(
+                {k: v for k, v in full.measures.items()
+                 if k not in ("view_complexity", "intricacy")}, nan_ok=True)
+        if min(seen.values()) >= 2:
+            break
+    assert min(seen.values()) >= 2, seen
+    # the gated failures drew nothing: one drawing per full evaluation, one per gated pass
+    assert len(drawn) == sum(seen.values()) + seen[True]
