@@ -215,9 +215,8 @@ def _orientations(mesh, v: np.ndarray, f: np.ndarray, mf: MeshFacts, s: float,
     for j, (u, _) in enumerate(ORIENTATIONS):
         idx = np.flatnonzero(over[:, j])
         if len(idx):
-            below = np.broadcast_to(-np.asarray(u, dtype=np.float64), (len(idx), 3))
-            height[idx, j] = np.minimum(height[idx, j],
-                                        _depth(mesh, mf, idx, np.ascontiguousarray(below)) * s)
+            below = np.tile(-np.asarray(u, dtype=np.float64), (len(idx), 1))
+            height[idx, j] = np.minimum(height[idx, j], _depth(mesh, mf, idx, below) * s)
     columns = ((mf.area[:, None] * (s * s) * down * height) * over).sum(axis=0)
     return (mf.area @ over) / mf.area.sum(), columns
 
@@ -246,7 +245,8 @@ def _first_layer(v: np.ndarray, f: np.ndarray, mf: MeshFacts, up: np.ndarray, e1
     h = v @ up
     height = min(height, float(np.ptp(h)) / 2.0)  # a part under half a layer: its middle
     hf = h.take(f) - (h.min() + height)  # (faces, 3)
-    above = hf > 0
+    over = h > h.min() + height  # per vertex: above the cut
+    above = over.take(f)
     n_above = above.sum(axis=1)
     cross = np.flatnonzero((n_above == 1) | (n_above == 2))
     if not len(cross):
@@ -276,8 +276,7 @@ def _first_layer(v: np.ndarray, f: np.ndarray, mf: MeshFacts, up: np.ndarray, e1
     pos = np.full(len(f), -1)
     pos[cross] = rows
     adj = mf.adjacency
-    ea, eb = mf.shared[:, 0], mf.shared[:, 1]
-    cut_edge = ((h[ea] - h.min() - height) > 0) != ((h[eb] - h.min() - height) > 0)
+    cut_edge = over[mf.shared[:, 0]] != over[mf.shared[:, 1]]
     pairs = pos[adj[cut_edge]]
     pairs = pairs[(pairs >= 0).all(axis=1)]
     k, lab = _components(len(cross), pairs) if len(pairs) else (len(cross),
