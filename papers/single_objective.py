@@ -27,7 +27,7 @@ from . import readings
 from . import report as rep
 from .runs import RunSpec, parallel_map, run_all, write_results
 
-__all__ = ["SingleSettings", "EQUATIONS", "run_single_objective"]
+__all__ = ["SingleSettings", "EQUATIONS", "run_single_objective", "report_text"]
 
 #: The two equations of Experiment 1, each in genome units (the papers' own reading).
 EQUATIONS = {"eq2": readings.EQ2["genome"], "eq3": readings.EQ3["genome"]}
@@ -104,34 +104,56 @@ def run_single_objective(out: Path, *, settings: SingleSettings | None = None,
     (out / "prints").mkdir(parents=True, exist_ok=True)
     tasks = [(o.front[0]["genome"], str(out / "prints" / o.spec.name)) for o in outcomes]
     prints = list(parallel_map(_print_task, tasks, workers))
-    hi = float(RANGE.split("-")[1])
-    rows, cards, upper = [], [], {}
+    cards = []
     for o, p in zip(outcomes, prints, strict=True):
         g = o.front[0]["genome"]
-        img = f"pictures/{o.spec.name}.png"
-        if rep.picture(g, out / img) is None:
-            img = ""
-        eq = o.spec.label("equation")
-        upper.setdefault(eq, []).append(g["m1"] > hi / 2 and g["m2"] > hi / 2)
-        fit = next(iter(o.front[0]["objectives"].values()))
-        files = f"[STL](prints/{o.spec.name}.stl), [3MF](prints/{o.spec.name}.3mf)"
-        rows.append([eq, o.spec.label("seed"), rep.genome_text(g), f'<img src="{img}" width="96">',
-                     rep.fmt(fit), "yes" if p["ok"] else "no", p["verdict"], files])
-        cards.append({"img": img, "caption": f"{eq}, run {o.spec.label('seed')}",
-                      "href": f"prints/{o.spec.name}.stl",
+        img = f"pictures/{o.spec.name}-{rep.genome_tag(g)}.png"
+        p["picture"] = img if rep.picture(g, out / img) is not None else ""
+        cards.append({"img": p["picture"], "caption": f"{o.spec.label('equation')}, run "
+                      f"{o.spec.label('seed')}", "href": f"prints/{o.spec.name}.stl",
                       "lines": [rep.genome_text(g), p["verdict"]]})
     rep.write_gallery(out / "gallery.html", "Paper 000 Experiment 1: single-objective EP",
                       f"The final shape of each run; click a picture for its STL "
                       f"({PRINT_SIZE_MM:g} mm).", [("Final shapes", cards)])
-    write_results(out, "single-objective", outcomes, settings=asdict(s),
-                  extra={"prints": {o.spec.name: p for o, p in zip(outcomes, prints,
-                                                                    strict=True)}})
-    text = _text(s, outcomes, rows, upper, prints, hi)
+    path = write_results(out, "single-objective", outcomes, settings=asdict(s),
+                         extra={"prints": {o.spec.name: p for o, p in zip(outcomes, prints,
+                                                                           strict=True)}})
+    from gielis.shapes.jsonfile import loads  # (the report reads what a reader reads)
+
+    text = report_text(loads(path.read_text()))
     return atomic_write(out / "report.md", text) or out / "report.md"
 
 
-def _text(s, outcomes, rows, upper, prints, hi) -> str:
-    wall = sum(o.seconds or 0.0 for o in outcomes)
+def report_text(results: dict) -> str:
+    """Return ``report.md`` from the experiment's ``results.json`` alone.
+
+    Parameters
+    ----------
+    results : dict
+        What :func:`run_single_objective` writes: every run's labels, seed, final genome
+        and fitness, and each final shape's print verdict and picture.
+    """
+    s = SingleSettings(**results["settings"])
+    hi = float(RANGE.split("-")[1])
+    rows, upper, prints = [], {}, []
+    for r in results["runs"]:
+        if not r["final"]:
+            continue
+        g, lab, name = r["final"][0]["genome"], r["labels"], r["name"]
+        p = results["prints"][name]
+        prints.append(p)
+        eq = lab["equation"]
+        upper.setdefault(eq, []).append(g["m1"] > hi / 2 and g["m2"] > hi / 2)
+        fit = next(iter(r["final"][0]["objectives"].values()))
+        img = f'<img src="{p["picture"]}" width="96">' if p.get("picture") else ""
+        files = f"[STL](prints/{name}.stl), [3MF](prints/{name}.3mf)"
+        rows.append([eq, lab["seed"], rep.genome_text(g), img, rep.fmt(fit),
+                     "yes" if p["ok"] else "no", p["verdict"], files])
+    wall = sum(r.get("seconds") or 0.0 for r in results["runs"])
+    return _text(s, rows, upper, prints, hi, wall, results["code_version"])
+
+
+def _text(s, rows, upper, prints, hi, wall, version) -> str:
     n_ok = sum(p["ok"] for p in prints)
     lines = [
         "# Paper 000, Experiment 1: single-objective evolution",
@@ -140,8 +162,9 @@ def _text(s, outcomes, rows, upper, prints, hi) -> str:
         f"{RANGE} (the paper names none), maximizing eq. 2 "
         f"(`{readings.resolve(EQUATIONS['eq2'])}`) and eq. 3 in the power reading, log10 "
         f"(`{readings.resolve(EQUATIONS['eq3'])}`), both in genome units. Summed run time "
-        f"{wall:.0f} s on a shared 2-core machine. Each final shape is in `prints/` as STL "
-        f"and 3MF, {PRINT_SIZE_MM:g} mm on its longest side.",
+        f"{wall:.0f} s on a shared 2-core machine, code {version}. Each final shape is in "
+        f"`prints/` as STL and 3MF, {PRINT_SIZE_MM:g} mm on its longest side. Every figure is "
+        "in `results.json`, from which a test rebuilds this report.",
         "",
         rep.md_table(["equation", "run", "parameters", "shape", "fitness", "printable",
                       "print verdict", "files"], rows),

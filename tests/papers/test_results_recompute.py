@@ -15,6 +15,7 @@ import pytest
 from gielis.papers.interactive_report import report_text as interactive_report
 from gielis.papers.moea_settings import report_text as moea_report
 from gielis.papers.print_outcomes import report_text as print_outcomes_report
+from gielis.papers.single_objective import report_text as single_report
 from gielis.papers.sweep_report import report_text as range_sweep_report
 from gielis.papers.unit_scale_report import report_text as unit_scale_report
 from gielis.shapes.jsonfile import loads
@@ -23,7 +24,7 @@ ROOT = Path(__file__).resolve().parents[2] / "experiments"
 #: Experiment name (``results.json``'s "experiment") -> its report, from the results alone.
 REPORTS = {"unit-scale": unit_scale_report, "print-outcomes": print_outcomes_report,
            "range-sweep": range_sweep_report, "interactive-sim": interactive_report,
-           "moea-settings": moea_report}
+           "moea-settings": moea_report, "single-objective": single_report}
 _RESULTS = sorted(ROOT.glob("*/results.json"))
 #: Reports whose rebuild takes over ~20 s (range-sweep: 15 000 bootstrap resamples, 34 s
 #: under load 8): still run, marked slow.
