@@ -42,6 +42,7 @@ from scipy.spatial import ConvexHull, QhullError, cKDTree
 
 from gielis.shapes.printsize import PRINT_SIZE_MM, format_size, likely_units, print_scale
 
+from . import layers
 from ._checks import check_mesh
 from .meshfacts import MeshFacts, facts
 from .registry import NotApplicable, register
@@ -49,7 +50,8 @@ from .registry import NotApplicable, register
 __all__ = ["printability", "print_checks", "thinnest_wall", "wall_thickness", "verdict",
            "report_scores", "as_printed",
            "BUILD_VOLUME_MM", "NOZZLE_MM", "OVERHANG_DEG", "MAX_SUPPORT_SHARE", "LAYER_MM",
-           "TIP_MM", "ORIENTATIONS", "MAX_SUPPORT_VOLUME", "FOOT_NOZZLES"]
+           "TIP_MM", "ORIENTATIONS", "MAX_SUPPORT_VOLUME", "FOOT_NOZZLES", "MAX_LOST_VOLUME",
+           "ROUNDED_EDGE"]
 
 #: A common bed-slinger's build volume (Ender-3 class), mm.
 BUILD_VOLUME_MM = (220.0, 220.0, 250.0)
@@ -60,10 +62,21 @@ OVERHANG_DEG = 45.0
 #: The share of the surface that may need supports before the part does not pass. A sphere
 #: needs them under 14.6 % of its surface (its cap within 45° of straight down).
 MAX_SUPPORT_SHARE = 0.2
-#: The largest support volume, as a share of the part's volume, that passes. A sphere's
-#: columns take 5.2 % (PrusaSlicer's supports 6.4 % on a 30 mm sphere); calibrated against
-#: PrusaSlicer in benchmarks/bench_slicer_calibration.py.
+#: The largest support volume, as a share of the part's volume, that passes: the supports
+#: a slicer lays (:func:`gielis.aesthetics.layers.support_laid_mm3`, calibrated against
+#: PrusaSlicer in benchmarks/bench_slicer_calibration.py, where "needs supports" is the
+#: slicer's supports over 10 % of the part). A 30 mm sphere: PrusaSlicer lays 6.4 %.
 MAX_SUPPORT_VOLUME = 0.1
+#: The largest share of its volume a part may lose in the slicer and pass: walls thinner
+#: than the nozzle in the layer plane (dropped) and the rounded edges of the perimeters
+#: (:data:`ROUNDED_EDGE` layers deep over the part's side). The calibration's 5 %.
+MAX_LOST_VOLUME = 0.05
+#: The depth, in layer heights, a perimeter's rounded edge leaves unfilled over a part's
+#: side: an extrusion ``h`` tall has semicircular sides, ``h²/2 - πh²/8`` short of a square
+#: edge per layer of height ``h``: ``h (1/2 - π/8)``, 0.021 mm at 0.2 mm layers. A part
+#: under ~2 mm across loses over 5 % to it (PrusaSlicer: a 2 mm needle lays 93 %, a 2 mm
+#: cube 94 %, a 0.8 mm one 89 %).
+ROUNDED_EDGE = 0.5 - math.pi / 8
 #: Layer height, mm: what lies this close to the plate touches it.
 LAYER_MM = 0.2
 #: A thin region shorter than this (mm) is a tip or an edge, not a wall.
@@ -147,8 +160,9 @@ def _extent_per_label(points: np.ndarray, labels: np.ndarray, k: int) -> np.ndar
 
 
 def _walls(mesh, mf: MeshFacts, s: float, nozzle: float, layer: float, tip: float,
-           buried: np.ndarray | None = None):
-    """Per orientation: (wall in the layer plane, thickness along the build axis, thin share).
+           buried: np.ndarray | None = None, volume: float = math.nan):
+    """Per orientation: wall in the layer plane, thickness along the build axis, thin share,
+    and the shares of the volume (``volume``, mm³) dropped and lost to rounded edges.
 
     The material behind a face is a slab ``t`` deep along its normal (:func:`wall_thickness`).
     With the build axis ``up`` and the normal's vertical part ``cos`` (horizontal part
@@ -159,9 +173,15 @@ def _walls(mesh, mf: MeshFacts, s: float, nozzle: float, layer: float, tip: floa
     it: deep inside a thin sheet or along a needle, not in the narrow band by a sharp edge or
     at a point, which the slicer rounds off.
 
+    What the slicer loses: every slab too narrow for the nozzle in the layer plane, tips
+    too (``area × t / 2`` each: the slab's half that is behind its face), and the rounded
+    edges of the perimeters, :data:`ROUNDED_EDGE` layers deep over the side (each face's
+    area times the horizontal part of its normal). Together at most the whole volume.
+
     Returns
     -------
-    wall, thick, share : (6,) float arrays, one per :data:`ORIENTATIONS` (mm, mm, 0-1)
+    wall, thick, share, dropped, rounded : (6,) float arrays, one per :data:`ORIENTATIONS`
+        (mm, mm, 0-1, share of ``volume``, share of ``volume``)
     """
     t = wall_thickness(mesh) * s
     # An orientation's |cos| is that of its axis, whichever way up: work per axis (3
@@ -184,12 +204,22 @@ def _walls(mesh, mf: MeshFacts, s: float, nozzle: float, layer: float, tip: floa
     tips = tips[:, None] & thin
     if buried is not None:  # inside another shell of a union: its ray meets that shell
         tips |= buried[:, None]
+    area = mf.area * (s * s)
+    slab = area * np.where(np.isfinite(t), t, 0.0) / 2.0
+    narrow = w_xy < nozzle
+    if buried is not None:  # inside another shell: no wall of the union
+        narrow &= ~buried[:, None]
+    with np.errstate(invalid="ignore", divide="ignore"):
+        dropped = (slab @ narrow)[_AXIS] / volume
+        rounded = ROUNDED_EDGE * layer * (area @ sin)[_AXIS] / volume
+        dropped = np.minimum(dropped, 1.0)
+        rounded = np.minimum(rounded, 1.0 - dropped)
     thin &= ~tips
     kept = ~tips & np.isfinite(t)[:, None]
     wall = np.where(kept, w_xy, np.inf).min(axis=0, initial=np.inf)[_AXIS]
     thick = np.where(kept, w_z, np.inf).min(axis=0, initial=np.inf)[_AXIS]
     share = (mf.area @ thin[:, _AXIS]) / mf.area.sum()
-    return wall, thick, share
+    return wall, thick, share, dropped, rounded
 
 
 def _orientations(mesh, v: np.ndarray, f: np.ndarray, mf: MeshFacts, s: float,
@@ -334,7 +364,8 @@ def printability(mesh: trimesh.Trimesh, *, size_mm: float | None = PRINT_SIZE_MM
                  max_support_share: float = MAX_SUPPORT_SHARE, layer_mm: float = LAYER_MM,
                  tip_mm: float = TIP_MM,
                  max_support_volume: float = MAX_SUPPORT_VOLUME,
-                 foot_mm: float | None = None) -> dict:
+                 foot_mm: float | None = None,
+                 max_lost_volume: float = MAX_LOST_VOLUME) -> dict:
     """Whether ``mesh`` prints at its print size, with a number and a reason per check.
 
     Parameters
@@ -361,13 +392,22 @@ def printability(mesh: trimesh.Trimesh, *, size_mm: float | None = PRINT_SIZE_MM
         A region thinner than the nozzle but shorter than this is a tip or an edge the
         slicer rounds off, not a failing wall.
     max_support_volume : float
-        The largest volume the supports may take, as a share of the part's (the columns
-        under the overhanging faces down to the plate), and still pass: a small overhang
-        high over the plate (a mushroom's cap) needs supports a surface share misses.
+        The largest volume the supports may take, as a share of the part's, and still
+        pass: the supports a slicer lays in the chosen orientation
+        (:func:`gielis.aesthetics.layers.support_laid_mm3`: contact areas widened, carried
+        down to the part below or the plate, a dense interface over a sparse base). A
+        small overhang high over the plate (a mushroom's cap) or a downward tip needs
+        supports a surface share misses. The orientation is chosen by the solid columns
+        under the overhanging faces (``support_columns_share``), which cost less.
     foot_mm : float, optional
         A loop of the first layer (the section half a layer over the plate) narrower than
         this lays nothing (default :data:`FOOT_NOZZLES` nozzle widths); a part whose first
         layer lays nothing does not stand.
+    max_lost_volume : float
+        The largest share of its volume the slicer may fail to lay and the part still
+        pass: walls too narrow for the nozzle (dropped; a short tip costs little) and the
+        rounded edges of the perimeters (:data:`ROUNDED_EDGE` layers over the side; a part
+        under ~2 mm across).
 
     Returns
     -------
@@ -381,6 +421,10 @@ def printability(mesh: trimesh.Trimesh, *, size_mm: float | None = PRINT_SIZE_MM
         ``support_share`` (0-1, in the best orientation), ``orientation`` (its name),
         ``stability_mm`` (how far inside the contact hull the centre of mass lies, mm),
         ``first_layer_mm2`` (the area the first layer lays down, mm²),
+        ``support_volume_share`` (the supports laid, a share of the volume; NaN for an
+        open mesh), ``support_columns_share`` (the solid columns under the overhanging
+        faces, the same share), ``lost_volume_share`` (dropped + rounded),
+        ``dropped_share``, ``rounded_share`` (the slicer's losses, shares of the volume),
         ``parts`` (bodies), ``smallest_part_mm``, ``wall_ok``, ``supports_ok``,
         ``one_part`` (bools per check) and the thresholds used.
 
@@ -401,7 +445,7 @@ def printability(mesh: trimesh.Trimesh, *, size_mm: float | None = PRINT_SIZE_MM
     if bv.shape != (3,) or not np.all(bv > 0):
         raise ValueError(f"build_volume={build_volume!r} must be three positive lengths (mm)")
     for name, val in (("nozzle_mm", nozzle_mm), ("layer_mm", layer_mm), ("tip_mm", tip_mm),
-                      ("foot_mm", foot_mm)):
+                      ("foot_mm", foot_mm), ("max_lost_volume", max_lost_volume)):
         if not val >= 0:
             raise ValueError(f"{name}={val} must be >= 0")
     if not 0 < overhang_deg < 90:
@@ -429,15 +473,16 @@ def printability(mesh: trimesh.Trimesh, *, size_mm: float | None = PRINT_SIZE_MM
         r["likely_units"] = likely_units(float(np.ptp(mesh.vertices, axis=0).max()), units)
     _bodies(r, mesh, mf, v, nozzle_mm)
     n = len(ORIENTATIONS)
+    vol = r["volume_mm3"] if r["volume_positive"] else math.nan
     if closed:
-        walls = _walls(mesh, mf, s, nozzle_mm, layer_mm, tip_mm, r.pop("_buried", None))
-        thin = (walls[0] < nozzle_mm) | (walls[1] < layer_mm * (1 - 1e-9))
+        walls = _walls(mesh, mf, s, nozzle_mm, layer_mm, tip_mm, r.pop("_buried", None), vol)
+        lost = walls[3] + walls[4]
+        thin = (walls[1] < layer_mm * (1 - 1e-9)) | (lost > max_lost_volume + 1e-12)
     else:
         r.pop("_buried", None)
-        walls = tuple(np.full(n, math.nan) for _ in range(3))
+        walls = tuple(np.full(n, math.nan) for _ in range(5))
         thin = np.zeros(n, dtype=bool)
     shares, columns = _orientations(mesh, v, f, mf, s, overhang_deg, layer_mm)
-    vol = r["volume_mm3"] if r["volume_positive"] else math.nan
     with np.errstate(invalid="ignore", divide="ignore"):
         col_share = columns / vol if vol > 0 else np.zeros_like(columns)
     supported = (shares > max_support_share + 1e-12) | (col_share > max_support_volume + 1e-12)
@@ -445,20 +490,50 @@ def printability(mesh: trimesh.Trimesh, *, size_mm: float | None = PRINT_SIZE_MM
     if not r["volume_positive"]:
         com = v.mean(axis=0)
     r.update(_best_orientation(v, f, mf, com, shares, layer_mm, supported, thin, foot_mm))
-    r["support_volume_share"] = float(col_share[[name for _, name in ORIENTATIONS].index(
-        r["orientation"])])
-    r["max_support_volume"] = float(max_support_volume)
     best = [name for _, name in ORIENTATIONS].index(r["orientation"])
-    r["wall_mm"], r["thickness_mm"], r["thin_share"] = (
-        float(x[best]) if np.isfinite(x[best]) else math.nan for x in walls)
+    r["support_columns_share"] = float(col_share[best])
+    r["support_volume_share"] = _laid_share(v, f, ORIENTATIONS[best][0], vol, overhang_deg,
+                                            closed)
+    r["max_support_volume"] = float(max_support_volume)
+    r["wall_mm"], r["thickness_mm"], r["thin_share"], r["dropped_share"], \
+        r["rounded_share"] = (float(x[best]) if np.isfinite(x[best]) else math.nan
+                              for x in walls)
+    r["lost_volume_share"] = r["dropped_share"] + r["rounded_share"]
+    r["max_lost_volume"] = float(max_lost_volume)
     r["badges"], r["reasons"] = _judge(r, closed, layer_mm, tip_mm)
     r["wall_ok"] = bool(closed and not thin[best])
     r["supports_ok"] = bool(r["support_share"] <= max_support_share
-                            and r["support_volume_share"] <= max_support_volume + 1e-12)
+                            and not r["support_volume_share"] > max_support_volume + 1e-12)
     r["one_part"] = bool(r["parts"] == 1 and not r["tiny_parts"])
     r["ok"] = not r["badges"]
     r["verdict"] = verdict(r)
     return r
+
+
+def _laid_share(v: np.ndarray, f: np.ndarray, up, volume: float, overhang_deg: float,
+                closed: bool) -> float:
+    """The supports a slicer lays standing ``up``, as a share of ``volume`` (mm³).
+
+    On a raster of :data:`gielis.aesthetics.layers.PITCH_MM` cells and
+    :data:`~gielis.aesthetics.layers.LAYER_MM` layers for a part of 60 mm (the size the
+    estimate is fitted at; it holds within a few per cent for cells of 0.5-1 mm, and not
+    for other layers); a smaller part gets smaller cells (60 across), a larger one coarser
+    cells and layers once it would take more than
+    :data:`~gielis.aesthetics.layers.MAX_LAYERS` of either. NaN for a mesh that is not
+    closed or has no positive volume (the raster needs an inside).
+    """
+    if not (closed and volume > 0):
+        return math.nan
+    up = np.asarray(up, dtype=np.float64)
+    ext = np.ptp(v, axis=0)
+    height, side = float(ext @ np.abs(up)), float(ext.max())
+    cap = layers.MAX_LAYERS
+    pitch = side / 60.0 if side < 60.0 * layers.PITCH_MM else max(layers.PITCH_MM, side / cap)
+    layer = max(layers.LAYER_MM, height / cap)
+    inside = layers.layer_raster(v, f, up, pitch=pitch, layer=layer)
+    laid = layers.support_laid_mm3(inside, pitch=pitch, layer=layer,
+                                   overhang_deg=overhang_deg)
+    return float(laid / volume)
 
 
 def _bodies(r: dict, mesh, mf: MeshFacts, v: np.ndarray, nozzle: float) -> None:
@@ -601,10 +676,24 @@ def _judge(r: dict, closed: bool, layer: float, tip: float) -> tuple[list[str], 
         fail("too big", f"{r['checked_at']} does not fit the {format_size(bv)} build volume")
     noz = r["nozzle_mm"]
     thin = f"({_pct(r['thin_share'])} of the surface is too thin over more than {tip:g} mm)"
-    if closed and r["wall_mm"] < noz:
-        w = r["wall_mm"]
-        fail(f"{w:.2g} mm wall", f"{w:.2g} mm wall, below the {noz:g} mm nozzle, in the "
-             f"layer plane printed {r['orientation']} {thin}")
+    lost = r["lost_volume_share"]
+    if closed and lost > r["max_lost_volume"] + 1e-12:
+        pct, limit = _pct(lost, r["max_lost_volume"]), _pct(r["max_lost_volume"])
+        if r["dropped_share"] >= r["rounded_share"] and r["wall_mm"] < noz:
+            w = r["wall_mm"]
+            fail(f"{w:.2g} mm wall", f"{w:.2g} mm wall, below the {noz:g} mm nozzle, in the "
+                 f"layer plane printed {r['orientation']} {thin}: the slicer drops such "
+                 f"walls, {pct} of the part's volume with the rounded edges of its "
+                 f"perimeters (at most {limit} passes)")
+        else:
+            side = r["rounded_share"] * r["volume_mm3"] / (ROUNDED_EDGE * layer)
+            across = 4.0 * r["volume_mm3"] / max(side, 1e-300)
+            fail(f"loses {pct} of its volume",
+                 f"the slicer would lay about {_pct(1 - lost)} of it: "
+                 f"{_pct(r['dropped_share'])} in walls below the {noz:g} mm nozzle, "
+                 f"{_pct(r['rounded_share'])} to the rounded edges of its perimeters, for "
+                 f"it is about {across:.2g} mm across (at most {limit} passes; print it "
+                 "larger)")
     if closed and r["thickness_mm"] < layer * (1 - 1e-9):
         w = r["thickness_mm"]
         fail(f"{w:.2g} mm thick", f"{w:.2g} mm thick along the build axis printed "
@@ -643,9 +732,9 @@ def _supports(r: dict) -> list[tuple[str, str]]:
     if r["support_volume_share"] > r["max_support_volume"] + 1e-12:
         pct = _pct(r["support_volume_share"], r["max_support_volume"])
         return [(f"needs supports of {pct} its volume",
-                 f"supports under its overhangs would take {pct} of the part's volume even "
-                 f"in the best orientation ({r['orientation']}): the overhangs are small but "
-                 f"high over the plate; at most {_pct(r['max_support_volume'])} passes")]
+                 f"the supports a slicer lays under its overhangs and downward tips would "
+                 f"take {pct} of the part's volume printed {r['orientation']}: at most "
+                 f"{_pct(r['max_support_volume'])} passes")]
     return []
 
 

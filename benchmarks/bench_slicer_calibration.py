@@ -203,7 +203,9 @@ def _task(context, item):
             "fast": {k: rep[k] for k in ("ok", "badges", "wall_ok", "supports_ok",
                                          "support_share", "orientation", "wall_mm",
                                          "thickness_mm", "parts", "stable",
-                                         "support_volume_share", "first_layer_mm2")},
+                                         "support_volume_share", "support_columns_share",
+                                         "lost_volume_share", "dropped_share",
+                                         "rounded_share", "first_layer_mm2")},
             "solid": solid, "supports": sup}
 
 
@@ -310,6 +312,13 @@ def main() -> int:
         text, agree, bad = matrix(rows, key)
         print(f"\n## {label}: agreement {agree * 100:.1f} % ({len(rows) - len(bad)} of "
               f"{len(rows)})\n{text}")
+        if key == "prints":  # by kind, and the generated shapes evolution meets
+            by = Counter(r["kind"] for r in rows)
+            ok = Counter(r["kind"] for r in rows if r not in bad)
+            gen = [k for k in by if k.startswith(("random", "preset"))]
+            g_ok, g_n = sum(ok[k] for k in gen), sum(by[k] for k in gen)
+            print("by kind: " + ", ".join(f"{k} {ok[k]}/{by[k]}" for k in by)
+                  + f"; generated {g_ok}/{g_n} ({100 * g_ok / max(g_n, 1):.1f} %)")
         for r in bad:
             s = r["slicerv"]
             print(f"- {r['name']} [{r['kind']}]: fast {r['fastv'][key]} "

@@ -24,6 +24,7 @@ SLICER_FIELDS = ("slicer_ok", "slicer_minutes", "slicer_filament_g", "slicer_mes
 #: A failing check's badge (as printability writes it) -> the words on a card.
 _PLAIN = ((re.compile(r"mm wall$"), "walls too thin"),
           (re.compile(r"mm thick$"), "too thin for a layer"),
+          (re.compile(r"^loses .* of its volume$"), "too slender to print whole"),
           (re.compile(r"^needs supports"), "needs supports"),
           (re.compile(r"^falls over$"), "falls over"),
           (re.compile(r"^too big$"), "too big for the printer"),

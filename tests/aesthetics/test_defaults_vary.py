@@ -53,7 +53,9 @@ def _scores(kind: str, n: int = 6) -> list[dict]:
 
 @pytest.mark.parametrize("kind", KINDS)
 def test_every_default_measure_varies_over_random_genomes(kind):
-    scores = _scores(kind)
+    # Most random donuts need supports (PrusaSlicer lays 14-20 % of three of this seed's
+    # first eight): twelve are drawn so that one that prints is among them.
+    scores = _scores(kind, 12 if kind == "donut" else 6)
     flat, varied = [], []
     for name in aesthetics.DEFAULT:
         for o in aesthetics.get(name).outputs:

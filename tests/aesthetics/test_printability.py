@@ -10,7 +10,7 @@ from skimage.measure import marching_cubes
 from trimesh.creation import box, cylinder, icosphere, revolve
 
 from gielis.aesthetics import print_checks, printability, thinnest_wall
-from gielis.aesthetics.printability import ORIENTATIONS, wall_thickness
+from gielis.aesthetics.printability import LAYER_MM, ORIENTATIONS, ROUNDED_EDGE, wall_thickness
 from gielis.shapes import PRINT_SIZE_MM, ParameterError, preset, presets
 from gielis.shapes import space as shapes_space
 
@@ -83,8 +83,17 @@ def test_the_columns_under_a_spheres_cap_are_its_support_volume():
     # 2π ∫_0^{R/√2} r (R - √(R² - r²)) dr = 2π R³ (1/4 + 1/(6√2) - 1/3) of the sphere's 4/3 π R³.
     r = printability(icosphere(5, radius=30), size_mm=None)
     frac = 2 * (0.25 + 1 / (6 * math.sqrt(2)) - 1 / 3) / (4 / 3)
-    assert r["support_volume_share"] == pytest.approx(frac, rel=0.03)
-    assert r["ok"]  # 5.2 %: under the 10 % a sphere prints with (PrusaSlicer: 6.4 %)
+    assert r["support_columns_share"] == pytest.approx(frac, rel=0.03)
+    assert r["ok"]
+
+
+def test_the_supports_laid_under_a_30_mm_sphere_are_what_prusaslicer_lays():
+    # PrusaSlicer 2.5 with gielis's profile lays supports of 6.4 % of a 30 mm sphere's
+    # volume (benchmarks/RESULTS.md); the columns under its cap are solid, the slicer's are
+    # a dense interface over a sparse base, widened around the contact.
+    r = printability(icosphere(5, radius=15), size_mm=None)
+    assert r["support_volume_share"] == pytest.approx(0.064, abs=0.015)
+    assert r["support_volume_share"] != pytest.approx(r["support_columns_share"], rel=0.01)
 
 
 def test_the_sphere_needs_supports_under_its_45_degree_cap():
@@ -128,6 +137,30 @@ def test_a_needle_fails_on_its_diameter():
     # lying (its 0.07 mm² end holds no nozzle-wide footing) a layer cuts it 2 r wide.
     assert 0.3 * math.cos(math.pi / 32) * (1 - 1e-3) <= r["wall_mm"] <= 0.3 * (1 + 1e-3)
     assert r["badges"] == ["0.3 mm wall"]
+
+
+def test_a_thin_post_on_a_block_passes_for_the_slicer_drops_it_at_no_cost():
+    # PrusaSlicer drops a 0.2 mm post standing on a 20 x 20 x 5 mm block and lays 100 % of
+    # the volume (benchmarks/RESULTS.md): what the slicer loses is the post, a tenth of a
+    # percent, not a failing wall.
+    block, post = box(extents=(20, 20, 5)), cylinder(radius=0.1, height=15, sections=24)
+    post.apply_translation((0, 0, 9.9))
+    r = printability(trimesh.util.concatenate([block, post]), size_mm=None)
+    assert r["ok"] and r["wall_mm"] < r["nozzle_mm"]
+    # the slab behind the post's faces is its volume: half its area times its diameter
+    assert r["dropped_share"] == pytest.approx(post.area * 0.2 / 2 / r["volume_mm3"], rel=0.05)
+
+
+@pytest.mark.parametrize("d", [0.8, 1.0])
+def test_a_needle_thicker_than_the_nozzle_loses_its_rounded_edges(d):
+    # A round needle d mm across loses h (1/2 - pi/8) over its side, 4 h (1/2 - pi/8) / d
+    # of its volume: PrusaSlicer lays 83 % of a 0.8 mm one and 93 % of a 2 mm one.
+    needle = cylinder(radius=d / 2, height=20, sections=64)
+    r = printability(needle, size_mm=None)
+    expect = 4 * LAYER_MM * ROUNDED_EDGE / d
+    assert r["rounded_share"] == pytest.approx(expect, rel=0.03)
+    assert r["wall_mm"] >= r["nozzle_mm"] and not r["ok"]
+    assert r["badges"] == [f"loses {r['lost_volume_share'] * 100:.0f} % of its volume"]
 
 
 def test_a_sharp_tip_is_not_a_wall():
@@ -269,8 +302,11 @@ def test_the_print_size_scales_every_length():
 def test_thresholds_are_options():
     sheet = box(extents=(60, 22, 0.1))
     assert printability(sheet, size_mm=None, nozzle_mm=0.05, layer_mm=0.05)["ok"]
-    # Thinner than a 0.2 mm layer flat, so a 0.05 mm nozzle prints it standing.
-    assert not printability(sheet, size_mm=None, nozzle_mm=0.05)["orientation"].startswith("+z")
+    # Thinner than a 0.2 mm layer flat, so a 0.05 mm nozzle prints it standing, once the
+    # rounded edges of 0.2 mm layers may take most of a 0.1 mm wall.
+    standing = printability(sheet, size_mm=None, nozzle_mm=0.05, max_lost_volume=1.0)
+    assert not standing["orientation"].startswith("+z") and standing["ok"]
+    assert not printability(sheet, size_mm=None, nozzle_mm=0.05)["ok"]  # thick or lost
     m = mushroom()
     wide = printability(m, size_mm=None, max_support_share=0.5)
     # Its cap's surface share passes then, but the columns under it do not.

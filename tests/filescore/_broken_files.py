@@ -30,7 +30,8 @@ GOOD = ("star.stl", "cube.obj", "open.ply", "scene.glb")
 def make_good(folder: Path) -> list[Path]:
     """A star (binary STL), a cube (OBJ), an open box (PLY), a two-mesh scene (GLB)."""
     folder.mkdir(parents=True, exist_ok=True)
-    gielis.export_mesh(gielis.preset("star").mesh(32), folder / "star.stl")
+    # the star at the size it is printed (3.5 mm as meshed: too small to print whole)
+    gielis.export_mesh(gielis.preset("star").mesh(32), folder / "star.stl", size_mm=60.0)
     gielis.export_mesh(gielis.preset("cube").mesh(32), folder / "cube.obj")
     box = trimesh.creation.box()
     trimesh.Trimesh(box.vertices, box.faces[:-2]).export(folder / "open.ply")
