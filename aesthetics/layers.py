@@ -84,25 +84,40 @@ def layer_raster(vertices: np.ndarray, faces: np.ndarray, up, *, pitch: float = 
     tx, ty, tz, area2, facing = tx[keep], ty[keep], tz[keep], area2[keep], facing[keep]
     # Cell centres, nudged off the cell grid so that no centre lies on a shared edge.
     ox, oy = 0.5 + 1.234567e-4, 0.5 + 2.345678e-4
-    i0 = np.ceil(tx.min(axis=1) / pitch - ox).astype(np.int64)
-    i1 = np.floor(tx.max(axis=1) / pitch - ox).astype(np.int64)
+    # Scan each face row by row: the rows of cell centres it spans, where each row's line
+    # crosses it, and the cells between.
     j0 = np.ceil(ty.min(axis=1) / pitch - oy).astype(np.int64)
     j1 = np.floor(ty.max(axis=1) / pitch - oy).astype(np.int64)
-    wi, wj = np.clip(i1 - i0 + 1, 0, None), np.clip(j1 - j0 + 1, 0, None)
-    count = wi * wj
-    tri = np.repeat(np.arange(len(count)), count)
-    k = np.arange(int(count.sum())) - np.repeat(np.cumsum(count) - count, count)
-    ci, cj = i0[tri] + k % wi[tri], j0[tri] + k // wi[tri]
+    rows = np.clip(j1 - j0 + 1, 0, None)
+    tri = np.repeat(np.arange(len(rows)), rows)
+    cj = j0[tri] + np.arange(len(tri)) - np.repeat(np.cumsum(rows) - rows, rows)
+    py = (cj + oy) * pitch
+    X, Y = tx[tri], ty[tri]
+    lo, hi = np.full(len(tri), np.inf), np.full(len(tri), -np.inf)
+    for e0, e1 in ((0, 1), (1, 2), (2, 0)):
+        ya, yb, xa, xb = Y[:, e0], Y[:, e1], X[:, e0], X[:, e1]
+        cross = ((ya - py) * (yb - py) <= 0) & (ya != yb)
+        with np.errstate(invalid="ignore", divide="ignore"):
+            xc = np.where(cross, xa + (py - ya) * (xb - xa) / (yb - ya), np.nan)
+        lo = np.where(cross, np.minimum(lo, xc), lo)
+        hi = np.where(cross, np.maximum(hi, xc), hi)
+    i0 = np.ceil(lo / pitch - ox)
+    i1 = np.floor(hi / pitch - ox)
+    ok = np.isfinite(i0) & np.isfinite(i1) & (i1 >= i0)
+    tri, cj, i0 = tri[ok], cj[ok], i0[ok].astype(np.int64)
+    width = (i1[ok].astype(np.int64) - i0 + 1)
+    pick = np.repeat(np.arange(len(tri)), width)
+    ci = i0[pick] + np.arange(len(pick)) - np.repeat(np.cumsum(width) - width, width)
+    tri, cj = tri[pick], cj[pick]
+    # The height of each face's plane over the cell centre.
     px, py = (ci + ox) * pitch, (cj + oy) * pitch
     X, Y, Z, d = tx[tri], ty[tri], tz[tri], area2[tri]
     w0 = ((X[:, 1] - px) * (Y[:, 2] - py) - (X[:, 2] - px) * (Y[:, 1] - py)) / d
     w1 = ((X[:, 2] - px) * (Y[:, 0] - py) - (X[:, 0] - px) * (Y[:, 2] - py)) / d
-    w2 = 1.0 - w0 - w1
-    hit = (w0 >= 0) & (w1 >= 0) & (w2 >= 0)
-    zc = (w0 * Z[:, 0] + w1 * Z[:, 1] + w2 * Z[:, 2])[hit]
-    step = np.where(facing[tri][hit] < 0, 1, -1)  # entering the material going up
+    zc = w0 * Z[:, 0] + w1 * Z[:, 1] + (1.0 - w0 - w1) * Z[:, 2]
+    step = np.where(facing[tri] < 0, 1, -1)  # entering the material going up
     first = np.clip(np.ceil(zc / layer - 0.5).astype(np.int64), 0, nl)  # first layer above
-    cell = (first * ny + cj[hit]) * nx + ci[hit]
+    cell = (first * ny + cj) * nx + ci
     depth = np.bincount(cell, weights=step, minlength=(nl + 1) * ny * nx)
     return np.cumsum(depth.reshape(nl + 1, ny, nx), axis=0)[:nl] > 0.5
 

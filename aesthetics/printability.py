@@ -33,6 +33,7 @@ cannot cross itself; for user files it would need a mesh-boolean library).
 from __future__ import annotations
 
 import math
+from functools import partial
 
 import numpy as np
 import scipy.sparse
@@ -365,7 +366,7 @@ def printability(mesh: trimesh.Trimesh, *, size_mm: float | None = PRINT_SIZE_MM
                  tip_mm: float = TIP_MM,
                  max_support_volume: float = MAX_SUPPORT_VOLUME,
                  foot_mm: float | None = None,
-                 max_lost_volume: float = MAX_LOST_VOLUME) -> dict:
+                 max_lost_volume: float = MAX_LOST_VOLUME, full: bool = True) -> dict:
     """Whether ``mesh`` prints at its print size, with a number and a reason per check.
 
     Parameters
@@ -408,6 +409,11 @@ def printability(mesh: trimesh.Trimesh, *, size_mm: float | None = PRINT_SIZE_MM
         pass: walls too narrow for the nozzle (dropped; a short tip costs little) and the
         rounded edges of the perimeters (:data:`ROUNDED_EDGE` layers over the side; a part
         under ~2 mm across).
+    full : bool
+        False computes only what decides ``ok``: the supports a slicer lays (the costliest
+        check, tens of ms) are estimated only when every other check passes, and are NaN
+        (``supports_ok`` then read from the columns) when another check has failed.
+        :func:`print_checks`, the measure a run scores, does so; its numbers are the same.
 
     Returns
     -------
@@ -492,8 +498,8 @@ def printability(mesh: trimesh.Trimesh, *, size_mm: float | None = PRINT_SIZE_MM
     r.update(_best_orientation(v, f, mf, com, shares, layer_mm, supported, thin, foot_mm))
     best = [name for _, name in ORIENTATIONS].index(r["orientation"])
     r["support_columns_share"] = float(col_share[best])
-    r["support_volume_share"] = _laid_share(v, f, ORIENTATIONS[best][0], vol, overhang_deg,
-                                            closed)
+    laid = partial(_laid_share, v, f, ORIENTATIONS[best][0], vol, overhang_deg, closed)
+    r["support_volume_share"] = laid() if full else math.nan
     r["max_support_volume"] = float(max_support_volume)
     r["wall_mm"], r["thickness_mm"], r["thin_share"], r["dropped_share"], \
         r["rounded_share"] = (float(x[best]) if np.isfinite(x[best]) else math.nan
@@ -501,9 +507,15 @@ def printability(mesh: trimesh.Trimesh, *, size_mm: float | None = PRINT_SIZE_MM
     r["lost_volume_share"] = r["dropped_share"] + r["rounded_share"]
     r["max_lost_volume"] = float(max_lost_volume)
     r["badges"], r["reasons"] = _judge(r, closed, layer_mm, tip_mm)
+    if not full and not r["badges"]:  # everything else passes: the supports decide
+        r["support_volume_share"] = laid()
+        r["badges"], r["reasons"] = _judge(r, closed, layer_mm, tip_mm)
     r["wall_ok"] = bool(closed and not thin[best])
+    supports = r["support_volume_share"]
+    if math.isnan(supports) and not full:
+        supports = r["support_columns_share"]
     r["supports_ok"] = bool(r["support_share"] <= max_support_share
-                            and not r["support_volume_share"] > max_support_volume + 1e-12)
+                            and not supports > max_support_volume + 1e-12)
     r["one_part"] = bool(r["parts"] == 1 and not r["tiny_parts"])
     r["ok"] = not r["badges"]
     r["verdict"] = verdict(r)
@@ -870,7 +882,7 @@ def print_checks(mesh: trimesh.Trimesh, *, size_mm: float | None = PRINT_SIZE_MM
     """
     return report_scores(printability(mesh, size_mm=size_mm, units=units, nozzle_mm=nozzle_mm,
                                       overhang_deg=overhang_deg,
-                                      max_support_share=max_support_share))
+                                      max_support_share=max_support_share, full=False))
 
 
 @register("thinnest_wall", direction="maximize", range=(0.0, math.inf), needs=("mesh",),

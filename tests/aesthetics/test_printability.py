@@ -10,7 +10,13 @@ from skimage.measure import marching_cubes
 from trimesh.creation import box, cylinder, icosphere, revolve
 
 from gielis.aesthetics import print_checks, printability, thinnest_wall
-from gielis.aesthetics.printability import LAYER_MM, ORIENTATIONS, ROUNDED_EDGE, wall_thickness
+from gielis.aesthetics.printability import (
+    LAYER_MM,
+    ORIENTATIONS,
+    ROUNDED_EDGE,
+    report_scores,
+    wall_thickness,
+)
 from gielis.shapes import PRINT_SIZE_MM, ParameterError, preset, presets
 from gielis.shapes import space as shapes_space
 
@@ -330,6 +336,24 @@ def test_print_checks_numbers_match_the_report():
     assert s["print_ok"] == 0 and s["wall_mm"] == pytest.approx(r["wall_mm"])
     assert s["support_share"] == r["support_share"] and s["parts"] == 1
     assert print_checks(box())["print_ok"] == 1
+
+
+@pytest.mark.parametrize("name, grid", [("sphere", 48), ("star", 48), ("heart", 48),
+                                        ("range60-run1", 48), ("range240-run3", 48),
+                                        ("range240-run3", 96), ("range20-run5", 64)])
+def test_the_measure_decides_as_the_full_report_though_it_estimates_less(name, grid):
+    # print_checks estimates the supports a slicer lays only when nothing else fails:
+    # the same verdict and numbers as the full report, on shapes that pass (sphere, star,
+    # heart), fail on their surface share (range60-run1) or their supports alone
+    # (range240-run3 at 48; range20-run5), and fail on other checks besides (at 96).
+    m = preset(name).mesh(grid)
+    full, lazy = printability(m), printability(m, full=False)
+    assert report_scores(full) == report_scores(lazy) == print_checks(m)
+    assert lazy["ok"] == full["ok"] and set(lazy["badges"]) <= set(full["badges"])
+    others = [b for b in full["badges"] if not b.startswith("needs supports of")]
+    if not others:  # the supports decide: estimated, and the same
+        assert lazy["badges"] == full["badges"]
+        assert lazy["support_volume_share"] == full["support_volume_share"]
 
 
 def test_open_and_badly_wound_meshes_fail_the_closed_checks():
