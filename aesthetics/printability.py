@@ -700,12 +700,14 @@ def _judge(r: dict, closed: bool, layer: float, tip: float) -> tuple[list[str], 
         else:
             side = r["rounded_share"] * r["volume_mm3"] / (ROUNDED_EDGE * layer)
             across = 4.0 * r["volume_mm3"] / max(side, 1e-300)
+            where = [f"{_pct(r['rounded_share'])} to the rounded edges of its perimeters, "
+                     f"for it is about {across:.2g} mm across"]
+            if r["dropped_share"] > 0:
+                where.insert(0, f"{_pct(r['dropped_share'])} in walls below the {noz:g} mm "
+                             "nozzle")
             fail(f"loses {pct} of its volume",
-                 f"the slicer would lay about {_pct(1 - lost)} of it: "
-                 f"{_pct(r['dropped_share'])} in walls below the {noz:g} mm nozzle, "
-                 f"{_pct(r['rounded_share'])} to the rounded edges of its perimeters, for "
-                 f"it is about {across:.2g} mm across (at most {limit} passes; print it "
-                 "larger)")
+                 f"the slicer would lay about {_pct(1 - lost)} of it: {', '.join(where)} "
+                 f"(at most {limit} passes; print it larger)")
     if closed and r["thickness_mm"] < layer * (1 - 1e-9):
         w = r["thickness_mm"]
         fail(f"{w:.2g} mm thick", f"{w:.2g} mm thick along the build axis printed "

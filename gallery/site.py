@@ -23,8 +23,8 @@ _CHECKS = (("watertight (no holes)", "watertight"),
            ("consistent winding", "winding_consistent"),
            ("positive volume", "volume_positive"),
            ("fits the build volume", "fits_build_volume"),
-           ("walls at least the nozzle's width", "wall_ok"),
-           ("overhangs within the support limit", "supports_ok"),
+           ("walls the slicer lays (little of the part lost)", "wall_ok"),
+           ("supports within the limit", "supports_ok"),
            ("stands on its own", "stable"),
            ("one part", "one_part"))
 
