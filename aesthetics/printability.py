@@ -12,10 +12,17 @@ reason:
   plate a layer cuts that slab to a width the nozzle must draw (``nozzle_mm``) and along
   the build axis it must be at least one layer tall (``layer_mm``), so a flat 0.2 mm plate
   prints and the same plate standing does not. A thin region shorter than ``tip_mm`` is a
-  point or an edge the slicer rounds off; a longer one is a wall, a sheet or a needle;
+  point or an edge the slicer rounds off; a longer one is a wall, a sheet or a needle.
+  What fails is what the slicer would not lay, over ``max_lost_volume`` of the part: the
+  walls narrower than the nozzle (which it drops: a thin tip costs little) and the rounded
+  edges of its perimeters (:data:`ROUNDED_EDGE` layers deep over the side: a part under
+  ~2 mm across);
 - overhangs: the share of the surface tilted more than ``overhang_deg`` from vertical
   (facing down, off the plate), which would need supports, in each of six orientations on
-  the plate (each axis up in turn); the best one is kept and named;
+  the plate (each axis up in turn; the columns under those faces rank them); the best one
+  is kept and named, and in it the supports a slicer lays are grown on the part cut into
+  layers (:mod:`gielis.aesthetics.layers`, calibrated against PrusaSlicer), downward tips
+  included, against ``max_support_volume``;
 - stability in that orientation: the centre of mass must lie over the convex hull of the
   first layer (the section half a layer over the plate, where a slicer cuts it), whose
   loops narrower than ``foot_mm`` lay nothing: a part touching the plate only at points or
