@@ -26,7 +26,7 @@ import numpy as np
 from scipy import ndimage
 
 __all__ = ["PITCH_MM", "LAYER_MM", "MARGIN_MM", "BASE_DENSITY", "INTERFACE_MM", "MAX_LAYERS",
-           "layer_raster", "support_laid_mm3"]
+           "layer_raster", "support_laid_mm3", "first_layer_laid"]
 
 #: Raster cell, mm: the supports' margin and columns are millimetres wide.
 PITCH_MM = 1.0
@@ -64,20 +64,75 @@ def layer_raster(vertices: np.ndarray, faces: np.ndarray, up, *, pitch: float = 
     pitch, layer : float
         Cell and layer size, mm.
     """
+    z, x, y, f, facing = _frame(vertices, faces, up)
+    nx, ny = int(x.max() // pitch) + 1, int(y.max() // pitch) + 1
+    nl = max(int(math.ceil(z.max() / layer)), 1)
+    ci, cj, zc, step = _crossings(x, y, z, f, facing, pitch)
+    first = np.clip(np.ceil(zc / layer - 0.5).astype(np.int64), 0, nl)  # first layer above
+    cell = (first * ny + cj) * nx + ci
+    depth = np.bincount(cell, weights=step, minlength=(nl + 1) * ny * nx)
+    return np.cumsum(depth.reshape(nl + 1, ny, nx), axis=0)[:nl] > 0.5
+
+
+def first_layer_laid(vertices: np.ndarray, faces: np.ndarray, up, *, height: float,
+                     inset: float, pitch: float = 0.05, cells: int = 400) -> float:
+    """Return the area (mm²) a slicer's first layer lays: its section, less a rim.
+
+    The section of the part ``height`` over the plate (where a slicer cuts its first
+    layer), on a raster of ``pitch`` cells over the part of the plate it covers (coarser
+    where that is more than ``cells`` across), eroded by ``inset``: a slicer draws a
+    perimeter half an extrusion inside the outline, so a region narrower than twice that
+    lays nothing, however long (a knife edge, a sliver, the point of a cone).
+
+    Parameters
+    ----------
+    vertices, faces, up
+        As for :func:`layer_raster`.
+    height, inset, pitch : float
+        mm.
+    cells : int
+        The raster's most cells a side.
+    """
+    z, x, y, f, facing = _frame(vertices, faces, up)
+    low = z[f].min(axis=1) < height
+    if not low.any():
+        return 0.0
+    used = f[low].ravel()
+    x0, y0 = x[used].min(), y[used].min()
+    span = max(float(x[used].max() - x0), float(y[used].max() - y0), pitch)
+    pitch = max(pitch, span / cells)
+    x, y = x - x0, y - y0
+    ci, cj, zc, step = _crossings(x, y, z, f[low], facing[low], pitch)
+    below = zc < height
+    nx, ny = int(span // pitch) + 2, int(span // pitch) + 2
+    ok = below & (ci >= 0) & (cj >= 0) & (ci < nx) & (cj < ny)
+    count = np.bincount(cj[ok] * nx + ci[ok], weights=step[ok], minlength=nx * ny)
+    section = count.reshape(ny, nx) > 0.5
+    laid = ndimage.binary_erosion(np.pad(section, 1), _disk(inset / pitch))
+    return float(laid.sum() * pitch * pitch)
+
+
+def _frame(vertices, faces, up):
+    """Heights over the plate and plate coordinates (from their minimum), the faces, and
+    each face's facing along ``up`` (its normal's part, doubled area: < 0 faces down)."""
     up = np.asarray(up, dtype=np.float64)
     axis = int(np.flatnonzero(up)[0])
     a, b = (i for i in range(3) if i != axis)
     v = np.asarray(vertices, dtype=np.float64)
     f = np.asarray(faces, dtype=np.int64)
     z = v @ up
-    z = z - z.min()
-    x = v[:, a] - v[:, a].min()
-    y = v[:, b] - v[:, b].min()
-    nx, ny = int(x.max() // pitch) + 1, int(y.max() // pitch) + 1
-    nl = max(int(math.ceil(z.max() / layer)), 1)
-    tx, ty, tz = x[f], y[f], z[f]
     tv = v[f]
     facing = np.cross(tv[:, 1] - tv[:, 0], tv[:, 2] - tv[:, 0]) @ up
+    return z - z.min(), v[:, a] - v[:, a].min(), v[:, b] - v[:, b].min(), f, facing
+
+
+def _crossings(x, y, z, f, facing, pitch):
+    """Where the vertical lines through the cell centres cross the faces.
+
+    Returns the cells' column and row, the crossing's height, and +1 where the line enters
+    the material going up (a face facing down), -1 where it leaves.
+    """
+    tx, ty, tz = x[f], y[f], z[f]
     area2 = ((tx[:, 1] - tx[:, 0]) * (ty[:, 2] - ty[:, 0])
              - (tx[:, 2] - tx[:, 0]) * (ty[:, 1] - ty[:, 0]))
     keep = np.abs(area2) > 1e-12 * pitch * pitch  # faces standing on edge cross no line
@@ -115,11 +170,7 @@ def layer_raster(vertices: np.ndarray, faces: np.ndarray, up, *, pitch: float = 
     w0 = ((X[:, 1] - px) * (Y[:, 2] - py) - (X[:, 2] - px) * (Y[:, 1] - py)) / d
     w1 = ((X[:, 2] - px) * (Y[:, 0] - py) - (X[:, 0] - px) * (Y[:, 2] - py)) / d
     zc = w0 * Z[:, 0] + w1 * Z[:, 1] + (1.0 - w0 - w1) * Z[:, 2]
-    step = np.where(facing[tri] < 0, 1, -1)  # entering the material going up
-    first = np.clip(np.ceil(zc / layer - 0.5).astype(np.int64), 0, nl)  # first layer above
-    cell = (first * ny + cj) * nx + ci
-    depth = np.bincount(cell, weights=step, minlength=(nl + 1) * ny * nx)
-    return np.cumsum(depth.reshape(nl + 1, ny, nx), axis=0)[:nl] > 0.5
+    return ci, cj, zc, np.where(facing[tri] < 0, 1, -1)
 
 
 def _disk(radius: float) -> np.ndarray:

@@ -58,7 +58,8 @@ from .registry import NotApplicable, register
 __all__ = ["printability", "print_checks", "thinnest_wall", "wall_thickness", "verdict",
            "report_scores", "as_printed",
            "BUILD_VOLUME_MM", "NOZZLE_MM", "OVERHANG_DEG", "MAX_SUPPORT_SHARE", "LAYER_MM",
-           "TIP_MM", "ORIENTATIONS", "MAX_SUPPORT_VOLUME", "FOOT_NOZZLES", "MAX_LOST_VOLUME",
+           "TIP_MM", "ORIENTATIONS", "MAX_SUPPORT_VOLUME", "FOOT_NOZZLES", "FOOT_INSET_NOZZLES",
+           "MAX_LOST_VOLUME",
            "ROUNDED_EDGE"]
 
 #: A common bed-slinger's build volume (Ender-3 class), mm.
@@ -97,6 +98,16 @@ TIP_MM = 1.0
 #: two lens-shaped slivers of 0.18 and 0.42 here, and sliced two on slivers of 0.64 and
 #: 0.90 (0.4 mm nozzle): 0.5 mm is the safe side.
 FOOT_NOZZLES = 1.25
+#: In the orientation kept, the first layer's section (on a 0.05 mm raster) must keep some
+#: area when this many nozzle widths are taken off its outline, or the part does not
+#: stand: a
+#: slicer draws its first perimeter half an extrusion inside the outline, and a region
+#: too narrow for it lays nothing. Against PrusaSlicer on the calibration corpus (303
+#: shapes sliced or refused for their first layer): 106 of the 109 it refuses lay nothing
+#: and 175 of the 194 it slices lay something (the loops' width rule alone: 49 and 183)
+#: with 0.15 mm, 0.375 widths of the 0.4 mm nozzle (0.1 mm: 94 and
+#: 190); the side that keeps a run's final set on the plate.
+FOOT_INSET_NOZZLES = 0.375
 #: The orientations tried on the plate: which model axis points up, and its name.
 ORIENTATIONS = (((0, 0, 1), "+z up (as modelled)"), ((0, 0, -1), "-z up (upside down)"),
                 ((1, 0, 0), "+x up"), ((-1, 0, 0), "-x up"),
@@ -434,6 +445,8 @@ def printability(mesh: trimesh.Trimesh, *, size_mm: float | None = PRINT_SIZE_MM
         ``support_share`` (0-1, in the best orientation), ``orientation`` (its name),
         ``stability_mm`` (how far inside the contact hull the centre of mass lies, mm),
         ``first_layer_mm2`` (the area the first layer lays down, mm²),
+        ``first_layer_laid_mm2`` (that section less a :data:`FOOT_INSET_NOZZLES` rim, on a
+        raster, in the orientation kept; NaN where the part already falls over),
         ``support_volume_share`` (the supports laid, a share of the volume; NaN for an
         open mesh), ``support_columns_share`` (the solid columns under the overhanging
         faces, the same share), ``lost_volume_share`` (dropped + rounded),
@@ -513,6 +526,13 @@ def printability(mesh: trimesh.Trimesh, *, size_mm: float | None = PRINT_SIZE_MM
                               for x in walls)
     r["lost_volume_share"] = r["dropped_share"] + r["rounded_share"]
     r["max_lost_volume"] = float(max_lost_volume)
+    r["first_layer_laid_mm2"] = math.nan
+    if r["stable"] and closed:  # the loops stand: does the slicer's first perimeter fit?
+        r["first_layer_laid_mm2"] = layers.first_layer_laid(
+            v, f, ORIENTATIONS[best][0], height=layer_mm / 2,
+            inset=FOOT_INSET_NOZZLES * nozzle_mm)
+        if r["first_layer_laid_mm2"] <= 0:
+            r["stable"] = False
     r["badges"], r["reasons"] = _judge(r, closed, layer_mm, tip_mm)
     if not full and not r["badges"]:  # everything else passes: the supports decide
         r["support_volume_share"] = laid()
@@ -733,9 +753,9 @@ def _judge(r: dict, closed: bool, layer: float, tip: float) -> tuple[list[str], 
 
 
 def _falls_over(r: dict) -> str:
-    if r["first_layer_mm2"] <= 0:
+    if r["first_layer_mm2"] <= 0 or r.get("first_layer_laid_mm2") == 0:
         return (f"printed {r['orientation']} it touches the plate only at points or edges "
-                f"narrower than {r['foot_mm']:g} mm: its first layer lays nothing (a slicer "
+                f"too narrow for a nozzle's line: its first layer lays nothing (a slicer "
                 "refuses it)")
     return (f"printed {r['orientation']} its centre of mass is not over the area its first "
             "layer lays down: it falls over")

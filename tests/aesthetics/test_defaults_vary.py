@@ -25,11 +25,9 @@ _BY_CONSTRUCTION = ("watertight", "winding_consistent", "volume_positive", "part
                     "printable_basic")
 CONSTANT = {
     *((k, o) for k in KINDS for o in _BY_CONSTRUCTION),
-    # every shape is mirror-symmetric about a base plane, so its centre of mass lies over
-    # its footprint; it falls over only when no side's first layer lays anything (pointed
-    # or knife-edged all round: one of this test's six 0-20 genomes and one donut), which
-    # none of its six 0-60 and 0-240 genomes is
-    ("0-60", "stable"), ("0-240", "stable"),
+    # (stable varies for every kind: a shape falls over when its first layer lays nothing,
+    # too narrow for a nozzle's line where it touches the plate, which some of each
+    # kind's six genomes are)
     # every spherical product is mirror-symmetric about z = 0 and its m-fold planes
     # (|cos|, |sin| are even): the best axis always scores 1 (issue 30)
     # and so is the donut about its own mid-plane

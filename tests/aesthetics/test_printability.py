@@ -142,7 +142,7 @@ def test_a_needle_fails_on_its_diameter():
     # The ray from a side face's centroid crosses the 32-gon at 2 r cos(pi/32) standing;
     # lying (its 0.07 mm² end holds no nozzle-wide footing) a layer cuts it 2 r wide.
     assert 0.3 * math.cos(math.pi / 32) * (1 - 1e-3) <= r["wall_mm"] <= 0.3 * (1 + 1e-3)
-    assert r["badges"] == ["0.3 mm wall"]
+    assert r["badges"][0] == "0.3 mm wall"  # (and lying, too narrow a first line to stand)
 
 
 def test_a_thin_post_on_a_block_passes_for_the_slicer_drops_it_at_no_cost():
@@ -492,6 +492,27 @@ def test_a_part_on_knife_edges_does_not_stand_though_their_hull_is_wide():
     assert r["as_modelled"]["stable"] is False
     flat = printability(_on_two_feet(1.0), size_mm=None)  # 1 mm wide feet: it stands
     assert flat["as_modelled"]["stable"] and flat["as_modelled"]["stability_mm"] > 4
+
+
+def _on_an_edge(width: float):
+    """A 20 mm long prism 8 mm tall on a flat edge ``width`` mm wide, 1 mm wider on top."""
+    pts = [(x, y, z) for y in (-10, 10) for x, z in ((-width / 2, 0), (width / 2, 0),
+                                                      (-width / 2 - 0.5, 8),
+                                                      (width / 2 + 0.5, 8))]
+    return trimesh.convex.convex_hull(np.array(pts, dtype=float))
+
+
+def test_a_part_on_an_edge_too_narrow_for_the_first_perimeter_does_not_stand():
+    # PrusaSlicer refuses what lays nothing in its first layer; a 0.26 mm edge 20 mm long
+    # is wide enough by its area over its length (4 A / P = 0.54 mm half a layer up) but a
+    # perimeter half an extrusion inside its outline does not fit in it; in 0.6 mm it does.
+    narrow, wide = (printability(_on_an_edge(w), size_mm=None) for w in (0.26, 0.6))
+    assert narrow["first_layer_mm2"] > 0 and narrow["first_layer_laid_mm2"] == 0
+    assert not narrow["stable"] and "falls over" in narrow["badges"]
+    assert wide["stable"] and wide["ok"]
+    # what lays is the section (0.6125 mm wide half a layer up) less a rim each side
+    inset = 0.375 * wide["nozzle_mm"]
+    assert wide["first_layer_laid_mm2"] == pytest.approx((0.6125 - 2 * inset) * 20, rel=0.2)
 
 
 def test_the_first_layer_is_cut_where_a_slicer_cuts_it_and_its_loops_are_measured():

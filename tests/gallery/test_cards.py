@@ -32,9 +32,10 @@ def test_print_badge_reads_the_report_in_plain_words():
     assert not plate["ok"] and "too thin for a layer" in plate["text"]
     standing = print_badge(printability(trimesh.creation.box(extents=(60, 0.1, 22)),
                                         size_mm=None, layer_mm=0.3))  # no orientation holds it
-    # standing it is a wall below the nozzle on an edge whose first layer lays nothing (two
-    # failures), so the card shows it laid flat: one failure, in plain words
-    assert standing["text"].split(" · ") == ["too thin for a layer"]
+    # standing it is a wall below the nozzle on an edge whose first layer lays nothing;
+    # laid flat it is thinner than a layer, and thinner than the half layer where the
+    # first one is cut, so that lays nothing either: the card says both, in plain words
+    assert standing["text"].split(" · ") == ["too thin for a layer", "falls over"]
     assert print_badge(None) is None
 
 
