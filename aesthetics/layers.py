@@ -14,8 +14,14 @@ What is ours: the raster (cells of :data:`PITCH_MM`, layers of :data:`LAYER_MM`)
 two numbers fitted to PrusaSlicer 2.5 on gielis's calibration corpus (308 shapes,
 ``benchmarks/bench_slicer_calibration.py``): the margin :data:`MARGIN_MM` and the base's
 density :data:`BASE_DENSITY`. With them the estimate's median over the slicer's own
-support volume is 1.0, and "over 10 % of the part" agrees with the slicer on 96.7 % of the
-shapes (per-face columns: 88 %). The interface depth is the profile's (three 0.2 mm layers).
+support volume is 1.0, and "over 10 % of the part" agrees with the slicer on 288 of the
+300 shapes it sliced (per-face columns: 88 %). The interface is the profile's three 0.2 mm
+layers, rounded down to whole raster layers (one). The fit holds for these layers: at
+0.2 mm raster layers the estimate nearly doubles, so change :data:`LAYER_MM` only with a
+new fit.
+
+:func:`first_layer_laid` rasters the first layer's section finely and takes off the rim
+where a slicer's first perimeter runs: what is left is what the first layer lays.
 """
 
 from __future__ import annotations
