@@ -119,8 +119,11 @@ def first_layer_laid(vertices: np.ndarray, faces: np.ndarray, up, *, height: flo
 
 
 def _frame(vertices, faces, up):
-    """Heights over the plate and plate coordinates (from their minimum), the faces, and
-    each face's facing along ``up`` (its normal's part, doubled area: < 0 faces down)."""
+    """Return heights over the plate, plate coordinates, the faces and each one's facing.
+
+    Heights and coordinates are from their minimum; a face's facing is its normal's part
+    along ``up`` times twice its area (< 0: it faces down).
+    """
     up = np.asarray(up, dtype=np.float64)
     axis = int(np.flatnonzero(up)[0])
     a, b = (i for i in range(3) if i != axis)

@@ -59,8 +59,7 @@ __all__ = ["printability", "print_checks", "thinnest_wall", "wall_thickness", "v
            "report_scores", "as_printed",
            "BUILD_VOLUME_MM", "NOZZLE_MM", "OVERHANG_DEG", "MAX_SUPPORT_SHARE", "LAYER_MM",
            "TIP_MM", "ORIENTATIONS", "MAX_SUPPORT_VOLUME", "FOOT_NOZZLES", "FOOT_INSET_NOZZLES",
-           "MAX_LOST_VOLUME",
-           "ROUNDED_EDGE"]
+           "MAX_LOST_VOLUME", "ROUNDED_EDGE"]
 
 #: A common bed-slinger's build volume (Ender-3 class), mm.
 BUILD_VOLUME_MM = (220.0, 220.0, 250.0)
@@ -100,13 +99,12 @@ TIP_MM = 1.0
 FOOT_NOZZLES = 1.25
 #: In the orientation kept, the first layer's section (on a 0.05 mm raster) must keep some
 #: area when this many nozzle widths are taken off its outline, or the part does not
-#: stand: a
-#: slicer draws its first perimeter half an extrusion inside the outline, and a region
-#: too narrow for it lays nothing. Against PrusaSlicer on the calibration corpus (303
-#: shapes sliced or refused for their first layer): 106 of the 109 it refuses lay nothing
-#: and 175 of the 194 it slices lay something (the loops' width rule alone: 49 and 183)
-#: with 0.15 mm, 0.375 widths of the 0.4 mm nozzle (0.1 mm: 94 and
-#: 190); the side that keeps a run's final set on the plate.
+#: stand: a slicer draws its first perimeter half an extrusion inside the outline, and a
+#: region too narrow for it lays nothing. Against PrusaSlicer on the calibration corpus
+#: (303 shapes sliced or refused for their first layer), with 0.15 mm (0.375 widths of the
+#: 0.4 mm nozzle): 106 of the 109 it refuses lay nothing and 175 of the 194 it slices lay
+#: something (the loops' width rule alone: 49 and 183; 0.1 mm: 94 and 190). It is the side
+#: that keeps a run's final set on the plate.
 FOOT_INSET_NOZZLES = 0.375
 #: The orientations tried on the plate: which model axis points up, and its name.
 ORIENTATIONS = (((0, 0, 1), "+z up (as modelled)"), ((0, 0, -1), "-z up (upside down)"),
@@ -180,8 +178,10 @@ def _extent_per_label(points: np.ndarray, labels: np.ndarray, k: int) -> np.ndar
 
 def _walls(mesh, mf: MeshFacts, s: float, nozzle: float, layer: float, tip: float,
            buried: np.ndarray | None = None, volume: float = math.nan):
-    """Per orientation: wall in the layer plane, thickness along the build axis, thin share,
-    and the shares of the volume (``volume``, mm³) dropped and lost to rounded edges.
+    """Per orientation: the walls, and what of the volume the slicer would not lay.
+
+    The wall in the layer plane, the thickness along the build axis, the thin share, and
+    the shares of ``volume`` (mm³) dropped and lost to rounded edges.
 
     The material behind a face is a slab ``t`` deep along its normal (:func:`wall_thickness`).
     With the build axis ``up`` and the normal's vertical part ``cos`` (horizontal part
@@ -526,13 +526,7 @@ def printability(mesh: trimesh.Trimesh, *, size_mm: float | None = PRINT_SIZE_MM
                               for x in walls)
     r["lost_volume_share"] = r["dropped_share"] + r["rounded_share"]
     r["max_lost_volume"] = float(max_lost_volume)
-    r["first_layer_laid_mm2"] = math.nan
-    if r["stable"] and closed:  # the loops stand: does the slicer's first perimeter fit?
-        r["first_layer_laid_mm2"] = layers.first_layer_laid(
-            v, f, ORIENTATIONS[best][0], height=layer_mm / 2,
-            inset=FOOT_INSET_NOZZLES * nozzle_mm)
-        if r["first_layer_laid_mm2"] <= 0:
-            r["stable"] = False
+    _first_perimeter(r, v, f, ORIENTATIONS[best][0], closed, layer_mm, nozzle_mm)
     r["badges"], r["reasons"] = _judge(r, closed, layer_mm, tip_mm)
     if not full and not r["badges"]:  # everything else passes: the supports decide
         r["support_volume_share"] = laid()
@@ -549,9 +543,24 @@ def printability(mesh: trimesh.Trimesh, *, size_mm: float | None = PRINT_SIZE_MM
     return r
 
 
+def _first_perimeter(r: dict, v: np.ndarray, f: np.ndarray, up, closed: bool, layer: float,
+                     nozzle: float) -> None:
+    """Check, where the loops stand, that a slicer's first perimeter fits the first layer.
+
+    If it does not, the part does not stand (``first_layer_laid_mm2``: NaN where it
+    already falls over).
+    """
+    r["first_layer_laid_mm2"] = math.nan
+    if r["stable"] and closed:
+        r["first_layer_laid_mm2"] = layers.first_layer_laid(
+            v, f, up, height=layer / 2, inset=FOOT_INSET_NOZZLES * nozzle)
+        if r["first_layer_laid_mm2"] <= 0:
+            r["stable"] = False
+
+
 def _laid_share(v: np.ndarray, f: np.ndarray, up, volume: float, overhang_deg: float,
                 closed: bool) -> float:
-    """The supports a slicer lays standing ``up``, as a share of ``volume`` (mm³).
+    """Return the supports a slicer lays standing ``up``, as a share of ``volume`` (mm³).
 
     On a raster of :data:`gielis.aesthetics.layers.PITCH_MM` cells and
     :data:`~gielis.aesthetics.layers.LAYER_MM` layers for a part of 60 mm (the size the
@@ -715,26 +724,8 @@ def _judge(r: dict, closed: bool, layer: float, tip: float) -> tuple[list[str], 
         fail("too big", f"{r['checked_at']} does not fit the {format_size(bv)} build volume")
     noz = r["nozzle_mm"]
     thin = f"({_pct(r['thin_share'])} of the surface is too thin over more than {tip:g} mm)"
-    lost = r["lost_volume_share"]
-    if closed and lost > r["max_lost_volume"] + 1e-12:
-        pct, limit = _pct(lost, r["max_lost_volume"]), _pct(r["max_lost_volume"])
-        if r["dropped_share"] >= r["rounded_share"] and r["wall_mm"] < noz:
-            w = r["wall_mm"]
-            fail(f"{w:.2g} mm wall", f"{w:.2g} mm wall, below the {noz:g} mm nozzle, in the "
-                 f"layer plane printed {r['orientation']} {thin}: the slicer drops such "
-                 f"walls, {pct} of the part's volume with the rounded edges of its "
-                 f"perimeters (at most {limit} passes)")
-        else:
-            side = r["rounded_share"] * r["volume_mm3"] / (ROUNDED_EDGE * layer)
-            across = 4.0 * r["volume_mm3"] / max(side, 1e-300)
-            where = [f"{_pct(r['rounded_share'])} to the rounded edges of its perimeters, "
-                     f"for it is about {across:.2g} mm across"]
-            if r["dropped_share"] > 0:
-                where.insert(0, f"{_pct(r['dropped_share'])} in walls below the {noz:g} mm "
-                             "nozzle")
-            fail(f"loses {pct} of its volume",
-                 f"the slicer would lay about {_pct(1 - lost)} of it: {', '.join(where)} "
-                 f"(at most {limit} passes; print it larger)")
+    for badge, reason in _lost(r, closed, layer, thin):
+        fail(badge, reason)
     if closed and r["thickness_mm"] < layer * (1 - 1e-9):
         w = r["thickness_mm"]
         fail(f"{w:.2g} mm thick", f"{w:.2g} mm thick along the build axis printed "
@@ -750,6 +741,29 @@ def _judge(r: dict, closed: bool, layer: float, tip: float) -> tuple[list[str], 
     if not r["stable"]:
         fail("falls over", _falls_over(r))
     return badges, reasons
+
+
+def _lost(r: dict, closed: bool, layer: float, thin: str) -> list[tuple[str, str]]:
+    """Return the walls check's badge and reason if the slicer would lose too much of it."""
+    lost, noz = r["lost_volume_share"], r["nozzle_mm"]
+    if not (closed and lost > r["max_lost_volume"] + 1e-12):
+        return []
+    pct, limit = _pct(lost, r["max_lost_volume"]), _pct(r["max_lost_volume"])
+    if r["dropped_share"] >= r["rounded_share"] and r["wall_mm"] < noz:
+        w = r["wall_mm"]
+        return [(f"{w:.2g} mm wall", f"{w:.2g} mm wall, below the {noz:g} mm nozzle, in the "
+                 f"layer plane printed {r['orientation']} {thin}: the slicer drops such "
+                 f"walls, {pct} of the part's volume with the rounded edges of its "
+                 f"perimeters (at most {limit} passes)")]
+    side = r["rounded_share"] * r["volume_mm3"] / (ROUNDED_EDGE * layer)
+    across = 4.0 * r["volume_mm3"] / max(side, 1e-300)
+    where = [f"{_pct(r['rounded_share'])} to the rounded edges of its perimeters, "
+             f"for it is about {across:.2g} mm across"]
+    if r["dropped_share"] > 0:
+        where.insert(0, f"{_pct(r['dropped_share'])} in walls below the {noz:g} mm nozzle")
+    return [(f"loses {pct} of its volume",
+             f"the slicer would lay about {_pct(1 - lost)} of it: {', '.join(where)} "
+             f"(at most {limit} passes; print it larger)")]
 
 
 def _falls_over(r: dict) -> str:

@@ -21,6 +21,7 @@ from gielis.shapes import Supershape
 from gielis.shapes.atomic import atomic_write
 from gielis.shapes.errors import GielisError
 from gielis.shapes.io import export_mesh
+from gielis.shapes.jsonfile import loads
 from gielis.shapes.printsize import PRINT_SIZE_MM
 
 from . import readings
@@ -118,9 +119,7 @@ def run_single_objective(out: Path, *, settings: SingleSettings | None = None,
     path = write_results(out, "single-objective", outcomes, settings=asdict(s),
                          extra={"prints": {o.spec.name: p for o, p in zip(outcomes, prints,
                                                                            strict=True)}})
-    from gielis.shapes.jsonfile import loads  # (the report reads what a reader reads)
-
-    text = report_text(loads(path.read_text()))
+    text = report_text(loads(path.read_text()))  # what a reader reads back
     return atomic_write(out / "report.md", text) or out / "report.md"
 
 
