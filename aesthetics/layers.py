@@ -1,24 +1,35 @@
 """The part as a slicer sees it: a raster of its layers, and the supports laid under them.
 
 :func:`layer_raster` cuts a closed mesh (in mm, standing on the plate along an axis) into
-layers and each layer's section into square cells, as a slicer cuts it into polygons;
-:func:`support_laid_mm3` grows, from that raster, the supports a PrusaSlicer-style grid
-support lays: a layer's part that stands out further than ``overhang_deg`` allows over the
-layers below is a contact area; every contact area is widened by a margin and carried
-straight down until it meets the part or the plate; the top of each column is a dense
-interface, the rest a sparse base. Unlike columns under each overhanging face, this sees
-what a slicer sees: a downward tip is an island in the air that gets its own widened
-column however steep its faces are.
+layers and each layer's section into square cells, as a slicer cuts it into polygons.
+:func:`support_contacts` finds, on the mesh itself, where PrusaSlicer 2.5's automatic
+supports start, and :func:`support_laid_mm3` grows from them, on the raster, the supports
+it lays, with gielis's profile (``filescore/profiles/gielis-pla-0.4.ini``) and the
+slicer's defaults for everything the profile leaves alone:
 
-What is ours: the raster (cells of :data:`PITCH_MM`, layers of :data:`LAYER_MM`), and the
-two numbers fitted to PrusaSlicer 2.5 on gielis's calibration corpus (308 shapes,
-``benchmarks/bench_slicer_calibration.py``): the margin :data:`MARGIN_MM` and the base's
-density :data:`BASE_DENSITY`. With them the estimate's median over the slicer's own
-support volume is 1.0, and "over 10 % of the part" agrees with the slicer on 288 of the
-300 shapes it sliced (per-face columns: 88 %). The interface is the profile's three 0.2 mm
-layers, rounded down to whole raster layers (one). The fit holds for these layers: at
-0.2 mm raster layers the estimate nearly doubles, so change :data:`LAYER_MM` only with a
-new fit.
+- **Contacts.** A layer needs support where it stands out over the layer below by more
+  than half the external perimeter's width (the slicer's automatic threshold,
+  ``support_material_threshold = 0``): 0.225 mm a 0.2 mm layer, 48.4° from vertical.
+  That is a face sloped further than that, a ridge whose outward run per layer is further
+  (the slicer's offset reaches that far past a corner too, so a sharp rib on a 45° flank
+  needs support though its faces do not), and a lowest point in the air (a downward
+  tip's first layer has nothing under it). Found on the faces, edges and vertices, not on
+  the raster, so a 45° flank is not cut into steps that stand out.
+- **Columns.** Each contact is stretched over the blocks of the support grid it touches
+  (line spacing plus one line: 2.86 mm squares, the grid style) and carried straight down
+  until the part is under it or the plate; a column stands off the part by one layer
+  above and below (the contact distance).
+- **What is laid.** Under each contact, three solid interface layers over the blocks it
+  touches, and three more where a column stands on the part; elsewhere the base, lines
+  2.5 mm apart (12.5 % of the area) and a sheath (one line around each island); on the
+  plate the first layer of the base widened by 3 mm, without crossing the part, at 90 %.
+
+Every number is the profile's or the slicer's; nothing is fitted. On gielis's calibration
+corpus (``benchmarks/bench_slicer_calibration.py``) the estimate over the slicer's own
+support volume has a median of 1.0 and a spread of about 10 % (log standard deviation
+0.10), and "over 10 % of the part" agrees with the slicer on 98 % of the shapes it sliced.
+The raster's layer is the profile's; a part taller than :data:`MAX_LAYERS` layers gets
+thicker raster layers, and the gap and the interface are then rounded to whole ones.
 
 :func:`first_layer_laid` rasters the first layer's section finely and takes off the rim
 where a slicer's first perimeter runs: what is left is what the first layer lays.
@@ -31,22 +42,32 @@ import math
 import numpy as np
 from scipy import ndimage
 
-__all__ = ["PITCH_MM", "LAYER_MM", "MARGIN_MM", "BASE_DENSITY", "INTERFACE_MM", "MAX_LAYERS",
-           "layer_raster", "support_laid_mm3", "first_layer_laid"]
+__all__ = ["PITCH_MM", "LAYER_MM", "MAX_LAYERS", "NOZZLE_MM", "REACH_NOZZLES",
+           "SUPPORT_SPACING_MM", "INTERFACE_LAYERS", "CONTACT_GAP_MM", "FLANGE_MM",
+           "FLANGE_DENSITY", "layer_raster", "support_contacts", "support_laid_mm3",
+           "first_layer_laid"]
 
-#: Raster cell, mm: the supports' margin and columns are millimetres wide.
+#: Raster cell, mm, for a part of 60 mm (a smaller one gets 60 cells across).
 PITCH_MM = 1.0
-#: Raster layer, mm (two 0.2 mm print layers).
-LAYER_MM = 0.4
-#: Each contact area is widened by this much, mm (fitted; PrusaSlicer widens its contact
-#: areas by a margin and closes gaps between them).
-MARGIN_MM = 2.5
-#: The share of a support column's volume the base lays below the interface (fitted).
-BASE_DENSITY = 0.3
-#: The dense interface at the top of each column, mm (the profile: 3 layers of 0.2 mm).
-INTERFACE_MM = 0.6
-#: At most this many raster layers and cells a side (a larger part gets coarser cells).
+#: Raster layer, mm: the profile's layer height, where the slicer cuts.
+LAYER_MM = 0.2
+#: At most this many raster layers and cells a side (a larger part gets coarser ones).
 MAX_LAYERS = 300
+#: The profile's nozzle, mm; the support lines are as wide (the slicer's default).
+NOZZLE_MM = 0.4
+#: How far a layer may stand out over the one below, in nozzle widths: half the external
+#: perimeter's width, 1.125 nozzle widths (PrusaSlicer's automatic overhang threshold).
+REACH_NOZZLES = 0.5625
+#: The gap between the base's lines (``support_material_spacing``), mm.
+SUPPORT_SPACING_MM = 2.5
+#: Solid interface layers under each contact and over the part a column stands on.
+INTERFACE_LAYERS = 3
+#: The vertical gap between a column and the part over or under it, mm.
+CONTACT_GAP_MM = 0.2
+#: The first layer of the base is widened this far (``raft_first_layer_expansion``), mm,
+FLANGE_MM = 3.0
+#: and laid this dense (``raft_first_layer_density``).
+FLANGE_DENSITY = 0.9
 
 
 def layer_raster(vertices: np.ndarray, faces: np.ndarray, up, *, pitch: float = PITCH_MM,
@@ -77,7 +98,10 @@ def layer_raster(vertices: np.ndarray, faces: np.ndarray, up, *, pitch: float = 
     first = np.clip(np.ceil(zc / layer - 0.5).astype(np.int64), 0, nl)  # first layer above
     cell = (first * ny + cj) * nx + ci
     depth = np.bincount(cell, weights=step, minlength=(nl + 1) * ny * nx)
-    return np.cumsum(depth.reshape(nl + 1, ny, nx), axis=0)[:nl] > 0.5
+    depth = np.rint(depth).astype(np.int32).reshape(nl + 1, ny * nx)
+    for k in range(1, nl):  # a running sum up each column (10x np.cumsum's axis 0 here)
+        depth[k] += depth[k - 1]
+    return (depth[:nl] > 0).reshape(nl, ny, nx)
 
 
 def first_layer_laid(vertices: np.ndarray, faces: np.ndarray, up, *, height: float,
@@ -188,54 +212,208 @@ def _disk(radius: float) -> np.ndarray:
     return (xx * xx + yy * yy) <= radius * radius + 1e-9
 
 
-def support_laid_mm3(inside: np.ndarray, *, pitch: float = PITCH_MM, layer: float = LAYER_MM,
-                     overhang_deg: float = 45.0, margin: float = MARGIN_MM,
-                     base_density: float = BASE_DENSITY,
-                     interface: float = INTERFACE_MM) -> float:
-    """Return the volume (mm³) of the supports laid under a raster from :func:`layer_raster`.
+def _line_spacing(nozzle: float, layer: float) -> float:
+    """Return the distance between the centres of two touching lines ``nozzle`` wide, mm."""
+    return nozzle - layer * (1.0 - math.pi / 4.0)
 
-    Going down from the top layer: the cells of a layer outside the one below it and
-    further out than ``overhang_deg`` (from vertical) allows over the layers below are a
-    contact area; it is widened by ``margin`` and joins the support, which is carried down
-    each layer until the part is under it (there it ends) or the plate. The top
-    ``interface`` mm of each column (in whole raster layers, at least one) is laid solid,
-    the rest at ``base_density``.
+
+def support_contacts(vertices: np.ndarray, faces: np.ndarray, up, shape, *, pitch: float,
+                     layer: float, normals: np.ndarray, adjacency: np.ndarray,
+                     shared: np.ndarray, off: np.ndarray,
+                     slope: float = REACH_NOZZLES * NOZZLE_MM / LAYER_MM) -> np.ndarray:
+    """Return where supports start: ``(layers, ny, nx)`` bools on :func:`layer_raster`'s grid.
+
+    A cell of a layer is a contact where a face crosses its vertical line there facing
+    down more steeply than ``slope`` (run per rise: the surface's tangent from vertical),
+    where a convex edge between two faces facing down runs outward (along the corner's
+    bisector) further than ``slope`` per rise, or where a vertex lies lower than all its
+    neighbours. Nothing within half a layer of the plate: the first layer holds it.
 
     Parameters
     ----------
-    inside : (layers, ny, nx) bool
+    vertices, faces, up
+        As for :func:`layer_raster`.
+    shape : (layers, ny, nx)
+        The raster's.
     pitch, layer : float
         The raster's cell and layer, mm.
-    overhang_deg : float
-        Steeper than this from vertical needs support.
-    margin, base_density, interface : float
-        See the module's constants.
+    normals : (m, 3) float
+        Unit face normals.
+    adjacency, shared, off
+        The faces across each interior edge, its two vertices, and the second face's
+        vertex off it (:class:`gielis.aesthetics.meshfacts.MeshFacts`).
+    slope : float
+        How far a layer may stand out per unit of height (default the slicer's 0.225 mm
+        per 0.2 mm layer).
+    """
+    nl, ny, nx = shape
+    up = np.asarray(up, dtype=np.float64)
+    z, x, y, f, facing = _frame(vertices, faces, up)
+    v = np.asarray(vertices, dtype=np.float64)
+    n = np.asarray(normals, dtype=np.float64)
+    out = np.zeros(shape, dtype=bool)
+
+    def mark(k, px, py, ok):  # (nudged, as the cell centres are: a point on a cell's
+        k = np.clip(k, 0, nl - 1)  # edge falls in the same cell at any scale)
+        i = np.clip(np.floor(px / pitch + 1.234567e-4).astype(np.int64), 0, nx - 1)
+        j = np.clip(np.floor(py / pitch + 2.345678e-4).astype(np.int64), 0, ny - 1)
+        out[k[ok], j[ok], i[ok]] = True
+
+    down = -(n @ up)  # how much each face faces the plate (the sine of its slope)
+    steep = down > math.sin(math.atan(slope))
+    if steep.any():
+        ci, cj, zc, step = _crossings(x, y, z, f[steep], facing[steep], pitch)
+        k = np.ceil(zc / layer - 0.5).astype(np.int64)  # the first layer over the surface
+        ok = (step > 0) & (zc > layer / 2) & (ci >= 0) & (cj >= 0) & (ci < nx) & (cj < ny)
+        out[np.clip(k[ok], 0, nl - 1), cj[ok], ci[ok]] = True
+    if len(adjacency):
+        _ridges(mark, v, z, x, y, n, up, adjacency, shared, off, layer, slope)
+        # lowest points in the air: every neighbour over them, or none under them and a
+        # face by them facing down (a keel's vertices lie level with those along it)
+        lowest = np.full(len(z), np.inf)
+        np.minimum.at(lowest, shared[:, 0], z[shared[:, 1]])
+        np.minimum.at(lowest, shared[:, 1], z[shared[:, 0]])
+        facing_down = np.zeros(len(z), dtype=bool)
+        facing_down[f[down > 0.5].ravel()] = True
+        eps = 1e-9 * max(float(z.max()), 1.0)  # level within rounding, at any scale
+        m = np.flatnonzero(((z < lowest - eps) | ((z <= lowest + eps) & facing_down))
+                           & (z > layer / 2))
+        mark(np.ceil(z[m] / layer - 0.5).astype(np.int64), x[m], y[m], np.ones(len(m), bool))
+    return out
+
+
+def _ridges(mark, v, z, x, y, n, up, adjacency, shared, off, layer, slope) -> None:
+    """Mark the layers a convex edge crosses where its corner runs out too far per layer."""
+    # (within rounding: a vertical face is not facing down, coplanar faces meet flat)
+    n0, n1 = n[adjacency[:, 0]], n[adjacency[:, 1]]
+    down = (n0 @ up < -1e-6) & (n1 @ up < -1e-6)
+    a, b = shared[:, 0], shared[:, 1]
+    t = v[b] - v[a]
+    convex = np.einsum("ij,ij->i", n0, v[off] - v[a]) < -1e-6 * np.linalg.norm(t, axis=1)
+    rise = t @ up
+    t = np.where((rise < 0)[:, None], -t, t)  # pointing up
+    rise = np.abs(rise)
+    h0, h1 = n0 - np.outer(n0 @ up, up), n1 - np.outer(n1 @ up, up)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        bis = h0 / np.linalg.norm(h0, axis=1, keepdims=True) + \
+            h1 / np.linalg.norm(h1, axis=1, keepdims=True)
+        bis /= np.linalg.norm(bis, axis=1, keepdims=True)
+        run = np.einsum("ij,ij->i", t, bis)
+    sel = np.flatnonzero(down & convex & (rise > 1e-3 * np.linalg.norm(t, axis=1))
+                         & (run > slope * rise))
+    if not len(sel):
+        return
+    za, zb = z[a[sel]], z[b[sel]]
+    lo, hi = np.minimum(za, zb), np.maximum(za, zb)
+    k0 = np.ceil(lo / layer - 0.5).astype(np.int64)
+    k1 = np.maximum(np.floor(hi / layer - 0.5).astype(np.int64), k0)
+    count = k1 - k0 + 1
+    e = np.repeat(np.arange(len(sel)), count)
+    k = k0[e] + np.arange(len(e)) - np.repeat(np.cumsum(count) - count, count)
+    zm = np.clip((k + 0.5) * layer, lo[e], hi[e])  # where the layer's mid-plane cuts it
+    span = zb[e] - za[e]
+    w = np.clip(np.where(np.abs(span) > 1e-12, (zm - za[e]) / np.where(span == 0, 1, span),
+                         0.0), 0.0, 1.0)
+    ia, ib = a[sel][e], b[sel][e]
+    px = x[ia] + w * (x[ib] - x[ia])
+    py = y[ia] + w * (y[ib] - y[ia])
+    mark(k, px, py, zm > layer / 2)
+
+
+def support_laid_mm3(inside: np.ndarray, contacts: np.ndarray, *, pitch: float = PITCH_MM,
+                     layer: float = LAYER_MM, nozzle: float = NOZZLE_MM,
+                     print_layer: float = LAYER_MM) -> float:
+    """Return the volume (mm³) of the supports laid under a raster from :func:`layer_raster`.
+
+    Going down from the top layer, each layer's contacts (:func:`support_contacts`) add
+    the blocks of the support grid they touch to the columns, which go on down until the
+    part is under them or the plate. A column stops one contact gap short of the part over
+    and under it; the interface layers under a contact's blocks, and over the part a
+    column stands on, are solid; the rest is the base (its lines' share of the area, and a
+    sheath around each island); on the plate the base is widened by the flange, around
+    the part, at the flange's density. See the module's docstring.
+
+    Parameters
+    ----------
+    inside, contacts : (layers, ny, nx) bool
+    pitch, layer : float
+        The raster's cell and layer, mm.
+    nozzle, print_layer : float
+        The printer's nozzle and layer, mm: the support lines' width and spacing.
     """
     nl = inside.shape[0]
-    if nl < 2:
+    if nl < 2 or not contacts.any():
         return 0.0
-    pad = int(math.ceil(margin / pitch))  # a widened contact area may stand out of the part
+    spacing = _line_spacing(nozzle, print_layer)
+    grid = SUPPORT_SPACING_MM + spacing
+    base = spacing / grid
+    gap = int(round(CONTACT_GAP_MM / layer))
+    solid = max(1, int(round(INTERFACE_LAYERS * print_layer / layer)))
+    pad = int(math.ceil(max(grid, FLANGE_MM) / pitch)) + 1
+    # where the contacts are (flat indices: np.nonzero of a 3-d array is 20x slower)
+    kk, rest = np.divmod(np.flatnonzero(contacts.ravel()), contacts.shape[1] * contacts.shape[2])
+    jj, ii = np.divmod(rest, contacts.shape[2])
     inside = np.pad(inside, ((0, 0), (pad, pad), (pad, pad)))
-    reach = layer * math.tan(math.radians(overhang_deg))  # out, per layer, unsupported
-    look = max(1, int(math.ceil(pitch / reach)))  # layers down to compare with
-    near = _disk(look * reach / pitch)
-    widen = _disk(margin / pitch)
-    support = np.zeros(inside.shape, dtype=bool)
-    column = np.zeros(inside.shape[1:], dtype=bool)
+    ny, nx = inside.shape[1:]
+    # each cell's block of the support grid (its own, for cells coarser than the grid)
+    step = min(pitch / grid, 1.0)
+    bi = np.floor(np.arange(nx) * step + 1e-9).astype(np.int64)
+    bj = np.floor(np.arange(ny) * step + 1e-9).astype(np.int64)
+    # The blocks each layer's contacts touch, spread over their cells.
+    touched = np.zeros((nl, bj[-1] + 1, bi[-1] + 1), dtype=bool)
+    touched[kk, bj[jj + pad], bi[ii + pad]] = True
+    blocks = np.repeat(np.repeat(touched, np.bincount(bj), axis=1), np.bincount(bi), axis=2)
+    has = touched.any(axis=(1, 2))
+    # Per layer, flat: row operations on (layers, cells) are the fast way down a column.
+    outside = ~inside.reshape(nl, -1)
+    flat_blocks = blocks.reshape(nl, -1)
+    support = np.zeros(outside.shape, dtype=bool)
+    column = np.zeros(outside.shape[1], dtype=bool)
     for k in range(nl - 1, 0, -1):
-        over = inside[k] & ~inside[k - 1]
-        if k >= look and over.any():  # held by the layers below, out to ``reach`` a layer
-            over &= ~ndimage.binary_dilation(inside[k - look], near)
-        if over.any():
-            column |= ndimage.binary_dilation(over, widen)
-        column &= ~inside[k - 1]  # carried down until the part is under it
+        if has[k]:
+            column |= flat_blocks[k]
+        column &= outside[k - 1]  # carried down until the part is under it
         support[k - 1] = column
-    # How many layers of support lie over each support cell in its column, itself counted.
-    from_top = np.zeros(inside.shape, dtype=np.int32)
-    from_top[nl - 1] = support[nl - 1]
-    for k in range(nl - 2, -1, -1):
-        from_top[k] = np.where(support[k], from_top[k + 1] + 1, 0)
-    solid = max(1, int(math.floor(interface / layer + 1e-9)))  # whole raster layers
-    dense = (support & (from_top <= solid)).sum()
-    sparse = (support & (from_top > solid)).sum()
-    return float((dense + base_density * sparse) * pitch * pitch * layer)
+    # From here on only the box the columns fill.
+    support = support.reshape(nl, ny, nx)
+    plan = support.any(axis=0)
+    if not plan.any():
+        return 0.0
+    rows, cols = np.flatnonzero(plan.any(axis=1)), np.flatnonzero(plan.any(axis=0))
+    y0, y1, x0, x1 = rows[0], rows[-1] + 1, cols[0], cols[-1] + 1
+    top = int(np.flatnonzero(support.any(axis=(1, 2)))[-1]) + 1
+    sup = support[:top, y0:y1, x0:x1].reshape(top, -1)
+    # Layers of support over each support cell in its column (itself counted), and under.
+    over = np.zeros(sup.shape, dtype=np.int16)
+    over[top - 1] = sup[top - 1]
+    for k in range(top - 2, -1, -1):
+        np.add(over[k + 1], 1, out=over[k])
+        over[k] *= sup[k]
+    under = np.zeros(sup.shape, dtype=np.int16)
+    under[0] = sup[0] * min(top + 1, 32767)  # on the plate: no gap, no interface
+    for k in range(1, top):
+        np.add(under[k - 1], 1, out=under[k])
+        under[k] *= sup[k]
+    laid = sup & (over > gap) & (under > gap)
+    dense = laid & ((over <= gap + solid) | (under <= gap + solid))
+    blk = blocks[:, y0:y1, x0:x1].reshape(nl, -1)
+    for j in range(gap + 1, gap + solid + 1):  # the interface under each contact's blocks
+        dense[:min(top, nl - j)] |= laid[:min(top, nl - j)] & blk[j:j + top]
+    h, w = y1 - y0, x1 - x0
+    sparse = (laid & ~dense).reshape(top, h, w)
+    # The sheath: one line around each island of the base, as long as its outline.
+    edged = np.pad(sparse[1:], ((0, 0), (1, 1), (1, 1)))
+    outline = (np.count_nonzero(edged[:, :, 1:] != edged[:, :, :-1])
+               + np.count_nonzero(edged[:, 1:, :] != edged[:, :-1, :])) * pitch
+    cell = pitch * pitch * layer
+    volume = (np.count_nonzero(dense) + base * np.count_nonzero(sparse[1:])) * cell \
+        + min(outline * spacing * layer, (1 - base) * np.count_nonzero(sparse[1:]) * cell)
+    # The flange: the first layer's base widened around the part, not through it.
+    flange = np.zeros((ny, nx), dtype=bool)
+    flange[y0:y1, x0:x1] = sparse[0]
+    dense_first = np.zeros((ny, nx), dtype=bool)
+    dense_first[y0:y1, x0:x1] = dense[0].reshape(h, w)
+    free = outside[0].reshape(ny, nx)
+    for _ in range(int(round(FLANGE_MM / pitch))):
+        flange = ndimage.binary_dilation(flange) & free
+    return float(volume + FLANGE_DENSITY * np.count_nonzero(flange & ~dense_first) * cell)

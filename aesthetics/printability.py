@@ -187,10 +187,14 @@ def _walls(mesh, mf: MeshFacts, s: float, nozzle: float, layer: float, tip: floa
     With the build axis ``up`` and the normal's vertical part ``cos`` (horizontal part
     ``sin``), a layer cuts that slab ``t / sin`` wide, which the nozzle must lay down, and the
     slab is ``t / |cos|`` tall along the build axis, which must hold a layer: a flat 0.2 mm
-    plate is one layer, a vertical one a wall no 0.4 mm nozzle draws. A face thin either way
-    counts when it lies further than ``tip / 2`` from any face with a nozzle's depth behind
-    it: deep inside a thin sheet or along a needle, not in the narrow band by a sharp edge or
-    at a point, which the slicer rounds off.
+    plate is one layer, a vertical one a wall no 0.4 mm nozzle draws. A sheet on the plate
+    (its faces within a layer of it) and at least half a layer thick is not thin along the
+    build axis: the slicer cuts its first layer half a layer up and lays all of it there as
+    one layer (PrusaSlicer lays a 0.1 mm plate as a 0.2 mm one, and nothing of a 0.09 mm
+    one), and its thickness is that layer's (:func:`_first_layer_sheets`). A face thin
+    either way counts when it lies further than ``tip / 2`` from any face with a nozzle's
+    depth behind it: deep inside a thin sheet or along a needle, not in the narrow band by
+    a sharp edge or at a point, which the slicer rounds off.
 
     What the slicer loses: every slab too narrow for the nozzle in the layer plane, tips
     too (``area × t / 2`` each: the slab's half that is behind its face), and the rounded
@@ -238,7 +242,40 @@ def _walls(mesh, mf: MeshFacts, s: float, nozzle: float, layer: float, tip: floa
     wall = np.where(kept, w_xy, np.inf).min(axis=0, initial=np.inf)[_AXIS]
     thick = np.where(kept, w_z, np.inf).min(axis=0, initial=np.inf)[_AXIS]
     share = (mf.area @ thin[:, _AXIS]) / mf.area.sum()
+    _first_layer_sheets(thick, share, mesh, mf, s, layer, nozzle, w_xy, w_z, thin, tips, kept)
     return wall, thick, share, dropped, rounded
+
+
+def _first_layer_sheets(thick, share, mesh, mf, s, layer, nozzle, w_xy, w_z, thin, tips,
+                        kept) -> None:
+    """Count a sheet on the plate at least half a layer thick as the layer laid there.
+
+    A sheet thinner than a layer along the build axis is laid as a whole layer or not at
+    all, as the layers' mid-planes fall; on the plate the first layer, cut half a layer
+    up, lays all of one at least that thick. Corrects ``thick`` and ``share`` (per
+    orientation, in place) for the orientations with such faces within a layer of the
+    plate (few faces, so this looks only at them).
+    """
+    sheet = np.flatnonzero((kept & (w_z < layer * (1 - 1e-9))
+                            & (w_z >= layer / 2 * (1 - 1e-9))).any(axis=1))
+    if not len(sheet):
+        return
+    v = np.asarray(mesh.vertices, dtype=np.float64) * s
+    up = np.array([u for u, _ in ORIENTATIONS], dtype=np.float64).T  # (3, 6)
+    low = np.where(_SIGN > 0, v.min(axis=0)[_AXIS], -v.max(axis=0)[_AXIS])
+    top = (v[np.asarray(mesh.faces)[sheet]] @ up).max(axis=1)  # (sheet faces, 6)
+    on_plate = top - low <= layer * (1 + 1e-9)
+    for o, a in enumerate(_AXIS):
+        laid = sheet[on_plate[:, o] & kept[sheet, a] & (w_z[sheet, a] < layer * (1 - 1e-9))
+                     & (w_z[sheet, a] >= layer / 2 * (1 - 1e-9))]
+        if not len(laid):
+            continue
+        wz = w_z[:, a].copy()
+        wz[laid] = layer  # as thick as the layer that lays it
+        thick[o] = np.where(kept[:, a], wz, np.inf).min(initial=np.inf)
+        th = thin[:, a].copy()
+        th[laid] = (w_xy[laid, a] < nozzle) & ~tips[laid, a]
+        share[o] = (mf.area @ th) / mf.area.sum()
 
 
 def _orientations(mesh, v: np.ndarray, f: np.ndarray, mf: MeshFacts, s: float,
@@ -401,7 +438,10 @@ def printability(mesh: trimesh.Trimesh, *, size_mm: float | None = PRINT_SIZE_MM
     nozzle_mm : float
         Nozzle width, mm: thinner walls and smaller parts cannot be laid down.
     overhang_deg : float
-        Faces tilted further than this from vertical, facing down, need supports.
+        Faces tilted further than this from vertical, facing down, need supports: the
+        surface share and the columns that choose the orientation. The supports a slicer
+        lays follow the slicer's own automatic threshold (48.4° at 0.2 mm layers, see
+        :mod:`gielis.aesthetics.layers`).
     max_support_share : float
         The largest share of the surface (0-1) that may need supports and still pass.
     layer_mm : float
@@ -413,8 +453,9 @@ def printability(mesh: trimesh.Trimesh, *, size_mm: float | None = PRINT_SIZE_MM
     max_support_volume : float
         The largest volume the supports may take, as a share of the part's, and still
         pass: the supports a slicer lays in the chosen orientation
-        (:func:`gielis.aesthetics.layers.support_laid_mm3`: contact areas widened, carried
-        down to the part below or the plate, a dense interface over a sparse base). A
+        (:func:`gielis.aesthetics.layers.support_laid_mm3`: PrusaSlicer 2.5's rules,
+        contacts stretched over its support grid and carried down to the part below or
+        the plate, solid interfaces over a sparse base with a sheath). A
         small overhang high over the plate (a mushroom's cap) or a downward tip needs
         supports a surface share misses. The orientation is chosen by the solid columns
         under the overhanging faces (``support_columns_share``), which cost less.
@@ -459,8 +500,8 @@ def printability(mesh: trimesh.Trimesh, *, size_mm: float | None = PRINT_SIZE_MM
     >>> import trimesh
     >>> printability(trimesh.creation.box(extents=(20, 20, 20)), size_mm=None)["ok"]
     True
-    >>> printability(trimesh.creation.box(extents=(60, 22, 0.1)), size_mm=None)["badges"]
-    ['0.1 mm thick']
+    >>> printability(trimesh.creation.box(extents=(60, 22, 0.05)), size_mm=None)["badges"]
+    ['0.05 mm thick']
     >>> printability(trimesh.creation.box(extents=(60, 22, 0.2)), size_mm=None)["ok"]
     True
     """
@@ -515,10 +556,16 @@ def printability(mesh: trimesh.Trimesh, *, size_mm: float | None = PRINT_SIZE_MM
     com = r.pop("_com")
     if not r["volume_positive"]:
         com = v.mean(axis=0)
-    r.update(_best_orientation(v, f, mf, com, shares, layer_mm, supported, thin, foot_mm))
+    lows = r.pop("_part_lows")
+    # Bodies apart print as separate pieces if each rests on the plate (within half a layer).
+    apart = (lows > layer_mm / 2).any(axis=0) if lows is not None else np.zeros(n, bool)
+    r.update(_best_orientation(v, f, mf, com, shares, layer_mm, supported, thin, foot_mm,
+                               apart))
     best = [name for _, name in ORIENTATIONS].index(r["orientation"])
+    r["parts_on_plate"] = not bool(apart[best])
     r["support_columns_share"] = float(col_share[best])
-    laid = partial(_laid_share, v, f, ORIENTATIONS[best][0], vol, overhang_deg, closed)
+    laid = partial(_laid_share, _stored(mesh, s), f, mf, ORIENTATIONS[best][0], vol, closed,
+                   nozzle_mm, layer_mm)
     r["support_volume_share"] = laid() if full else math.nan
     r["max_support_volume"] = float(max_support_volume)
     r["wall_mm"], r["thickness_mm"], r["thin_share"], r["dropped_share"], \
@@ -538,9 +585,20 @@ def printability(mesh: trimesh.Trimesh, *, size_mm: float | None = PRINT_SIZE_MM
     r["supports_ok"] = bool(r["support_share"] <= max_support_share
                             and not supports > max_support_volume + 1e-12)
     r["one_part"] = bool(r["parts"] == 1 and not r["tiny_parts"])
+    r["parts_ok"] = bool(r["parts_on_plate"] and not r["tiny_parts"])
     r["ok"] = not r["badges"]
     r["verdict"] = verdict(r)
     return r
+
+
+def _stored(mesh: trimesh.Trimesh, s: float) -> np.ndarray:
+    """Return the vertices as a binary STL (and gielis's 3MF) stores them, times ``s`` (mm).
+
+    The supports' raster and contacts change by a cell where a coordinate moves by a
+    micrometre, so a mesh and its files must be read alike to get one estimate: at
+    float32, which a candidate and a loaded STL already are.
+    """
+    return np.asarray(mesh.vertices, dtype=np.float32).astype(np.float64) * s
 
 
 def _first_perimeter(r: dict, v: np.ndarray, f: np.ndarray, up, closed: bool, layer: float,
@@ -552,23 +610,23 @@ def _first_perimeter(r: dict, v: np.ndarray, f: np.ndarray, up, closed: bool, la
     """
     r["first_layer_laid_mm2"] = math.nan
     if r["stable"] and closed:
+        height = min(layer / 2, float(np.ptp(v @ np.asarray(up, dtype=np.float64))) / 2)
         r["first_layer_laid_mm2"] = layers.first_layer_laid(
-            v, f, up, height=layer / 2, inset=FOOT_INSET_NOZZLES * nozzle)
+            v, f, up, height=height, inset=FOOT_INSET_NOZZLES * nozzle)
         if r["first_layer_laid_mm2"] <= 0:
             r["stable"] = False
 
 
-def _laid_share(v: np.ndarray, f: np.ndarray, up, volume: float, overhang_deg: float,
-                closed: bool) -> float:
+def _laid_share(v: np.ndarray, f: np.ndarray, mf: MeshFacts, up, volume: float,
+                closed: bool, nozzle: float, layer: float) -> float:
     """Return the supports a slicer lays standing ``up``, as a share of ``volume`` (mm³).
 
-    On a raster of :data:`gielis.aesthetics.layers.PITCH_MM` cells and
-    :data:`~gielis.aesthetics.layers.LAYER_MM` layers for a part of 60 mm (the size the
-    estimate is fitted at; it holds within a few per cent for cells of 0.5-1 mm, and not
-    for other layers); a smaller part gets smaller cells (60 across), a larger one coarser
-    cells and layers once it would take more than
-    :data:`~gielis.aesthetics.layers.MAX_LAYERS` of either. NaN for a mesh that is not
-    closed or has no positive volume (the raster needs an inside).
+    PrusaSlicer's own rules (:mod:`gielis.aesthetics.layers`) on a raster of the print's
+    layers and :data:`gielis.aesthetics.layers.PITCH_MM` cells for a part of 60 mm; a
+    smaller part gets smaller cells (60 across), a larger one coarser cells and layers
+    once it would take more than :data:`~gielis.aesthetics.layers.MAX_LAYERS` of either.
+    NaN for a mesh that is not closed or has no positive volume (the raster needs an
+    inside).
     """
     if not (closed and volume > 0):
         return math.nan
@@ -577,10 +635,14 @@ def _laid_share(v: np.ndarray, f: np.ndarray, up, volume: float, overhang_deg: f
     height, side = float(ext @ np.abs(up)), float(ext.max())
     cap = layers.MAX_LAYERS
     pitch = side / 60.0 if side < 60.0 * layers.PITCH_MM else max(layers.PITCH_MM, side / cap)
-    layer = max(layers.LAYER_MM, height / cap)
-    inside = layers.layer_raster(v, f, up, pitch=pitch, layer=layer)
-    laid = layers.support_laid_mm3(inside, pitch=pitch, layer=layer,
-                                   overhang_deg=overhang_deg)
+    step = max(layer, height / cap)
+    inside = layers.layer_raster(v, f, up, pitch=pitch, layer=step)
+    contacts = layers.support_contacts(
+        v, f, up, inside.shape, pitch=pitch, layer=step, normals=mf.normals,
+        adjacency=mf.adjacency, shared=mf.shared, off=mf.off,
+        slope=layers.REACH_NOZZLES * nozzle / layer)
+    laid = layers.support_laid_mm3(inside, contacts, pitch=pitch, layer=step, nozzle=nozzle,
+                                   print_layer=layer)
     return float(laid / volume)
 
 
@@ -604,10 +666,12 @@ def _bodies(r: dict, mesh, mf: MeshFacts, v: np.ndarray, nozzle: float) -> None:
         else v.mean(axis=0)
     solid = vol >= 0 if not np.any(vol > 0) else vol > 0
     ids = np.flatnonzero(solid)
+    groups = {i: [i] for i in ids}
     if len(ids) > 1 and mf.watertight:
-        ids, ext, r["_buried"] = _union_overlapping(mesh, v, lab, ids, ext)
+        ids, ext, r["_buried"], groups = _union_overlapping(mesh, v, lab, ids, ext)
     r["parts"] = len(ids)
     r["smallest_part_mm"] = float(ext[ids].min()) if len(ids) else math.nan
+    r["_part_lows"] = _lows(v, f, lab, groups) if len(ids) > 1 else None
     r["tiny_parts"] = int(np.count_nonzero(ext[ids] < nozzle))
 
 
@@ -618,8 +682,9 @@ def _union_overlapping(mesh, v: np.ndarray, lab: np.ndarray, ids: np.ndarray,
     Two shells overlap when an edge of one crosses the other's surface (two triangle
     surfaces meet exactly when an edge of one pierces the other) or one lies inside the
     other (a vertex of it is inside). Returns one label per union, ``ext`` with each
-    union's longest side (``v``: the vertices at the print size), and which faces lie
-    inside another shell of their union (not its surface: no wall is measured there).
+    union's longest side (``v``: the vertices at the print size), which faces lie inside
+    another shell of their union (not its surface: no wall is measured there), and each
+    union's shells (label -> labels).
     """
     subs = {i: mesh.submesh([np.flatnonzero(lab == i)], append=True) for i in ids}
     box = {i: subs[i].bounds for i in ids}
@@ -647,7 +712,19 @@ def _union_overlapping(mesh, v: np.ndarray, lab: np.ndarray, ids: np.ndarray,
         if len(members) > 1:
             ext[g] = float(np.ptp(v[f[np.isin(lab, members)].ravel()], axis=0).max())
             inside |= _buried(mesh, lab, members, subs)
-    return np.array(sorted(groups)), ext, inside
+    return np.array(sorted(groups)), ext, inside, groups
+
+
+def _lows(v: np.ndarray, f: np.ndarray, lab: np.ndarray, groups: dict) -> np.ndarray:
+    """Per part (a union of shells) and orientation: its lowest point over the whole's, mm.
+
+    ``(parts, 6)``: 0 where the part rests on the plate printed that way.
+    """
+    h = v @ np.array([u for u, _ in ORIENTATIONS], dtype=np.float64).T  # (vertices, 6)
+    face_low = h[f].min(axis=1)  # (faces, 6)
+    low = np.stack([face_low[np.isin(lab, members)].min(axis=0)
+                    for _, members in sorted(groups.items())])
+    return low - low.min(axis=0)
 
 
 def _buried(mesh, lab: np.ndarray, members: list, subs: dict) -> np.ndarray:
@@ -678,11 +755,12 @@ def _overlap(a: trimesh.Trimesh, b: trimesh.Trimesh) -> bool:
     return False
 
 
-def _best_orientation(v, f, mf, com, shares, layer, supported, thin, foot) -> dict:
+def _best_orientation(v, f, mf, com, shares, layer, supported, thin, foot, apart) -> dict:
     """Pick the orientation that fails fewest checks, then one that stands, then least support.
 
-    The checks that depend on it: supports, standing, and walls (``thin``: per orientation,
-    some wall too thin in its layer plane or along its build axis).
+    The checks that depend on it: supports, standing, walls (``thin``: per orientation,
+    some wall too thin in its layer plane or along its build axis) and bodies apart
+    (``apart``: some body does not rest on the plate).
 
     Ties keep the earlier one (as modelled first).
     """
@@ -690,7 +768,7 @@ def _best_orientation(v, f, mf, com, shares, layer, supported, thin, foot) -> di
             for u, _ in ORIENTATIONS]
     margins = np.array([m for m, _ in feet])
     unstable = (margins < 0).astype(int)
-    fails = supported.astype(int) + unstable + thin.astype(int)
+    fails = supported.astype(int) + unstable + thin.astype(int) + apart.astype(int)
     # Shares within 0.1 % are a tie (a sphere's differ by tessellation only).
     best = int(np.lexsort((np.arange(len(shares)), np.round(shares, 3), unstable, fails))[0])
     if fails[0] == 0:  # as modelled (and as exported) is good enough: keep it
@@ -730,9 +808,10 @@ def _judge(r: dict, closed: bool, layer: float, tip: float) -> tuple[list[str], 
         w = r["thickness_mm"]
         fail(f"{w:.2g} mm thick", f"{w:.2g} mm thick along the build axis printed "
              f"{r['orientation']}, below the {layer:g} mm layer {thin}")
-    if r["parts"] > 1:
-        fail(f"{r['parts']} loose parts", f"{r['parts']} separate bodies: the print comes "
-             "apart (join them or print them as separate objects)")
+    if not r["parts_on_plate"]:
+        fail(f"{r['parts']} loose parts", f"{r['parts']} separate bodies, and printed "
+             f"{r['orientation']} not every one rests on the plate: one would be laid in "
+             "the air (join them, or place them so that each stands on the plate)")
     if r["tiny_parts"]:
         fail("part below nozzle", f"a part {r['smallest_part_mm']:.2g} mm across, smaller "
              f"than the {noz:g} mm nozzle")
@@ -806,7 +885,8 @@ def _pct(x: float, limit: float | None = None) -> str:
 def verdict(report: dict) -> str:
     """One line for a printability report: ``"passes at 60 × 60 × 44 mm"`` or the badges.
 
-    A part that passes only in another orientation than as modelled says which.
+    A part that passes only in another orientation than as modelled says which, and bodies
+    apart that each stand on the plate say how many pieces they print as.
 
     Parameters
     ----------
@@ -819,7 +899,8 @@ def verdict(report: dict) -> str:
     if report.get("ok"):
         o = report.get("orientation")
         turn = f" printed {o}" if o and o != ORIENTATIONS[0][1] else ""
-        return f"passes{turn}{where}"
+        pieces = f" as {report['parts']} pieces" if report.get("parts", 1) > 1 else ""
+        return f"passes{pieces}{turn}{where}"
     badges = report.get("badges") or ["does not pass"]
     return ", ".join(badges) + where
 
@@ -919,7 +1000,7 @@ def print_checks(mesh: trimesh.Trimesh, *, size_mm: float | None = PRINT_SIZE_MM
     --------
     >>> import trimesh
     >>> box = trimesh.creation.box()
-    >>> sheet = trimesh.creation.box(extents=(60, 22, 0.1))
+    >>> sheet = trimesh.creation.box(extents=(60, 22, 0.09))
     >>> print_checks(sheet)["print_ok"] < print_checks(box)["print_ok"]
     True
     """

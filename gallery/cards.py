@@ -56,7 +56,8 @@ def size_text(size_mm) -> str:
 def print_badge(report: dict | None) -> dict | None:
     """Return the card's print badge: ``{"ok", "text", "size", "detail"}`` or None (no report).
 
-    A shape that passes reads ``prints · 60 × 58 × 44 mm``; one that fails names its
+    A shape that passes reads ``prints · 60 × 58 × 44 mm`` (``prints as 2 pieces · …``
+    for bodies apart, each on the plate); one that fails names its
     failing checks in plain words (``walls too thin · needs supports``), the size apart.
 
     Parameters
@@ -77,7 +78,9 @@ def print_badge(report: dict | None) -> dict | None:
     size = size_text(report["size_mm"]) if report.get("size_mm") else ""
     detail = "; ".join(report.get("reasons") or [])
     if report.get("ok"):
-        return {"ok": True, "text": f"prints · {size}" if size else "prints", "size": size,
+        prints = f"prints as {report['parts']} pieces" if report.get("parts", 1) > 1 \
+            else "prints"
+        return {"ok": True, "text": f"{prints} · {size}" if size else prints, "size": size,
                 "detail": detail or "passes every print check"}
     words = []
     for b in report.get("badges") or ["does not pass the print checks"]:

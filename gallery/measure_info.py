@@ -36,7 +36,8 @@ _OUTPUT_NOTES = {
     "support_share": "The share of the surface that needs supports (overhangs past "
                      "{overhang_deg:g}°) in the best orientation on the plate.",
     "stable": "1 when the part stands on the plate in that orientation.",
-    "parts": "The number of separate bodies; more than 1 comes apart.",
+    "parts": "The number of separate bodies; more than 1 prints as that many pieces, each "
+             "of which must rest on the plate.",
     "printable_basic": "1 when the surface is closed, consistently wound and encloses "
                        "positive volume.",
     "watertight": "1 when the surface has no holes or open edges.",

@@ -26,7 +26,7 @@ _CHECKS = (("watertight (no holes)", "watertight"),
            ("walls the slicer lays (little of the part lost)", "wall_ok"),
            ("supports within the limit", "supports_ok"),
            ("stands on its own", "stable"),
-           ("one part", "one_part"))
+           ("every part on the plate, none below the nozzle", "parts_ok"))
 
 
 def fmt(v) -> str:

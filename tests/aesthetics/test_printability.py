@@ -99,7 +99,6 @@ def test_the_supports_laid_under_a_30_mm_sphere_are_what_prusaslicer_lays():
     # a dense interface over a sparse base, widened around the contact.
     r = printability(icosphere(5, radius=15), size_mm=None)
     assert r["support_volume_share"] == pytest.approx(0.064, abs=0.015)
-    assert r["support_volume_share"] != pytest.approx(r["support_columns_share"], rel=0.01)
 
 
 def test_the_sphere_needs_supports_under_its_45_degree_cap():
@@ -108,15 +107,41 @@ def test_the_sphere_needs_supports_under_its_45_degree_cap():
     assert r["support_share"] == pytest.approx((1 - math.cos(math.pi / 4)) / 2, abs=0.005)
 
 
-def test_a_tenth_of_a_millimetre_sheet_is_thinner_than_a_layer():
-    # Flat, it is thinner than one 0.2 mm layer; stood up, a wall below the nozzle.
-    r = printability(box(extents=(60, 22, 0.1)), size_mm=None)
-    assert not r["ok"] and r["badges"] == ["0.1 mm thick"]
-    assert r["thickness_mm"] == pytest.approx(0.1, rel=1e-3)
-    assert r["reasons"][0].startswith("0.1 mm thick along the build axis printed +z up")
+def test_a_sheet_under_half_a_layer_is_thinner_than_the_first_layer_lays():
+    # The slicer cuts its first layer 0.1 mm up: PrusaSlicer finds no layer in a 0.09 mm
+    # plate ("No layers were detected").
+    r = printability(box(extents=(60, 22, 0.09)), size_mm=None)
+    assert not r["ok"] and r["badges"] == ["0.09 mm thick"]
+    assert r["thickness_mm"] == pytest.approx(0.09, rel=1e-3)
+    assert r["reasons"][0].startswith("0.09 mm thick along the build axis printed +z up")
     assert "below the 0.2 mm layer" in r["reasons"][0]
-    assert r["checked_at"] == "60 × 22 × 0.1 mm"
-    assert r["verdict"] == "0.1 mm thick at 60 × 22 × 0.1 mm"
+    assert r["checked_at"] == "60 × 22 × 0.09 mm"
+    assert r["verdict"] == "0.09 mm thick at 60 × 22 × 0.09 mm"
+
+
+@pytest.mark.parametrize("t", [0.1, 0.15])
+def test_a_sheet_on_the_plate_half_a_layer_thick_is_laid_as_the_first_layer(t):
+    # PrusaSlicer lays a 0.1 or 0.15 mm plate as one 0.2 mm layer (2.0 and 1.35 times its
+    # volume, benchmarks/RESULTS.md), flat or stood up (the checks lay it flat).
+    for extents in ((60, 22, t), (60, t, 22)):
+        r = printability(box(extents=extents), size_mm=None)
+        assert r["ok"] and r["thickness_mm"] == pytest.approx(0.2)
+
+
+def test_a_thin_sheet_off_the_plate_is_still_thinner_than_a_layer():
+    # A 0.1 mm sheet halfway up a post, printed either way up: it is laid as a whole
+    # layer or not at all, as the mid-planes of the layers fall.
+    post = box(extents=(4, 4, 10))
+    post.apply_translation((0, 0, 5))
+    sheet = box(extents=(30, 30, 0.1))
+    sheet.apply_translation((0, 0, 5.0))
+    m = trimesh.util.concatenate([post, sheet])
+    pr = importlib.import_module("gielis.aesthetics.printability")
+    from gielis.aesthetics.meshfacts import facts
+    thick = pr._walls(m, facts(m), 1.0, pr.NOZZLE_MM, LAYER_MM, pr.TIP_MM)[1]
+    assert thick[:2] == pytest.approx([0.1, 0.1])  # +z up, -z up
+    flat = pr._walls(sheet, facts(sheet), 1.0, pr.NOZZLE_MM, LAYER_MM, pr.TIP_MM)[1]
+    assert flat[:2] == pytest.approx([LAYER_MM, LAYER_MM])  # on the plate: one layer
 
 
 def test_a_flat_fifth_of_a_millimetre_plate_is_one_layer_and_prints():
@@ -129,10 +154,10 @@ def test_a_standing_plate_is_a_wall_below_the_nozzle_so_it_is_laid_flat():
     # 0.2 mm across in y: standing (as modelled) the nozzle would draw a 0.2 mm wall.
     r = printability(box(extents=(60, 0.2, 22)), size_mm=None)
     assert r["ok"] and r["orientation"].startswith(("+y", "-y"))
-    only_up = printability(box(extents=(60, 0.2, 22)), size_mm=None, layer_mm=0.3)
-    # With 0.3 mm layers no orientation holds it: lying it is thinner than a layer;
-    # standing it is a wall below the nozzle on a 0.2 mm edge whose first layer lays
-    # nothing, two failures, so it is laid flat.
+    only_up = printability(box(extents=(60, 0.2, 22)), size_mm=None, layer_mm=0.5)
+    # With 0.5 mm layers no orientation holds it: lying it is under half a layer, which
+    # the first layer does not reach; standing it is a wall below the nozzle on a 0.2 mm
+    # edge whose first layer lays nothing, two failures, so it is laid flat.
     assert not only_up["ok"] and only_up["badges"] == ["0.2 mm thick"]
 
 
@@ -225,9 +250,25 @@ def test_a_tilted_egg_falls_over_in_every_orientation():
     assert r["reasons"][-1].startswith(f"printed {r['orientation']} its centre of mass")
 
 
-def test_two_loose_parts():
+def test_two_bodies_side_by_side_print_as_two_pieces():
+    # PrusaSlicer prints them as two objects, each laying its whole volume.
     r = printability(two_cubes(), size_mm=None)
-    assert r["parts"] == 2 and r["badges"] == ["2 loose parts"]
+    assert r["parts"] == 2 and r["ok"] and r["parts_on_plate"] and not r["one_part"]
+    assert r["verdict"] == "passes as 2 pieces at 40 × 10 × 10 mm"
+
+
+def test_a_body_over_another_is_turned_so_both_stand():
+    r = printability(trimesh.util.concatenate([box(extents=(10, 10, 10)), _shifted(
+        box(extents=(10, 10, 10)), (0, 0, 15))]), size_mm=None)
+    assert r["ok"] and r["orientation"] != ORIENTATIONS[0][1]
+
+
+def test_bodies_that_cannot_all_rest_on_the_plate_are_loose_parts():
+    # Apart along every axis: whichever way up, one body is laid in the air.
+    r = printability(trimesh.util.concatenate([box(extents=(10, 10, 10)), _shifted(
+        box(extents=(10, 10, 10)), (15, 15, 15))]), size_mm=None)
+    assert r["parts"] == 2 and "2 loose parts" in r["badges"] and not r["parts_ok"]
+    assert "in the air" in r["reasons"][r["badges"].index("2 loose parts")]
 
 
 def _shifted(mesh, offset):
@@ -306,10 +347,10 @@ def test_the_print_size_scales_every_length():
 
 
 def test_thresholds_are_options():
-    sheet = box(extents=(60, 22, 0.1))
+    sheet = box(extents=(60, 22, 0.09))
     assert printability(sheet, size_mm=None, nozzle_mm=0.05, layer_mm=0.05)["ok"]
-    # Thinner than a 0.2 mm layer flat, so a 0.05 mm nozzle prints it standing, once the
-    # rounded edges of 0.2 mm layers may take most of a 0.1 mm wall.
+    # Under half a 0.2 mm layer flat, so a 0.05 mm nozzle prints it standing, once the
+    # rounded edges of 0.2 mm layers may take most of a 0.09 mm wall.
     standing = printability(sheet, size_mm=None, nozzle_mm=0.05, max_lost_volume=1.0)
     assert not standing["orientation"].startswith("+z") and standing["ok"]
     assert not printability(sheet, size_mm=None, nozzle_mm=0.05)["ok"]  # thick or lost
@@ -319,7 +360,10 @@ def test_thresholds_are_options():
     assert wide["badges"][0].startswith("needs supports of")
     assert wide["support_volume_share"] > wide["max_support_volume"]
     assert printability(m, size_mm=None, max_support_share=0.5, max_support_volume=10)["ok"]
-    assert printability(m, size_mm=None, overhang_deg=80)["ok"]
+    # A looser overhang limit needs supports under less of a sphere's surface.
+    sphere = icosphere(4, radius=15)
+    assert printability(sphere, size_mm=None, overhang_deg=60)["support_share"] < \
+        printability(sphere, size_mm=None)["support_share"]
 
 
 def test_the_checks_discriminate_on_the_paper_presets():
@@ -331,7 +375,7 @@ def test_the_checks_discriminate_on_the_paper_presets():
 
 
 def test_print_checks_numbers_match_the_report():
-    m = box(extents=(60, 22, 0.1))
+    m = box(extents=(60, 22, 0.09))
     r, s = printability(m), print_checks(m)
     assert s["print_ok"] == 0 and s["wall_mm"] == pytest.approx(r["wall_mm"])
     assert s["support_share"] == r["support_share"] and s["parts"] == 1

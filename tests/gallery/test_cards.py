@@ -33,9 +33,12 @@ def test_print_badge_reads_the_report_in_plain_words():
     standing = print_badge(printability(trimesh.creation.box(extents=(60, 0.1, 22)),
                                         size_mm=None, layer_mm=0.3))  # no orientation holds it
     # standing it is a wall below the nozzle on an edge whose first layer lays nothing;
-    # laid flat it is thinner than a layer, and thinner than the half layer where the
-    # first one is cut, so that lays nothing either: the card says both, in plain words
-    assert standing["text"].split(" · ") == ["too thin for a layer", "falls over"]
+    # laid flat it is thinner than the half layer where the first one is cut: the card
+    # says so in plain words
+    assert standing["text"].split(" · ") == ["too thin for a layer"]
+    two = trimesh.util.concatenate([cube, cube.copy().apply_translation((30, 0, 0))])
+    pieces = print_badge(printability(two, size_mm=None))  # each stands on the plate
+    assert pieces["ok"] and pieces["text"] == "prints as 2 pieces · 50 × 20 × 20 mm"
     assert print_badge(None) is None
 
 
