@@ -65,11 +65,13 @@ def _content_uuids(model: bytes) -> bytes:
                                for u, p in zip(ids, parts[1:], strict=True))
 
 
-#: Significant digits of a 3MF's coordinates: what a binary STL (float32) keeps, 10 nm on a
-#: 60 mm print. trimesh writes the shortest text that reads back as the float64, up to 17
-#: digits; the digits past the seventh are noise that no compression shrinks (a quarter
-#: of a 3MF's bytes).
-MODEL_DIGITS = 7
+#: Significant digits of a 3MF's coordinates: the float32 values a binary STL stores, in
+#: the 9 digits that read back as exactly those, so a shape's 3MF and STL hold one mesh
+#: (and the print checks, which read coordinates as float32, give both one verdict; at 7
+#: digits the 3MF moved vertices by up to 6 µm and a part at the supports' limit passed as
+#: STL and failed as 3MF). trimesh writes the shortest text that reads back as the
+#: float64, up to 17 digits; the digits past a float32's are noise.
+MODEL_DIGITS = 9
 
 
 def _significant(values: np.ndarray, digits: int) -> np.ndarray:
@@ -92,8 +94,8 @@ def _export_3mf(mesh: trimesh.Trimesh, path: Path) -> None:
     # download equals what its "make it yourself" command writes): trimesh stamps each zip
     # entry with the time and each object with a random UUID; both are replaced here, the
     # UUIDs by ones derived from the model's content (uuid5).
-    short = trimesh.Trimesh(_significant(mesh.vertices, MODEL_DIGITS), mesh.faces,
-                            process=False)
+    stored = np.asarray(mesh.vertices, dtype=np.float32).astype(np.float64)  # as the STL
+    short = trimesh.Trimesh(_significant(stored, MODEL_DIGITS), mesh.faces, process=False)
     src = zipfile.ZipFile(io.BytesIO(short.export(file_type="3mf")))
     buf = io.BytesIO()
     with zipfile.ZipFile(buf, "w") as out:

@@ -284,7 +284,7 @@ def test_step_files_the_readme_lists_load(tmp_path, ext):
     assert np.allclose(ext_sorted / ext_sorted[0], [1, 2, 3])  # trimesh converts mm to m
 
 
-def test_3mf_keeps_seven_significant_digits(tmp_path, star):
+def test_3mf_holds_the_stls_float32_coordinates(tmp_path, star):
     import re
     import zipfile
 
@@ -293,10 +293,13 @@ def test_3mf_keeps_seven_significant_digits(tmp_path, star):
     numbers = re.findall(r'<vertex x="([^"]+)" y="([^"]+)" z="([^"]+)"', model)
     written = np.array(numbers, dtype=float)
     assert len(written) == len(star.vertices)
-    # each coordinate is the mesh's, scaled for print, to 7 significant digits (as text)
-    want = np.array([[float(f"{c:.7g}") for c in row]
-                     for row in scale_for_print(star, 60).vertices])
-    assert np.array_equal(written, want)
+    # each coordinate is the float32 a binary STL stores of the mesh scaled for print, in
+    # at most 9 significant digits, and reads back as exactly that float32
+    stored = scale_for_print(star, 60).vertices.astype(np.float32)
+    assert np.array_equal(written.astype(np.float32), stored)
+    stl = load_mesh(export_mesh(star, tmp_path / "s.stl", size_mm=60))
+    assert np.array_equal(np.sort(written.astype(np.float32), axis=0),
+                          np.sort(np.asarray(stl.vertices, dtype=np.float32), axis=0))
     mantissas = [t.split("e")[0].lstrip("-").replace(".", "").strip("0") for row in numbers
                  for t in row]
-    assert max(len(m) for m in mantissas) <= 7
+    assert max(len(m) for m in mantissas) <= 9
