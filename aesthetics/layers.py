@@ -25,9 +25,9 @@ slicer's defaults for everything the profile leaves alone:
   plate the first layer of the base widened by 3 mm, without crossing the part, at 90 %.
 
 Every number is the profile's or the slicer's; nothing is fitted. On gielis's calibration
-corpus (``benchmarks/bench_slicer_calibration.py``) the estimate over the slicer's own
-support volume has a median of 1.0 and a spread of about 10 % (log standard deviation
-0.10), and "over 10 % of the part" agrees with the slicer on 98 % of the shapes it sliced.
+corpus (``benchmarks/bench_slicer_calibration.py``, 300 shapes both sliced) the estimate
+over the slicer's own support volume has a median of 0.97 and 80 % of the shapes between
+0.85 and 1.06, and "over 10 % of the part" agrees with the slicer on 296 of the 300.
 The raster's layer is the profile's; a part taller than :data:`MAX_LAYERS` layers gets
 thicker raster layers, and the gap and the interface are then rounded to whole ones.
 
