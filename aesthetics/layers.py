@@ -311,9 +311,7 @@ def _ridges(mark, v, z, x, y, n, up, adjacency, shared, off, layer, slope) -> No
     e = np.repeat(np.arange(len(sel)), count)
     k = k0[e] + np.arange(len(e)) - np.repeat(np.cumsum(count) - count, count)
     zm = np.clip((k + 0.5) * layer, lo[e], hi[e])  # where the layer's mid-plane cuts it
-    span = zb[e] - za[e]
-    w = np.clip(np.where(np.abs(span) > 1e-12, (zm - za[e]) / np.where(span == 0, 1, span),
-                         0.0), 0.0, 1.0)
+    w = np.clip((zm - za[e]) / (zb[e] - za[e]), 0.0, 1.0)  # (no level edge is selected)
     ia, ib = a[sel][e], b[sel][e]
     px = x[ia] + w * (x[ib] - x[ia])
     py = y[ia] + w * (y[ib] - y[ia])

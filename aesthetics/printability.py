@@ -113,6 +113,8 @@ ORIENTATIONS = (((0, 0, 1), "+z up (as modelled)"), ((0, 0, -1), "-z up (upside 
 #: Each orientation's up axis (0, 1, 2) and its sign, for work done per axis.
 _AXIS = np.array([int(np.flatnonzero(u)[0]) for u, _ in ORIENTATIONS])
 _SIGN = np.array([float(sum(u)) for u, _ in ORIENTATIONS])
+#: Each orientation's up vector, (6, 3).
+_UP = np.array([u for u, _ in ORIENTATIONS], dtype=np.float64)
 
 
 def wall_thickness(mesh: trimesh.Trimesh) -> np.ndarray:
@@ -256,18 +258,16 @@ def _first_layer_sheets(thick, share, mesh, mf, s, layer, nozzle, w_xy, w_z, thi
     orientation, in place) for the orientations with such faces within a layer of the
     plate (few faces, so this looks only at them).
     """
-    sheet = np.flatnonzero((kept & (w_z < layer * (1 - 1e-9))
-                            & (w_z >= layer / 2 * (1 - 1e-9))).any(axis=1))
+    half = kept & (w_z < layer * (1 - 1e-9)) & (w_z >= layer / 2 * (1 - 1e-9))  # (faces, 3)
+    sheet = np.flatnonzero(half.any(axis=1))
     if not len(sheet):
         return
     v = np.asarray(mesh.vertices, dtype=np.float64) * s
-    up = np.array([u for u, _ in ORIENTATIONS], dtype=np.float64).T  # (3, 6)
     low = np.where(_SIGN > 0, v.min(axis=0)[_AXIS], -v.max(axis=0)[_AXIS])
-    top = (v[np.asarray(mesh.faces)[sheet]] @ up).max(axis=1)  # (sheet faces, 6)
+    top = (v[np.asarray(mesh.faces)[sheet]] @ _UP.T).max(axis=1)  # (sheet faces, 6)
     on_plate = top - low <= layer * (1 + 1e-9)
     for o, a in enumerate(_AXIS):
-        laid = sheet[on_plate[:, o] & kept[sheet, a] & (w_z[sheet, a] < layer * (1 - 1e-9))
-                     & (w_z[sheet, a] >= layer / 2 * (1 - 1e-9))]
+        laid = sheet[on_plate[:, o] & half[sheet, a]]
         if not len(laid):
             continue
         wz = w_z[:, a].copy()
@@ -564,7 +564,7 @@ def printability(mesh: trimesh.Trimesh, *, size_mm: float | None = PRINT_SIZE_MM
     best = [name for _, name in ORIENTATIONS].index(r["orientation"])
     r["parts_on_plate"] = not bool(apart[best])
     r["support_columns_share"] = float(col_share[best])
-    laid = partial(_laid_share, _stored(mesh, s), f, mf, ORIENTATIONS[best][0], vol, closed,
+    laid = partial(_laid_share, mesh, s, f, mf, ORIENTATIONS[best][0], vol, closed,
                    nozzle_mm, layer_mm)
     r["support_volume_share"] = laid() if full else math.nan
     r["max_support_volume"] = float(max_support_volume)
@@ -591,16 +591,6 @@ def printability(mesh: trimesh.Trimesh, *, size_mm: float | None = PRINT_SIZE_MM
     return r
 
 
-def _stored(mesh: trimesh.Trimesh, s: float) -> np.ndarray:
-    """Return the vertices as a binary STL (and gielis's 3MF) stores them, times ``s`` (mm).
-
-    The supports' raster and contacts change by a cell where a coordinate moves by a
-    micrometre, so a mesh and its files must be read alike to get one estimate: at
-    float32, which a candidate and a loaded STL already are.
-    """
-    return np.asarray(mesh.vertices, dtype=np.float32).astype(np.float64) * s
-
-
 def _first_perimeter(r: dict, v: np.ndarray, f: np.ndarray, up, closed: bool, layer: float,
                      nozzle: float) -> None:
     """Check, where the loops stand, that a slicer's first perimeter fits the first layer.
@@ -617,9 +607,14 @@ def _first_perimeter(r: dict, v: np.ndarray, f: np.ndarray, up, closed: bool, la
             r["stable"] = False
 
 
-def _laid_share(v: np.ndarray, f: np.ndarray, mf: MeshFacts, up, volume: float,
-                closed: bool, nozzle: float, layer: float) -> float:
+def _laid_share(mesh: trimesh.Trimesh, s: float, f: np.ndarray, mf: MeshFacts, up,
+                volume: float, closed: bool, nozzle: float, layer: float) -> float:
     """Return the supports a slicer lays standing ``up``, as a share of ``volume`` (mm³).
+
+    The vertices are read as a binary STL (and gielis's 3MF) stores them, float32, times
+    ``s`` (mm per model unit): the raster and the contacts change by a cell where a
+    coordinate moves by a micrometre, so a mesh and its files must be read alike to get
+    one estimate (a candidate and a loaded STL already are float32).
 
     PrusaSlicer's own rules (:mod:`gielis.aesthetics.layers`) on a raster of the print's
     layers and :data:`gielis.aesthetics.layers.PITCH_MM` cells for a part of 60 mm; a
@@ -630,6 +625,7 @@ def _laid_share(v: np.ndarray, f: np.ndarray, mf: MeshFacts, up, volume: float,
     """
     if not (closed and volume > 0):
         return math.nan
+    v = np.asarray(mesh.vertices, dtype=np.float32).astype(np.float64) * s
     up = np.asarray(up, dtype=np.float64)
     ext = np.ptp(v, axis=0)
     height, side = float(ext @ np.abs(up)), float(ext.max())
@@ -720,7 +716,7 @@ def _lows(v: np.ndarray, f: np.ndarray, lab: np.ndarray, groups: dict) -> np.nda
 
     ``(parts, 6)``: 0 where the part rests on the plate printed that way.
     """
-    h = v @ np.array([u for u, _ in ORIENTATIONS], dtype=np.float64).T  # (vertices, 6)
+    h = v @ _UP.T  # (vertices, 6)
     face_low = h[f].min(axis=1)  # (faces, 6)
     low = np.stack([face_low[np.isin(lab, members)].min(axis=0)
                     for _, members in sorted(groups.items())])
