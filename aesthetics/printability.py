@@ -611,10 +611,10 @@ def _laid_share(mesh: trimesh.Trimesh, s: float, f: np.ndarray, mf: MeshFacts, u
                 volume: float, closed: bool, nozzle: float, layer: float) -> float:
     """Return the supports a slicer lays standing ``up``, as a share of ``volume`` (mm³).
 
-    The vertices are read as a binary STL (and gielis's 3MF) stores them, float32, times
-    ``s`` (mm per model unit): the raster and the contacts change by a cell where a
-    coordinate moves by a micrometre, so a mesh and its files must be read alike to get
-    one estimate (a candidate and a loaded STL already are float32).
+    The vertices (and the normals the contacts read) are those a binary STL and gielis's
+    3MF store, float32, times ``s`` (mm per model unit): the raster and the contacts change
+    by a cell where a coordinate moves by a micrometre, so a mesh and its files must be
+    read alike to get one estimate (a candidate and a loaded STL already are float32).
 
     PrusaSlicer's own rules (:mod:`gielis.aesthetics.layers`) on a raster of the print's
     layers and :data:`gielis.aesthetics.layers.PITCH_MM` cells for a part of 60 mm; a
@@ -625,7 +625,10 @@ def _laid_share(mesh: trimesh.Trimesh, s: float, f: np.ndarray, mf: MeshFacts, u
     """
     if not (closed and volume > 0):
         return math.nan
-    v = np.asarray(mesh.vertices, dtype=np.float32).astype(np.float64) * s
+    stored = np.asarray(mesh.vertices, dtype=np.float32).astype(np.float64)
+    if not np.array_equal(stored, mesh.vertices):  # its normals too, for the contacts
+        mf = facts(trimesh.Trimesh(stored, f, process=False))
+    v = stored * s
     up = np.asarray(up, dtype=np.float64)
     ext = np.ptp(v, axis=0)
     height, side = float(ext @ np.abs(up)), float(ext.max())

@@ -594,3 +594,18 @@ def test_support_columns_reach_down_to_the_part_below_in_millimetres():
     r = printability(small, size_mm=40.0)
     assert r["support_volume_share"] == pytest.approx(
         printability(m, size_mm=None)["support_volume_share"], rel=1e-6)
+
+
+@pytest.mark.parametrize("name", ["range60-run1", "range40-run1", "star"])
+def test_a_candidate_and_its_stl_and_3mf_get_one_support_estimate(name, tmp_path):
+    # The supports' raster and contacts move by a cell with a micrometre, so the files a
+    # maker downloads must be read as the candidate was (range60-run1's 3MF once read
+    # 0.744690 where the candidate read 0.744689: its normals came from the 3MF's decimals).
+    from gielis.aesthetics import shape_mesh
+    from gielis.shapes.io import export_mesh
+
+    m = shape_mesh(preset(name))
+    want = printability(m)["support_volume_share"]
+    for ext in ("stl", "3mf"):
+        back = trimesh.load_mesh(export_mesh(m, tmp_path / f"x.{ext}"), force="mesh")
+        assert printability(back)["support_volume_share"] == pytest.approx(want, rel=1e-7)
